@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.20)
+project(forage VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FORAGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FORAGE_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+add_compile_options(-Wall -Wextra)
+# Determinism across builds: no fused multiply-add contraction, so Release and
+# sanitizer builds compute the same floating-point results.
+add_compile_options(-ffp-contract=off)
+if(FORAGE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# The directories are the architecture: core (random numbers, input errors,
+# files) <- sim (robots) and ga (genomes) <- evaluators (joins them) <- tools.
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(ga)
+add_subdirectory(analysis)
+add_subdirectory(evaluators)
+add_subdirectory(tools)
+
+if(FORAGE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,86 @@
+#pragma once
+// Descriptive statistics, Welch's two-sample t-test and shares (proportions)
+// for comparing foraging algorithms. Knows nothing of robots: it takes samples.
+//
+// Distribution functions (Student's t, normal) come from Boost.Math; nothing
+// here is a hand-written special function.
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace forage::analysis {
+
+// Everything a results table and a box plot need about one sample.
+//
+// Quantiles (q1, median, q3) use linear interpolation between order
+// statistics: Hyndman & Fan type 7, the default of R's quantile() and of
+// numpy.percentile. For sorted x[0..n-1] the p-quantile is at position
+// h = (n - 1) p, interpolated between x[floor h] and x[floor h + 1].
+//
+// Whiskers follow Tukey: each reaches the most extreme sample still within
+// 1.5 IQR of its box edge (IQR = q3 - q1); samples beyond are outliers.
+struct Summary {
+  std::size_t count = 0;
+  double mean = 0.0;
+  // Sample standard deviation (divisor n - 1). NaN when count == 1.
+  double sd = 0.0;
+  // Two-sided 95% confidence interval of the mean: mean -/+ t(0.975, n-1) sd/sqrt(n),
+  // t from Boost.Math's Student's t quantile. NaN when count == 1.
+  double ci95_low = 0.0;
+  double ci95_high = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+  double median = 0.0;
+  double q1 = 0.0;
+  double q3 = 0.0;
+  double whisker_low = 0.0;
+  double whisker_high = 0.0;
+  // Samples outside the whiskers, ascending.
+  std::vector<double> outliers;
+};
+
+// Throws std::invalid_argument for an empty sample or a non-finite value.
+Summary summarise(std::span<const double> samples);
+
+// The p-quantile (0 <= p <= 1) of an ascending, non-empty sample, type 7 (see
+// Summary). Throws std::invalid_argument for an empty sample or p outside [0, 1].
+double quantile_sorted(std::span<const double> sorted, double p);
+
+// Welch's unequal-variance two-sample t-test of mean(a) against mean(b).
+struct WelchResult {
+  // (mean(a) - mean(b)) / sqrt(var(a)/n_a + var(b)/n_b); +-infinity when both
+  // samples are constant with different values, 0 when both are the same constant.
+  double t = 0.0;
+  // Welch–Satterthwaite degrees of freedom. NaN when both samples have zero
+  // variance (the formula is 0/0 there and no t distribution is involved).
+  double degrees_of_freedom = 0.0;
+  // Two-tailed p value, 2 P(T > |t|), from Boost.Math's Student's t
+  // complement (accurate for tiny p). Both samples constant: 1 when equal, 0 when not.
+  double p_two_tailed = 1.0;
+  double mean_difference = 0.0;  // mean(a) - mean(b)
+};
+
+// Throws std::invalid_argument when either sample has fewer than 2 values or
+// holds a non-finite value.
+WelchResult welch_t_test(std::span<const double> a, std::span<const double> b);
+
+// "<0.0001" below 1e-4, otherwise four decimals ("0.0123", "1.0000"); "n/a" for NaN.
+std::string format_p_value(double p);
+
+// A share of successes among trials, with the Wilson score 95% interval
+// (which stays inside [0, 1] and behaves at 0 and at all successes, unlike the
+// normal approximation).
+struct Share {
+  std::size_t successes = 0;
+  std::size_t trials = 0;
+  double share = 0.0;  // successes / trials; NaN when trials == 0
+  double ci95_low = 0.0;
+  double ci95_high = 0.0;
+};
+
+// Throws std::invalid_argument when successes > trials. trials == 0 gives NaN
+// share and interval (there is nothing to estimate).
+Share share_of(std::size_t successes, std::size_t trials);
+
+}  // namespace forage::analysis

@@ -1,0 +1,186 @@
+#include "core/yaml_reader.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/input_error.hpp"
+
+namespace forage {
+
+Overrides::Overrides(const std::vector<std::string>& assignments) {
+  for (const auto& assignment : assignments) {
+    const auto equals = assignment.find('=');
+    if (equals == std::string::npos || equals == 0 || equals + 1 == assignment.size())
+      throw InputError(fmt::format("--set {}: expected key=value, for example --set robots=48", assignment));
+    entries_.emplace_back(assignment.substr(0, equals), assignment.substr(equals + 1));
+  }
+}
+
+const std::string* Overrides::take(const std::string& key) {
+  const std::string* found = nullptr;
+  for (const auto& [name, value] : entries_)
+    if (name == key) found = &value;  // the last one given wins
+  if (found) used_.insert(key);
+  return found;
+}
+
+void Overrides::reject_unused(const std::vector<std::string>& known_keys) const {
+  for (const auto& [name, value] : entries_) {
+    if (used_.count(name)) continue;
+    const std::string suggestion = closest_match(name, known_keys.data(), known_keys.size());
+    std::string known;
+    for (const auto& key : known_keys) known += (known.empty() ? "" : ", ") + key;
+    throw InputError(fmt::format("--set {}={}: unknown setting '{}'{}; known settings: {}", name, value, name,
+                                 suggestion.empty() ? "" : fmt::format(" (did you mean '{}'?)", suggestion),
+                                 known));
+  }
+}
+
+YamlReader::YamlReader(YAML::Node root, std::string source, Overrides* overrides)
+    : root_(std::move(root)), source_(std::move(source)), overrides_(overrides) {}
+
+YamlReader YamlReader::load_text(const std::string& text, const std::string& source, Overrides* overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& error) {
+    throw_input_error(source, error.mark.line + 1, "malformed YAML: " + error.msg);
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw_input_error(source, root.Mark().line + 1, "expected a mapping of key: value lines");
+  return YamlReader(root, source, overrides);
+}
+
+YamlReader YamlReader::load_file(const std::string& path, Overrides* overrides) {
+  std::ifstream file(path);
+  if (!file) throw InputError(fmt::format("{}: cannot open the file (does it exist?)", path));
+  std::stringstream text;
+  text << file.rdbuf();
+  return load_text(text.str(), path, overrides);
+}
+
+bool YamlReader::has(const std::string& key) const { return static_cast<bool>(root_[key]); }
+
+bool YamlReader::lookup(const std::string& key, Value& value) {
+  if (std::find(keys_read_.begin(), keys_read_.end(), key) == keys_read_.end()) keys_read_.push_back(key);
+  if (overrides_) {
+    if (const std::string* given = overrides_->take(key)) {
+      value = {*given, fmt::format("--set {}={}", key, *given)};
+      return true;
+    }
+  }
+  const YAML::Node node = root_[key];
+  if (!node) return false;
+  if (!node.IsScalar())
+    throw_input_error(source_, node.Mark().line + 1, fmt::format("'{}' must be a single value", key));
+  value = {node.Scalar(), fmt::format("{}:{}", source_, node.Mark().line + 1)};
+  return true;
+}
+
+static std::string range_text(double low, double high) {
+  if (std::isinf(high)) return fmt::format(">= {}", low);
+  return fmt::format("in [{}, {}]", low, high);
+}
+
+double YamlReader::real(const std::string& key, double low, double high, double fallback) {
+  Value value;
+  if (!lookup(key, value)) return fallback;
+  double number = 0.0;
+  const char* begin = value.text.data();
+  const char* end = begin + value.text.size();
+  const auto [last, error] = std::from_chars(begin, end, number);
+  if (error != std::errc() || last != end || !std::isfinite(number))
+    throw InputError(fmt::format("{}: '{}' must be a number {}, got '{}'", value.where, key,
+                                 range_text(low, high), value.text));
+  if (number < low || number > high)
+    throw InputError(fmt::format("{}: '{}' must be {}, got {}", value.where, key, range_text(low, high),
+                                 value.text));
+  return number;
+}
+
+double YamlReader::real_required(const std::string& key, double low, double high) {
+  if (!has(key) && !(overrides_ && std::any_of(overrides_->entries().begin(), overrides_->entries().end(),
+                                               [&](const auto& entry) { return entry.first == key; })))
+    throw_input_error(source_, 0, fmt::format("missing '{}' (a number {})", key, range_text(low, high)));
+  return real(key, low, high, 0.0);
+}
+
+std::int64_t YamlReader::whole(const std::string& key, std::int64_t low, std::int64_t high,
+                               std::int64_t fallback) {
+  Value value;
+  if (!lookup(key, value)) return fallback;
+  std::int64_t number = 0;
+  const char* begin = value.text.data();
+  const char* end = begin + value.text.size();
+  const auto [last, error] = std::from_chars(begin, end, number);
+  const std::string range = high == INT64_MAX ? fmt::format(">= {}", low) : fmt::format("in [{}, {}]", low, high);
+  if (error != std::errc() || last != end)
+    throw InputError(fmt::format("{}: '{}' must be a whole number {}, got '{}'", value.where, key, range,
+                                 value.text));
+  if (number < low || number > high)
+    throw InputError(fmt::format("{}: '{}' must be a whole number {}, got {}", value.where, key, range,
+                                 value.text));
+  return number;
+}
+
+std::uint64_t YamlReader::seed(const std::string& key, std::uint64_t fallback) {
+  Value value;
+  if (!lookup(key, value)) return fallback;
+  std::uint64_t number = 0;
+  const char* begin = value.text.data();
+  const char* end = begin + value.text.size();
+  const auto [last, error] = std::from_chars(begin, end, number);
+  if (error != std::errc() || last != end)
+    throw InputError(fmt::format("{}: '{}' must be a whole number >= 0, got '{}'", value.where, key, value.text));
+  return number;
+}
+
+bool YamlReader::flag(const std::string& key, bool fallback) {
+  Value value;
+  if (!lookup(key, value)) return fallback;
+  if (value.text == "true" || value.text == "yes" || value.text == "on") return true;
+  if (value.text == "false" || value.text == "no" || value.text == "off") return false;
+  throw InputError(fmt::format("{}: '{}' must be true or false, got '{}'", value.where, key, value.text));
+}
+
+std::string YamlReader::text(const std::string& key, const std::string& fallback) {
+  Value value;
+  if (!lookup(key, value)) return fallback;
+  return value.text;
+}
+
+std::string YamlReader::choice(const std::string& key, const std::vector<std::string>& options,
+                               const std::string& fallback) {
+  Value value;
+  if (!lookup(key, value)) return fallback;
+  if (std::find(options.begin(), options.end(), value.text) != options.end()) return value.text;
+  std::string listed;
+  for (const auto& option : options) listed += (listed.empty() ? "" : ", ") + option;
+  throw InputError(fmt::format("{}: '{}' must be one of {}, got '{}'", value.where, key, listed, value.text));
+}
+
+void YamlReader::reject_unknown_keys() const {
+  for (const auto& entry : root_) {
+    const std::string key = entry.first.Scalar();
+    if (std::find(keys_read_.begin(), keys_read_.end(), key) != keys_read_.end()) continue;
+    const std::string suggestion = closest_match(key, keys_read_.data(), keys_read_.size());
+    std::string known;
+    for (const auto& name : keys_read_) known += (known.empty() ? "" : ", ") + name;
+    throw_input_error(source_, entry.first.Mark().line + 1,
+                      fmt::format("unknown key '{}'{}; expected one of: {}", key,
+                                  suggestion.empty() ? "" : fmt::format(" (did you mean '{}'?)", suggestion),
+                                  known));
+  }
+}
+
+void YamlReader::fail(const std::string& key, const std::string& what) const {
+  const YAML::Node node = root_[key];
+  throw_input_error(source_, node ? node.Mark().line + 1 : 0, what);
+}
+
+}  // namespace forage

@@ -1,0 +1,46 @@
+#pragma once
+// The simulator benchmark behind `forage bench`: whole runs on one core,
+// repeated, median reported (absolute times drift between machines; compare
+// ratios measured in one run).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/scenario.hpp"
+#include "sim/strategy.hpp"
+
+namespace forage::evaluators {
+
+struct BenchCase {
+  std::string name;
+  sim::Scenario scenario;
+  sim::Strategy strategy;
+  sim::Distribution distribution;
+  int repeats;
+};
+
+struct BenchFigure {
+  std::string name;
+  int robots;
+  int resources;
+  double arena_size;
+  double simulated_seconds;
+  double median_seconds;        // wall time of one run
+  double seconds_per_simulated_hour;
+  double robot_ticks_per_second;
+  double nanoseconds_per_robot_tick;
+  double mean_delivered;
+};
+
+// A scenario grown from `base` to `robots` robots at the same robot and
+// resource density (the arena side scales with sqrt(robots)).
+sim::Scenario scaled_scenario(const sim::Scenario& base, int robots, double duration);
+
+// The standard cases: default scenario; 128,000 resources on 300 m; 24, 240
+// and 960 robots at constant density; 1,000 robots and 100,000 resources on
+// 300 m. `quick` shortens them for smoke tests.
+std::vector<BenchCase> standard_bench_cases(const sim::Strategy& strategy, bool quick);
+
+BenchFigure run_bench_case(const BenchCase& bench_case);
+
+}  // namespace forage::evaluators

@@ -1,0 +1,109 @@
+#pragma once
+// The generational GA. Everything a run needs to continue lives in GaState
+// (an explicit value: save it, load it, step it); GeneticAlgorithm only adds
+// reusable scratch memory and the wall clock, neither of which can change a
+// result.
+//
+// One generation (step):
+//   1. make the genomes: the initial draw for generation 0, otherwise breed
+//      from the evaluated population (elites first, unchanged; then children
+//      of two tournament winners, crossed over and mutated);
+//   2. draw this generation's trial seeds from the GA's Random (fresh every
+//      generation, shared by every genome: common random numbers);
+//   3. evaluate every genome on every seed, elites included, so a lucky score
+//      does not outlive its generation;
+//   4. record the history row and update the best so far.
+// Given the same settings (seed included), the sequence of populations, seeds,
+// scores and history (except its wall-clock columns) is bit-identical.
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/random.hpp"
+#include "ga/genome.hpp"
+#include "ga/problem.hpp"
+#include "ga/settings.hpp"
+
+namespace forage::ga {
+
+struct HistoryRow {
+  int generation = 0;                   // 0-based
+  double best = 0.0;                    // best fitness of the generation
+  double mean = 0.0;                    // mean fitness
+  double sd = 0.0;                      // sample SD of fitness (n - 1)
+  double diversity = 0.0;               // mean over genes of (population SD of the gene / gene range)
+  std::int64_t evaluations = 0;         // (genome, trial) evaluations so far, cumulative
+  double evaluations_per_second = 0.0;  // this generation's rate (wall clock)
+  double wall_seconds = 0.0;            // wall time of the run so far, cumulative across resumes
+  Genome best_genome;                   // the generation's fittest genome (first on ties)
+
+  bool operator==(const HistoryRow&) const = default;
+};
+
+enum class StopReason { none, generations, target_fitness, stalled, wall_time, requested };
+const char* describe(StopReason reason);
+
+struct GaState {
+  GaSettings settings;
+  // Caller's extra configuration, as canonical "key: value" lines (for
+  // example the scenario and distribution); compared on resume with the GA
+  // settings, see config_text().
+  std::string context;
+  std::vector<std::string> gene_names;  // set at the first step; checked at every later one
+  int generation = 0;                   // generations completed
+  Population population;                // the last evaluated generation (empty before the first step)
+  std::vector<std::uint64_t> trial_seeds;  // the seeds that population was evaluated on
+  Random random;                        // the GA's stream: initial draw, seeds, selection, variation
+  std::vector<HistoryRow> history;      // one row per completed generation
+  Genome best_genome;                   // best so far (highest generation fitness ever seen)
+  double best_fitness = 0.0;            // meaningful once generation > 0
+  int best_generation = -1;             // generation that found it; -1: none yet
+  std::int64_t evaluations = 0;         // cumulative
+  double wall_seconds = 0.0;            // cumulative, all sessions
+
+  // A fresh run: Random seeded from settings.seed, nothing evaluated.
+  static GaState start(const GaSettings& settings, std::string context = {});
+};
+
+// The whole configuration of a run as "key: value" lines: the canonical GA
+// settings then the context. Two runs with equal config texts are the same
+// experiment.
+std::string config_text(const GaState& state);
+
+class GeneticAlgorithm {
+ public:
+  explicit GeneticAlgorithm(GaState state);
+
+  const GaState& state() const { return state_; }
+  // Raise or lower the generation count (forage resume --generations G).
+  void set_generation_limit(int generations) { state_.settings.generations = generations; }
+
+  // Runs one generation on `problem` (see the file comment).
+  void step(Problem& problem);
+
+  // Why the run should stop now, checked between generations; none = go on.
+  // Only the wall-time criterion reads the clock, and it never changes a
+  // result, only how many generations are run.
+  StopReason stop_reason() const;
+
+  // Steps until stop_reason() says stop. After each generation calls
+  // `after_generation(state)` (checkpoint, progress); if it returns false
+  // the run stops with StopReason::requested (for example on SIGINT).
+  StopReason run(Problem& problem, const std::function<bool(const GaState&)>& after_generation = {});
+
+ private:
+  void breed(const GenomeSpec& spec);
+  void record(const GenomeSpec& spec, double step_seconds);
+
+  GaState state_;
+  std::chrono::steady_clock::time_point session_start_;
+  // Scratch, reused between generations.
+  Eigen::MatrixXd next_genomes_;
+  std::vector<Eigen::Index> order_;
+};
+
+}  // namespace forage::ga

@@ -1,0 +1,48 @@
+#pragma once
+// Checkpoints: the whole GaState as bytes, so a resumed run continues to
+// exactly the result of an uninterrupted one.
+//
+// Layout (all integers little-endian, doubles as their IEEE-754 bits):
+//   magic "FORAGEGA" (8 bytes) | format version (u32) | payload size (u64) |
+//   payload | FNV-1a 64 checksum of everything before it (u64).
+// The payload holds the GA settings as canonical text, the context, gene
+// names, counters, RNG state, population (genomes, fitness, trial scores),
+// trial seeds, history and best so far. Loading checks the checksum first and
+// then every length against the bytes present, so garbage is refused with an
+// InputError and never read out of bounds.
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ga/algorithm.hpp"
+
+namespace forage::ga {
+
+inline constexpr std::uint32_t checkpoint_format_version = 1;
+inline constexpr std::string_view checkpoint_magic{"FORAGEGA", 8};
+
+// FNV-1a, 64-bit: detects every single-byte change.
+std::uint64_t fnv1a64(std::string_view bytes);
+
+std::string serialise_state(const GaState& state);
+// `source` names the bytes in error messages (normally the file's path).
+GaState parse_state(std::string_view bytes, const std::string& source);
+
+// Written atomically (temp file, fsync, rename): a kill at any moment leaves
+// either the previous checkpoint or the new one.
+void save_checkpoint(const std::string& path, const GaState& state);
+// Throws forage::InputError naming the file and what is wrong (missing,
+// truncated, corrupted, another format version, inconsistent contents).
+GaState load_checkpoint(const std::string& path);
+
+struct ConfigChange {
+  std::string key;
+  std::string before;  // "(absent)" when the key is new
+  std::string after;   // "(absent)" when the key was removed
+};
+// Compares two config texts of "key: value" lines (see config_text()); the
+// changes in the order of `before`, then keys only in `after`.
+std::vector<ConfigChange> changed_config_keys(const std::string& before, const std::string& after);
+
+}  // namespace forage::ga

@@ -1,0 +1,89 @@
+#include "ga/settings.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/input_error.hpp"
+
+namespace forage::ga {
+
+const std::vector<std::string>& ga_setting_keys() {
+  static const std::vector<std::string> keys{
+      "population", "generations", "trials",    "tournament", "crossover",      "crossover_rate",
+      "mutation_rate", "mutation_sigma", "elites", "blx_alpha",  "sbx_eta",        "target_fitness",
+      "stall_generations", "wall_time_limit", "seed"};
+  return keys;
+}
+
+GaSettings read_ga_settings(YamlReader& reader) {
+  constexpr double infinity = std::numeric_limits<double>::infinity();
+  const GaSettings defaults;
+  GaSettings settings;
+  settings.population = static_cast<int>(reader.whole("population", 2, 1000000, defaults.population));
+  settings.generations = static_cast<int>(reader.whole("generations", 1, 100000000, defaults.generations));
+  settings.trials = static_cast<int>(reader.whole("trials", 1, 1000000, defaults.trials));
+  settings.tournament = static_cast<int>(reader.whole("tournament", 1, settings.population, defaults.tournament));
+  std::vector<std::string> names(crossover_names.begin(), crossover_names.end());
+  settings.crossover =
+      *crossover_from_string(reader.choice("crossover", names, std::string(to_string(defaults.crossover))));
+  settings.crossover_rate = reader.real("crossover_rate", 0.0, 1.0, defaults.crossover_rate);
+  settings.mutation_rate = reader.real("mutation_rate", 0.0, 1.0, defaults.mutation_rate);
+  settings.mutation_sigma = reader.real("mutation_sigma", 0.0, 10.0, defaults.mutation_sigma);
+  settings.elites = static_cast<int>(reader.whole("elites", 0, settings.population - 1, defaults.elites));
+  settings.blx_alpha = reader.real("blx_alpha", 0.0, 10.0, defaults.blx_alpha);
+  settings.sbx_eta = reader.real("sbx_eta", 0.0, 1000.0, defaults.sbx_eta);
+  // A number or "none"; read as text first, then as a checked number.
+  if (reader.text("target_fitness", "none") != "none")
+    settings.target_fitness = reader.real("target_fitness", -infinity, infinity, 0.0);
+  settings.stall_generations =
+      static_cast<int>(reader.whole("stall_generations", 0, 100000000, defaults.stall_generations));
+  settings.wall_time_limit = reader.real("wall_time_limit", 0.0, infinity, defaults.wall_time_limit);
+  settings.seed = reader.seed("seed", defaults.seed);
+  reader.reject_unknown_keys();
+  return settings;
+}
+
+GaSettings load_ga_settings_file(const std::string& path, Overrides* overrides) {
+  YamlReader reader = YamlReader::load_file(path, overrides);
+  return read_ga_settings(reader);
+}
+
+GaSettings load_ga_settings_text(const std::string& text, const std::string& source, Overrides* overrides) {
+  YamlReader reader = YamlReader::load_text(text, source, overrides);
+  return read_ga_settings(reader);
+}
+
+GaSettings load_default_ga_settings(Overrides* overrides) {
+  return load_ga_settings_text(default_ga_settings_text(), "built-in GA defaults (params/ga.yaml)", overrides);
+}
+
+std::vector<std::pair<std::string, std::string>> settings_entries(const GaSettings& settings) {
+  // fmt's "{}" for a double is the shortest text that parses back to the same bits.
+  return {
+      {"population", fmt::format("{}", settings.population)},
+      {"generations", fmt::format("{}", settings.generations)},
+      {"trials", fmt::format("{}", settings.trials)},
+      {"tournament", fmt::format("{}", settings.tournament)},
+      {"crossover", std::string(to_string(settings.crossover))},
+      {"crossover_rate", fmt::format("{}", settings.crossover_rate)},
+      {"mutation_rate", fmt::format("{}", settings.mutation_rate)},
+      {"mutation_sigma", fmt::format("{}", settings.mutation_sigma)},
+      {"elites", fmt::format("{}", settings.elites)},
+      {"blx_alpha", fmt::format("{}", settings.blx_alpha)},
+      {"sbx_eta", fmt::format("{}", settings.sbx_eta)},
+      {"target_fitness", settings.target_fitness ? fmt::format("{}", *settings.target_fitness) : "none"},
+      {"stall_generations", fmt::format("{}", settings.stall_generations)},
+      {"wall_time_limit", fmt::format("{}", settings.wall_time_limit)},
+      {"seed", fmt::format("{}", settings.seed)},
+  };
+}
+
+std::string canonical_settings_text(const GaSettings& settings) {
+  std::string text;
+  for (const auto& [key, value] : settings_entries(settings)) text += fmt::format("{}: {}\n", key, value);
+  return text;
+}
+
+}  // namespace forage::ga

@@ -1,0 +1,61 @@
+#pragma once
+// The GA's settings (SPEC section 7), read from a YAML file such as
+// params/ga.yaml with `--set key=value` overrides. Defaults live in one place:
+// the member initialisers below, which params/ga.yaml must match (a test
+// checks it).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/yaml_reader.hpp"
+#include "ga/operators.hpp"
+
+namespace forage::ga {
+
+struct GaSettings {
+  int population = 100;                 // individuals per generation
+  int generations = 100;                // generations to run (the count stop criterion)
+  int trials = 8;                       // trial seeds per generation; fitness = mean over them
+  int tournament = 2;                   // tournament size k
+  Crossover crossover = Crossover::uniform;
+  double crossover_rate = 1.0;          // probability a child is a crossover (else a copy of parent a)
+  double mutation_rate = 0.1;           // per-gene probability of a Gaussian mutation
+  double mutation_sigma = 0.05;         // mutation SD as a fraction of the gene's range
+  int elites = 1;                       // fittest individuals carried unchanged (and re-evaluated)
+  double blx_alpha = 0.5;               // BLX-alpha extension (crossover: blx_alpha)
+  double sbx_eta = 15.0;                // SBX distribution index (crossover: sbx)
+  std::optional<double> target_fitness; // stop once the best-so-far fitness reaches it; none: off
+  int stall_generations = 0;            // stop after this many generations without improvement; 0: off
+  double wall_time_limit = 0.0;         // seconds of wall time per session (start or resume); 0: off
+  std::uint64_t seed = 1;               // seeds the GA's random number generator
+
+  CrossoverSettings crossover_settings() const { return {crossover, blx_alpha, sbx_eta}; }
+  bool operator==(const GaSettings&) const = default;
+};
+
+// The keys of the GA settings file, in canonical order (for --set messages).
+const std::vector<std::string>& ga_setting_keys();
+
+// Reads every GA key from `reader` (ranges checked, cross-checked: elites <
+// population, tournament <= population) and refuses unknown keys in the file.
+// --set overrides are taken by the reader; overrides it does not know are left
+// for other readers (call Overrides::reject_unused at the end).
+GaSettings read_ga_settings(YamlReader& reader);
+GaSettings load_ga_settings_file(const std::string& path, Overrides* overrides = nullptr);
+GaSettings load_ga_settings_text(const std::string& text, const std::string& source, Overrides* overrides = nullptr);
+// The built-in defaults (the embedded copy of params/ga.yaml) with overrides:
+// the GA runs without any file.
+GaSettings load_default_ga_settings(Overrides* overrides = nullptr);
+// The embedded default settings text.
+const std::string& default_ga_settings_text();
+
+// (key, value) in canonical order; doubles in shortest round-trip form, so
+// parsing the text back gives bit-identical settings.
+std::vector<std::pair<std::string, std::string>> settings_entries(const GaSettings& settings);
+// "key: value\n" lines of settings_entries(): valid YAML, readable by
+// load_ga_settings_text(), compared by changed_config_keys().
+std::string canonical_settings_text(const GaSettings& settings);
+
+}  // namespace forage::ga

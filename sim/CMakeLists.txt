@@ -1,0 +1,17 @@
+add_library(forage_sim STATIC
+  scenario.cpp
+  strategy.cpp
+  resource_field.cpp
+  placement.cpp
+  pheromone_board.cpp
+  robot_index.cpp
+  cpfa_controller.cpp
+  ddsa_controller.cpp
+  world.cpp
+  trial.cpp
+)
+target_link_libraries(forage_sim PUBLIC forage_core)
+
+# The arena picture needs cairo; the simulator itself does not.
+add_library(forage_sim_picture STATIC arena_picture.cpp)
+target_link_libraries(forage_sim_picture PUBLIC forage_sim PkgConfig::CAIRO)

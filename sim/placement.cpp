@@ -1,0 +1,106 @@
+#include "sim/placement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace forage::sim {
+
+const char* basic_distribution_name(BasicDistribution distribution) {
+  switch (distribution) {
+    case BasicDistribution::uniform: return "uniform";
+    case BasicDistribution::clustered: return "clustered";
+    case BasicDistribution::powerlaw: return "powerlaw";
+  }
+  return "?";
+}
+
+std::vector<int> powerlaw_pile_sizes(int total) {
+  std::vector<int> sizes;
+  const int tier_share = total / 5;
+  int placed = 0;
+  for (int pile = 1; pile <= 64; pile *= 4)
+    for (int i = 0; i < tier_share / pile; ++i) {
+      sizes.push_back(pile);
+      placed += pile;
+    }
+  for (int left = total - placed; left > 0; left -= 256) sizes.push_back(std::min(left, 256));
+  std::sort(sizes.begin(), sizes.end(), std::greater<>());  // largest first: they are hardest to fit
+  return sizes;
+}
+
+std::vector<int> cluster_sizes(int total, int clusters) {
+  std::vector<int> sizes(static_cast<std::size_t>(clusters), total / clusters);
+  for (int i = 0; i < total % clusters; ++i) ++sizes[static_cast<std::size_t>(i)];
+  return sizes;
+}
+
+namespace {
+
+constexpr int kAttemptsPerPile = 20000;
+
+struct Region {
+  double limit;           // |x|, |y| <= limit
+  double nest_clearance;  // distance from the nest centre >= this
+};
+
+// Offsets of a square (or nearly square) pile of `size` on a grid: rows of
+// ceil(sqrt(size)) filled in order, centred on the origin.
+void pile_offsets(int size, double grid, std::vector<double>& dx, std::vector<double>& dy) {
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(size)) - 1e-9));
+  const int rows = (size + side - 1) / side;
+  dx.clear();
+  dy.clear();
+  for (int i = 0; i < size; ++i) {
+    dx.push_back((i % side - (side - 1) / 2.0) * grid);
+    dy.push_back((i / side - (rows - 1) / 2.0) * grid);
+  }
+}
+
+bool fits(const ResourceField& field, const Region& region, double x, double y, double clearance) {
+  if (std::abs(x) > region.limit || std::abs(y) > region.limit) return false;
+  if (x * x + y * y < region.nest_clearance * region.nest_clearance) return false;
+  return field.find_within(x, y, clearance) < 0;
+}
+
+// Places one pile with its centre uniform in the region; piles keep a full
+// grid step from every resource already placed so they never merge.
+void place_pile(ResourceField& field, int size, const Region& region, double grid, double spacing, Random& random,
+                std::vector<double>& dx, std::vector<double>& dy) {
+  pile_offsets(size, grid, dx, dy);
+  const double clearance = size == 1 ? spacing : std::max(spacing, grid) * (1.0 - 1e-9);
+  for (int attempt = 0; attempt < kAttemptsPerPile; ++attempt) {
+    const double centre_x = random.uniform(-region.limit, region.limit);
+    const double centre_y = random.uniform(-region.limit, region.limit);
+    bool all_fit = true;
+    for (std::size_t i = 0; i < dx.size() && all_fit; ++i)
+      all_fit = fits(field, region, centre_x + dx[i], centre_y + dy[i], clearance);
+    if (!all_fit) continue;
+    for (std::size_t i = 0; i < dx.size(); ++i) field.add(centre_x + dx[i], centre_y + dy[i]);
+    return;
+  }
+  throw std::runtime_error(fmt::format(
+      "cannot place a pile of {} resources after {} attempts: the arena is too full for the spacing rules "
+      "(lower resources or raise arena_size)",
+      size, kAttemptsPerPile));
+}
+
+}  // namespace
+
+void place_resources(ResourceField& field, int count, BasicDistribution distribution, const Scenario& scenario,
+                     Random& random) {
+  const Region region{scenario.half_size() - scenario.resource_wall_margin, scenario.nest_clearance};
+  std::vector<int> piles;
+  switch (distribution) {
+    case BasicDistribution::uniform: piles.assign(static_cast<std::size_t>(count), 1); break;
+    case BasicDistribution::clustered: piles = cluster_sizes(count, scenario.clusters); break;
+    case BasicDistribution::powerlaw: piles = powerlaw_pile_sizes(count); break;
+  }
+  std::vector<double> dx, dy;
+  for (const int size : piles)
+    if (size > 0) place_pile(field, size, region, scenario.pile_grid, scenario.resource_spacing, random, dx, dy);
+}
+
+}  // namespace forage::sim

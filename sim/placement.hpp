@@ -1,0 +1,29 @@
+#pragma once
+// Experiment logic: placing resources by a distribution (SPEC section 3).
+// Controllers never see this; the world calls it at the start and, for
+// jumble, at every re-placement.
+#include <vector>
+
+#include "core/random.hpp"
+#include "sim/resource_field.hpp"
+#include "sim/scenario.hpp"
+
+namespace forage::sim {
+
+// The three distributions resources are actually laid out by.
+enum class BasicDistribution { uniform, clustered, powerlaw };
+const char* basic_distribution_name(BasicDistribution distribution);
+
+// Pile sizes for the power-law distribution of `total` resources: five tiers
+// of piles of 1, 4, 16, 64 and 256 each holding a fifth; what the smaller
+// tiers leave goes into the 256-piles, the last one shrunk to fit.
+std::vector<int> powerlaw_pile_sizes(int total);
+// Sizes of `clusters` clusters holding `total` resources (equal, +-1).
+std::vector<int> cluster_sizes(int total, int clusters);
+
+// Adds `count` resources laid out by `distribution`. Throws std::runtime_error
+// when the arena cannot hold them under the spacing rules.
+void place_resources(ResourceField& field, int count, BasicDistribution distribution, const Scenario& scenario,
+                     Random& random);
+
+}  // namespace forage::sim

@@ -1,0 +1,139 @@
+#include "sim/scenario.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/input_error.hpp"
+
+namespace forage::sim {
+
+static const std::vector<std::string> kDistributionNames = {"uniform", "clustered", "powerlaw", "jumble", "mystery"};
+
+const std::vector<std::string>& distribution_names() { return kDistributionNames; }
+
+Distribution parse_distribution(const std::string& name, const std::string& where) {
+  for (std::size_t i = 0; i < kDistributionNames.size(); ++i)
+    if (kDistributionNames[i] == name) return static_cast<Distribution>(i);
+  const std::string suggestion = closest_match(name, kDistributionNames.data(), kDistributionNames.size());
+  throw InputError(fmt::format("{}: unknown distribution '{}'{}; expected uniform, clustered, powerlaw, jumble or mystery",
+                               where, name, suggestion.empty() ? "" : fmt::format(" (did you mean '{}'?)", suggestion)));
+}
+
+const char* distribution_name(Distribution distribution) {
+  return kDistributionNames[static_cast<std::size_t>(distribution)].c_str();
+}
+
+std::int64_t Scenario::total_ticks() const { return std::llround(duration * ticks_per_second); }
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// One table drives reading, writing and the key list, so they cannot drift.
+struct RealField {
+  const char* key;
+  double Scenario::*member;
+  double low;
+  double high;
+};
+struct WholeField {
+  const char* key;
+  int Scenario::*member;
+  int low;
+  int high;
+};
+
+const WholeField kWholeFields[] = {
+    {"ticks_per_second", &Scenario::ticks_per_second, 1, 1000},
+    {"resources", &Scenario::resources, 0, 10000000},
+    {"clusters", &Scenario::clusters, 1, 100000},
+    {"robots", &Scenario::robots, 1, 100000},
+    {"start_columns", &Scenario::start_columns, 1, 100000},
+    {"start_rows", &Scenario::start_rows, 0, 100000},
+};
+
+const RealField kRealFields[] = {
+    {"duration", &Scenario::duration, 0.0, 1.0e7},
+    {"arena_size", &Scenario::arena_size, 1.0, 100000.0},
+    {"nest_radius", &Scenario::nest_radius, 0.01, 100.0},
+    {"resource_radius", &Scenario::resource_radius, 0.0, 10.0},
+    {"resource_spacing", &Scenario::resource_spacing, 0.001, 100.0},
+    {"nest_clearance", &Scenario::nest_clearance, 0.0, 1000.0},
+    {"resource_wall_margin", &Scenario::resource_wall_margin, 0.0, 100.0},
+    {"pile_grid", &Scenario::pile_grid, 0.001, 100.0},
+    {"jumble_period", &Scenario::jumble_period, 1.0, kInfinity},
+    {"start_spacing", &Scenario::start_spacing, 0.0, 100.0},
+    {"robot_radius", &Scenario::robot_radius, 0.001, 10.0},
+    {"forward_speed", &Scenario::forward_speed, 0.001, 100.0},
+    {"turn_rate", &Scenario::turn_rate, 0.001, 1000.0},
+    {"search_step", &Scenario::search_step, 0.001, 100.0},
+    {"obstacle_range", &Scenario::obstacle_range, 0.0, 10.0},
+    {"avoidance_step", &Scenario::avoidance_step, 0.001, 100.0},
+    {"pickup_range", &Scenario::pickup_range, 0.001, 10.0},
+    {"survey_radius", &Scenario::survey_radius, 0.0, 10.0},
+    {"departure_check", &Scenario::departure_check, 0.001, 1000.0},
+    {"searcher_gap", &Scenario::searcher_gap, 0.001, 100.0},
+};
+
+std::vector<std::string> make_keys() {
+  std::vector<std::string> keys;
+  for (const auto& field : kWholeFields) keys.emplace_back(field.key);
+  for (const auto& field : kRealFields) keys.emplace_back(field.key);
+  return keys;
+}
+
+// Checks that need more than one setting.
+void check_consistency(const Scenario& scenario, const std::string& source) {
+  if (scenario.start_rows == 0 || scenario.start_columns * scenario.start_rows < scenario.robots)
+    throw InputError(fmt::format("{}: the start grid start_columns x start_rows = {} x {} holds fewer than robots = {}",
+                                 source, scenario.start_columns, scenario.start_rows, scenario.robots));
+  const double grid_half_width = (scenario.start_columns - 1) * scenario.start_spacing / 2 + scenario.robot_radius;
+  const double grid_half_depth = (scenario.start_rows - 1) * scenario.start_spacing / 2 + scenario.robot_radius;
+  if (grid_half_width >= scenario.half_size() || grid_half_depth >= scenario.half_size())
+    throw InputError(fmt::format("{}: the start grid ({:.2f} m x {:.2f} m) does not fit in arena_size = {} m", source,
+                                 2 * grid_half_width, 2 * grid_half_depth, scenario.arena_size));
+  if (scenario.start_spacing < 2 * scenario.robot_radius)
+    throw InputError(fmt::format("{}: start_spacing = {} m would overlap robots of robot_radius = {} m", source,
+                                 scenario.start_spacing, scenario.robot_radius));
+}
+
+Scenario read_scenario(YamlReader& reader) {
+  Scenario scenario;
+  for (const auto& field : kWholeFields)
+    scenario.*field.member =
+        static_cast<int>(reader.whole(field.key, field.low, field.high, scenario.*field.member));
+  for (const auto& field : kRealFields)
+    scenario.*field.member = reader.real(field.key, field.low, field.high, scenario.*field.member);
+  reader.reject_unknown_keys();
+  check_consistency(scenario, reader.source());
+  return scenario;
+}
+
+}  // namespace
+
+const std::vector<std::string>& scenario_keys() {
+  static const std::vector<std::string> keys = make_keys();
+  return keys;
+}
+
+Scenario load_scenario(const std::string& path, Overrides* overrides) {
+  if (path.empty()) return default_scenario(overrides);
+  YamlReader reader = YamlReader::load_file(path, overrides);
+  return read_scenario(reader);
+}
+
+Scenario default_scenario(Overrides* overrides) {
+  YamlReader reader = YamlReader::load_text("{}", "default scenario", overrides);
+  return read_scenario(reader);
+}
+
+std::string scenario_to_yaml(const Scenario& scenario) {
+  std::string text;
+  for (const auto& field : kWholeFields) text += fmt::format("{}: {}\n", field.key, scenario.*field.member);
+  for (const auto& field : kRealFields) text += fmt::format("{}: {}\n", field.key, scenario.*field.member);
+  return text;
+}
+
+}  // namespace forage::sim

@@ -1,0 +1,140 @@
+#include "sim/strategy.hpp"
+
+#include <filesystem>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/input_error.hpp"
+#include "sim/scenario.hpp"
+
+namespace forage::sim {
+
+const std::vector<CpfaParameterInfo>& cpfa_parameter_info() {
+  static const std::vector<CpfaParameterInfo> info = {
+      {"probability_of_switching_to_search", "p_s", 0.0, 1.0},
+      {"probability_of_returning_to_nest", "p_r", 0.0, 1.0},
+      {"uninformed_search_variation", "omega", 0.0, 4 * std::numbers::pi},
+      {"rate_of_informed_search_decay", "lambda_id", 0.0, 20.0},
+      {"rate_of_site_fidelity", "lambda_sf", 0.0, 20.0},
+      {"rate_of_laying_pheromone", "lambda_lp", 0.0, 20.0},
+      {"rate_of_pheromone_decay", "lambda_pd", 0.0, 20.0},
+  };
+  return info;
+}
+
+namespace {
+double CpfaParameters::*const kMembers[] = {
+    &CpfaParameters::probability_of_switching_to_search, &CpfaParameters::probability_of_returning_to_nest,
+    &CpfaParameters::uninformed_search_variation,        &CpfaParameters::rate_of_informed_search_decay,
+    &CpfaParameters::rate_of_site_fidelity,              &CpfaParameters::rate_of_laying_pheromone,
+    &CpfaParameters::rate_of_pheromone_decay,
+};
+
+CpfaParameters read_cpfa(YamlReader& reader) {
+  CpfaParameters parameters;
+  const auto& info = cpfa_parameter_info();
+  for (std::size_t i = 0; i < info.size(); ++i)
+    parameters.*kMembers[i] = reader.real_required(info[i].key, info[i].low, info[i].high);
+  return parameters;
+}
+
+std::optional<Provenance> read_provenance(YamlReader& reader) {
+  Provenance provenance;
+  provenance.distribution = reader.text("provenance_distribution", "");
+  provenance.scenario = reader.text("provenance_scenario", "");
+  provenance.seed = reader.text("provenance_seed", "");
+  provenance.generation = reader.text("provenance_generation", "");
+  provenance.fitness = reader.text("provenance_fitness", "");
+  provenance.source = reader.text("provenance_source", "");
+  if (provenance.distribution.empty() && provenance.source.empty() && provenance.seed.empty()) return std::nullopt;
+  return provenance;
+}
+
+// An ADMA strategy file names its two CPFA files relative to itself, or by a
+// shipped set name (CPFA_u) found beside it.
+std::string resolve_beside(const std::string& adma_path, const std::string& name) {
+  const std::filesystem::path given(name);
+  if (given.is_absolute()) return name;
+  const auto directory = std::filesystem::path(adma_path).parent_path();
+  const auto beside = directory / given;
+  if (std::filesystem::exists(beside)) return beside.string();
+  const auto with_extension = directory / (name + ".yaml");
+  if (std::filesystem::exists(with_extension)) return with_extension.string();
+  return beside.string();
+}
+
+CpfaParameters load_cpfa_set(YamlReader& reader, const std::string& key, std::string& resolved) {
+  const std::string name = reader.text(key, "");
+  if (name.empty()) reader.fail(key, fmt::format("missing '{}' (the path of a CPFA strategy file)", key));
+  resolved = resolve_beside(reader.source(), name);
+  const StrategyFile file = load_strategy(resolved);
+  if (!std::holds_alternative<CpfaParameters>(file.strategy))
+    reader.fail(key, fmt::format("'{}' = {} must name a CPFA strategy file", key, name));
+  return std::get<CpfaParameters>(file.strategy);
+}
+
+}  // namespace
+
+std::vector<double> to_vector(const CpfaParameters& parameters) {
+  std::vector<double> values;
+  for (const auto member : kMembers) values.push_back(parameters.*member);
+  return values;
+}
+
+CpfaParameters cpfa_from_vector(const std::vector<double>& values) {
+  CpfaParameters parameters;
+  for (std::size_t i = 0; i < std::size(kMembers) && i < values.size(); ++i) parameters.*kMembers[i] = values[i];
+  return parameters;
+}
+
+StrategyFile load_strategy(const std::string& path) {
+  YamlReader reader = YamlReader::load_file(path);
+  StrategyFile file;
+  file.name = reader.text("name", std::filesystem::path(path).stem().string());
+  file.evolved_for = reader.text("evolved_for", "");
+  if (!file.evolved_for.empty()) parse_distribution(file.evolved_for, path + ": evolved_for");
+  const std::string algorithm = reader.choice("algorithm", {"cpfa", "adma", "ddsa"}, "cpfa");
+  if (algorithm == "cpfa") {
+    file.strategy = read_cpfa(reader);
+    file.provenance = read_provenance(reader);
+  } else if (algorithm == "adma") {
+    AdmaSettings settings;
+    settings.uniform_strategy = load_cpfa_set(reader, "uniform_strategy", settings.uniform_strategy_file);
+    settings.clustered_strategy = load_cpfa_set(reader, "clustered_strategy", settings.clustered_strategy_file);
+    settings.pickup_threshold = reader.real("pickup_threshold", 0.0, 1.0e6, settings.pickup_threshold);
+    settings.nest_threshold = reader.real("nest_threshold", 0.0, 1.0e6, settings.nest_threshold);
+    file.strategy = settings;
+  } else {
+    file.strategy = DdsaSettings{};
+  }
+  reader.reject_unknown_keys();
+  return file;
+}
+
+std::string cpfa_strategy_to_yaml(const std::string& name, const std::string& evolved_for,
+                                  const CpfaParameters& parameters, const std::optional<Provenance>& provenance) {
+  std::string text = fmt::format("# CPFA strategy: the 7 parameters of SPEC section 4 (omega in radians).\n");
+  text += fmt::format("name: {}\nalgorithm: cpfa\n", name);
+  if (!evolved_for.empty()) text += fmt::format("evolved_for: {}\n", evolved_for);
+  const auto& info = cpfa_parameter_info();
+  for (std::size_t i = 0; i < info.size(); ++i)
+    text += fmt::format("{}: {}  # {}\n", info[i].key, parameters.*kMembers[i], info[i].symbol);
+  if (provenance) {
+    text += fmt::format("provenance_distribution: {}\n", provenance->distribution);
+    text += fmt::format("provenance_scenario: \"{}\"\n", provenance->scenario);
+    text += fmt::format("provenance_seed: \"{}\"\n", provenance->seed);
+    text += fmt::format("provenance_generation: \"{}\"\n", provenance->generation);
+    text += fmt::format("provenance_fitness: \"{}\"\n", provenance->fitness);
+    text += fmt::format("provenance_source: \"{}\"\n", provenance->source);
+  }
+  return text;
+}
+
+const char* algorithm_name(const Strategy& strategy) {
+  if (std::holds_alternative<CpfaParameters>(strategy)) return "cpfa";
+  if (std::holds_alternative<AdmaSettings>(strategy)) return "adma";
+  return "ddsa";
+}
+
+}  // namespace forage::sim

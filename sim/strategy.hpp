@@ -1,0 +1,75 @@
+#pragma once
+// Strategy files: what a swarm runs. A CPFA parameter set, the ADMA settings
+// (two CPFA sets and two thresholds) or the DDSA settings, each a YAML file
+// in `params/` whose `algorithm:` key says which.
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "core/yaml_reader.hpp"
+
+namespace forage::sim {
+
+// The 7 CPFA parameters (SPEC section 4).
+struct CpfaParameters {
+  double probability_of_switching_to_search = 1.0;  // p_s, per 0.5 s while travelling uninformed
+  double probability_of_returning_to_nest = 0.0;    // p_r, per search step
+  double uninformed_search_variation = 0.0;         // omega, radians
+  double rate_of_informed_search_decay = 0.0;       // lambda_id, per search step
+  double rate_of_site_fidelity = 0.0;               // lambda_sf
+  double rate_of_laying_pheromone = 0.0;            // lambda_lp
+  double rate_of_pheromone_decay = 0.0;             // lambda_pd, per second
+};
+
+// Parameter names, bounds and order, shared with the GA genome.
+struct CpfaParameterInfo {
+  const char* key;     // YAML key
+  const char* symbol;  // as in the papers
+  double low;
+  double high;
+};
+const std::vector<CpfaParameterInfo>& cpfa_parameter_info();
+std::vector<double> to_vector(const CpfaParameters& parameters);
+CpfaParameters cpfa_from_vector(const std::vector<double>& values);
+
+// ADMA (SPEC section 6).
+struct AdmaSettings {
+  CpfaParameters uniform_strategy;    // CPFA_u, every robot starts on it
+  CpfaParameters clustered_strategy;  // CPFA_c
+  std::string uniform_strategy_file;
+  std::string clustered_strategy_file;
+  double pickup_threshold = 1.0;  // theta_1, stimulus: resources left near the pickup
+  double nest_threshold = 1.0;    // theta_2, stimulus: active pheromone trails
+};
+
+// DDSA (SPEC section 5); the searcher gap is a scenario setting.
+struct DdsaSettings {};
+
+using Strategy = std::variant<CpfaParameters, AdmaSettings, DdsaSettings>;
+
+// Where an evolved set came from (recorded by `forage export`).
+struct Provenance {
+  std::string distribution;
+  std::string scenario;
+  std::string seed;
+  std::string generation;
+  std::string fitness;
+  std::string source;
+};
+
+struct StrategyFile {
+  std::string name;         // e.g. CPFA_u
+  std::string evolved_for;  // a distribution name, or empty
+  Strategy strategy;
+  std::optional<Provenance> provenance;
+};
+
+// Reads a strategy file; ADMA's strategy files are resolved relative to it.
+StrategyFile load_strategy(const std::string& path);
+// The YAML text of a CPFA strategy file (what `forage export` writes).
+std::string cpfa_strategy_to_yaml(const std::string& name, const std::string& evolved_for,
+                                  const CpfaParameters& parameters, const std::optional<Provenance>& provenance);
+const char* algorithm_name(const Strategy& strategy);  // "cpfa", "adma" or "ddsa"
+
+}  // namespace forage::sim

@@ -1,0 +1,17 @@
+#include "sim/trial.hpp"
+
+#include "sim/world.hpp"
+
+namespace forage::sim {
+
+RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribution distribution,
+                    std::uint64_t seed) {
+  World world(scenario, strategy, distribution, seed);
+  world.run_to_end();
+  RunResult result = world.result();
+  // Deliveries per minute over the whole scenario, even when the swarm finished early.
+  result.deliveries_per_minute = scenario.duration > 0 ? result.resources_delivered / (scenario.duration / 60.0) : 0;
+  return result;
+}
+
+}  // namespace forage::sim

@@ -1,0 +1,32 @@
+#pragma once
+// One simulated run, start to end: the entry point for evaluators and tools.
+#include <cstdint>
+
+#include "sim/scenario.hpp"
+#include "sim/strategy.hpp"
+
+namespace forage::sim {
+
+// A run's result. A run is a pure function of (scenario, strategy,
+// distribution, seed): the same inputs give these numbers bit for bit.
+struct RunResult {
+  int resources_delivered = 0;
+  double deliveries_per_minute = 0.0;
+  int collisions = 0;             // obstacle-avoidance manoeuvres begun
+  int pheromones_laid = 0;
+  int site_fidelity_returns = 0;  // departures back to the robot's own site
+  double distance_driven = 0.0;   // metres, whole swarm
+  int uniform_strategy_choices = 0;    // ADMA decisions that chose CPFA_u
+  int clustered_strategy_choices = 0;  // ADMA decisions that chose CPFA_c
+  int initially_isolated_resources = 0;  // no other resource within the survey radius at the start
+  int initial_resources = 0;
+  const char* placed_distribution = "";  // the basic distribution used first (jumble, mystery: the draw)
+  std::uint64_t delivery_hash = 0;  // hash of every (tick, robot) delivery, for determinism checks
+};
+
+// Placements depend on (scenario, distribution, seed) only, so two strategies
+// run with the same seed see the same resources.
+RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribution distribution,
+                    std::uint64_t seed);
+
+}  // namespace forage::sim

@@ -1,0 +1,182 @@
+#pragma once
+// The simulated world and its single entry point, World::step().
+//
+// One tick runs these phases in order (Box2D style, each timed when profiling):
+//   1. sense             index robot positions; detect resources in reach
+//   2. decide            controllers handle their robots' events (pickups,
+//                        deliveries and pheromones happen here, robot by robot)
+//   3. move              turn-then-drive with obstacle avoidance; robots never
+//                        overlap and never leave the arena
+//   4. decay pheromones  remove the ones below the weight threshold
+//   5. loop functions    experiment logic: jumble re-placement
+// Robots are processed in index order, so a run is a pure function of
+// (scenario, strategy, distribution, seed). After construction a step does
+// not allocate (jumble's re-placement every 20 minutes reuses reserved memory
+// but may allocate pile scratch space).
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/random.hpp"
+#include "sim/controller.hpp"
+#include "sim/pheromone_board.hpp"
+#include "sim/placement.hpp"
+#include "sim/resource_field.hpp"
+#include "sim/robot_index.hpp"
+#include "sim/scenario.hpp"
+#include "sim/strategy.hpp"
+#include "sim/trial.hpp"
+
+namespace forage::sim {
+
+enum class MotionKind : std::uint8_t { idle, turn, travel, search_step };
+enum class MotionPhase : std::uint8_t { done, turning, driving, avoid_turning, avoid_driving };
+
+// Per-robot motion state (hot: touched every tick).
+struct Motion {
+  MotionKind kind = MotionKind::idle;
+  MotionPhase phase = MotionPhase::done;
+  int turn_ticks_left = 0;
+  double target_heading = 0.0;
+  double goal_x = 0.0;
+  double goal_y = 0.0;
+  double arrival_radius = 0.0;
+  double drive_left = 0.0;  // metres
+  double avoid_turn_sign = 1.0;
+};
+
+struct Decision {
+  std::int64_t tick;
+  int robot;
+  DecisionPoint point;
+  double stimulus;
+  StrategyChoice choice;
+};
+
+// Wall time spent in each phase (filled only when profiling is on).
+struct StepProfile {
+  double sense = 0, decide = 0, move = 0, decay = 0, loop = 0;  // seconds
+};
+
+class World {
+ public:
+  World(const Scenario& scenario, const Strategy& strategy, Distribution distribution, std::uint64_t seed);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  void step();
+  void run_until(std::int64_t tick);  // stops early once finished()
+  void run_to_end() { run_until(scenario_.total_ticks()); }
+  // Every tick simulated, or nothing left to find and carry.
+  bool finished() const;
+
+  RunResult result() const;
+
+  // Read-only views for tests, rendering and benchmarks.
+  const Scenario& scenario() const { return scenario_; }
+  std::int64_t tick() const { return tick_; }
+  double time() const { return static_cast<double>(tick_) / scenario_.ticks_per_second; }
+  int robot_count() const { return scenario_.robots; }
+  double robot_x(int robot) const { return x_[static_cast<std::size_t>(robot)]; }
+  double robot_y(int robot) const { return y_[static_cast<std::size_t>(robot)]; }
+  double robot_heading(int robot) const { return heading_[static_cast<std::size_t>(robot)]; }
+  bool robot_carrying(int robot) const { return carrying_[static_cast<std::size_t>(robot)] != 0; }
+  bool robot_searching(int robot) const { return searching_[static_cast<std::size_t>(robot)] != 0; }
+  const ResourceField& resources() const { return resources_; }
+  const PheromoneBoard& pheromones() const { return pheromones_; }
+  BasicDistribution current_distribution() const { return current_distribution_; }
+  int redistributions() const { return redistributions_; }
+  int resources_delivered() const { return delivered_; }
+
+  // Skipping neighbour look-ups while nothing can be near is exact; tests turn
+  // it off to prove that results do not change.
+  void set_proximity_shortcuts(bool on) { proximity_shortcuts_ = on; }
+
+  // Options off by default (they cost time or memory).
+  void enable_profiling(bool on) { profiling_ = on; }
+  const StepProfile& profile() const { return profile_; }
+  void record_decisions(bool on) { record_decisions_ = on; }
+  const std::vector<Decision>& decisions() const { return decisions_; }
+  // Keeps each robot's position once per simulated second for `seconds`.
+  void record_trails(int seconds);
+  // Robot's trail, oldest first.
+  std::vector<std::array<double, 2>> trail(int robot) const;
+
+ private:
+  class Io;
+  friend class Io;
+
+  void place_start_grid();
+  void place_initial_resources(Distribution distribution);
+  void sense();
+  void decide();
+  void move();
+  void decay_pheromones();
+  void run_loop_functions();
+
+  void record_trail_sample();
+  void advance_motion(int robot);
+  void plan_travel(int robot);
+  bool obstacle_ahead(int robot, double& turn_sign);
+  template <typename Look>
+  void remember_robot_clearance(int robot, const double& closest_squared, Look& look);
+  bool can_occupy(int robot, double x, double y) const;
+  bool drive(int robot, double distance);
+  void set_heading(int robot, double heading);
+
+  Scenario scenario_;
+  std::unique_ptr<Controller> controller_;
+  Random placement_random_;
+  std::vector<Random> robot_random_;
+
+  // Robots: flat arrays by index (hot state first).
+  std::vector<double> x_, y_, heading_, direction_x_, direction_y_;
+  std::vector<Motion> motion_;
+  std::vector<std::uint8_t> carrying_, searching_, check_reach_, motion_event_, reach_event_;
+  std::vector<std::int64_t> timer_tick_;
+  // Ticks during which no other robot can come within sensing range, and no
+  // resource within pickup range (exact lower bounds from the last look).
+  std::vector<std::uint16_t> robot_clear_ticks_, resource_clear_ticks_;
+  double resource_far_distance_ = 0.0;  // lower bound on the distance of resources outside the 3 x 3 cells
+  static constexpr int kClearanceRings = 3;
+
+  ResourceField resources_;
+  PheromoneBoard pheromones_;
+  RobotIndex robot_index_;
+
+  Distribution distribution_;
+  BasicDistribution current_distribution_ = BasicDistribution::uniform;
+  BasicDistribution initial_distribution_ = BasicDistribution::uniform;
+  int redistributions_ = 0;
+  std::int64_t tick_ = 0;
+  std::int64_t next_redistribution_tick_ = -1;
+
+  // Derived per-tick constants.
+  double step_per_tick_ = 0.0;
+  double turn_per_tick_ = 0.0;
+  double reachable_limit_ = 0.0;  // |x|, |y| a travel goal may have
+
+  // Result.
+  int delivered_ = 0;
+  int collisions_ = 0;
+  int pheromones_laid_ = 0;
+  int site_fidelity_returns_ = 0;
+  double distance_driven_ = 0.0;
+  int uniform_choices_ = 0;
+  int clustered_choices_ = 0;
+  int initially_isolated_ = 0;
+  int initial_resources_ = 0;
+  std::uint64_t delivery_hash_ = 0xcbf29ce484222325ULL;
+
+  bool proximity_shortcuts_ = true;
+  bool profiling_ = false;
+  StepProfile profile_;
+  bool record_decisions_ = false;
+  std::vector<Decision> decisions_;
+  int trail_seconds_ = 0;
+  std::vector<std::array<double, 2>> trails_;  // robot-major ring buffers
+};
+
+}  // namespace forage::sim

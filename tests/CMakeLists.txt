@@ -1,0 +1,15 @@
+# One GoogleTest executable per *_test.cpp file; each links every library, so a
+# new test file needs no edit here.
+include(GoogleTest)
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(source ${test_sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE forage_evaluators forage_analysis forage_sim forage_ga forage_core
+    GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    FORAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FORAGE_BINARY="$<TARGET_FILE:forage>")
+  add_dependencies(${name} forage)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endforeach()

@@ -1,0 +1,56 @@
+#include "tools/common_options.hpp"
+
+#include <filesystem>
+
+#include "core/input_error.hpp"
+
+namespace forage::tools {
+
+void add_scenario_options(CLI::App& command, ScenarioOptions& options) {
+  command.add_option("--scenario", options.scenario_file, "Scenario YAML file (default: the built-in default scenario, as params/scenario.yaml)");
+  command.add_option("--set", options.settings, "Override a setting, e.g. --set robots=48 --set duration=600 (repeatable)")
+      ->type_name("KEY=VALUE");
+}
+
+void add_seed_option(CLI::App& command, std::uint64_t& seed) {
+  command.add_option("--seed", seed, "Base random seed (same seed, same result)")->capture_default_str();
+}
+
+void add_threads_option(CLI::App& command, int& threads) {
+  command.add_option("--threads", threads, "Worker threads (0: all cores); results do not depend on it")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
+}
+
+void add_distribution_option(CLI::App& command, std::string& distribution, bool required) {
+  auto* option = command.add_option("--distribution,-d", distribution,
+                                    "Resource distribution: uniform, clustered, powerlaw, jumble or mystery");
+  if (required) option->required();
+}
+
+sim::Scenario load_scenario_options(const ScenarioOptions& options, Overrides& overrides) {
+  return options.scenario_file.empty() ? sim::default_scenario(&overrides)
+                                       : sim::load_scenario(options.scenario_file, &overrides);
+}
+
+std::string params_directory() {
+  if (const char* environment = std::getenv("FORAGE_PARAMS")) return environment;
+  return FORAGE_PARAMS_DIR;
+}
+
+std::string resolve_strategy_path(const std::string& path_or_name) {
+  if (std::filesystem::exists(path_or_name)) return path_or_name;
+  const auto shipped = std::filesystem::path(params_directory()) / (path_or_name + ".yaml");
+  if (path_or_name.find('/') == std::string::npos && std::filesystem::exists(shipped)) return shipped.string();
+  return path_or_name;  // load_strategy reports the missing file
+}
+
+}  // namespace forage::tools
+
+namespace forage::tools {
+void check_output_path(const std::string& path, const std::string& option) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent))
+    throw InputError(option + " " + path + ": the directory " + parent.string() + " does not exist");
+}
+}  // namespace forage::tools

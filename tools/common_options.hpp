@@ -1,0 +1,41 @@
+#pragma once
+// Options shared by several subcommands, defined once.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/yaml_reader.hpp"
+#include "sim/scenario.hpp"
+
+namespace forage::tools {
+
+struct ScenarioOptions {
+  std::string scenario_file;          // --scenario, empty: the default scenario
+  std::vector<std::string> settings;  // --set key=value
+};
+
+void add_scenario_options(CLI::App& command, ScenarioOptions& options);
+void add_seed_option(CLI::App& command, std::uint64_t& seed);
+void add_threads_option(CLI::App& command, int& threads);
+void add_distribution_option(CLI::App& command, std::string& distribution, bool required = true);
+
+// The scenario from --scenario (or the default) with the --set overrides it
+// knows; overrides it does not know are left in `overrides` for other readers.
+sim::Scenario load_scenario_options(const ScenarioOptions& options, Overrides& overrides);
+
+// A strategy name like CPFA_u, adma or ddsa resolves to params/NAME.yaml when
+// no such file exists in the working directory.
+std::string resolve_strategy_path(const std::string& path_or_name);
+
+// The directory of the shipped parameter files.
+std::string params_directory();
+
+}  // namespace forage::tools
+
+namespace forage::tools {
+// Refuses (InputError) an output file whose directory does not exist, before
+// any work is done.
+void check_output_path(const std::string& path, const std::string& option);
+}  // namespace forage::tools

@@ -1,0 +1,18 @@
+// PLACEHOLDER until the evolve work lands: the subcommand exists but refuses to run.
+#include <fmt/format.h>
+
+#include "tools/commands.hpp"
+
+namespace forage::tools {
+
+void add_evolve_command(CLI::App& app, Action& action) {
+  auto* command = app.add_subcommand("evolve", "(not built yet)");
+  command->callback([&action] {
+    action = [] {
+      fmt::print(stderr, "forage: 'evolve' is not built yet\n");
+      return 1;
+    };
+  });
+}
+
+}  // namespace forage::tools

@@ -1,0 +1,42 @@
+// forage: evolve and compare robot-swarm foraging strategies.
+//
+// Exit status: 0 success, 1 failure while running, 2 bad input (nothing was
+// written), 130 interrupted (state saved where the command keeps state).
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "core/input_error.hpp"
+#include "tools/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"forage: evolve and compare robot-swarm foraging strategies (CPFA, ADMA, DDSA)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "forage 0.1.0");
+  forage::tools::Action action;
+  forage::tools::add_evaluate_command(app, action);
+  forage::tools::add_render_command(app, action);
+  forage::tools::add_bench_command(app, action);
+  forage::tools::add_evolve_command(app, action);
+  forage::tools::add_resume_command(app, action);
+  forage::tools::add_export_command(app, action);
+  forage::tools::add_refine_command(app, action);
+  forage::tools::add_compare_command(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    return action ? action() : 2;
+  } catch (const forage::InputError& error) {
+    fmt::print(stderr, "forage: error: {}\n", error.what());
+    return 2;
+  } catch (const std::exception& error) {
+    fmt::print(stderr, "forage: error: {}\n", error.what());
+    return 1;
+  }
+}
