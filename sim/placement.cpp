@@ -65,12 +65,11 @@ bool fits(const ResourceField& field, const Region& region, double x, double y, 
   return field.find_within(x, y, clearance) < 0;
 }
 
-// Places one pile with its centre uniform in the region; piles keep a full
-// grid step from every resource already placed so they never merge.
-void place_pile(ResourceField& field, int size, const Region& region, double grid, double spacing, Random& random,
+// Places one pile with its centre uniform in the region, every resource at
+// least `clearance` from those already placed.
+void place_pile(ResourceField& field, int size, const Region& region, double grid, double clearance, Random& random,
                 std::vector<double>& dx, std::vector<double>& dy) {
   pile_offsets(size, grid, dx, dy);
-  const double clearance = size == 1 ? spacing : std::max(spacing, grid) * (1.0 - 1e-9);
   for (int attempt = 0; attempt < kAttemptsPerPile; ++attempt) {
     const double centre_x = random.uniform(-region.limit, region.limit);
     const double centre_y = random.uniform(-region.limit, region.limit);
@@ -98,9 +97,15 @@ void place_resources(ResourceField& field, int count, BasicDistribution distribu
     case BasicDistribution::clustered: piles = cluster_sizes(count, scenario.clusters); break;
     case BasicDistribution::powerlaw: piles = powerlaw_pile_sizes(count); break;
   }
+  // Piles (clusters, power-law piles, power-law singles) keep an empty grid
+  // point between them, so they never merge into a bigger pile; uniform
+  // resources only keep the minimum spacing.
+  const double clearance = distribution == BasicDistribution::uniform
+                               ? scenario.resource_spacing
+                               : std::max(scenario.resource_spacing, 2 * scenario.pile_grid) * (1.0 - 1e-9);
   std::vector<double> dx, dy;
   for (const int size : piles)
-    if (size > 0) place_pile(field, size, region, scenario.pile_grid, scenario.resource_spacing, random, dx, dy);
+    if (size > 0) place_pile(field, size, region, scenario.pile_grid, clearance, random, dx, dy);
 }
 
 }  // namespace forage::sim

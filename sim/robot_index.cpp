@@ -5,30 +5,35 @@
 namespace forage::sim {
 
 void RobotIndex::configure(int robots, double cell_size) {
+  cell_size_ = cell_size;
   inverse_cell_size_ = 1.0 / cell_size;
   std::uint32_t buckets = 16;
   while (buckets < 2u * static_cast<std::uint32_t>(robots)) buckets *= 2;
   mask_ = buckets - 1;
-  bucket_start_.assign(buckets + 1, 0);
-  bucket_of_.assign(static_cast<std::size_t>(robots), 0);
-  order_.assign(static_cast<std::size_t>(robots), 0);
+  head_.assign(buckets, -1);
+  next_.assign(static_cast<std::size_t>(robots), -1);
+  previous_.assign(static_cast<std::size_t>(robots), -1);
+  bucket_of_.assign(static_cast<std::size_t>(robots), buckets);  // "in no bucket"
 }
 
-void RobotIndex::rebuild(const double* x, const double* y, int robots) {
-  std::fill(bucket_start_.begin(), bucket_start_.end(), 0u);
-  for (int i = 0; i < robots; ++i) {
-    const std::uint32_t bucket = hash(cell(x[i]), cell(y[i]));
-    bucket_of_[static_cast<std::size_t>(i)] = bucket;
-    ++bucket_start_[bucket + 1];
+void RobotIndex::insert_all(const double* x, const double* y, int robots) {
+  for (int i = 0; i < robots; ++i) move(i, hash(cell(x[i]), cell(y[i])));
+}
+
+void RobotIndex::move(int robot, std::uint32_t bucket) {
+  const auto i = static_cast<std::size_t>(robot);
+  if (bucket_of_[i] <= mask_) {
+    if (previous_[i] >= 0)
+      next_[static_cast<std::size_t>(previous_[i])] = next_[i];
+    else
+      head_[bucket_of_[i]] = next_[i];
+    if (next_[i] >= 0) previous_[static_cast<std::size_t>(next_[i])] = previous_[i];
   }
-  for (std::size_t b = 1; b < bucket_start_.size(); ++b) bucket_start_[b] += bucket_start_[b - 1];
-  // Counting sort; a second pass with moving cursors keeps robots in index order per bucket.
-  for (int i = 0; i < robots; ++i) {
-    const std::uint32_t bucket = bucket_of_[static_cast<std::size_t>(i)];
-    order_[bucket_start_[bucket]++] = i;
-  }
-  for (std::size_t b = bucket_start_.size() - 1; b > 0; --b) bucket_start_[b] = bucket_start_[b - 1];
-  bucket_start_[0] = 0;
+  bucket_of_[i] = bucket;
+  previous_[i] = -1;
+  next_[i] = head_[bucket];
+  if (next_[i] >= 0) previous_[static_cast<std::size_t>(next_[i])] = robot;
+  head_[bucket] = robot;
 }
 
 }  // namespace forage::sim

@@ -1,22 +1,28 @@
 #pragma once
-// A spatial hash of robot positions, rebuilt at the start of every tick, so a
-// robot's neighbour query looks at a handful of robots whatever the swarm size.
-// The table has a power-of-two size >= 2 x robots, so rebuilding costs O(robots)
-// and a large arena costs nothing extra.
-#include <cstdint>
+// A spatial hash of robot positions, kept current as robots move, so a
+// robot's neighbour query looks at a handful of robots whatever the swarm
+// size. The table has a power-of-two size >= 2 x robots, so a large arena
+// costs nothing extra; a robot changes bucket only when it crosses a cell
+// edge, which is what makes keeping it current cheap.
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace forage::sim {
 
 class RobotIndex {
  public:
-  // `cell_size` >= the largest interaction distance plus two ticks of motion.
+  // `cell_size` >= the largest interaction distance.
   void configure(int robots, double cell_size);
-  void rebuild(const double* x, const double* y, int robots);
+  void insert_all(const double* x, const double* y, int robots);
+  void update(int robot, double x, double y) {
+    const std::uint32_t bucket = hash(cell(x), cell(y));
+    if (bucket != bucket_of_[static_cast<std::size_t>(robot)]) move(robot, bucket);
+  }
 
-  // Calls visit(j) for every robot indexed in the cells at Chebyshev distance
-  // exactly `ring` from (x, y)'s cell (ring 0: its own cell).
+  // Calls visit(j) for every robot in the cells at Chebyshev distance exactly
+  // `ring` from (x, y)'s cell (ring 0: its own cell). Hash sharing adds false
+  // positives, which callers filter by distance.
   template <typename Visit>
   void visit_ring(double x, double y, int ring, Visit&& visit) const {
     const std::int64_t column = cell(x);
@@ -24,42 +30,38 @@ class RobotIndex {
     for (std::int64_t r = row - ring; r <= row + ring; ++r) {
       const bool edge_row = r == row - ring || r == row + ring;
       const std::int64_t step = edge_row || ring == 0 ? 1 : 2 * ring;
-      for (std::int64_t c = column - ring; c <= column + ring; c += step) {
-        const std::uint32_t bucket = hash(c, r);
-        for (std::uint32_t k = bucket_start_[bucket]; k < bucket_start_[bucket + 1]; ++k) visit(order_[k]);
-      }
+      for (std::int64_t c = column - ring; c <= column + ring; c += step)
+        for (int k = head_[hash(c, r)]; k >= 0; k = next_[static_cast<std::size_t>(k)]) visit(k);
     }
   }
-  double cell_size() const { return 1.0 / inverse_cell_size_; }
-
-  // Calls visit(j) for every robot indexed in the 3 x 3 cells around (x, y);
-  // includes false positives from hash sharing, which callers filter by distance.
+  // Every robot in the 3 x 3 cells around (x, y).
   template <typename Visit>
   void visit_near(double x, double y, Visit&& visit) const {
-    const std::int64_t column = cell(x);
-    const std::int64_t row = cell(y);
-    for (std::int64_t r = row - 1; r <= row + 1; ++r)
-      for (std::int64_t c = column - 1; c <= column + 1; ++c) {
-        const std::uint32_t bucket = hash(c, r);
-        for (std::uint32_t k = bucket_start_[bucket]; k < bucket_start_[bucket + 1]; ++k) visit(order_[k]);
-      }
+    visit_ring(x, y, 0, visit);
+    visit_ring(x, y, 1, visit);
   }
+  double cell_size() const { return cell_size_; }
 
  private:
+  // floor() without a libm call: shift into positive range, truncate, shift back.
   std::int64_t cell(double coordinate) const {
-    return static_cast<std::int64_t>(std::floor(coordinate * inverse_cell_size_));
+    return static_cast<std::int64_t>(coordinate * inverse_cell_size_ + kCellOffset) -
+           static_cast<std::int64_t>(kCellOffset);
   }
+  static constexpr double kCellOffset = 1 << 30;
   std::uint32_t hash(std::int64_t column, std::int64_t row) const {
     const auto mixed = static_cast<std::uint64_t>(column) * 0x9e3779b97f4a7c15ULL ^
                        static_cast<std::uint64_t>(row) * 0xc2b2ae3d27d4eb4fULL;
     return static_cast<std::uint32_t>((mixed ^ (mixed >> 29)) & mask_);
   }
+  void move(int robot, std::uint32_t bucket);
 
+  double cell_size_ = 1.0;
   double inverse_cell_size_ = 1.0;
   std::uint32_t mask_ = 0;
-  std::vector<std::uint32_t> bucket_start_;  // size buckets + 1
-  std::vector<std::uint32_t> bucket_of_;     // per robot
-  std::vector<int> order_;                   // robots sorted by bucket
+  std::vector<int> head_;  // first robot per bucket, -1 if none
+  std::vector<int> next_, previous_;
+  std::vector<std::uint32_t> bucket_of_;
 };
 
 }  // namespace forage::sim

@@ -71,6 +71,8 @@ const RealField kRealFields[] = {
     {"search_step", &Scenario::search_step, 0.001, 100.0},
     {"obstacle_range", &Scenario::obstacle_range, 0.0, 10.0},
     {"avoidance_step", &Scenario::avoidance_step, 0.001, 100.0},
+    {"stuck_time", &Scenario::stuck_time, 0.1, 1.0e6},
+    {"retreat_distance", &Scenario::retreat_distance, 0.0, 100.0},
     {"pickup_range", &Scenario::pickup_range, 0.001, 10.0},
     {"survey_radius", &Scenario::survey_radius, 0.0, 10.0},
     {"departure_check", &Scenario::departure_check, 0.001, 1000.0},

@@ -47,6 +47,8 @@ struct Scenario {
   double search_step = 0.08;      // m
   double obstacle_range = 0.10;   // robots and walls are sensed this far from the body
   double avoidance_step = 0.08;   // m driven forward once the way is clear, before heading for the goal again
+  double stuck_time = 3.0;        // s blocked before a robot backs away from its nearest neighbour
+  double retreat_distance = 0.3;  // m backed away (then a random wait of up to stuck_time)
   double pickup_range = 0.13;     // centre-to-resource distance for a pickup
   double survey_radius = 0.283;   // resources counted around a pickup
   double departure_check = 0.5;   // s between p_s draws while travelling uninformed

@@ -17,6 +17,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 double wrap_angle(double angle) {
+  if (angle >= -kPi && angle <= kPi) return angle;  // the common case, without fmod
   angle = std::fmod(angle, 2 * kPi);
   if (angle > kPi) angle -= 2 * kPi;
   if (angle < -kPi) angle += 2 * kPi;
@@ -183,10 +184,14 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
 
   step_per_tick_ = scenario.forward_speed / scenario.ticks_per_second;
   turn_per_tick_ = scenario.turn_rate / scenario.ticks_per_second;
+  turn_cosine_ = std::cos(turn_per_tick_);
+  turn_sine_ = std::sin(turn_per_tick_);
   reachable_limit_ = scenario.half_size() - scenario.robot_radius - scenario.obstacle_range - 0.01;
+  stuck_ticks_ = std::max(1, static_cast<int>(std::lround(scenario.stuck_time * scenario.ticks_per_second)));
   const double body = 2 * scenario.robot_radius;
   const double interaction = std::hypot(body + scenario.obstacle_range, body) + 2 * step_per_tick_;
   robot_index_.configure(scenario.robots, interaction * 1.05);
+  interaction_reach_ = std::hypot(body + scenario.obstacle_range, body);
   robot_clear_ticks_.assign(robots, 0);
   resource_clear_ticks_.assign(robots, 0);
   const double query = std::max({scenario.survey_radius, scenario.pickup_range, scenario.pile_grid,
@@ -195,6 +200,7 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   resource_far_distance_ = query;
   pheromones_.reserve(static_cast<std::size_t>(scenario.resources) + robots);
   place_start_grid();
+  robot_index_.insert_all(x_.data(), y_.data(), scenario.robots);
   place_initial_resources(distribution);
 }
 
@@ -238,6 +244,17 @@ void World::set_heading(int robot, double heading) {
   direction_y_[i] = std::sin(heading);
 }
 
+void World::rotate_one_tick(int robot, double sign) {
+  // Rotating the direction vector by a fixed angle needs no trigonometry per
+  // tick (and no libm, whose last bits may differ between platforms).
+  const auto i = static_cast<std::size_t>(robot);
+  const double sine = sign * turn_sine_;
+  const double x = direction_x_[i], y = direction_y_[i];
+  direction_x_[i] = x * turn_cosine_ - y * sine;
+  direction_y_[i] = x * sine + y * turn_cosine_;
+  heading_[i] = wrap_angle(heading_[i] + sign * turn_per_tick_);
+}
+
 bool World::finished() const {
   if (tick_ >= scenario_.total_ticks()) return true;
   if (resources_.remaining() > 0) return false;
@@ -265,7 +282,6 @@ void World::step() {
 }
 
 void World::sense() {
-  robot_index_.rebuild(x_.data(), y_.data(), scenario_.robots);
   for (std::size_t i = 0; i < x_.size(); ++i) {
     if (!check_reach_[i]) continue;
     check_reach_[i] = 0;
@@ -361,14 +377,14 @@ bool World::can_occupy(int robot, double x, double y) const {
   return free;
 }
 
-bool World::obstacle_ahead(int robot, double& turn_sign) {
+ObstacleReading World::sense_obstacles(int robot) {
   const auto i = static_cast<std::size_t>(robot);
   const double x = x_[i], y = y_[i], ux = direction_x_[i], uy = direction_y_[i];
+  ObstacleReading reading;
   if (robot_clear_ticks_[i] == 0) {
     const double body = 2 * scenario_.robot_radius;
     const double reach = body + scenario_.obstacle_range;
-    double nearest = reach;
-    bool blocked = false;
+    double nearest_along = reach;
     double closest_squared = std::numeric_limits<double>::infinity();
     // Another robot blocks if it lies in the corridor the body would sweep
     // over the sensing range ahead.
@@ -376,18 +392,24 @@ bool World::obstacle_ahead(int robot, double& turn_sign) {
       if (other == robot) return;
       const double dx = x_[static_cast<std::size_t>(other)] - x;
       const double dy = y_[static_cast<std::size_t>(other)] - y;
-      closest_squared = std::min(closest_squared, dx * dx + dy * dy);
+      const double distance_squared = dx * dx + dy * dy;
+      if (distance_squared < closest_squared) {
+        closest_squared = distance_squared;
+        reading.neighbour_dx = dx;
+        reading.neighbour_dy = dy;
+      }
       const double along = dx * ux + dy * uy;
-      if (along <= 0 || along >= nearest) return;
+      if (along <= 0 || along >= nearest_along) return;
       const double lateral = ux * dy - uy * dx;
       if (std::abs(lateral) >= body) return;
-      nearest = along;
-      blocked = true;
-      turn_sign = lateral > 0 ? -1.0 : 1.0;  // obstacle on the left: turn right
+      nearest_along = along;
+      reading.blocked = true;
+      reading.turn_sign = lateral > 0 ? -1.0 : 1.0;  // obstacle on the left: turn right
     };
     robot_index_.visit_ring(x, y, 0, look);
     robot_index_.visit_ring(x, y, 1, look);
-    if (blocked) return true;
+    reading.neighbour_seen = closest_squared <= reach * reach;
+    if (reading.blocked) return reading;
     if (proximity_shortcuts_) remember_robot_clearance(robot, closest_squared, look);
   }
   const double wall = scenario_.half_size() - scenario_.robot_radius;
@@ -397,19 +419,18 @@ bool World::obstacle_ahead(int robot, double& turn_sign) {
     // Turn the short way round to run along the wall.
     const double normal_x = std::abs(ahead_x) > wall ? (ahead_x > 0 ? 1.0 : -1.0) : 0.0;
     const double normal_y = std::abs(ahead_y) > wall ? (ahead_y > 0 ? 1.0 : -1.0) : 0.0;
-    turn_sign = (ux * normal_y - uy * normal_x) > 0 ? -1.0 : 1.0;
-    return true;
+    reading.turn_sign = (ux * normal_y - uy * normal_x) > 0 ? -1.0 : 1.0;
+    reading.blocked = true;
   }
-  return false;
+  return reading;
 }
 
 template <typename Look>
 void World::remember_robot_clearance(int robot, const double& closest_squared, Look& look) {
   const auto i = static_cast<std::size_t>(robot);
   const double x = x_[i], y = y_[i];
-  const double body = 2 * scenario_.robot_radius;
-  // Robots beyond ring k were k cells away when the index was built and have
-  // moved one step since. Widen the look while that bound is the closest.
+  // Robots beyond ring k are at least k cells away (the index is current; the
+  // two-step margin is spare). Widen the look while that bound is the closest.
   const double cell = robot_index_.cell_size();
   int ring = 1;
   double bound = ring * cell - 2 * step_per_tick_;
@@ -422,20 +443,49 @@ void World::remember_robot_clearance(int robot, const double& closest_squared, L
   // have shrunk to the interaction distance (the corridor's far corners),
   // skip looking. Exact, not an approximation: nothing can be sensed or
   // touched in that time.
-  const double slack = closest - std::hypot(body + scenario_.obstacle_range, body) - 1e-9;
+  const double slack = closest - interaction_reach_ - 1e-9;
   robot_clear_ticks_[i] = static_cast<std::uint16_t>(std::clamp(std::floor(slack / (2 * step_per_tick_)), 0.0, 1000.0));
 }
 
-bool World::drive(int robot, double distance) {
+bool World::drive(int robot, double distance, bool corridor_clear) {
   const auto i = static_cast<std::size_t>(robot);
   const double x = x_[i] + direction_x_[i] * distance;
   const double y = y_[i] + direction_y_[i] * distance;
-  if (!can_occupy(robot, x, y)) return false;
+  // A clear corridor (body width, sensing range ahead) already proves that a
+  // step shorter than the range cannot touch another robot.
+  const bool proven = corridor_clear && distance <= scenario_.obstacle_range;
+  if (!proven && !can_occupy(robot, x, y)) return false;
+  const double wall = scenario_.half_size() - scenario_.robot_radius;
+  if (std::abs(x) > wall || std::abs(y) > wall) return false;
   x_[i] = x;
   y_[i] = y;
+  robot_index_.update(robot, x, y);
   distance_driven_ += distance;
   if (searching_[i]) check_reach_[i] = 1;
   return true;
+}
+
+void World::start_retreat(int robot, const ObstacleReading& reading) {
+  const auto i = static_cast<std::size_t>(robot);
+  Motion& motion = motion_[i];
+  // Back away from the nearest robot; pinned by a wall only, turn round.
+  const double heading = reading.neighbour_seen ? std::atan2(-reading.neighbour_dy, -reading.neighbour_dx)
+                                                : wrap_angle(heading_[i] + kPi);
+  motion.target_heading = heading;
+  motion.turn_ticks_left = static_cast<int>(std::ceil(std::abs(wrap_angle(heading - heading_[i])) / turn_per_tick_));
+  motion.phase = MotionPhase::retreat_turning;
+  motion.blocked_ticks = 0;
+}
+
+void World::finish_manoeuvre(int robot) {
+  Motion& motion = motion_[static_cast<std::size_t>(robot)];
+  motion.blocked_ticks = 0;
+  if (motion.kind == MotionKind::travel) {
+    plan_travel(robot);  // heads for its goal again
+  } else {
+    motion.phase = MotionPhase::done;  // a search step ends with the manoeuvre
+    motion_event_[static_cast<std::size_t>(robot)] = 1;
+  }
 }
 
 void World::advance_motion(int robot) {
@@ -455,14 +505,15 @@ void World::advance_motion(int robot) {
       }
       return;
     case MotionPhase::driving: {
-      double sign = 1.0;
       const double distance = std::min(step_per_tick_, motion.drive_left);
-      if (obstacle_ahead(robot, sign) || !drive(robot, distance)) {
+      const ObstacleReading reading = sense_obstacles(robot);
+      if (reading.blocked || !drive(robot, distance, true)) {
         ++collisions_;
         motion.phase = MotionPhase::avoid_turning;
-        motion.avoid_turn_sign = sign;
+        motion.avoid_turn_sign = reading.turn_sign;
         return;
       }
+      motion.blocked_ticks = 0;
       motion.drive_left -= distance;
       if (motion.drive_left <= 1e-9) {
         motion.phase = MotionPhase::done;
@@ -471,31 +522,45 @@ void World::advance_motion(int robot) {
       return;
     }
     case MotionPhase::avoid_turning: {
-      set_heading(robot, wrap_angle(heading_[i] + motion.avoid_turn_sign * turn_per_tick_));
-      double ignored = 1.0;
-      if (!obstacle_ahead(robot, ignored)) {
+      rotate_one_tick(robot, motion.avoid_turn_sign);
+      const ObstacleReading reading = sense_obstacles(robot);
+      if (!reading.blocked) {
         motion.phase = MotionPhase::avoid_driving;
         motion.drive_left = scenario_.avoidance_step;
+      } else if (++motion.blocked_ticks >= stuck_ticks_) {
+        start_retreat(robot, reading);
       }
       return;
     }
     case MotionPhase::avoid_driving: {
-      double ignored = 1.0;
       const double distance = std::min(step_per_tick_, motion.drive_left);
-      if (obstacle_ahead(robot, ignored) || !drive(robot, distance)) {
+      if (sense_obstacles(robot).blocked || !drive(robot, distance, true)) {
         motion.phase = MotionPhase::avoid_turning;  // same manoeuvre, keep turning the same way
+        ++motion.blocked_ticks;
         return;
       }
       motion.drive_left -= distance;
-      if (motion.drive_left > 1e-9) return;
-      if (motion.kind == MotionKind::travel) {
-        plan_travel(robot);  // heads for its goal again
-      } else {
-        motion.phase = MotionPhase::done;  // a search step ends with the manoeuvre
-        motion_event_[i] = 1;
-      }
+      if (motion.drive_left <= 1e-9) finish_manoeuvre(robot);
       return;
     }
+    case MotionPhase::retreat_turning:
+      if (motion.turn_ticks_left-- > 0) return;
+      set_heading(robot, motion.target_heading);
+      motion.phase = MotionPhase::retreat_driving;
+      motion.drive_left = scenario_.retreat_distance;
+      return;
+    case MotionPhase::retreat_driving: {
+      // Backing off ignores the sensing margin; only bodies and walls stop it.
+      const double distance = std::min(step_per_tick_, motion.drive_left);
+      if (distance > 0 && drive(robot, distance, false) && (motion.drive_left -= distance) > 1e-9) return;
+      motion.phase = MotionPhase::waiting;
+      motion.wait_ticks = static_cast<int>(robot_random_[i].below(static_cast<std::uint64_t>(stuck_ticks_) + 1));
+      return;
+    }
+    case MotionPhase::waiting:
+      if (motion.wait_ticks-- > 0) return;
+      finish_manoeuvre(robot);
+      return;
   }
 }
 

@@ -2,7 +2,7 @@
 // The simulated world and its single entry point, World::step().
 //
 // One tick runs these phases in order (Box2D style, each timed when profiling):
-//   1. sense             index robot positions; detect resources in reach
+//   1. sense             detect resources in reach
 //   2. decide            controllers handle their robots' events (pickups,
 //                        deliveries and pheromones happen here, robot by robot)
 //   3. move              turn-then-drive with obstacle avoidance; robots never
@@ -31,7 +31,13 @@
 namespace forage::sim {
 
 enum class MotionKind : std::uint8_t { idle, turn, travel, search_step };
-enum class MotionPhase : std::uint8_t { done, turning, driving, avoid_turning, avoid_driving };
+// avoid_*: rotate away from an obstacle until the way is free, step forward.
+// retreat_* and waiting: a robot blocked for stuck_time backs away from its
+// nearest neighbour and waits a random moment, so a crowd at the nest always
+// dissolves (the spec's rotate-until-free alone can gridlock a dense ring).
+enum class MotionPhase : std::uint8_t {
+  done, turning, driving, avoid_turning, avoid_driving, retreat_turning, retreat_driving, waiting
+};
 
 // Per-robot motion state (hot: touched every tick).
 struct Motion {
@@ -44,6 +50,17 @@ struct Motion {
   double arrival_radius = 0.0;
   double drive_left = 0.0;  // metres
   double avoid_turn_sign = 1.0;
+  int blocked_ticks = 0;  // ticks blocked since the robot last drove freely
+  int wait_ticks = 0;
+};
+
+// What the proximity sensors report in the robot's direction of travel.
+struct ObstacleReading {
+  bool blocked = false;
+  double turn_sign = 1.0;      // +1: turn left (counter-clockwise) to get away
+  bool neighbour_seen = false;
+  double neighbour_dx = 0.0;   // nearest robot in range, relative position (metres)
+  double neighbour_dy = 0.0;
 };
 
 struct Decision {
@@ -119,11 +136,14 @@ class World {
   void record_trail_sample();
   void advance_motion(int robot);
   void plan_travel(int robot);
-  bool obstacle_ahead(int robot, double& turn_sign);
+  ObstacleReading sense_obstacles(int robot);
+  void start_retreat(int robot, const ObstacleReading& reading);
+  void finish_manoeuvre(int robot);
   template <typename Look>
   void remember_robot_clearance(int robot, const double& closest_squared, Look& look);
   bool can_occupy(int robot, double x, double y) const;
-  bool drive(int robot, double distance);
+  bool drive(int robot, double distance, bool corridor_clear);
+  void rotate_one_tick(int robot, double sign);
   void set_heading(int robot, double heading);
 
   Scenario scenario_;
@@ -156,7 +176,10 @@ class World {
   // Derived per-tick constants.
   double step_per_tick_ = 0.0;
   double turn_per_tick_ = 0.0;
+  double turn_cosine_ = 1.0, turn_sine_ = 0.0;
   double reachable_limit_ = 0.0;  // |x|, |y| a travel goal may have
+  int stuck_ticks_ = 1;
+  double interaction_reach_ = 0.0;  // farthest a robot can be and still be sensed (corridor corner)
 
   // Result.
   int delivered_ = 0;

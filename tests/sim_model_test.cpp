@@ -1,0 +1,152 @@
+// World and robot model (SPEC section 2) and the CPFA formulas (section 4).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/yaml_reader.hpp"
+#include "sim/cpfa_controller.hpp"
+#include "sim/world.hpp"
+
+namespace forage::sim {
+namespace {
+
+Strategy shipped(const std::string& name) {
+  return load_strategy(FORAGE_SOURCE_DIR "/params/" + name + ".yaml").strategy;
+}
+
+struct ModelCase {
+  const char* strategy;
+  Distribution distribution;
+  double departure_distance;  // every robot gets this far from the nest centre in the first minute
+};
+
+class WholeDefaultRun : public ::testing::TestWithParam<ModelCase> {};
+
+TEST_P(WholeDefaultRun, RobotsNeverOverlapNeverLeaveTheArenaAndAllLeaveTheNestInTheFirstMinute) {
+  const Scenario scenario = default_scenario();
+  World world(scenario, shipped(GetParam().strategy), GetParam().distribution, 21);
+  const double wall = scenario.half_size() - scenario.robot_radius;
+  const double minimum = 2 * scenario.robot_radius;
+  std::vector<bool> left_nest(static_cast<std::size_t>(scenario.robots), false);
+  int overlaps = 0, outside = 0;
+  while (!world.finished()) {
+    world.step();
+    for (int i = 0; i < world.robot_count(); ++i) {
+      const double x = world.robot_x(i), y = world.robot_y(i);
+      if (std::abs(x) > wall + 1e-12 || std::abs(y) > wall + 1e-12) ++outside;
+      if (world.time() <= 60.0 && std::hypot(x, y) > GetParam().departure_distance)
+        left_nest[static_cast<std::size_t>(i)] = true;
+      for (int j = i + 1; j < world.robot_count(); ++j)
+        if (std::hypot(x - world.robot_x(j), y - world.robot_y(j)) < minimum - 1e-12) ++overlaps;
+    }
+  }
+  EXPECT_EQ(overlaps, 0);
+  EXPECT_EQ(outside, 0);
+  for (std::size_t i = 0; i < left_nest.size(); ++i)
+    EXPECT_TRUE(left_nest[i]) << "robot " << i << " was never more than " << GetParam().departure_distance
+                              << " m from the nest in the first minute";
+  // A crowded nest must not gridlock: the swarm keeps delivering all hour.
+  EXPECT_GT(world.resources_delivered(), 100);
+}
+
+INSTANTIATE_TEST_SUITE_P(Strategies, WholeDefaultRun,
+                         // DDSA's first circuits are small squares round the nest by design
+                         // (robot 1's is 0.32 m across): there, leaving means leaving the nest disc.
+                         ::testing::Values(ModelCase{"CPFA_u", Distribution::uniform, 1.0},
+                                           ModelCase{"CPFA_c", Distribution::clustered, 1.0},
+                                           ModelCase{"adma", Distribution::powerlaw, 1.0},
+                                           ModelCase{"ddsa", Distribution::uniform, 0.25}),
+                         [](const auto& info) { return std::string(info.param.strategy); });
+
+TEST(Formulas, PoissonCdfAgainstHandComputedValues) {
+  // e^-1; e^-1.5 (1 + 1.5 + 1.5^2/2); e^-l (1 + l + l^2/2 + l^3/6) with l = 12.6571.
+  EXPECT_NEAR(poisson_cdf(0, 1.0), 0.36787944117144233, 1e-15);
+  EXPECT_NEAR(poisson_cdf(2, 1.5), 0.8088468305380581, 1e-15);
+  EXPECT_NEAR(poisson_cdf(3, 12.6571), 0.0013749305625078876, 1e-15);
+  EXPECT_DOUBLE_EQ(poisson_cdf(5, 0.0), 1.0);
+}
+
+TEST(Formulas, InformedSearchSigmaStartsAt4PiAndDecaysToOmega) {
+  constexpr double four_pi = 4 * std::numbers::pi;
+  EXPECT_DOUBLE_EQ(informed_search_sigma(0.5, 0.2, 0), four_pi);
+  // 0.5 + (4 pi - 0.5) e^-0.6
+  EXPECT_NEAR(informed_search_sigma(0.5, 0.2, 3), 7.12216459858334, 1e-12);
+  EXPECT_NEAR(informed_search_sigma(0.5, 0.2, 1000), 0.5, 1e-12);
+}
+
+TEST(Formulas, PheromoneDecaysExponentiallyAndIsRemovedBelowOneThousandth) {
+  PheromoneBoard board;
+  board.clear();
+  board.lay(1.0, 2.0, 0.0, 0.5);
+  EXPECT_NEAR(PheromoneBoard::weight(board.pheromones()[0], 2.0), std::exp(-1.0), 1e-15);
+  // exp(-0.5 t) = 0.001 at t = ln(1000) / 0.5 = 13.815510557964274 s.
+  board.remove_expired(13.81);
+  EXPECT_EQ(board.active(), 1);
+  board.remove_expired(13.82);
+  EXPECT_EQ(board.active(), 0);
+}
+
+TEST(Formulas, PheromonesKeepTheirOwnDecayRate) {
+  PheromoneBoard board;
+  board.clear();
+  board.lay(0, 0, 0.0, 2.0);   // gone after ln(1000) / 2 = 3.45 s
+  board.lay(1, 1, 0.0, 0.1);   // gone after 69.1 s
+  board.remove_expired(10.0);
+  ASSERT_EQ(board.active(), 1);
+  EXPECT_EQ(board.pheromones()[0].decay_rate, 0.1);
+}
+
+TEST(Formulas, PheromoneChosenInProportionToWeight) {
+  PheromoneBoard board;
+  board.clear();
+  board.lay(0, 0, 0.0, 0.0);                 // weight 1
+  board.lay(1, 1, 0.0, std::log(3.0));       // weight 1/3 at t = 1
+  Random random(9);
+  int first = 0;
+  constexpr int draws = 40000;
+  for (int i = 0; i < draws; ++i) first += board.pick(1.0, random) == 0;
+  EXPECT_NEAR(first / double(draws), 0.75, 0.01);  // 1 / (1 + 1/3)
+}
+
+TEST(Determinism, SameSeedSameRunAndShortcutsChangeNothing) {
+  Scenario scenario = default_scenario();
+  scenario.duration = 1200;
+  for (const char* name : {"CPFA_c", "adma", "ddsa"}) {
+    const Strategy strategy = shipped(name);
+    const RunResult first = run_trial(scenario, strategy, Distribution::powerlaw, 77);
+    const RunResult second = run_trial(scenario, strategy, Distribution::powerlaw, 77);
+    EXPECT_EQ(first.delivery_hash, second.delivery_hash) << name;
+    EXPECT_EQ(first.collisions, second.collisions) << name;
+    World exact(scenario, strategy, Distribution::powerlaw, 77);
+    exact.set_proximity_shortcuts(false);
+    exact.run_to_end();
+    EXPECT_EQ(exact.result().delivery_hash, first.delivery_hash) << name << ": the proximity shortcuts are not exact";
+    EXPECT_GT(first.resources_delivered, 0) << name;
+  }
+  EXPECT_NE(run_trial(scenario, shipped("CPFA_u"), Distribution::uniform, 1).delivery_hash,
+            run_trial(scenario, shipped("CPFA_u"), Distribution::uniform, 2).delivery_hash);
+}
+
+TEST(Pickup, OnlyWhileSearchingAndTheSurveyCountsTheOthersNearby) {
+  // DDSA robots never survey; CPFA robots do: ADMA's pickup decisions see n.
+  Scenario scenario = default_scenario();
+  scenario.duration = 900;
+  World world(scenario, shipped("adma"), Distribution::clustered, 4);
+  world.record_decisions(true);
+  world.run_to_end();
+  int pickups = 0, dense = 0;
+  for (const Decision& decision : world.decisions()) {
+    if (decision.point != DecisionPoint::pickup) continue;
+    ++pickups;
+    EXPECT_LE(decision.stimulus, 8) << "a 0.15 m grid holds at most 8 others within 0.283 m";
+    dense += decision.stimulus >= 3;
+  }
+  int carrying = 0;
+  for (int i = 0; i < world.robot_count(); ++i) carrying += world.robot_carrying(i);
+  EXPECT_EQ(pickups, world.resources_delivered() + carrying) << "one decision per pickup";
+  EXPECT_GT(dense, pickups / 2) << "in clusters most pickups see 3 or more neighbours";
+}
+
+}  // namespace
+}  // namespace forage::sim
