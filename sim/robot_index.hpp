@@ -1,7 +1,7 @@
 #pragma once
 // A spatial hash of robot positions, kept current as robots move, so a
 // robot's neighbour query looks at a handful of robots whatever the swarm
-// size. The table has a power-of-two size >= 2 x robots, so a large arena
+// size. The table has a power-of-two size >= 16 x robots, so a large arena
 // costs nothing extra; a robot changes bucket only when it crosses a cell
 // edge, which is what makes keeping it current cheap.
 #include <cmath>
@@ -16,8 +16,13 @@ class RobotIndex {
   void configure(int robots, double cell_size);
   void insert_all(const double* x, const double* y, int robots);
   void update(int robot, double x, double y) {
-    const std::uint32_t bucket = hash(cell(x), cell(y));
-    if (bucket != bucket_of_[static_cast<std::size_t>(robot)]) move(robot, bucket);
+    const auto i = static_cast<std::size_t>(robot);
+    const std::int64_t column = cell(x), row = cell(y);
+    if (column == column_of_[i] && row == row_of_[i]) return;  // most moves stay in the cell
+    column_of_[i] = column;
+    row_of_[i] = row;
+    const std::uint32_t bucket = hash(column, row);
+    if (bucket != bucket_of_[i]) move(robot, bucket);
   }
 
   // Calls visit(j) for every robot in the cells at Chebyshev distance exactly
@@ -62,6 +67,7 @@ class RobotIndex {
   std::vector<int> head_;  // first robot per bucket, -1 if none
   std::vector<int> next_, previous_;
   std::vector<std::uint32_t> bucket_of_;
+  std::vector<std::int64_t> column_of_, row_of_;
 };
 
 }  // namespace forage::sim

@@ -191,8 +191,10 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   const double body = 2 * scenario.robot_radius;
   const double interaction = std::hypot(body + scenario.obstacle_range, body) + 2 * step_per_tick_;
   robot_index_.configure(scenario.robots, interaction * 1.05);
+  coarse_robot_index_.configure(scenario.robots, 3 * interaction * 1.05);
   interaction_reach_ = std::hypot(body + scenario.obstacle_range, body);
   robot_clear_ticks_.assign(robots, 0);
+  wall_clear_ticks_.assign(robots, 0);
   resource_clear_ticks_.assign(robots, 0);
   const double query = std::max({scenario.survey_radius, scenario.pickup_range, scenario.pile_grid,
                                  scenario.resource_spacing});
@@ -201,6 +203,7 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   pheromones_.reserve(static_cast<std::size_t>(scenario.resources) + robots);
   place_start_grid();
   robot_index_.insert_all(x_.data(), y_.data(), scenario.robots);
+  coarse_robot_index_.insert_all(x_.data(), y_.data(), scenario.robots);
   place_initial_resources(distribution);
 }
 
@@ -410,9 +413,13 @@ ObstacleReading World::sense_obstacles(int robot) {
     robot_index_.visit_ring(x, y, 1, look);
     reading.neighbour_seen = closest_squared <= reach * reach;
     if (reading.blocked) return reading;
-    if (proximity_shortcuts_) remember_robot_clearance(robot, closest_squared, look);
+    if (proximity_shortcuts_) remember_robot_clearance(robot, closest_squared);
   }
   const double wall = scenario_.half_size() - scenario_.robot_radius;
+  // Whatever its heading, a robot this far from every wall cannot sense one
+  // for this many drive steps.
+  const double wall_slack = wall - std::max(std::abs(x), std::abs(y)) - scenario_.obstacle_range - 1e-9;
+  wall_clear_ticks_[i] = static_cast<std::uint16_t>(std::clamp(std::floor(wall_slack / step_per_tick_), 0.0, 1000.0));
   const double ahead_x = x + ux * scenario_.obstacle_range;
   const double ahead_y = y + uy * scenario_.obstacle_range;
   if (std::abs(ahead_x) > wall || std::abs(ahead_y) > wall) {
@@ -425,20 +432,23 @@ ObstacleReading World::sense_obstacles(int robot) {
   return reading;
 }
 
-template <typename Look>
-void World::remember_robot_clearance(int robot, const double& closest_squared, Look& look) {
+void World::remember_robot_clearance(int robot, double closest_squared) {
   const auto i = static_cast<std::size_t>(robot);
   const double x = x_[i], y = y_[i];
-  // Robots beyond ring k are at least k cells away (the index is current; the
-  // two-step margin is spare). Widen the look while that bound is the closest.
-  const double cell = robot_index_.cell_size();
-  int ring = 1;
-  double bound = ring * cell - 2 * step_per_tick_;
-  while (closest_squared >= bound * bound && ring < kClearanceRings) {
-    robot_index_.visit_ring(x, y, ++ring, look);
-    bound = ring * cell - 2 * step_per_tick_;
+  // The fine scan proved nothing within one fine cell; the coarse index (cells
+  // three times as wide) finds every robot within one coarse cell.
+  const double fine_bound = robot_index_.cell_size() - 2 * step_per_tick_;
+  if (closest_squared < fine_bound * fine_bound) {
+    robot_clear_ticks_[i] = 0;
+    return;
   }
-  const double closest = std::min(std::sqrt(closest_squared), bound);
+  coarse_robot_index_.visit_near(x, y, [&](int other) {
+    if (other == robot) return;
+    const double dx = x_[static_cast<std::size_t>(other)] - x;
+    const double dy = y_[static_cast<std::size_t>(other)] - y;
+    closest_squared = std::min(closest_squared, dx * dx + dy * dy);
+  });
+  const double closest = std::min(std::sqrt(closest_squared), coarse_robot_index_.cell_size());
   // Two robots close in by at most two drive steps a tick: until the gap can
   // have shrunk to the interaction distance (the corridor's far corners),
   // skip looking. Exact, not an approximation: nothing can be sensed or
@@ -457,12 +467,21 @@ bool World::drive(int robot, double distance, bool corridor_clear) {
   if (!proven && !can_occupy(robot, x, y)) return false;
   const double wall = scenario_.half_size() - scenario_.robot_radius;
   if (std::abs(x) > wall || std::abs(y) > wall) return false;
+  move_forward(robot, distance);
+  return true;
+}
+
+void World::move_forward(int robot, double distance) {
+  const auto i = static_cast<std::size_t>(robot);
+  const double x = x_[i] + direction_x_[i] * distance;
+  const double y = y_[i] + direction_y_[i] * distance;
   x_[i] = x;
   y_[i] = y;
   robot_index_.update(robot, x, y);
+  coarse_robot_index_.update(robot, x, y);
   distance_driven_ += distance;
+  if (wall_clear_ticks_[i] > 0) --wall_clear_ticks_[i];  // every step uses up the wall margin
   if (searching_[i]) check_reach_[i] = 1;
-  return true;
 }
 
 void World::start_retreat(int robot, const ObstacleReading& reading) {
@@ -506,6 +525,17 @@ void World::advance_motion(int robot) {
       return;
     case MotionPhase::driving: {
       const double distance = std::min(step_per_tick_, motion.drive_left);
+      if (robot_clear_ticks_[i] > 0 && wall_clear_ticks_[i] > 0) {
+        // Proven alone and away from the walls: nothing to sense.
+        move_forward(robot, distance);
+        motion.blocked_ticks = 0;
+        motion.drive_left -= distance;
+        if (motion.drive_left <= 1e-9) {
+          motion.phase = MotionPhase::done;
+          motion_event_[i] = 1;
+        }
+        return;
+      }
       const ObstacleReading reading = sense_obstacles(robot);
       if (reading.blocked || !drive(robot, distance, true)) {
         ++collisions_;

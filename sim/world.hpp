@@ -139,11 +139,11 @@ class World {
   ObstacleReading sense_obstacles(int robot);
   void start_retreat(int robot, const ObstacleReading& reading);
   void finish_manoeuvre(int robot);
-  template <typename Look>
-  void remember_robot_clearance(int robot, const double& closest_squared, Look& look);
+  void remember_robot_clearance(int robot, double closest_squared);
   bool can_occupy(int robot, double x, double y) const;
   bool drive(int robot, double distance, bool corridor_clear);
   void rotate_one_tick(int robot, double sign);
+  void move_forward(int robot, double distance);  // unchecked: the caller proved the way free
   void set_heading(int robot, double heading);
 
   Scenario scenario_;
@@ -158,13 +158,13 @@ class World {
   std::vector<std::int64_t> timer_tick_;
   // Ticks during which no other robot can come within sensing range, and no
   // resource within pickup range (exact lower bounds from the last look).
-  std::vector<std::uint16_t> robot_clear_ticks_, resource_clear_ticks_;
+  std::vector<std::uint16_t> robot_clear_ticks_, resource_clear_ticks_, wall_clear_ticks_;
   double resource_far_distance_ = 0.0;  // lower bound on the distance of resources outside the 3 x 3 cells
-  static constexpr int kClearanceRings = 3;
 
   ResourceField resources_;
   PheromoneBoard pheromones_;
-  RobotIndex robot_index_;
+  RobotIndex robot_index_;         // cells just wider than the interaction distance
+  RobotIndex coarse_robot_index_;  // cells three times as wide, to prove a robot is alone
 
   Distribution distribution_;
   BasicDistribution current_distribution_ = BasicDistribution::uniform;
