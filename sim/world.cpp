@@ -67,16 +67,19 @@ class Stopwatch {
 // The sensors and actuators of one robot, for one controller call.
 class World::Io final : public RobotIo {
  public:
-  Io(World& world, int robot, bool timer_fired)
-      : world_(world), robot_(robot), index_(static_cast<std::size_t>(robot)), timer_fired_(timer_fired) {}
+  struct Events {
+    bool motion_done, resource_in_reach, timer_fired;
+  };
+  Io(World& world, int robot, Events events)
+      : world_(world), robot_(robot), index_(static_cast<std::size_t>(robot)), events_(events) {}
 
   double x() const override { return world_.x_[index_]; }
   double y() const override { return world_.y_[index_]; }
   double heading() const override { return world_.heading_[index_]; }
   double time() const override { return world_.time(); }
-  bool motion_done() const override { return world_.motion_event_[index_] != 0; }
-  bool resource_in_reach() const override { return world_.reach_event_[index_] != 0; }
-  bool timer_fired() const override { return timer_fired_; }
+  bool motion_done() const override { return events_.motion_done; }
+  bool resource_in_reach() const override { return events_.resource_in_reach; }
+  bool timer_fired() const override { return events_.timer_fired; }
   bool carrying() const override { return world_.carrying_[index_] != 0; }
   bool at_nest() const override {
     const double r = world_.scenario_.nest_radius;
@@ -117,11 +120,12 @@ class World::Io final : public RobotIo {
   void set_searching(bool searching) override {
     if (searching && !world_.searching_[index_]) world_.resource_clear_ticks_[index_] = 0;  // moved since the last look
     world_.searching_[index_] = searching ? 1 : 0;
-    world_.check_reach_[index_] = searching ? 1 : 0;
+    if (searching) world_.request_reach_check(index_);
   }
   void set_timer(double seconds) override {
     world_.timer_tick_[index_] =
         seconds < 0 ? -1 : world_.tick_ + std::max<std::int64_t>(1, std::llround(seconds * world_.scenario_.ticks_per_second));
+    if (seconds >= 0) world_.earliest_timer_tick_ = std::min(world_.earliest_timer_tick_, world_.timer_tick_[index_]);
   }
 
   int pick_up() override {
@@ -166,7 +170,7 @@ class World::Io final : public RobotIo {
   World& world_;
   int robot_;
   std::size_t index_;
-  bool timer_fired_;
+  Events events_;
 };
 
 World::World(const Scenario& scenario, const Strategy& strategy, Distribution distribution, std::uint64_t seed)
@@ -180,6 +184,11 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   motion_.assign(robots, Motion{});
   for (auto* array : {&carrying_, &searching_, &check_reach_, &reach_event_}) array->assign(robots, 0);
   motion_event_.assign(robots, 1);  // every controller is called once at the start
+  event_pending_.assign(robots, 1);
+  for (std::size_t i = 0; i < robots; ++i) pending_events_.push_back(i);
+  pending_events_.reserve(robots);
+  handling_.reserve(robots);
+  reach_checks_.reserve(robots);
   timer_tick_.assign(robots, -1);
 
   step_per_tick_ = scenario.forward_speed / scenario.ticks_per_second;
@@ -285,8 +294,7 @@ void World::step() {
 }
 
 void World::sense() {
-  for (std::size_t i = 0; i < x_.size(); ++i) {
-    if (!check_reach_[i]) continue;
+  for (const std::size_t i : reach_checks_) {
     check_reach_[i] = 0;
     if (!searching_[i] || carrying_[i]) continue;
     // Each check follows at most one drive step, and resources do not move:
@@ -298,24 +306,66 @@ void World::sense() {
     }
     double nearest = resource_far_distance_;
     const int found = resources_.find_within(x_[i], y_[i], scenario_.pickup_range, &nearest);
-    reach_event_[i] = found >= 0 ? 1 : 0;
+    if (found >= 0) {
+      reach_event_[i] = 1;
+      raise_event(i);
+    }
     const double slack = std::min(nearest, resource_far_distance_) - scenario_.pickup_range - 1e-9;
     if (proximity_shortcuts_)
       resource_clear_ticks_[i] = static_cast<std::uint16_t>(std::clamp(std::floor(slack / step_per_tick_), 0.0, 1000.0));
   }
+  reach_checks_.clear();
 }
 
+void World::request_reach_check(std::size_t robot) {
+  if (check_reach_[robot]) return;
+  check_reach_[robot] = 1;
+  reach_checks_.push_back(robot);
+}
+
+void World::raise_event(std::size_t robot) {
+  if (event_pending_[robot]) return;
+  event_pending_[robot] = 1;
+  pending_events_.push_back(robot);
+}
+
+void World::signal_motion_done(std::size_t robot) {
+  motion_event_[robot] = 1;
+  raise_event(robot);
+}
+
+void World::collect_due_timers() {
+  if (tick_ < earliest_timer_tick_) return;
+  earliest_timer_tick_ = INT64_MAX;
+  for (std::size_t i = 0; i < timer_tick_.size(); ++i) {
+    if (timer_tick_[i] < 0) continue;
+    if (timer_tick_[i] <= tick_)
+      raise_event(i);
+    else
+      earliest_timer_tick_ = std::min(earliest_timer_tick_, timer_tick_[i]);
+  }
+}
+
+
 void World::decide() {
-  for (int robot = 0; robot < scenario_.robots; ++robot) {
-    const auto i = static_cast<std::size_t>(robot);
+  collect_due_timers();
+  // Robots are handled in index order whatever order their events came in.
+  std::sort(pending_events_.begin(), pending_events_.end());
+  handling_.swap(pending_events_);
+  pending_events_.clear();
+  for (const std::size_t i : handling_) {
+    event_pending_[i] = 0;
     const bool timer = timer_tick_[i] >= 0 && tick_ >= timer_tick_[i];
-    if (!motion_event_[i] && !reach_event_[i] && !timer) continue;
     if (timer) timer_tick_[i] = -1;  // one shot; the controller sets it again
-    Io io(*this, robot, timer);
-    controller_->handle(robot, io);
+    const Io::Events events{motion_event_[i] != 0, reach_event_[i] != 0, timer};
+    // Cleared before the call: an event the call itself raises (a goal
+    // already reached) is handled next tick, not lost.
     motion_event_[i] = 0;
     reach_event_[i] = 0;
+    Io io(*this, static_cast<int>(i), events);
+    controller_->handle(static_cast<int>(i), io);
   }
+  handling_.clear();
 }
 
 void World::move() {
@@ -338,7 +388,7 @@ void World::run_loop_functions() {
   resources_.clear();
   place_resources(resources_, uncollected, current_distribution_, scenario_, placement_random_);
   ++redistributions_;
-  std::fill(check_reach_.begin(), check_reach_.end(), 1);
+  for (std::size_t i = 0; i < x_.size(); ++i) request_reach_check(i);
   std::fill(resource_clear_ticks_.begin(), resource_clear_ticks_.end(), 0);
 }
 
@@ -351,7 +401,7 @@ void World::plan_travel(int robot) {
   motion.drive_left = distance - motion.arrival_radius;
   if (motion.drive_left <= 0) {
     motion.phase = MotionPhase::done;
-    motion_event_[i] = 1;
+    signal_motion_done(i);
     return;
   }
   const double heading = std::atan2(dy, dx);
@@ -481,7 +531,7 @@ void World::move_forward(int robot, double distance) {
   coarse_robot_index_.update(robot, x, y);
   distance_driven_ += distance;
   if (wall_clear_ticks_[i] > 0) --wall_clear_ticks_[i];  // every step uses up the wall margin
-  if (searching_[i]) check_reach_[i] = 1;
+  if (searching_[i]) request_reach_check(i);
 }
 
 void World::start_retreat(int robot, const ObstacleReading& reading) {
@@ -503,7 +553,7 @@ void World::finish_manoeuvre(int robot) {
     plan_travel(robot);  // heads for its goal again
   } else {
     motion.phase = MotionPhase::done;  // a search step ends with the manoeuvre
-    motion_event_[static_cast<std::size_t>(robot)] = 1;
+    signal_motion_done(static_cast<std::size_t>(robot));
   }
 }
 
@@ -518,7 +568,7 @@ void World::advance_motion(int robot) {
       set_heading(robot, motion.target_heading);
       if (motion.kind == MotionKind::turn) {
         motion.phase = MotionPhase::done;
-        motion_event_[i] = 1;
+        signal_motion_done(i);
       } else {
         motion.phase = MotionPhase::driving;
       }
@@ -532,7 +582,7 @@ void World::advance_motion(int robot) {
         motion.drive_left -= distance;
         if (motion.drive_left <= 1e-9) {
           motion.phase = MotionPhase::done;
-          motion_event_[i] = 1;
+          signal_motion_done(i);
         }
         return;
       }
@@ -547,7 +597,7 @@ void World::advance_motion(int robot) {
       motion.drive_left -= distance;
       if (motion.drive_left <= 1e-9) {
         motion.phase = MotionPhase::done;
-        motion_event_[i] = 1;
+        signal_motion_done(i);
       }
       return;
     }

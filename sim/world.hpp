@@ -134,6 +134,10 @@ class World {
   void run_loop_functions();
 
   void record_trail_sample();
+  void request_reach_check(std::size_t robot);
+  void raise_event(std::size_t robot);
+  void signal_motion_done(std::size_t robot);
+  void collect_due_timers();
   void advance_motion(int robot);
   void plan_travel(int robot);
   ObstacleReading sense_obstacles(int robot);
@@ -156,6 +160,11 @@ class World {
   std::vector<Motion> motion_;
   std::vector<std::uint8_t> carrying_, searching_, check_reach_, motion_event_, reach_event_;
   std::vector<std::int64_t> timer_tick_;
+  std::int64_t earliest_timer_tick_ = INT64_MAX;
+  // Robots whose controller must be called this tick, and those whose
+  // resource sensor must look (they moved while searching).
+  std::vector<std::uint8_t> event_pending_;
+  std::vector<std::size_t> pending_events_, handling_, reach_checks_;
   // Ticks during which no other robot can come within sensing range, and no
   // resource within pickup range (exact lower bounds from the last look).
   std::vector<std::uint16_t> robot_clear_ticks_, resource_clear_ticks_, wall_clear_ticks_;
