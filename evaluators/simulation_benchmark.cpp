@@ -39,6 +39,15 @@ std::vector<BenchCase> standard_bench_cases(const sim::Strategy& strategy, bool 
   for (const int robots : {24, 240, 960})
     cases.push_back({"constant density, " + std::to_string(robots) + " robots", scaled_scenario(base, robots, short_run),
                      strategy, sim::Distribution::uniform, quick ? 1 : 3});
+  // The same swarms with pickups made impossible: nobody returns, so there is
+  // no traffic jam at the single nest. The difference from the cases above is
+  // the cost of congestion, not of the data structures.
+  for (const int robots : {24, 240, 960}) {
+    sim::Scenario spread = scaled_scenario(base, robots, short_run);
+    spread.pickup_range = 0.001;
+    cases.push_back({"constant density, no pickups, " + std::to_string(robots) + " robots", spread, strategy,
+                     sim::Distribution::uniform, quick ? 1 : 3});
+  }
   sim::Scenario large = scaled_scenario(base, 1000, short_run);
   large.resources = 100000;
   large.arena_size = 300.0;
