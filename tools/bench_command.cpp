@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "evaluators/ga_benchmark.hpp"
 #include "evaluators/simulation_benchmark.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"
@@ -14,9 +15,48 @@ struct BenchOptions {
   bool json = false;
   bool quick = false;
   std::string strategy = "CPFA_u";
+  bool ga = false;
+  int ga_generations = 2;
 };
 
+// The GA benchmark: generations at 1 and 2 threads, GA overhead, and the
+// projected wall time of a paper-scale evolution.
+int run_ga_bench(const BenchOptions& options) {
+  evaluators::GaBenchmarkSettings settings;
+  settings.generations = options.ga_generations;
+  if (options.quick) settings.population = 10, settings.trials = 2, settings.scenario.duration = 300;
+  if (!options.json)
+    fmt::print("GA generation, population {} x {} trials, default scenario ({} s simulated), {} generation(s) each:\n",
+               settings.population, settings.trials, settings.scenario.duration, settings.generations);
+  const auto result = evaluators::run_ga_benchmark(settings, [&](const evaluators::GaBenchmarkFigure& figure) {
+    if (!options.json)
+      fmt::print("  {} thread(s): {:.2f} s per generation, {:.1f} trials/s, GA overhead {:.4f}%\n", figure.threads,
+                 figure.seconds_per_generation, figure.trials_per_second, 100 * figure.overhead_share);
+  });
+  if (options.json) {
+    nlohmann::json json = {{"speedup", result.speedup},
+                           {"projected_threads", result.projected_threads},
+                           {"projected_paper_seconds", result.projected_paper_seconds}};
+    for (const auto& figure : result.figures)
+      json["figures"].push_back({{"threads", figure.threads},
+                                 {"seconds_per_generation", figure.seconds_per_generation},
+                                 {"simulation_seconds_per_generation", figure.simulation_seconds_per_generation},
+                                 {"overhead_share", figure.overhead_share},
+                                 {"trials_per_second", figure.trials_per_second}});
+    fmt::print("{}\n", json.dump(2));
+    return 0;
+  }
+  fmt::print("speed-up {} vs 1 thread: {:.2f}x\n", result.projected_threads, result.speedup);
+  if (options.quick)
+    fmt::print("(--quick runs a reduced generation: no paper-scale projection; run without --quick)\n");
+  else
+    fmt::print("projected paper-scale evolution (population 100, 100 generations, 8 trials) on {} thread(s): {:.1f} minutes\n",
+               result.projected_threads, result.projected_paper_seconds / 60);
+  return 0;
+}
+
 int run_bench(const BenchOptions& options) {
+  if (options.ga) return run_ga_bench(options);
   const auto file = sim::load_strategy(resolve_strategy_path(options.strategy));
   const auto cases = evaluators::standard_bench_cases(file.strategy, options.quick);
   nlohmann::json json = nlohmann::json::array();
@@ -63,6 +103,10 @@ void add_bench_command(CLI::App& app, Action& action) {
   command->add_flag("--json", options->json, "Print the figures as JSON");
   command->add_flag("--quick", options->quick, "Short runs, one repeat (a smoke test, not a measurement)");
   command->add_option("--strategy", options->strategy, "Strategy to run")->capture_default_str();
+  command->add_flag("--ga", options->ga, "Benchmark GA generations instead: 1 vs 2 threads, overhead, paper-scale projection");
+  command->add_option("--generations", options->ga_generations, "With --ga: generations measured per thread count")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
   command->callback([options, &action] { action = [options] { return run_bench(*options); }; });
 }
 

@@ -1,18 +1,154 @@
-// PLACEHOLDER until the compare work lands: the subcommand exists but refuses to run.
+// forage compare --out DIR: the published comparison (SPEC section 8) in one
+// command: every algorithm on every distribution, statistics against ADMA,
+// box plots, ADMA's strategy share and a one-page report.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
 #include <fmt/format.h>
 
+#include "core/input_error.hpp"
+#include "core/progress_bar.hpp"
+#include "evaluators/backend.hpp"
+#include "evaluators/comparison.hpp"
+#include "evaluators/comparison_report.hpp"
 #include "tools/commands.hpp"
+#include "tools/common_options.hpp"
 
 namespace forage::tools {
 
+namespace {
+
+struct CompareOptions {
+  std::string out;
+  std::string distributions;  // comma-separated; empty: every distribution
+  std::string algorithms;     // comma-separated; empty: every algorithm
+  int runs = 100;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  ScenarioOptions scenario;
+  bool force = false;
+};
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& name : names) text += (text.empty() ? "" : ",") + name;
+  return text;
+}
+
+std::string quoted(const std::string& word) {
+  if (!word.empty() && word.find_first_of(" \t'\"\\$`*?;&|<>()") == std::string::npos) return word;
+  std::string text = "'";
+  for (const char c : word) text += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return text + "'";
+}
+
+// Refuses an output directory that cannot be used, before any work is done.
+void check_output_directory(const std::string& out, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::path path(out);
+  if (fs::exists(path, error)) {
+    if (!fs::is_directory(path, error)) throw InputError("--out " + out + ": exists and is not a directory");
+    if (!force && !fs::is_empty(path, error))
+      throw InputError("--out " + out + ": the directory exists and is not empty (give --force to overwrite the "
+                       "comparison files in it)");
+    return;
+  }
+  // The nearest existing ancestor must be a directory we can create inside.
+  fs::path ancestor = fs::absolute(path, error).parent_path();
+  while (!ancestor.empty() && !fs::exists(ancestor, error) && ancestor != ancestor.parent_path())
+    ancestor = ancestor.parent_path();
+  if (!fs::is_directory(ancestor, error))
+    throw InputError("--out " + out + ": cannot be created (" + ancestor.string() + " is not a directory)");
+}
+
+int run_compare(const CompareOptions& options) {
+  // Everything is read and checked before any trial runs or anything is written.
+  std::vector<std::string> algorithm_names, distribution_names;
+  for (const auto& info : evaluators::comparison_algorithms()) algorithm_names.push_back(info.name);
+  const auto chosen_algorithms = options.algorithms.empty()
+                                     ? algorithm_names
+                                     : evaluators::parse_name_list(options.algorithms, algorithm_names, "--algorithms");
+  const auto chosen_distributions =
+      options.distributions.empty()
+          ? sim::distribution_names()
+          : evaluators::parse_name_list(options.distributions, sim::distribution_names(), "--distributions");
+
+  Overrides overrides(options.scenario.settings);
+  const auto scenario = load_scenario_options(options.scenario, overrides);
+  overrides.reject_unused(sim::scenario_keys());
+
+  evaluators::ComparisonPlan plan;
+  plan.runs = options.runs;
+  plan.seed = options.seed;
+  for (const auto& name : chosen_distributions) plan.distributions.push_back(sim::parse_distribution(name, "--distributions"));
+  for (const auto& name : chosen_algorithms) {
+    const auto& info = *std::find_if(evaluators::comparison_algorithms().begin(), evaluators::comparison_algorithms().end(),
+                                     [&](const auto& known) { return name == known.name; });
+    const auto path = resolve_strategy_path(info.strategy_stem);
+    auto file = sim::load_strategy(path);
+    if (std::string(sim::algorithm_name(file.strategy)) != info.algorithm)
+      throw InputError(fmt::format("{}: {} must be an '{}' strategy file, not '{}'", path, name, info.algorithm,
+                                   sim::algorithm_name(file.strategy)));
+    plan.algorithms.push_back({name, path, std::move(file.strategy)});
+  }
+  check_output_directory(options.out, options.force);
+
+  evaluators::ComparisonRecord record;
+  record.scenario_source = options.scenario.scenario_file;
+  record.settings = overrides.entries();
+  record.scenario = scenario;
+  record.command = fmt::format("forage compare --out {} --distributions {} --algorithms {} --runs {} --seed {}",
+                               quoted(options.out), joined(chosen_distributions), joined(chosen_algorithms),
+                               plan.runs, plan.seed);
+  if (!options.scenario.scenario_file.empty()) record.command += " --scenario " + quoted(options.scenario.scenario_file);
+  for (const auto& setting : options.scenario.settings) record.command += " --set " + quoted(setting);
+
+  std::filesystem::create_directories(options.out);
+  const auto runner = evaluators::make_trial_runner(options.threads);
+  const auto trials = static_cast<std::int64_t>(plan.distributions.size() * plan.algorithms.size()) * plan.runs;
+  const auto start = std::chrono::steady_clock::now();
+  ProgressBar progress(fmt::format("compare ({} trials)", trials), trials);
+  const auto results = evaluators::run_comparison(scenario, plan, *runner, [&] { progress.advance(); });
+  progress.finish();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const auto statistics = evaluators::compare_statistics(plan, results);
+  const auto share = evaluators::strategy_share(plan, results);
+  const auto written = evaluators::write_comparison_report(options.out, plan, results, statistics, share, record);
+
+  fmt::print("{}\n", evaluators::comparison_tables(plan, statistics, share));
+  fmt::print("{} trials ({:.1f} simulated hours) in {:.1f} s on {} workers; wrote {} files, see {}\n", trials,
+             static_cast<double>(trials) * scenario.duration / 3600.0, seconds, runner->workers(), written.size(),
+             (std::filesystem::path(options.out) / "report.md").string());
+  return 0;
+}
+
+}  // namespace
+
 void add_compare_command(CLI::App& app, Action& action) {
-  auto* command = app.add_subcommand("compare", "(not built yet)");
-  command->callback([&action] {
-    action = [] {
-      fmt::print(stderr, "forage: 'compare' is not built yet\n");
-      return 1;
-    };
-  });
+  auto options = std::make_shared<CompareOptions>();
+  auto* command = app.add_subcommand(
+      "compare", "Compare ADMA, the CPFA sets and DDSA on every distribution: statistics, box plots, report");
+  command->add_option("--out,-o", options->out, "Output directory (created; an existing non-empty one needs --force)")
+      ->required();
+  command->add_option("--distributions", options->distributions,
+                      "Comma-separated distributions (default: uniform,clustered,powerlaw,jumble,mystery)")
+      ->type_name("LIST");
+  command->add_option("--algorithms", options->algorithms,
+                      "Comma-separated algorithms (default: ADMA,CPFA_u,CPFA_c,CPFA_p,CPFA_j,CPFA_m,DDSA), read from "
+                      "the shipped params/ files")
+      ->type_name("LIST");
+  command->add_option("--runs,-n", options->runs, "Runs per algorithm per distribution")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000000));
+  add_seed_option(*command, options->seed);
+  add_threads_option(*command, options->threads);
+  add_scenario_options(*command, options->scenario);
+  command->add_flag("--force", options->force, "Write into an existing non-empty output directory");
+  command->callback([options, &action] { action = [options] { return run_compare(*options); }; });
 }
 
 }  // namespace forage::tools

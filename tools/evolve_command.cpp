@@ -1,18 +1,80 @@
-// PLACEHOLDER until the evolve work lands: the subcommand exists but refuses to run.
+// forage evolve --distribution D --out DIR: evolve the 7 CPFA parameters with
+// the GA (or an NLopt global optimiser as a baseline) into a run directory.
+#include <optional>
+
 #include <fmt/format.h>
 
+#include "evaluators/evolution_run.hpp"
+#include "ga/settings.hpp"
 #include "tools/commands.hpp"
+#include "tools/common_options.hpp"
+#include "tools/run_report.hpp"
 
 namespace forage::tools {
 
+namespace {
+
+struct EvolveOptions {
+  std::string distribution;
+  std::string out;
+  std::string ga_file;
+  ScenarioOptions scenario;
+  std::optional<std::uint64_t> seed;
+  int threads = 0;
+  bool resume = false;
+  bool force = false;
+  std::string optimizer = "ga";
+};
+
+int run_evolve(const EvolveOptions& options) {
+  // Everything is read and checked before any simulation runs or any file is written.
+  evaluators::EvolveRequest request;
+  request.directory = options.out;
+  request.threads = options.threads;
+  request.resume = options.resume;
+  request.force = options.force;
+  evaluators::RunConfig& config = request.config;
+  config.distribution = sim::parse_distribution(options.distribution);
+  evaluators::check_optimizer(options.optimizer, "--optimizer");
+  config.optimizer = options.optimizer;
+  // One Overrides for both readers: each takes the keys it knows.
+  Overrides overrides(options.scenario.settings);
+  config.ga = options.ga_file.empty() ? ga::load_default_ga_settings(&overrides)
+                                      : ga::load_ga_settings_file(options.ga_file, &overrides);
+  config.scenario = load_scenario_options(options.scenario, overrides);
+  std::vector<std::string> known = ga::ga_setting_keys();
+  for (const auto& key : sim::scenario_keys()) known.push_back(key);
+  overrides.reject_unused(known);
+  if (options.seed) config.ga.seed = *options.seed;
+
+  auto run = evaluators::EvolutionRun::prepare_evolve(request);
+  if (!run.fresh())
+    fmt::print("Resuming {} at generation {} of {}\n", options.out, run.state().generation,
+               run.state().settings.generations);
+  return report_run(run.execute());
+}
+
+}  // namespace
+
 void add_evolve_command(CLI::App& app, Action& action) {
-  auto* command = app.add_subcommand("evolve", "(not built yet)");
-  command->callback([&action] {
-    action = [] {
-      fmt::print(stderr, "forage: 'evolve' is not built yet\n");
-      return 1;
-    };
-  });
+  auto options = std::make_shared<EvolveOptions>();
+  auto* command = app.add_subcommand(
+      "evolve", "Evolve CPFA parameters for a distribution into a run directory (checkpointed every generation)");
+  add_distribution_option(*command, options->distribution);
+  command->add_option("--out,-o", options->out, "Run directory (created; refused if it is not empty)")->required();
+  command->add_option("--ga", options->ga_file, "GA settings YAML file (default: the built-in params/ga.yaml)");
+  add_scenario_options(*command, options->scenario);
+  command->add_option("--seed", options->seed, "GA random seed (overrides the GA file's seed; same seed, same run)");
+  add_threads_option(*command, options->threads);
+  command->add_flag("--resume", options->resume, "Continue the run already in --out (if there is one)");
+  command->add_flag("--force", options->force,
+                    "Without --resume: start over in a non-empty --out. With --resume: accept a changed configuration");
+  command
+      ->add_option("--optimizer", options->optimizer,
+                   "ga, or an NLopt baseline at the same evaluation budget: nlopt:GN_ESCH, nlopt:GN_CRS2_LM, "
+                   "nlopt:GN_ISRES")
+      ->capture_default_str();
+  command->callback([options, &action] { action = [options] { return run_evolve(*options); }; });
 }
 
 }  // namespace forage::tools

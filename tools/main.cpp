@@ -9,9 +9,10 @@
 #include <fmt/format.h>
 
 #include "core/input_error.hpp"
+#include "evaluators/mpi_backend.hpp"
 #include "tools/commands.hpp"
 
-int main(int argc, char** argv) {
+static int run_command(int argc, char** argv) {
   CLI::App app{"forage: evolve and compare robot-swarm foraging strategies (CPFA, ADMA, DDSA)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "forage 0.1.0");
@@ -39,4 +40,13 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "forage: error: {}\n", error.what());
     return 1;
   }
+}
+
+int main(int argc, char** argv) {
+  // Under mpirun with several ranks only rank 0 runs the command; the other
+  // ranks serve its trials (evaluators/mpi_backend.hpp). Otherwise MPI stays
+  // uninitialised and this is a plain OpenMP program.
+  forage::evaluators::MpiSession mpi(argc, argv);
+  if (mpi.is_worker()) return mpi.serve();
+  return mpi.finish(run_command(argc, argv));
 }

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The README's main job: set up, build, then evaluate the published CPFA_u set
-# on the default scenario.
+# The README's main job: set up, build, then a short evolution of the CPFA on
+# the embedded default scenario (uniform resources, 20-minute trials), which
+# prints the best genome and where its fitness plot is.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
-./build/tools/forage evaluate CPFA_u --distribution uniform --trials 20
+./build/tools/forage evolve --distribution uniform --out runs/quickstart --force --seed 1 \
+  --set population=24 --set generations=12 --set trials=4 --set duration=1200

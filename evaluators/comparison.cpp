@@ -1,0 +1,191 @@
+#include "evaluators/comparison.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <stdexcept>
+
+#include "core/input_error.hpp"
+#include "core/random.hpp"
+#include "evaluators/strategy_evaluation.hpp"
+
+namespace forage::evaluators {
+
+namespace {
+
+std::string lower(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+std::string trim(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string::npos) return {};
+  return text.substr(first, text.find_last_not_of(" \t") - first + 1);
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+bool is_basic(sim::Distribution distribution) {
+  return distribution == sim::Distribution::uniform || distribution == sim::Distribution::clustered ||
+         distribution == sim::Distribution::powerlaw;
+}
+
+std::vector<double> delivered_of(const std::vector<const ComparisonRun*>& runs) {
+  std::vector<double> values;
+  values.reserve(runs.size());
+  for (const auto* run : runs) values.push_back(run->result.resources_delivered);
+  return values;
+}
+
+}  // namespace
+
+const std::vector<ComparisonAlgorithmInfo>& comparison_algorithms() {
+  static const std::vector<ComparisonAlgorithmInfo> algorithms = {
+      {"ADMA", "adma", "adma"},       {"CPFA_u", "CPFA_u", "cpfa"}, {"CPFA_c", "CPFA_c", "cpfa"},
+      {"CPFA_p", "CPFA_p", "cpfa"},   {"CPFA_j", "CPFA_j", "cpfa"}, {"CPFA_m", "CPFA_m", "cpfa"},
+      {"DDSA", "ddsa", "ddsa"},
+  };
+  return algorithms;
+}
+
+std::vector<std::string> parse_name_list(const std::string& list, const std::vector<std::string>& known,
+                                         const std::string& option) {
+  std::vector<std::string> names;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = list.find(',', start);
+    const std::string item = trim(list.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (item.empty())
+      throw InputError(option + " \"" + list + "\": an empty name; give a comma-separated list of " + joined(known));
+    const auto match = std::find_if(known.begin(), known.end(),
+                                    [&](const std::string& name) { return lower(name) == lower(item); });
+    if (match == known.end()) {
+      const std::string suggestion = closest_match(item, known.data(), known.size());
+      throw InputError(option + ": unknown name \"" + item + "\"" +
+                       (suggestion.empty() ? "" : " (did you mean " + suggestion + "?)") + "; known: " +
+                       joined(known));
+    }
+    if (std::find(names.begin(), names.end(), *match) != names.end())
+      throw InputError(option + ": " + *match + " is listed twice");
+    names.push_back(*match);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return names;
+}
+
+std::uint64_t distribution_seed(std::uint64_t seed, sim::Distribution distribution) {
+  // Spelled out so that reordering the enum cannot change published seeds.
+  std::uint64_t index = 0;
+  switch (distribution) {
+    case sim::Distribution::uniform: index = 0; break;
+    case sim::Distribution::clustered: index = 1; break;
+    case sim::Distribution::powerlaw: index = 2; break;
+    case sim::Distribution::jumble: index = 3; break;
+    case sim::Distribution::mystery: index = 4; break;
+  }
+  return derive_seed(seed, index);
+}
+
+std::vector<const ComparisonRun*> ComparisonResults::runs_of(std::size_t distribution, std::size_t algorithm,
+                                                             const ComparisonPlan& plan) const {
+  // Runs are stored distribution-major, then algorithm, then run.
+  const std::size_t per_algorithm = static_cast<std::size_t>(plan.runs);
+  const std::size_t first = (distribution * plan.algorithms.size() + algorithm) * per_algorithm;
+  if (first + per_algorithm > runs.size()) throw std::out_of_range("ComparisonResults::runs_of: no such runs");
+  std::vector<const ComparisonRun*> selected;
+  for (std::size_t i = 0; i < per_algorithm; ++i) selected.push_back(&runs[first + i]);
+  return selected;
+}
+
+ComparisonResults run_comparison(const sim::Scenario& scenario, const ComparisonPlan& plan, TrialRunner& runner,
+                                 const std::function<void()>& on_trial_done) {
+  if (plan.distributions.empty() || plan.algorithms.empty())
+    throw std::invalid_argument("run_comparison: no distributions or no algorithms");
+  if (plan.runs < 2) throw std::invalid_argument("run_comparison: at least 2 runs are needed for the statistics");
+  ComparisonResults results;
+  std::vector<TrialTask> tasks;
+  for (const auto distribution : plan.distributions) {
+    const auto seeds = trial_seeds(distribution_seed(plan.seed, distribution), plan.runs);
+    for (std::size_t algorithm = 0; algorithm < plan.algorithms.size(); ++algorithm)
+      for (int run = 0; run < plan.runs; ++run) {
+        const std::uint64_t seed = seeds[static_cast<std::size_t>(run)];
+        tasks.push_back({&plan.algorithms[algorithm].strategy, distribution, seed});
+        results.runs.push_back({distribution, algorithm, run, seed, {}});
+      }
+  }
+  // One batch: every trial is independent, and results land at their index.
+  const auto outcomes = runner.run(scenario, tasks, on_trial_done);
+  if (outcomes.size() != tasks.size()) throw std::runtime_error("run_comparison: the trial runner lost results");
+  for (std::size_t i = 0; i < outcomes.size(); ++i) results.runs[i].result = outcomes[i];
+  return results;
+}
+
+ComparisonStatistics compare_statistics(const ComparisonPlan& plan, const ComparisonResults& results, double alpha) {
+  ComparisonStatistics statistics;
+  statistics.alpha = alpha;
+  const auto reference = std::find_if(plan.algorithms.begin(), plan.algorithms.end(),
+                                      [](const ComparisonAlgorithm& a) { return a.name == kComparisonReference; });
+  statistics.reference_index =
+      reference == plan.algorithms.end() ? 0 : static_cast<std::size_t>(reference - plan.algorithms.begin());
+  statistics.reference = plan.algorithms.at(statistics.reference_index).name;
+
+  for (std::size_t d = 0; d < plan.distributions.size(); ++d) {
+    DistributionStatistics row;
+    row.distribution = plan.distributions[d];
+    const auto reference_delivered = delivered_of(results.runs_of(d, statistics.reference_index, plan));
+    for (std::size_t a = 0; a < plan.algorithms.size(); ++a) {
+      AlgorithmStatistics algorithm;
+      algorithm.algorithm = plan.algorithms[a].name;
+      const auto delivered = delivered_of(results.runs_of(d, a, plan));
+      algorithm.delivered = analysis::summarise(delivered);
+      if (a != statistics.reference_index)
+        algorithm.against_reference = analysis::welch_t_test(delivered, reference_delivered);
+      if (a > 0 && algorithm.delivered.mean > row.algorithms[row.best].delivered.mean) row.best = a;
+      row.algorithms.push_back(std::move(algorithm));
+    }
+    const auto& best = row.algorithms[row.best];
+    row.best_differs_from_reference = best.against_reference && best.against_reference->p_two_tailed < alpha;
+    statistics.distributions.push_back(std::move(row));
+  }
+  return statistics;
+}
+
+StrategyShare strategy_share(const ComparisonPlan& plan, const ComparisonResults& results) {
+  StrategyShare share;
+  const auto adma = std::find_if(plan.algorithms.begin(), plan.algorithms.end(),
+                                 [](const ComparisonAlgorithm& a) { return a.name == kComparisonReference; });
+  if (adma == plan.algorithms.end()) {
+    share.omitted_because = "ADMA is not among the algorithms compared";
+    return share;
+  }
+  const auto adma_index = static_cast<std::size_t>(adma - plan.algorithms.begin());
+  for (std::size_t d = 0; d < plan.distributions.size(); ++d) {
+    if (!is_basic(plan.distributions[d])) continue;
+    std::size_t uniform = 0, decisions = 0, isolated = 0, resources = 0;
+    std::vector<double> run_uniform, run_isolated;
+    for (const auto* run : results.runs_of(d, adma_index, plan)) {
+      const auto& r = run->result;
+      const auto run_decisions = static_cast<std::size_t>(r.uniform_strategy_choices + r.clustered_strategy_choices);
+      uniform += static_cast<std::size_t>(r.uniform_strategy_choices);
+      decisions += run_decisions;
+      isolated += static_cast<std::size_t>(r.initially_isolated_resources);
+      resources += static_cast<std::size_t>(r.initial_resources);
+      if (run_decisions > 0) run_uniform.push_back(double(r.uniform_strategy_choices) / double(run_decisions));
+      if (r.initial_resources > 0) run_isolated.push_back(double(r.initially_isolated_resources) / r.initial_resources);
+    }
+    StrategyShareRow row{plan.distributions[d], analysis::share_of(uniform, decisions),
+                         analysis::share_of(isolated, resources), {}, {}};
+    if (!run_uniform.empty()) row.per_run_uniform_share = analysis::summarise(run_uniform);
+    if (!run_isolated.empty()) row.per_run_isolated_share = analysis::summarise(run_isolated);
+    share.rows.push_back(std::move(row));
+  }
+  if (share.rows.empty()) share.omitted_because = "none of the basic distributions (uniform, clustered, powerlaw) is in the run";
+  return share;
+}
+
+}  // namespace forage::evaluators

@@ -1,0 +1,137 @@
+#pragma once
+// The comparison protocol (SPEC section 8): every algorithm run on every
+// distribution, run by run on the same placements, then summarised and
+// tested against ADMA.
+//
+// Seeds: distribution D gets its own base seed
+// distribution_seed(seed, D) = derive_seed(seed, index of D in
+// uniform, clustered, powerlaw, jumble, mystery), and run r of D uses
+// derive_seed(that, r) for every algorithm. Placements depend only on
+// (scenario, distribution, seed), so within a distribution all algorithms see
+// the same resources in run r (the published statistics below are unpaired
+// Welch tests all the same). Distributions get independent placements (jumble
+// and mystery start alike in a run otherwise), a distribution's rows do not
+// depend on which other distributions are compared, and
+// `forage evaluate NAME -d D --seed <distribution_seed> --trials N`
+// reproduces the comparison's rows for NAME on D exactly.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/statistics.hpp"
+#include "evaluators/trial_runner.hpp"
+#include "sim/scenario.hpp"
+#include "sim/strategy.hpp"
+#include "sim/trial.hpp"
+
+namespace forage::evaluators {
+
+// The algorithms of the published comparison, in table order, and the shipped
+// strategy file (params/STEM.yaml) each is read from.
+struct ComparisonAlgorithmInfo {
+  const char* name;           // ADMA, CPFA_u, ..., DDSA
+  const char* strategy_stem;  // adma, CPFA_u, ..., ddsa
+  const char* algorithm;      // what the file's `algorithm:` must say: adma, cpfa or ddsa
+};
+const std::vector<ComparisonAlgorithmInfo>& comparison_algorithms();
+// The reference every other algorithm is tested against.
+inline constexpr const char* kComparisonReference = "ADMA";
+
+// Parses a comma-separated list of names against `known` (case-insensitive,
+// canonical spelling returned, in the order given). An empty item, an unknown
+// name (with a "did you mean") or a name listed twice is an InputError naming
+// `option`.
+std::vector<std::string> parse_name_list(const std::string& list, const std::vector<std::string>& known,
+                                         const std::string& option);
+
+struct ComparisonAlgorithm {
+  std::string name;  // as in the tables
+  std::string strategy_file;  // where it was read from, for the record
+  sim::Strategy strategy;
+};
+
+// The base seed of `distribution`'s runs (see the top of this file).
+std::uint64_t distribution_seed(std::uint64_t seed, sim::Distribution distribution);
+
+struct ComparisonPlan {
+  std::vector<sim::Distribution> distributions;
+  std::vector<ComparisonAlgorithm> algorithms;
+  int runs = 100;  // per (distribution, algorithm); at least 2 for the statistics
+  std::uint64_t seed = 1;
+};
+
+// One simulated run of the comparison.
+struct ComparisonRun {
+  sim::Distribution distribution;
+  std::size_t algorithm;  // index into ComparisonPlan::algorithms
+  int run;
+  std::uint64_t seed;
+  sim::RunResult result;
+};
+
+struct ComparisonResults {
+  std::vector<ComparisonRun> runs;  // distribution-major, then algorithm (plan order), then run
+  // The runs of (distribution index in the plan, algorithm index).
+  std::vector<const ComparisonRun*> runs_of(std::size_t distribution, std::size_t algorithm,
+                                            const ComparisonPlan& plan) const;
+};
+
+// Every (distribution, algorithm, run) trial as one batch on `runner`, so the
+// back-end can spread all of them over its workers; `on_trial_done` is called
+// once per finished trial, from any thread. Bit-identical at any thread count.
+// Throws std::invalid_argument for an empty plan or fewer than 2 runs.
+ComparisonResults run_comparison(const sim::Scenario& scenario, const ComparisonPlan& plan, TrialRunner& runner,
+                                 const std::function<void()>& on_trial_done = {});
+
+// Resources delivered by one algorithm on one distribution, and its two-tailed
+// Welch t-test against the reference (none for the reference itself).
+struct AlgorithmStatistics {
+  std::string algorithm;
+  analysis::Summary delivered;
+  std::optional<analysis::WelchResult> against_reference;
+};
+
+struct DistributionStatistics {
+  sim::Distribution distribution;
+  std::vector<AlgorithmStatistics> algorithms;  // plan order
+  std::size_t best = 0;  // highest mean delivered (the first of equals)
+  // The best differs from the reference at alpha (false when the best is the reference).
+  bool best_differs_from_reference = false;
+};
+
+struct ComparisonStatistics {
+  // ADMA when it is in the plan, otherwise the first algorithm (a modelling
+  // choice recorded in summary.json and the report).
+  std::string reference;
+  std::size_t reference_index = 0;
+  double alpha = 0.05;
+  std::vector<DistributionStatistics> distributions;  // plan order
+};
+
+ComparisonStatistics compare_statistics(const ComparisonPlan& plan, const ComparisonResults& results,
+                                        double alpha = 0.05);
+
+// SPEC section 8: for ADMA, the share of CPFA_u among all its recorded
+// decisions (both decision points, pooled over the runs) beside the share of
+// initially isolated resources (no other resource within the survey radius at
+// the start, pooled over the same runs' placements). Both Wilson intervals
+// treat the pooled counts as independent draws, so they understate the
+// between-run spread; `per_run_*` give that spread.
+struct StrategyShareRow {
+  sim::Distribution distribution;
+  analysis::Share uniform_choices;
+  analysis::Share isolated_resources;
+  analysis::Summary per_run_uniform_share;   // one value per run with any decision
+  analysis::Summary per_run_isolated_share;  // one value per run
+};
+
+struct StrategyShare {
+  std::vector<StrategyShareRow> rows;  // basic distributions (uniform, clustered, powerlaw) in the plan, plan order
+  std::string omitted_because;  // empty when rows are given
+};
+
+StrategyShare strategy_share(const ComparisonPlan& plan, const ComparisonResults& results);
+
+}  // namespace forage::evaluators

@@ -1,0 +1,440 @@
+#include "evaluators/evolution_run.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <regex>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "analysis/plots.hpp"
+#include "core/atomic_file.hpp"
+#include "core/input_error.hpp"
+#include "core/progress_bar.hpp"
+#include "evaluators/backend.hpp"
+#include "evaluators/cpfa_problem.hpp"
+#include "evaluators/nlopt_baseline.hpp"
+#include "ga/checkpoint.hpp"
+#include "ga/history.hpp"
+
+namespace forage::evaluators {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------
+// Configuration text
+
+const std::vector<std::string>& optimizer_names() {
+  static const std::vector<std::string> names{"ga", "nlopt:GN_ESCH", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES"};
+  return names;
+}
+
+void check_optimizer(const std::string& optimizer, const std::string& where) {
+  const auto& names = optimizer_names();
+  if (std::find(names.begin(), names.end(), optimizer) != names.end()) return;
+  throw InputError(fmt::format("{}: unknown optimizer '{}'; expected ga, nlopt:GN_ESCH, nlopt:GN_CRS2_LM or nlopt:GN_ISRES",
+                               where, optimizer));
+}
+
+std::string run_context(const RunConfig& config) {
+  std::string text = fmt::format("distribution: {}\noptimizer: {}\n", sim::distribution_name(config.distribution),
+                                 config.optimizer);
+  return text + sim::scenario_to_yaml(config.scenario);
+}
+
+std::string run_config_text(const RunConfig& config) {
+  return ga::config_text(ga::GaState::start(config.ga, run_context(config)));
+}
+
+std::vector<std::string> run_config_keys() {
+  std::vector<std::string> keys = ga::ga_setting_keys();
+  keys.push_back("distribution");
+  keys.push_back("optimizer");
+  for (const auto& key : sim::scenario_keys()) keys.push_back(key);
+  return keys;
+}
+
+RunConfig parse_run_config(const std::string& text, const std::string& source) {
+  // The flat key: value text becomes one Overrides set read by both the GA
+  // and the scenario reader (exactly how --set reaches them), so the values
+  // are checked by the same code as every other input.
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& error) {
+    throw_input_error(source, error.mark.line + 1, "malformed YAML: " + error.msg);
+  }
+  if (!root.IsMap()) throw_input_error(source, 0, "expected a mapping of key: value lines");
+  std::vector<std::string> assignments;
+  for (const auto& entry : root) {
+    if (!entry.second.IsScalar() || entry.second.Scalar().empty())
+      throw_input_error(source, entry.first.Mark().line + 1,
+                        fmt::format("'{}' must be a single value", entry.first.Scalar()));
+    assignments.push_back(entry.first.Scalar() + "=" + entry.second.Scalar());
+  }
+  RunConfig config;
+  try {
+    Overrides overrides(assignments);
+    config.ga = ga::load_default_ga_settings(&overrides);
+    config.scenario = sim::default_scenario(&overrides);
+    const std::string* distribution = overrides.take("distribution");
+    if (!distribution) throw InputError("missing 'distribution'");
+    config.distribution = sim::parse_distribution(*distribution, "distribution");
+    if (const std::string* optimizer = overrides.take("optimizer")) config.optimizer = *optimizer;
+    check_optimizer(config.optimizer, "optimizer");
+    overrides.reject_unused(run_config_keys());
+  } catch (const InputError& error) {
+    std::string message = error.what();
+    for (std::size_t at = 0; (at = message.find("--set ", at)) != std::string::npos;) message.erase(at, 6);
+    throw InputError(fmt::format("{}: {}", source, message));
+  }
+  return config;
+}
+
+std::string run_config_yaml(const RunConfig& config) {
+  return "# forage evolve: the resolved configuration of this run (GA settings, distribution, optimizer,\n"
+         "# scenario). `forage resume` compares it with checkpoint.bin and refuses a changed key unless\n"
+         "# --force; to run more generations use `forage resume DIR --generations G` instead of editing.\n" +
+         run_config_text(config);
+}
+
+std::string describe_scenario(const sim::Scenario& scenario) {
+  const auto lines = [](const std::string& text) {
+    std::vector<std::string> result;
+    std::size_t start = 0;
+    while (start < text.size()) {
+      const std::size_t end = text.find('\n', start);
+      result.push_back(text.substr(start, end - start));
+      start = end == std::string::npos ? text.size() : end + 1;
+    }
+    return result;
+  };
+  const auto given = lines(sim::scenario_to_yaml(scenario));
+  const auto defaults = lines(sim::scenario_to_yaml(sim::default_scenario()));
+  std::string changed;
+  for (std::size_t i = 0; i < given.size() && i < defaults.size(); ++i) {
+    if (given[i] == defaults[i]) continue;
+    std::string entry = given[i];
+    const std::size_t colon = entry.find(": ");
+    if (colon != std::string::npos) entry.replace(colon, 2, "=");
+    changed += (changed.empty() ? "" : ", ") + entry;
+  }
+  return changed.empty() ? "default scenario" : "default scenario with " + changed;
+}
+
+RunPaths::RunPaths(const std::string& directory_path)
+    : directory(directory_path),
+      config((fs::path(directory_path) / "config.yaml").string()),
+      checkpoint((fs::path(directory_path) / "checkpoint.bin").string()),
+      history((fs::path(directory_path) / "history.csv").string()),
+      best((fs::path(directory_path) / "best.yaml").string()),
+      fitness_png((fs::path(directory_path) / "fitness.png").string()) {}
+
+// ---------------------------------------------------------------------------
+// Interrupts: the handler only sets a flag (and, on a second signal, writes a
+// preformatted line and _exits); the run checks the flag between generations.
+
+namespace {
+
+volatile std::sig_atomic_t interrupt_count = 0;
+char second_signal_message[1024];
+std::size_t second_signal_length = 0;
+const char first_signal_message[] =
+    "\nforage: interrupted: finishing the generation in progress and saving it (press Ctrl-C again to abandon it)\n";
+
+extern "C" void on_interrupt(int) {
+  if (interrupt_count == 0) {
+    interrupt_count = 1;
+    [[maybe_unused]] auto ignored = ::write(STDERR_FILENO, first_signal_message, sizeof first_signal_message - 1);
+    return;
+  }
+  [[maybe_unused]] auto ignored = ::write(STDERR_FILENO, second_signal_message, second_signal_length);
+  ::_exit(130);
+}
+
+// Installs the handlers for one execute() and restores the previous ones.
+class InterruptHandlers {
+ public:
+  explicit InterruptHandlers(const std::string& directory) {
+    interrupt_count = 0;
+    const std::string text = fmt::format(
+        "\nforage: abandoned the generation in progress; the last completed generation is saved. "
+        "Continue with: forage resume {}\n",
+        directory);
+    second_signal_length = std::min(text.size(), sizeof second_signal_message);
+    std::memcpy(second_signal_message, text.data(), second_signal_length);
+    struct sigaction action {};
+    action.sa_handler = on_interrupt;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = 0;  // no SA_RESTART needed: nothing blocks on a slow call
+    sigaction(SIGINT, &action, &previous_int_);
+    sigaction(SIGTERM, &action, &previous_term_);
+  }
+  ~InterruptHandlers() {
+    sigaction(SIGINT, &previous_int_, nullptr);
+    sigaction(SIGTERM, &previous_term_, nullptr);
+  }
+  InterruptHandlers(const InterruptHandlers&) = delete;
+  InterruptHandlers& operator=(const InterruptHandlers&) = delete;
+
+ private:
+  struct sigaction previous_int_ {};
+  struct sigaction previous_term_ {};
+};
+
+bool directory_has_entries(const std::string& directory) {
+  std::error_code error;
+  if (!fs::exists(directory, error)) return false;
+  if (!fs::is_directory(directory, error))
+    throw InputError(fmt::format("--out {}: exists and is not a directory", directory));
+  return fs::directory_iterator(directory, error) != fs::directory_iterator();
+}
+
+std::string describe_changes(const std::vector<ga::ConfigChange>& changes) {
+  std::string text;
+  for (const auto& change : changes) text += fmt::format("\n  {}: {} -> {}", change.key, change.before, change.after);
+  return text;
+}
+
+std::string changed_key_list(const std::vector<ga::ConfigChange>& changes) {
+  std::string text;
+  for (const auto& change : changes) text += (text.empty() ? "" : ", ") + change.key;
+  return text;
+}
+
+bool is_nlopt(const std::string& optimizer) { return optimizer.rfind("nlopt:", 0) == 0; }
+
+}  // namespace
+
+bool interrupt_requested() { return interrupt_count != 0; }
+
+// ---------------------------------------------------------------------------
+// Preparing a run (all checks, no writes)
+
+EvolutionRun::EvolutionRun(RunPaths paths, RunConfig config, ga::GaState state, int threads, bool fresh,
+                           bool start_over)
+    : paths_(std::move(paths)),
+      config_(std::move(config)),
+      state_(std::move(state)),
+      threads_(threads),
+      fresh_(fresh),
+      start_over_(start_over) {}
+
+EvolutionRun EvolutionRun::prepare_evolve(const EvolveRequest& request) {
+  RunPaths paths(request.directory);
+  const RunConfig& config = request.config;
+  check_optimizer(config.optimizer, "--optimizer");
+  ga::GaState fresh_state = ga::GaState::start(config.ga, run_context(config));
+  if (!directory_has_entries(request.directory))
+    return EvolutionRun(paths, config, std::move(fresh_state), request.threads, true, false);
+
+  if (!request.resume) {
+    if (request.force) return EvolutionRun(paths, config, std::move(fresh_state), request.threads, true, true);
+    std::string what = "holds files";
+    if (fs::exists(paths.checkpoint)) {
+      try {
+        what = fmt::format("holds a run at generation {}", ga::load_checkpoint(paths.checkpoint).generation);
+      } catch (const InputError&) {
+        what = "holds a run (its checkpoint is unreadable)";
+      }
+    }
+    throw InputError(fmt::format(
+        "--out {}: the directory is not empty (it {}); nothing was changed. Use --resume to continue it, --force to "
+        "start over in it, or another --out",
+        request.directory, what));
+  }
+
+  if (!fs::exists(paths.checkpoint))
+    throw InputError(fmt::format("--resume: {} is not empty but has no checkpoint.bin to resume from; nothing was "
+                                 "changed (use --force without --resume to start over in it)",
+                                 request.directory));
+  ga::GaState state = ga::load_checkpoint(paths.checkpoint);
+  const RunConfig saved = parse_run_config(ga::config_text(state), paths.checkpoint);
+  if (is_nlopt(saved.optimizer))
+    throw InputError(fmt::format("{}: the run used --optimizer {}, whose state NLopt cannot save: it cannot be "
+                                 "resumed (start again with --force)",
+                                 request.directory, saved.optimizer));
+  const auto changes = ga::changed_config_keys(ga::config_text(state), run_config_text(config));
+  EvolutionRun run(paths, saved, std::move(state), request.threads, false, false);
+  if (!changes.empty()) {
+    if (!request.force)
+      throw InputError(fmt::format(
+          "--resume {}: the configuration differs from the run's checkpoint in {} (checkpoint -> now):{}\nnothing was "
+          "changed; pass --force to continue with the new configuration (the result will then differ from an "
+          "uninterrupted run), or use `forage resume {} --generations G` to run more generations",
+          request.directory, changed_key_list(changes), describe_changes(changes), request.directory));
+    if (is_nlopt(config.optimizer))
+      throw InputError(fmt::format("--optimizer {}: a GA run cannot be continued by NLopt", config.optimizer));
+    run.state_.settings = config.ga;
+    run.state_.context = run_context(config);
+    run.config_ = config;
+    run.notes_.push_back(fmt::format("--force: continuing with changed {}", changed_key_list(changes)));
+  }
+  return run;
+}
+
+EvolutionRun EvolutionRun::prepare_resume(const ResumeRequest& request) {
+  RunPaths paths(request.directory);
+  if (!fs::is_directory(request.directory))
+    throw InputError(fmt::format("forage resume {}: no such run directory", request.directory));
+  if (!fs::exists(paths.checkpoint))
+    throw InputError(fmt::format("forage resume {}: no checkpoint.bin in it (not a forage evolve run directory?)",
+                                 request.directory));
+  ga::GaState state = ga::load_checkpoint(paths.checkpoint);
+  const RunConfig saved = parse_run_config(ga::config_text(state), paths.checkpoint);
+  if (is_nlopt(saved.optimizer))
+    throw InputError(fmt::format("{}: the run used --optimizer {}, whose state NLopt cannot save: it cannot be "
+                                 "resumed (start it again with forage evolve --force)",
+                                 request.directory, saved.optimizer));
+  EvolutionRun run(paths, saved, std::move(state), request.threads, false, false);
+
+  // config.yaml is for people; if someone edited it, say what changed.
+  if (fs::exists(paths.config)) {
+    const RunConfig edited = parse_run_config(read_whole_file(paths.config), paths.config);
+    const auto changes = ga::changed_config_keys(ga::config_text(run.state_), run_config_text(edited));
+    if (!changes.empty()) {
+      if (!request.force)
+        throw InputError(fmt::format(
+            "{}: differs from the run's checkpoint in {} (checkpoint -> config.yaml):{}\nnothing was changed; undo the "
+            "edit, pass --force to continue with the edited configuration (the result will then differ from an "
+            "uninterrupted run), or use --generations G to run more generations",
+            paths.config, changed_key_list(changes), describe_changes(changes)));
+      if (edited.optimizer != saved.optimizer)
+        throw InputError(fmt::format("{}: the optimizer of a run cannot be changed ({} -> {})", paths.config,
+                                     saved.optimizer, edited.optimizer));
+      run.state_.settings = edited.ga;
+      run.state_.context = run_context(edited);
+      run.config_ = edited;
+      run.notes_.push_back(fmt::format("--force: continuing with the edited {}", changed_key_list(changes)));
+    }
+  }
+  if (request.generations) {
+    if (*request.generations < run.state_.generation)
+      throw InputError(fmt::format("--generations {}: the run has already completed {} generations",
+                                   *request.generations, run.state_.generation));
+    run.state_.settings.generations = *request.generations;
+    run.config_.ga.generations = *request.generations;
+  }
+  return run;
+}
+
+// ---------------------------------------------------------------------------
+// Outputs
+
+std::string best_strategy_yaml(const std::string& name, const RunConfig& config, const ga::GaState& state,
+                               const std::string& source) {
+  sim::Provenance provenance;
+  provenance.distribution = sim::distribution_name(config.distribution);
+  provenance.scenario = describe_scenario(config.scenario);
+  provenance.seed = fmt::format("{}", config.ga.seed);
+  provenance.generation = fmt::format("{}", state.best_generation);
+  provenance.fitness = fmt::format("{}", state.best_fitness);
+  provenance.source = fmt::format("{} (optimizer {}, {} generations of population {} completed, fitness = mean "
+                                  "resources delivered over {} trials of its generation)",
+                                  source, config.optimizer, state.generation, config.ga.population, config.ga.trials);
+  return sim::cpfa_strategy_to_yaml(name, sim::distribution_name(config.distribution),
+                                    cpfa_from_genome(state.best_genome), provenance);
+}
+
+void EvolutionRun::write_outputs(const ga::GaState& state) const {
+  save_checkpoint(paths_.checkpoint, state);  // first: the one file a resume needs
+  if (state.generation == 0) return;
+  ga::write_history_csv(paths_.history, state.history, state.gene_names);
+  write_file_atomically(paths_.best,
+                        best_strategy_yaml(fmt::format("CPFA_evolved_{}", sim::distribution_name(config_.distribution)),
+                                           config_, state, fmt::format("forage evolve --out {}", paths_.directory)));
+  std::vector<double> x, best, mean, best_so_far;
+  double running = 0.0;
+  for (const auto& row : state.history) {
+    x.push_back(row.generation);
+    best.push_back(row.best);
+    mean.push_back(row.mean);
+    running = best_so_far.empty() ? row.best : std::max(running, row.best);
+    best_so_far.push_back(running);
+  }
+  analysis::line_plot(fmt::format("CPFA evolved on {} ({})", sim::distribution_name(config_.distribution),
+                                  config_.optimizer == "ga" ? "GA" : config_.optimizer),
+                      config_.optimizer == "ga" ? "generation" : "block of population evaluations",
+                      fmt::format("resources delivered (mean of {} trials)", config_.ga.trials), x,
+                      {{"best", best}, {"mean", mean}, {"best so far", best_so_far}}, paths_.fitness_png);
+}
+
+RunOutcome EvolutionRun::execute() {
+  RunOutcome outcome;
+  outcome.paths = paths_;
+  outcome.notes = notes_;
+  fs::create_directories(paths_.directory);
+  if (start_over_)
+    for (const auto& path : {paths_.checkpoint, paths_.history, paths_.best, paths_.fitness_png, paths_.config})
+      fs::remove(path);
+  write_file_atomically(paths_.config, run_config_yaml(config_));
+  save_checkpoint(paths_.checkpoint, state_);
+
+  const auto runner = make_trial_runner(threads_);
+  CpfaProblem problem(config_.scenario, config_.distribution, *runner);
+  const ga::GaSettings& settings = state_.settings;
+  const std::int64_t remaining =
+      static_cast<std::int64_t>(std::max(0, settings.generations - state_.generation)) * settings.population *
+      settings.trials;
+  InterruptHandlers handlers(paths_.directory);
+  ProgressBar progress(fmt::format("evolve {} on {}", config_.optimizer, sim::distribution_name(config_.distribution)),
+                       remaining);
+  problem.set_on_trial_done([&progress] { progress.advance(); });
+  const auto after_generation = [&](const ga::GaState& state) {
+    write_outputs(state);
+    ++outcome.generations_run;
+    const ga::HistoryRow& row = state.history.back();
+    progress.set_status(fmt::format("gen {}/{} best {:.1f} mean {:.1f} ({:.0f} eval/s)", state.generation,
+                                    state.settings.generations, row.best, row.mean, row.evaluations_per_second));
+    return !interrupt_requested();
+  };
+
+  if (config_.optimizer == "ga") {
+    ga::GeneticAlgorithm algorithm(state_);
+    outcome.stop_reason = algorithm.run(problem, after_generation);
+    outcome.state = algorithm.state();
+  } else {
+    outcome.state = state_;
+    outcome.stop_reason = run_nlopt_baseline(config_.optimizer.substr(6), problem, outcome.state, after_generation);
+  }
+  progress.finish();
+  if (outcome.generations_run == 0) write_outputs(outcome.state);  // refresh derived files
+  outcome.interrupted = outcome.stop_reason == ga::StopReason::requested &&
+                        outcome.state.generation < outcome.state.settings.generations;
+  if (outcome.stop_reason == ga::StopReason::requested && !outcome.interrupted)
+    outcome.stop_reason = ga::StopReason::generations;
+  return outcome;
+}
+
+// ---------------------------------------------------------------------------
+// Export
+
+ExportResult export_best(const std::string& directory, const std::string& name, const std::string& to, bool force) {
+  static const std::regex valid_name("[A-Za-z0-9_.+-]+");
+  if (!std::regex_match(name, valid_name))
+    throw InputError(fmt::format("--name '{}': use letters, digits and _ . + - only (it becomes a YAML value and "
+                                 "usually a file name)",
+                                 name));
+  const RunPaths paths(directory);
+  if (!fs::is_directory(directory)) throw InputError(fmt::format("forage export {}: no such run directory", directory));
+  if (!fs::exists(paths.checkpoint))
+    throw InputError(fmt::format("forage export {}: no checkpoint.bin in it (not a forage evolve run directory?)",
+                                 directory));
+  const ga::GaState state = ga::load_checkpoint(paths.checkpoint);
+  if (state.generation == 0 || state.best_generation < 0)
+    throw InputError(fmt::format("forage export {}: the run has not completed a generation yet", directory));
+  const RunConfig config = parse_run_config(ga::config_text(state), paths.checkpoint);
+  const auto parent = fs::path(to).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent))
+    throw InputError(fmt::format("--to {}: the directory {} does not exist", to, parent.string()));
+  if (fs::exists(to) && !force)
+    throw InputError(fmt::format("--to {}: the file exists; nothing was written (pass --force to overwrite it)", to));
+  write_file_atomically(to, best_strategy_yaml(name, config, state, fmt::format("forage export {}", directory)));
+  return {to, cpfa_from_genome(state.best_genome), state.best_fitness, state.best_generation};
+}
+
+}  // namespace forage::evaluators

@@ -1,0 +1,355 @@
+// End to end through the forage binary: evolve, resume (after a stop, a
+// SIGKILL, a SIGINT), export, the NLopt baselines, refine, and every refusal
+// (corrupted checkpoint, changed config, non-empty output directory) with exit
+// status 2 and nothing overwritten.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/atomic_file.hpp"
+#include "core/input_error.hpp"
+#include "evaluators/cpfa_problem.hpp"
+#include "ga/checkpoint.hpp"
+#include "sim/strategy.hpp"
+
+namespace forage {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The reduced scenario and a small GA: a generation takes a few tens of ms.
+const std::string kSettings =
+    " --set duration=120 --set robots=6 --set resources=200 --set arena_size=10"
+    " --set population=8 --set trials=2 --seed 11 --threads 2";
+
+fs::path scratch(const std::string& name) {
+  const fs::path path = fs::temp_directory_path() / ("forage_evolve_test_" + std::to_string(::getpid())) / name;
+  fs::remove_all(path);
+  fs::create_directories(path.parent_path());
+  return path;
+}
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result forage(const std::string& arguments) {
+  const fs::path log = fs::temp_directory_path() / ("forage_evolve_test_" + std::to_string(::getpid()) + ".log");
+  const std::string command = std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
+  const int raw = std::system(command.c_str());
+  Result result;
+  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  result.output = read_whole_file(log.string());
+  return result;
+}
+
+// Starts forage in the background (its own process, not a shell's child).
+pid_t spawn(const std::string& arguments, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string command = "exec " + std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// Waits until `dir`'s checkpoint holds at least `generation` generations.
+bool wait_for_generation(const fs::path& dir, int generation, double seconds = 60) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < deadline) {
+    try {
+      if (ga::load_checkpoint((dir / "checkpoint.bin").string()).generation >= generation) return true;
+    } catch (const InputError&) {  // not there yet
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+// history.csv without the wall-clock columns (evaluations_per_second, wall_seconds).
+std::string history_without_clock(const fs::path& dir) {
+  std::istringstream lines(read_whole_file((dir / "history.csv").string()));
+  std::string line, out;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cells;
+    std::stringstream cell_stream(line);
+    std::string cell;
+    while (std::getline(cell_stream, cell, ',')) cells.push_back(cell);
+    EXPECT_GE(cells.size(), 8u);
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (i != 6 && i != 7) out += cells[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+sim::CpfaParameters best_parameters(const fs::path& dir) {
+  return std::get<sim::CpfaParameters>(sim::load_strategy((dir / "best.yaml").string()).strategy);
+}
+
+void expect_same_parameters(const sim::CpfaParameters& a, const sim::CpfaParameters& b) {
+  EXPECT_EQ(sim::to_vector(a), sim::to_vector(b));
+}
+
+// Same final population and best as `reference` (checkpoints compared field by field).
+void expect_same_run(const fs::path& reference, const fs::path& other) {
+  EXPECT_EQ(history_without_clock(reference), history_without_clock(other));
+  expect_same_parameters(best_parameters(reference), best_parameters(other));
+  const ga::GaState a = ga::load_checkpoint((reference / "checkpoint.bin").string());
+  const ga::GaState b = ga::load_checkpoint((other / "checkpoint.bin").string());
+  EXPECT_EQ(a.generation, b.generation);
+  EXPECT_EQ(a.population.genomes, b.population.genomes);
+  EXPECT_EQ(a.population.trial_scores, b.population.trial_scores);
+  EXPECT_EQ(a.random.state(), b.random.state());
+  EXPECT_EQ(a.best_genome, b.best_genome);
+}
+
+// A finished 6-generation run, made once and copied by the tests that need one.
+const fs::path& reference_run() {
+  static const fs::path dir = [] {
+    const fs::path path = scratch("reference6");
+    const Result result = forage("evolve -d uniform --out " + path.string() + kSettings + " --set generations=6");
+    EXPECT_EQ(result.status, 0) << result.output;
+    return path;
+  }();
+  return dir;
+}
+
+fs::path copy_of_reference(const std::string& name) {
+  const fs::path path = scratch(name);
+  fs::copy(reference_run(), path, fs::copy_options::recursive);
+  return path;
+}
+
+std::string files_snapshot(const fs::path& dir) {
+  std::string snapshot;
+  for (const auto& name : {"checkpoint.bin", "history.csv", "best.yaml", "config.yaml", "fitness.png"})
+    snapshot += fs::exists(dir / name) ? read_whole_file((dir / name).string()) : std::string("(missing)");
+  return snapshot;
+}
+
+TEST(EvolveCli, WritesEveryOutputAndPrintsTheBestGenome) {
+  const fs::path& dir = reference_run();
+  for (const auto& name : {"checkpoint.bin", "history.csv", "best.yaml", "config.yaml", "fitness.png"})
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+  EXPECT_EQ(ga::load_checkpoint((dir / "checkpoint.bin").string()).generation, 6);
+  const sim::StrategyFile best = sim::load_strategy((dir / "best.yaml").string());
+  ASSERT_TRUE(best.provenance);
+  EXPECT_EQ(best.provenance->distribution, "uniform");
+  EXPECT_EQ(best.provenance->seed, "11");
+  // forage evaluate takes best.yaml as it is.
+  const Result evaluated = forage("evaluate " + (dir / "best.yaml").string() +
+                                  " -d uniform -n 2 --set duration=60 --set robots=6 --set arena_size=10 "
+                                  "--set resources=200");
+  EXPECT_EQ(evaluated.status, 0) << evaluated.output;
+}
+
+TEST(EvolveCli, ThreeThenResumeToSixEqualsSixStraight) {
+  const fs::path dir = scratch("three_then_six");
+  Result result = forage("evolve -d uniform --out " + dir.string() + kSettings + " --set generations=3");
+  ASSERT_EQ(result.status, 0) << result.output;
+  result = forage("resume " + dir.string() + " --generations 6 --threads 1");
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_NE(result.output.find("Fitness plot:"), std::string::npos);
+  expect_same_run(reference_run(), dir);
+}
+
+TEST(EvolveCli, EvolveResumeFlagContinuesARun) {
+  const fs::path dir = scratch("evolve_resume");
+  ASSERT_EQ(forage("evolve -d uniform --out " + dir.string() + kSettings + " --set generations=6").status, 0);
+  // Run again with --resume and the same configuration: nothing left to do, same result.
+  const Result result = forage("evolve -d uniform --out " + dir.string() + kSettings + " --set generations=6 --resume");
+  EXPECT_EQ(result.status, 0) << result.output;
+  expect_same_run(reference_run(), dir);
+}
+
+TEST(EvolveCli, SigkillMidRunResumesToTheUninterruptedResult) {
+  const std::string settings = kSettings + " --set generations=30";
+  const fs::path straight = scratch("kill_straight");
+  ASSERT_EQ(forage("evolve -d uniform --out " + straight.string() + settings).status, 0);
+
+  const fs::path killed = scratch("kill_killed");
+  const pid_t pid = spawn("evolve -d uniform --out " + killed.string() + settings, scratch("kill.log"));
+  ASSERT_TRUE(wait_for_generation(killed, 2));
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  const int saved = ga::load_checkpoint((killed / "checkpoint.bin").string()).generation;
+  EXPECT_GE(saved, 2);
+  EXPECT_LT(saved, 30);
+  const Result resumed = forage("resume " + killed.string());
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  expect_same_run(straight, killed);
+}
+
+TEST(EvolveCli, SigintSavesExitsWith130AndSaysHowToResume) {
+  const fs::path dir = scratch("sigint");
+  const fs::path log = scratch("sigint.log");
+  const pid_t pid = spawn("evolve -d uniform --out " + dir.string() + kSettings + " --set generations=100000", log);
+  ASSERT_TRUE(wait_for_generation(dir, 1));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const std::string output = read_whole_file(log.string());
+  EXPECT_NE(output.find("forage resume " + dir.string()), std::string::npos) << output;
+  const ga::GaState state = ga::load_checkpoint((dir / "checkpoint.bin").string());
+  EXPECT_GE(state.generation, 1);
+  // The history on disk is the checkpoint's: header plus one row per generation.
+  const std::string history = read_whole_file((dir / "history.csv").string());
+  EXPECT_EQ(std::count(history.begin(), history.end(), '\n'), state.generation + 1);
+}
+
+TEST(EvolveCli, CorruptedCheckpointIsRefusedAndNothingIsOverwritten) {
+  const fs::path dir = copy_of_reference("corrupt");
+  std::string bytes = read_whole_file((dir / "checkpoint.bin").string());
+  bytes[bytes.size() / 2] ^= 0x40;
+  write_file_atomically((dir / "checkpoint.bin").string(), bytes);
+  const std::string before = files_snapshot(dir);
+  const Result result = forage("resume " + dir.string() + " --generations 8");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("corrupted checkpoint"), std::string::npos) << result.output;
+  EXPECT_EQ(files_snapshot(dir), before);
+
+  // A truncated one too (a write cut short).
+  write_file_atomically((dir / "checkpoint.bin").string(), bytes.substr(0, bytes.size() / 3));
+  const Result truncated = forage("resume " + dir.string());
+  EXPECT_EQ(truncated.status, 2);
+  EXPECT_NE(truncated.output.find("truncated checkpoint"), std::string::npos) << truncated.output;
+}
+
+TEST(EvolveCli, ChangedConfigIsRefusedNamingTheKey) {
+  const fs::path dir = copy_of_reference("changed_config");
+  // A person edits config.yaml.
+  std::string config = read_whole_file((dir / "config.yaml").string());
+  const auto at = config.find("\nrobots: 6\n");
+  ASSERT_NE(at, std::string::npos);
+  config.replace(at, 11, "\nrobots: 7\n");
+  write_file_atomically((dir / "config.yaml").string(), config);
+  const std::string before = files_snapshot(dir);
+  Result result = forage("resume " + dir.string() + " --generations 8");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("robots: 6 -> 7"), std::string::npos) << result.output;
+  EXPECT_EQ(files_snapshot(dir), before);
+
+  // evolve --resume with a different --set.
+  result = forage("evolve -d uniform --out " + dir.string() + kSettings +
+                  " --set generations=6 --set mutation_rate=0.3 --resume");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("mutation_rate: 0.1 -> 0.3"), std::string::npos) << result.output;
+  EXPECT_EQ(files_snapshot(dir), before);
+
+  // --force accepts the edit and carries on.
+  result = forage("resume " + dir.string() + " --generations 7 --force");
+  EXPECT_EQ(result.status, 0) << result.output;
+  EXPECT_EQ(ga::load_checkpoint((dir / "checkpoint.bin").string()).generation, 7);
+}
+
+TEST(EvolveCli, ExistingOutputDirectoryIsRefused) {
+  const fs::path dir = copy_of_reference("existing");
+  const std::string before = files_snapshot(dir);
+  Result result = forage("evolve -d uniform --out " + dir.string() + kSettings + " --set generations=2");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("not empty"), std::string::npos) << result.output;
+  EXPECT_EQ(files_snapshot(dir), before);
+
+  const fs::path other = scratch("existing_other");
+  fs::create_directories(other);
+  write_file_atomically((other / "notes.txt").string(), "mine");
+  result = forage("evolve -d uniform --out " + other.string() + kSettings + " --set generations=2");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_FALSE(fs::exists(other / "checkpoint.bin"));
+  EXPECT_EQ(read_whole_file((other / "notes.txt").string()), "mine");
+
+  // --force starts over (and leaves unrelated files alone).
+  result = forage("evolve -d uniform --out " + other.string() + kSettings + " --set generations=2 --force");
+  EXPECT_EQ(result.status, 0) << result.output;
+  EXPECT_EQ(ga::load_checkpoint((other / "checkpoint.bin").string()).generation, 2);
+  EXPECT_TRUE(fs::exists(other / "notes.txt"));
+}
+
+TEST(EvolveCli, UnknownSetIsRefusedBeforeAnythingIsWritten) {
+  const fs::path dir = scratch("unknown_set");
+  const Result result = forage("evolve -d uniform --out " + dir.string() + kSettings + " --set populaton=9");
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.output.find("did you mean 'population'"), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+TEST(EvolveCli, ExportWritesAStrategyThatReadsBackExactly) {
+  const fs::path& dir = reference_run();
+  const fs::path to = scratch("export") / "CPFA_test.yaml";
+  fs::create_directories(to.parent_path());
+  Result result = forage("export " + dir.string() + " --name CPFA_test --to " + to.string());
+  ASSERT_EQ(result.status, 0) << result.output;
+  const sim::StrategyFile file = sim::load_strategy(to.string());
+  EXPECT_EQ(file.name, "CPFA_test");
+  EXPECT_EQ(file.evolved_for, "uniform");
+  const ga::GaState state = ga::load_checkpoint((dir / "checkpoint.bin").string());
+  expect_same_parameters(std::get<sim::CpfaParameters>(file.strategy),
+                         evaluators::cpfa_from_genome(state.best_genome));
+  ASSERT_TRUE(file.provenance);
+  EXPECT_EQ(file.provenance->generation, std::to_string(state.best_generation));
+  EXPECT_EQ(file.provenance->seed, "11");
+  EXPECT_NE(file.provenance->scenario.find("robots=6"), std::string::npos);
+  EXPECT_EQ(std::stod(file.provenance->fitness), state.best_fitness);
+
+  // Refuses to overwrite without --force.
+  write_file_atomically(to.string(), "precious\n");
+  result = forage("export " + dir.string() + " --name CPFA_test --to " + to.string());
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_EQ(read_whole_file(to.string()), "precious\n");
+  result = forage("export " + dir.string() + " --name CPFA_test --to " + to.string() + " --force");
+  EXPECT_EQ(result.status, 0) << result.output;
+  EXPECT_NO_THROW(sim::load_strategy(to.string()));
+}
+
+TEST(EvolveCli, NloptBaselinesRunAtTheGaBudgetAndAreNotResumable) {
+  for (const std::string name : {"GN_ESCH", "GN_CRS2_LM", "GN_ISRES"}) {
+    const fs::path dir = scratch("nlopt_" + name);
+    const Result result =
+        forage("evolve -d uniform --out " + dir.string() + kSettings + " --set generations=3 --optimizer nlopt:" + name);
+    ASSERT_EQ(result.status, 0) << result.output;
+    const ga::GaState state = ga::load_checkpoint((dir / "checkpoint.bin").string());
+    EXPECT_EQ(state.generation, 3) << name;
+    EXPECT_EQ(state.evaluations, 3 * 8 * 2) << name;  // generations x population x trials
+    EXPECT_NO_THROW(sim::load_strategy((dir / "best.yaml").string()));
+    const Result resumed = forage("resume " + dir.string() + " --generations 4");
+    EXPECT_EQ(resumed.status, 2);
+    EXPECT_NE(resumed.output.find("cannot be resumed"), std::string::npos) << resumed.output;
+  }
+  const Result unknown = forage("evolve -d uniform --out " + scratch("nlopt_bad").string() + " --optimizer nlopt:GN_FOO");
+  EXPECT_EQ(unknown.status, 2);
+}
+
+TEST(EvolveCli, RefineReportsOnFreshSeeds) {
+  const fs::path out = scratch("refine") / "refined.yaml";
+  fs::create_directories(out.parent_path());
+  const Result result = forage(
+      "refine CPFA_u -d uniform --budget 12 --trials 2 --report-trials 6 --threads 2 --set duration=120 "
+      "--set robots=6 --set resources=200 --set arena_size=10 --out " + out.string());
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_NE(result.output.find("fresh seeds"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("two-tailed p"), std::string::npos) << result.output;
+  const sim::StrategyFile file = sim::load_strategy(out.string());
+  EXPECT_TRUE(std::holds_alternative<sim::CpfaParameters>(file.strategy));
+  const Result again = forage("refine CPFA_u -d uniform --budget 2 --out " + out.string());
+  EXPECT_EQ(again.status, 2) << again.output;  // exists, no --force
+}
+
+}  // namespace
+}  // namespace forage
