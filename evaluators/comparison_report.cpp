@@ -55,10 +55,11 @@ std::string best_sentence(const ComparisonStatistics& statistics, const Distribu
   if (!best.against_reference)
     return sentence;  // the reference itself
   const double p = best.against_reference->p_two_tailed;
-  return sentence + fmt::format(", {} from {} at alpha {} (p {}{})",
+  const std::string p_text = analysis::format_p_value(p);
+  return sentence + fmt::format(", {} from {} at alpha {} (p {})",
                                 row.best_differs_from_reference ? "differs significantly" : "not significantly different",
-                                statistics.reference, statistics.alpha, p < 1e-4 ? "" : "= ",
-                                analysis::format_p_value(p));
+                                statistics.reference, statistics.alpha,
+                                p_text.front() == '<' ? "< " + p_text.substr(1) : "= " + p_text);
 }
 
 nlohmann::json scenario_json(const std::string& yaml) {

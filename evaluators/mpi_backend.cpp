@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -83,6 +84,7 @@ constexpr auto kHeartbeat = std::chrono::seconds(1);
 constexpr auto kShortestPoll = std::chrono::microseconds(20);
 constexpr auto kLongestBusyPoll = std::chrono::milliseconds(1);
 constexpr auto kLongestIdlePoll = std::chrono::milliseconds(10);
+constexpr double kPrefetchSeconds = 0.01;
 
 using BytesPtr = std::shared_ptr<const wire::Bytes>;
 
@@ -287,6 +289,8 @@ struct WorkerBatch {
   std::deque<std::int64_t> queue;
   bool closed = false;
   std::vector<std::pair<std::int64_t, sim::RunResult>> finished;
+  double trial_seconds = 0.0;  // summed over the `trials_timed` trials run so far
+  std::int64_t trials_timed = 0;
   std::string failure;  // the first trial that threw
   std::unique_ptr<ComputePool> pool;
 
@@ -389,6 +393,7 @@ class Worker {
           const auto& task = b.batch.tasks[static_cast<std::size_t>(index)];
           std::pair<std::int64_t, sim::RunResult> done{index, {}};
           std::string failure;
+          const auto start = Clock::now();
           try {
             done.second = sim::run_trial(b.batch.scenario, b.batch.strategies[task.strategy], task.distribution, task.seed);
           } catch (const std::exception& error) {
@@ -396,8 +401,11 @@ class Worker {
           } catch (...) {
             failure = "unknown exception";
           }
+          const double seconds = Seconds(Clock::now() - start).count();
           {
             std::lock_guard lock(b.mutex);
+            b.trial_seconds += seconds;
+            ++b.trials_timed;
             if (failure.empty())
               b.finished.push_back(done);
             else if (b.failure.empty())
@@ -419,10 +427,12 @@ class Worker {
     WorkerBatch& b = *current_;
     std::vector<std::pair<std::int64_t, sim::RunResult>> finished;
     std::string failure;
+    double mean_trial_seconds = 1.0;  // unknown yet: assume long trials
     {
       std::lock_guard lock(b.mutex);
       finished.swap(b.finished);
       failure.swap(b.failure);
+      if (b.trials_timed > 0) mean_trial_seconds = b.trial_seconds / static_cast<double>(b.trials_timed);
     }
     if (!failure.empty()) {
       wire::Writer writer;
@@ -431,8 +441,14 @@ class Worker {
       send(s_, 0, kTagFailure, to_message(writer));
     }
     b.held -= static_cast<std::int64_t>(finished.size());
-    // Two tasks per thread in hand: one running, one ready to start.
-    const std::int64_t want = (b.told_done || b.awaiting) ? 0 : std::max<std::int64_t>(0, 2 * b.threads - b.held);
+    // Tasks in hand per thread: one running and one ready to start, or, for
+    // short trials, about kPrefetchSeconds of work (several round trips to
+    // rank 0), so the threads never wait for an answer. Rank 0 caps the
+    // grants near the end of a batch, which keeps the balance.
+    const auto per_thread = static_cast<std::int64_t>(
+        std::clamp(std::ceil(kPrefetchSeconds / std::max(mean_trial_seconds, 1e-6)), 2.0, 1000.0));
+    const std::int64_t want =
+        (b.told_done || b.awaiting) ? 0 : std::max<std::int64_t>(0, per_thread * b.threads - b.held);
     const bool sent = !finished.empty() || want > 0 || Clock::now() - b.last_sent >= kHeartbeat;
     if (sent && !(b.told_done && b.held == 0 && finished.empty())) {
       wire::Writer writer;

@@ -96,6 +96,10 @@ void check_consistency(const Scenario& scenario, const std::string& source) {
   if (grid_half_width >= scenario.half_size() || grid_half_depth >= scenario.half_size())
     throw InputError(fmt::format("{}: the start grid ({:.2f} m x {:.2f} m) does not fit in arena_size = {} m", source,
                                  2 * grid_half_width, 2 * grid_half_depth, scenario.arena_size));
+  if (scenario.searcher_gap > 2 * scenario.pickup_range)
+    throw InputError(fmt::format("{}: searcher_gap = {} m must be at most twice pickup_range = {} m, or DDSA's spirals "
+                                 "leave unswept ground between passes",
+                                 source, scenario.searcher_gap, scenario.pickup_range));
   if (scenario.start_spacing < 2 * scenario.robot_radius)
     throw InputError(fmt::format("{}: start_spacing = {} m would overlap robots of robot_radius = {} m", source,
                                  scenario.start_spacing, scenario.robot_radius));
