@@ -22,36 +22,12 @@ nlopt::algorithm algorithm_from_name(const std::string& name) {
 ga::HistoryRow block_row(const ga::GaState& state, const ga::GenomeSpec& spec, double block_seconds) {
   const ga::Population& population = state.population;
   const Eigen::Index size = population.size();
-  const Eigen::VectorXd& fitness = population.fitness;
-  ga::HistoryRow row;
+  ga::HistoryRow row = ga::population_statistics(population, spec);
   row.generation = state.generation;
-  Eigen::Index best = 0;
-  double sum = 0.0;
-  for (Eigen::Index i = 0; i < size; ++i) {
-    sum += fitness(i);
-    if (fitness(i) > fitness(best)) best = i;
-  }
-  row.best = fitness(best);
-  row.mean = sum / static_cast<double>(size);
-  double squares = 0.0;
-  for (Eigen::Index i = 0; i < size; ++i) squares += (fitness(i) - row.mean) * (fitness(i) - row.mean);
-  row.sd = size > 1 ? std::sqrt(squares / static_cast<double>(size - 1)) : 0.0;
-  double diversity = 0.0;
-  for (Eigen::Index g = 0; g < population.genomes.cols(); ++g) {
-    double gene_sum = 0.0;
-    for (Eigen::Index i = 0; i < size; ++i) gene_sum += population.genomes(i, g);
-    const double gene_mean = gene_sum / static_cast<double>(size);
-    double gene_squares = 0.0;
-    for (Eigen::Index i = 0; i < size; ++i)
-      gene_squares += (population.genomes(i, g) - gene_mean) * (population.genomes(i, g) - gene_mean);
-    diversity += std::sqrt(gene_squares / static_cast<double>(size)) / spec.range()(g);
-  }
-  row.diversity = diversity / static_cast<double>(population.genomes.cols());
   row.evaluations = state.evaluations;
   row.evaluations_per_second =
       block_seconds > 0.0 ? static_cast<double>(size * population.trial_scores.cols()) / block_seconds : 0.0;
   row.wall_seconds = state.wall_seconds;
-  row.best_genome = population.genomes.row(best).transpose();
   return row;
 }
 

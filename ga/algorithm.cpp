@@ -94,12 +94,10 @@ void GeneticAlgorithm::step(Problem& problem) {
   ++state_.generation;
 }
 
-void GeneticAlgorithm::record(const GenomeSpec& spec, double step_seconds) {
-  const Population& population = state_.population;
+HistoryRow population_statistics(const Population& population, const GenomeSpec& spec) {
   const Eigen::Index size = population.size();
   const Eigen::VectorXd& fitness = population.fitness;
   HistoryRow row;
-  row.generation = state_.generation;
   Eigen::Index best = 0;
   double sum = 0.0;
   for (Eigen::Index i = 0; i < size; ++i) {
@@ -124,13 +122,21 @@ void GeneticAlgorithm::record(const GenomeSpec& spec, double step_seconds) {
     diversity += std::sqrt(gene_squares / static_cast<double>(size)) / spec.range()(g);
   }
   row.diversity = genomes.cols() > 0 ? diversity / static_cast<double>(genomes.cols()) : 0.0;
+  row.best_genome = genomes.row(best).transpose();
+  return row;
+}
+
+void GeneticAlgorithm::record(const GenomeSpec& spec, double step_seconds) {
+  const Population& population = state_.population;
+  const Eigen::Index size = population.size();
+  HistoryRow row = population_statistics(population, spec);
+  row.generation = state_.generation;
 
   row.evaluations = state_.evaluations;
   const double generation_evaluations = static_cast<double>(size) * static_cast<double>(state_.trial_seeds.size());
   row.evaluations_per_second = step_seconds > 0.0 ? generation_evaluations / step_seconds : 0.0;
   state_.wall_seconds += step_seconds;
   row.wall_seconds = state_.wall_seconds;
-  row.best_genome = genomes.row(best).transpose();
 
   if (state_.best_generation < 0 || row.best > state_.best_fitness) {
     state_.best_fitness = row.best;

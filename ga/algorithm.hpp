@@ -47,6 +47,11 @@ struct HistoryRow {
 enum class StopReason { none, generations, target_fitness, stalled, wall_time, requested };
 const char* describe(StopReason reason);
 
+// Best, mean, SD (n - 1) of fitness, diversity (per gene the population SD
+// over the gene's range, averaged) and the best genome of an evaluated
+// population; the caller fills generation, evaluations and times.
+HistoryRow population_statistics(const Population& population, const GenomeSpec& spec);
+
 struct GaState {
   GaSettings settings;
   // Caller's extra configuration, as canonical "key: value" lines (for

@@ -576,22 +576,15 @@ void World::advance_motion(int robot) {
     case MotionPhase::driving: {
       const double distance = std::min(step_per_tick_, motion.drive_left);
       if (robot_clear_ticks_[i] > 0 && wall_clear_ticks_[i] > 0) {
-        // Proven alone and away from the walls: nothing to sense.
-        move_forward(robot, distance);
-        motion.blocked_ticks = 0;
-        motion.drive_left -= distance;
-        if (motion.drive_left <= 1e-9) {
-          motion.phase = MotionPhase::done;
-          signal_motion_done(i);
+        move_forward(robot, distance);  // proven alone and away from the walls: nothing to sense
+      } else {
+        const ObstacleReading reading = sense_obstacles(robot);
+        if (reading.blocked || !drive(robot, distance, true)) {
+          ++collisions_;
+          motion.phase = MotionPhase::avoid_turning;
+          motion.avoid_turn_sign = reading.turn_sign;
+          return;
         }
-        return;
-      }
-      const ObstacleReading reading = sense_obstacles(robot);
-      if (reading.blocked || !drive(robot, distance, true)) {
-        ++collisions_;
-        motion.phase = MotionPhase::avoid_turning;
-        motion.avoid_turn_sign = reading.turn_sign;
-        return;
       }
       motion.blocked_ticks = 0;
       motion.drive_left -= distance;
