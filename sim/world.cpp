@@ -204,6 +204,7 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   interaction_reach_ = std::hypot(body + scenario.obstacle_range, body);
   robot_clear_ticks_.assign(robots, 0);
   wall_clear_ticks_.assign(robots, 0);
+  last_blocker_.assign(robots, -1);
   resource_clear_ticks_.assign(robots, 0);
   const double query = std::max({scenario.survey_radius, scenario.pickup_range, scenario.pile_grid,
                                  scenario.resource_spacing});
@@ -457,11 +458,13 @@ ObstacleReading World::sense_obstacles(int robot) {
       if (std::abs(lateral) >= body) return;
       nearest_along = along;
       reading.blocked = true;
+      reading.blocker = other;
       reading.turn_sign = lateral > 0 ? -1.0 : 1.0;  // obstacle on the left: turn right
     };
     robot_index_.visit_ring(x, y, 0, look);
     robot_index_.visit_ring(x, y, 1, look);
     reading.neighbour_seen = closest_squared <= reach * reach;
+    last_blocker_[i] = reading.blocker;
     if (reading.blocked) return reading;
     if (proximity_shortcuts_) remember_robot_clearance(robot, closest_squared);
   }
@@ -480,6 +483,21 @@ ObstacleReading World::sense_obstacles(int robot) {
     reading.blocked = true;
   }
   return reading;
+}
+
+bool World::still_blocked(int robot) const {
+  // A jammed robot turning in place is usually blocked by the same robot as a
+  // tick ago; if that one is still in the corridor the full look would say
+  // "blocked" too, so it is not needed.
+  const auto i = static_cast<std::size_t>(robot);
+  const int other = last_blocker_[i];
+  if (other < 0) return false;
+  const double dx = x_[static_cast<std::size_t>(other)] - x_[i];
+  const double dy = y_[static_cast<std::size_t>(other)] - y_[i];
+  const double along = dx * direction_x_[i] + dy * direction_y_[i];
+  const double lateral = direction_x_[i] * dy - direction_y_[i] * dx;
+  const double body = 2 * scenario_.robot_radius;
+  return along > 0 && along < body + scenario_.obstacle_range && std::abs(lateral) < body;
 }
 
 void World::remember_robot_clearance(int robot, double closest_squared) {
@@ -596,6 +614,10 @@ void World::advance_motion(int robot) {
     }
     case MotionPhase::avoid_turning: {
       rotate_one_tick(robot, motion.avoid_turn_sign);
+      if (proximity_shortcuts_ && still_blocked(robot)) {
+        if (++motion.blocked_ticks >= stuck_ticks_) start_retreat(robot, sense_obstacles(robot));
+        return;
+      }
       const ObstacleReading reading = sense_obstacles(robot);
       if (!reading.blocked) {
         motion.phase = MotionPhase::avoid_driving;
@@ -607,7 +629,8 @@ void World::advance_motion(int robot) {
     }
     case MotionPhase::avoid_driving: {
       const double distance = std::min(step_per_tick_, motion.drive_left);
-      if (sense_obstacles(robot).blocked || !drive(robot, distance, true)) {
+      const bool blocked = (proximity_shortcuts_ && still_blocked(robot)) || sense_obstacles(robot).blocked;
+      if (blocked || !drive(robot, distance, true)) {
         motion.phase = MotionPhase::avoid_turning;  // same manoeuvre, keep turning the same way
         ++motion.blocked_ticks;
         return;

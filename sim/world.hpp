@@ -61,6 +61,7 @@ struct ObstacleReading {
   bool neighbour_seen = false;
   double neighbour_dx = 0.0;   // nearest robot in range, relative position (metres)
   double neighbour_dy = 0.0;
+  int blocker = -1;            // the nearest robot in the corridor, if any
 };
 
 struct Decision {
@@ -141,6 +142,7 @@ class World {
   void advance_motion(int robot);
   void plan_travel(int robot);
   ObstacleReading sense_obstacles(int robot);
+  bool still_blocked(int robot) const;
   void start_retreat(int robot, const ObstacleReading& reading);
   void finish_manoeuvre(int robot);
   void remember_robot_clearance(int robot, double closest_squared);
@@ -168,6 +170,7 @@ class World {
   // Ticks during which no other robot can come within sensing range, and no
   // resource within pickup range (exact lower bounds from the last look).
   std::vector<std::uint16_t> robot_clear_ticks_, resource_clear_ticks_, wall_clear_ticks_;
+  std::vector<int> last_blocker_;  // the robot that blocked the last look, or -1
   double resource_far_distance_ = 0.0;  // lower bound on the distance of resources outside the 3 x 3 cells
 
   ResourceField resources_;
