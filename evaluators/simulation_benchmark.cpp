@@ -24,7 +24,8 @@ sim::Scenario scaled_scenario(const sim::Scenario& base, int robots, double dura
 std::vector<BenchCase> standard_bench_cases(const sim::Strategy& strategy, bool quick) {
   const sim::Scenario base = sim::default_scenario();
   const int repeats = quick ? 1 : 5;
-  const double short_run = quick ? 60.0 : 600.0;
+  // Every case simulates a full hour (the start-up crowd weighs the same in each).
+  const double short_run = quick ? 60.0 : 3600.0;
   std::vector<BenchCase> cases;
   sim::Scenario default_run = base;
   if (quick) default_run.duration = 300.0;
