@@ -32,6 +32,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # checkpoint checksums
 
 # The directories are the architecture: core (random numbers, input errors,
 # files) <- sim (robots) and ga (genomes) <- evaluators (joins them) <- tools.

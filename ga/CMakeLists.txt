@@ -16,4 +16,4 @@ add_library(forage_ga STATIC
   history.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_settings.cpp
 )
-target_link_libraries(forage_ga PUBLIC forage_core Eigen3::Eigen)
+target_link_libraries(forage_ga PUBLIC forage_core Eigen3::Eigen PRIVATE PkgConfig::XXHASH)

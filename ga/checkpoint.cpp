@@ -1,5 +1,7 @@
 #include "ga/checkpoint.hpp"
 
+#include <xxhash.h>
+
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -146,14 +148,7 @@ void check_consistent(const GaState& state, Reader& reader) {
 
 }  // namespace
 
-std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (const char byte : bytes) {
-    hash ^= static_cast<unsigned char>(byte);
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
+std::uint64_t checkpoint_checksum(std::string_view bytes) { return XXH64(bytes.data(), bytes.size(), 0); }
 
 std::string serialise_state(const GaState& state) {
   Writer payload;
@@ -191,7 +186,7 @@ std::string serialise_state(const GaState& state) {
   file.u32(checkpoint_format_version);
   file.u64(payload.bytes().size());
   file.bytes().append(payload.bytes());
-  file.u64(fnv1a64(file.bytes()));
+  file.u64(checkpoint_checksum(file.bytes()));
   return std::move(file.bytes());
 }
 
@@ -214,7 +209,7 @@ GaState parse_state(std::string_view bytes, const std::string& source) {
     refuse(fmt::format("corrupted checkpoint: {} bytes, the header says {}", bytes.size(),
                        payload_size + header_size + trailer_size));
   const std::uint64_t stored = read_le(bytes, bytes.size() - trailer_size, 8);
-  if (stored != fnv1a64(bytes.substr(0, bytes.size() - trailer_size)))
+  if (stored != checkpoint_checksum(bytes.substr(0, bytes.size() - trailer_size)))
     refuse("corrupted checkpoint: checksum mismatch (the file was changed or damaged after it was written)");
   if (version != checkpoint_format_version)
     refuse(fmt::format("checkpoint format version {}; this forage reads version {}", version,

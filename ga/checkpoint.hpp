@@ -19,11 +19,12 @@
 
 namespace forage::ga {
 
-inline constexpr std::uint32_t checkpoint_format_version = 1;
+// Version 2: the checksum is xxHash's XXH64 (version 1 used FNV-1a).
+inline constexpr std::uint32_t checkpoint_format_version = 2;
 inline constexpr std::string_view checkpoint_magic{"FORAGEGA", 8};
 
-// FNV-1a, 64-bit: detects every single-byte change.
-std::uint64_t fnv1a64(std::string_view bytes);
+// XXH64 (seed 0) of the bytes before the trailer, from Debian's libxxhash.
+std::uint64_t checkpoint_checksum(std::string_view bytes);
 
 std::string serialise_state(const GaState& state);
 // `source` names the bytes in error messages (normally the file's path).

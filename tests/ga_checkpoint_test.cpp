@@ -84,7 +84,7 @@ std::string refusal(const std::string& bytes) {
 
 // Re-seals `bytes` with a correct checksum (to reach the parser behind it).
 std::string reseal(std::string bytes) {
-  const std::uint64_t checksum = fnv1a64(std::string_view(bytes).substr(0, bytes.size() - 8));
+  const std::uint64_t checksum = checkpoint_checksum(std::string_view(bytes).substr(0, bytes.size() - 8));
   for (int i = 0; i < 8; ++i) bytes[bytes.size() - 8 + static_cast<std::size_t>(i)] = static_cast<char>(checksum >> (8 * i));
   return bytes;
 }

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev libnlopt-cxx-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-  libboost-dev libcairo2-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libboost-dev libcairo2-dev libxxhash-dev libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
 )
 missing=()
