@@ -191,9 +191,10 @@ TEST(GaCheckpoint, GarbageBehindAValidChecksumIsRefusedWithoutCrashing) {
 
 TEST(GaCheckpoint, WrongFormatVersionIsRefusedByName) {
   std::string bytes = serialise_state(evolved_state(1));
-  bytes[8] = 2;  // version field (little-endian u32 after the magic)
+  bytes[8] = static_cast<char>(checkpoint_format_version + 1);  // version field (little-endian u32 after the magic)
   const std::string message = refusal(reseal(bytes));
-  EXPECT_NE(message.find("run/checkpoint.bin: checkpoint format version 2; this forage reads version 1"),
+  EXPECT_NE(message.find(fmt::format("run/checkpoint.bin: checkpoint format version {}; this forage reads version {}",
+                                     checkpoint_format_version + 1, checkpoint_format_version)),
             std::string::npos)
       << message;
 }
