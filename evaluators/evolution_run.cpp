@@ -224,6 +224,16 @@ EvolutionRun::EvolutionRun(RunPaths paths, RunConfig config, ga::GaState state, 
       fresh_(fresh),
       start_over_(start_over) {}
 
+// The configuration a checkpoint was written with; NLopt runs cannot go on.
+static RunConfig resumable_config(const ga::GaState& state, const RunPaths& paths, const std::string& directory) {
+  RunConfig saved = parse_run_config(ga::config_text(state), paths.checkpoint);
+  if (is_nlopt(saved.optimizer))
+    throw InputError(fmt::format("{}: the run used --optimizer {}, whose state NLopt cannot save: it cannot be "
+                                 "resumed (start it again with forage evolve --force)",
+                                 directory, saved.optimizer));
+  return saved;
+}
+
 EvolutionRun EvolutionRun::prepare_evolve(const EvolveRequest& request) {
   RunPaths paths(request.directory);
   const RunConfig& config = request.config;
@@ -253,11 +263,7 @@ EvolutionRun EvolutionRun::prepare_evolve(const EvolveRequest& request) {
                                  "changed (use --force without --resume to start over in it)",
                                  request.directory));
   ga::GaState state = ga::load_checkpoint(paths.checkpoint);
-  const RunConfig saved = parse_run_config(ga::config_text(state), paths.checkpoint);
-  if (is_nlopt(saved.optimizer))
-    throw InputError(fmt::format("{}: the run used --optimizer {}, whose state NLopt cannot save: it cannot be "
-                                 "resumed (start again with --force)",
-                                 request.directory, saved.optimizer));
+  const RunConfig saved = resumable_config(state, paths, request.directory);
   const auto changes = ga::changed_config_keys(ga::config_text(state), run_config_text(config));
   EvolutionRun run(paths, saved, std::move(state), request.threads, false, false);
   if (!changes.empty()) {
@@ -285,11 +291,7 @@ EvolutionRun EvolutionRun::prepare_resume(const ResumeRequest& request) {
     throw InputError(fmt::format("forage resume {}: no checkpoint.bin in it (not a forage evolve run directory?)",
                                  request.directory));
   ga::GaState state = ga::load_checkpoint(paths.checkpoint);
-  const RunConfig saved = parse_run_config(ga::config_text(state), paths.checkpoint);
-  if (is_nlopt(saved.optimizer))
-    throw InputError(fmt::format("{}: the run used --optimizer {}, whose state NLopt cannot save: it cannot be "
-                                 "resumed (start it again with forage evolve --force)",
-                                 request.directory, saved.optimizer));
+  const RunConfig saved = resumable_config(state, paths, request.directory);
   EvolutionRun run(paths, saved, std::move(state), request.threads, false, false);
 
   // config.yaml is for people; if someone edited it, say what changed.

@@ -33,6 +33,16 @@ sim::Scenario load_scenario_options(const ScenarioOptions& options, Overrides& o
                                        : sim::load_scenario(options.scenario_file, &overrides);
 }
 
+StrategyRunInputs load_strategy_run_inputs(const std::string& strategy, const std::string& distribution,
+                                           const ScenarioOptions& scenario_options) {
+  auto file = sim::load_strategy(resolve_strategy_path(strategy));
+  const auto parsed = sim::parse_distribution(distribution);
+  Overrides overrides(scenario_options.settings);
+  auto scenario = load_scenario_options(scenario_options, overrides);
+  overrides.reject_unused(sim::scenario_keys());
+  return {std::move(file), parsed, scenario};
+}
+
 std::string params_directory() {
   if (const char* environment = std::getenv("FORAGE_PARAMS")) return environment;
   return FORAGE_PARAMS_DIR;

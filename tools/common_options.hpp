@@ -8,6 +8,7 @@
 
 #include "core/yaml_reader.hpp"
 #include "sim/scenario.hpp"
+#include "sim/strategy.hpp"
 
 namespace forage::tools {
 
@@ -24,6 +25,17 @@ void add_distribution_option(CLI::App& command, std::string& distribution, bool 
 // The scenario from --scenario (or the default) with the --set overrides it
 // knows; overrides it does not know are left in `overrides` for other readers.
 sim::Scenario load_scenario_options(const ScenarioOptions& options, Overrides& overrides);
+
+// What a command that runs one strategy reads first: the strategy file, the
+// distribution and the scenario with its --set overrides (any --set it does
+// not know is refused). Every error is an InputError; nothing has run yet.
+struct StrategyRunInputs {
+  sim::StrategyFile strategy;
+  sim::Distribution distribution;
+  sim::Scenario scenario;
+};
+StrategyRunInputs load_strategy_run_inputs(const std::string& strategy, const std::string& distribution,
+                                           const ScenarioOptions& scenario_options);
 
 // A strategy name like CPFA_u, adma or ddsa resolves to params/NAME.yaml when
 // no such file exists in the working directory.

@@ -70,11 +70,8 @@ nlohmann::json summary_json(const EvaluateOptions& options, const sim::StrategyF
 
 int run_evaluate(const EvaluateOptions& options) {
   // Everything is read and checked before any trial runs or any file is written.
-  const auto file = sim::load_strategy(resolve_strategy_path(options.strategy));
-  const auto distribution = sim::parse_distribution(options.distribution);
-  Overrides overrides(options.scenario.settings);
-  const auto scenario = load_scenario_options(options.scenario, overrides);
-  overrides.reject_unused(sim::scenario_keys());
+  const auto [file, distribution, scenario] =
+      load_strategy_run_inputs(options.strategy, options.distribution, options.scenario);
   if (!options.csv.empty()) check_output_path(options.csv, "--csv");
 
   const auto runner = evaluators::make_trial_runner(options.threads);

@@ -22,11 +22,8 @@ struct RenderOptions {
 };
 
 int run_render(const RenderOptions& options) {
-  const auto file = sim::load_strategy(resolve_strategy_path(options.strategy));
-  const auto distribution = sim::parse_distribution(options.distribution);
-  Overrides overrides(options.scenario.settings);
-  const auto scenario = load_scenario_options(options.scenario, overrides);
-  overrides.reject_unused(sim::scenario_keys());
+  const auto [file, distribution, scenario] =
+      load_strategy_run_inputs(options.strategy, options.distribution, options.scenario);
   if (options.at > scenario.duration)
     throw InputError(fmt::format("--at {}: must be within the scenario's duration of {} s", options.at, scenario.duration));
   check_output_path(options.out, "--out");
