@@ -193,8 +193,9 @@ struct Axis {
 Axis numeric_axis(double low, double high, double padding, double min_step = 0.0) {
   const double range = high - low;
   if (range > 0.0) {
-    low -= padding * range;
-    high += padding * range;
+    // Padding never takes an axis across zero: counts stay on a 0-based axis.
+    low = low >= 0.0 ? std::max(0.0, low - padding * range) : low - padding * range;
+    high = high <= 0.0 ? std::min(0.0, high + padding * range) : high + padding * range;
   }
   Axis axis;
   // Round steps can overshoot the data a lot (data 290..1050 on a 200..1200
