@@ -37,7 +37,7 @@ class RobotIo {
   // Motion actuators: turn in place, then drive straight (SPEC section 2).
   virtual void travel_to(double x, double y, double arrival_radius) = 0;
   virtual void travel_to_nest() = 0;  // ends once the robot's centre is inside the nest disc
-  virtual void search_step(double heading, double length) = 0;  // ends early after an avoidance manoeuvre
+  virtual void search_step(double heading) = 0;  // one search step; ends early after an avoidance manoeuvre
   virtual void turn_in_place(double angle) = 0;
   virtual void stop() = 0;
   virtual void set_searching(bool searching) = 0;  // enables the resource sensor and pickups

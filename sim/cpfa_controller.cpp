@@ -118,7 +118,7 @@ void CpfaController::take_search_step(Robot& robot, RobotIo& io) {
                                                               p.rate_of_informed_search_decay, robot.search_steps)
                                       : p.uninformed_search_variation;
   ++robot.search_steps;
-  io.search_step(io.heading() + io.random().normal(0.0, sigma), 0.0);
+  io.search_step(io.heading() + io.random().normal(0.0, sigma));
 }
 
 void CpfaController::return_to_nest(Robot& robot, RobotIo& io) {

@@ -18,46 +18,44 @@ std::array<std::int64_t, 4> ddsa_leg_lengths(int number, int robots, int circuit
   return {north, north, north + n, north + n};
 }
 
+void advance_spiral(SpiralCursor& cursor, int number, int robots, double gap) {
+  const auto legs = ddsa_leg_lengths(number, robots, cursor.circuit);
+  const double length = static_cast<double>(legs[static_cast<std::size_t>(cursor.leg)]) * gap;
+  cursor.x += kDirectionX[cursor.leg] * length;
+  cursor.y += kDirectionY[cursor.leg] * length;
+  if (++cursor.leg == 4) {
+    cursor.leg = 0;
+    ++cursor.circuit;
+  }
+}
+
 std::vector<std::array<double, 2>> ddsa_corners(int number, int robots, double gap, double limit) {
   std::vector<std::array<double, 2>> corners;
-  double x = 0.0, y = 0.0;
-  for (int circuit = 0;; ++circuit) {
-    const auto legs = ddsa_leg_lengths(number, robots, circuit);
-    for (int leg = 0; leg < 4; ++leg) {
-      x += kDirectionX[leg] * static_cast<double>(legs[static_cast<std::size_t>(leg)]) * gap;
-      y += kDirectionY[leg] * static_cast<double>(legs[static_cast<std::size_t>(leg)]) * gap;
-      corners.push_back({std::clamp(x, -limit, limit), std::clamp(y, -limit, limit)});
-      if (std::abs(x) > limit || std::abs(y) > limit) return corners;
-    }
-  }
+  SpiralCursor cursor;
+  do {
+    advance_spiral(cursor, number, robots, gap);
+    corners.push_back({std::clamp(cursor.x, -limit, limit), std::clamp(cursor.y, -limit, limit)});
+  } while (std::abs(cursor.x) <= limit && std::abs(cursor.y) <= limit);
+  return corners;
 }
 
 DdsaController::DdsaController(int robots, double gap)
     : robots_count_(robots), gap_(gap), robots_(static_cast<std::size_t>(robots)) {}
 
 void DdsaController::next_corner(Robot& robot, int number, double limit) {
-  // Corners are computed incrementally so a step never allocates.
-  const auto legs = ddsa_leg_lengths(number, robots_count_, robot.circuit);
-  const double length = static_cast<double>(legs[static_cast<std::size_t>(robot.leg)]) * gap_;
-  const double unclamped_x = robot.corner_x + kDirectionX[robot.leg] * length;
-  const double unclamped_y = robot.corner_y + kDirectionY[robot.leg] * length;
-  if (std::abs(robot.corner_x) > limit || std::abs(robot.corner_y) > limit) {
+  // Corners are computed one at a time so a step never allocates.
+  if (std::abs(robot.spiral.x) > limit || std::abs(robot.spiral.y) > limit) {
     robot.state = State::done;  // the previous corner already lay beyond the walls
     return;
   }
-  robot.corner_x = unclamped_x;
-  robot.corner_y = unclamped_y;
-  if (++robot.leg == 4) {
-    robot.leg = 0;
-    ++robot.circuit;
-  }
+  advance_spiral(robot.spiral, number, robots_count_, gap_);
 }
 
 void DdsaController::sweep(Robot& robot, RobotIo& io) {
   robot.state = State::sweeping;
   io.set_searching(true);
   const double limit = io.arena_half_size();
-  io.travel_to(std::clamp(robot.corner_x, -limit, limit), std::clamp(robot.corner_y, -limit, limit), 0.0);
+  io.travel_to(std::clamp(robot.spiral.x, -limit, limit), std::clamp(robot.spiral.y, -limit, limit), 0.0);
 }
 
 void DdsaController::handle(int index, RobotIo& io) {

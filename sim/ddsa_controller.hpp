@@ -14,6 +14,16 @@ namespace forage::sim {
 // Leg lengths in gaps of robot `number` (1..robots) on circuit `circuit`, in
 // the order north, east, south, west.
 std::array<std::int64_t, 4> ddsa_leg_lengths(int number, int robots, int circuit);
+// A place on a spiral: the corner the current leg ends at (metres, nest frame).
+struct SpiralCursor {
+  int circuit = 0;
+  int leg = 0;  // 0..3: north, east, south, west
+  double x = 0.0;
+  double y = 0.0;
+};
+// Moves `cursor` on to the next corner of robot `number`'s spiral.
+void advance_spiral(SpiralCursor& cursor, int number, int robots, double gap);
+
 // The corners of robot `number`'s spiral from the nest outwards, in metres,
 // ending with the first corner beyond `limit` clamped onto it.
 std::vector<std::array<double, 2>> ddsa_corners(int number, int robots, double gap, double limit);
@@ -28,9 +38,7 @@ class DdsaController : public Controller {
   enum class State : std::uint8_t { start, sweeping, returning, resuming, done };
   struct Robot {
     State state = State::start;
-    int circuit = 0;
-    int leg = 0;  // 0..3: north, east, south, west
-    double corner_x = 0.0, corner_y = 0.0;  // where the current leg ends
+    SpiralCursor spiral;  // where the current leg ends
     double resume_x = 0.0, resume_y = 0.0;  // where the last find was made
   };
 

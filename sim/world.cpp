@@ -45,6 +45,12 @@ std::unique_ptr<Controller> make_controller(const Strategy& strategy, const Scen
 constexpr std::uint64_t kPlacementStream = 1;
 constexpr std::uint64_t kRobotStreamBase = 1000;
 
+// Whole ticks a margin of `slack` metres lasts when it shrinks by `per_tick`
+// a tick (0 when there is no margin).
+std::uint16_t ticks_within(double slack, double per_tick) {
+  return static_cast<std::uint16_t>(std::clamp(std::floor(slack / per_tick), 0.0, 1000.0));
+}
+
 class Stopwatch {
  public:
   explicit Stopwatch(bool on) : on_(on) {
@@ -99,11 +105,12 @@ class World::Io final : public RobotIo {
     world_.plan_travel(robot_);
   }
   void travel_to_nest() override { travel_to(0.0, 0.0, world_.scenario_.nest_radius * 0.999); }
-  void search_step(double heading, double length) override {
+  void search_step(double heading) override {
     Motion& motion = world_.motion_[index_];
     motion.kind = MotionKind::search_step;
-    start_turn(heading);
-    motion.drive_left = length > 0 ? length : world_.scenario_.search_step;
+    world_.motion_event_[index_] = 0;
+    world_.turn_then_drive(robot_, wrap_angle(heading));
+    motion.drive_left = world_.scenario_.search_step;
   }
   void turn_in_place(double angle) override {
     Motion& motion = world_.motion_[index_];
@@ -157,16 +164,6 @@ class World::Io final : public RobotIo {
   }
 
  private:
-  void start_turn(double heading) {
-    Motion& motion = world_.motion_[index_];
-    world_.motion_event_[index_] = 0;
-    const double delta = wrap_angle(heading - world_.heading_[index_]);
-    motion.target_heading = wrap_angle(heading);
-    motion.turn_ticks_left = static_cast<int>(std::ceil(std::abs(delta) / world_.turn_per_tick_));
-    motion.phase = motion.turn_ticks_left > 0 ? MotionPhase::turning : MotionPhase::driving;
-    if (motion.turn_ticks_left == 0) world_.set_heading(robot_, motion.target_heading);
-  }
-
   World& world_;
   int robot_;
   std::size_t index_;
@@ -176,8 +173,7 @@ class World::Io final : public RobotIo {
 World::World(const Scenario& scenario, const Strategy& strategy, Distribution distribution, std::uint64_t seed)
     : scenario_(scenario),
       controller_(make_controller(strategy, scenario)),
-      placement_random_(derive_seed(seed, kPlacementStream)),
-      distribution_(distribution) {
+      placement_random_(derive_seed(seed, kPlacementStream)) {
   const auto robots = static_cast<std::size_t>(scenario.robots);
   for (std::size_t i = 0; i < robots; ++i) robot_random_.emplace_back(derive_seed(seed, kRobotStreamBase + i));
   for (auto* array : {&x_, &y_, &heading_, &direction_x_, &direction_y_}) array->assign(robots, 0.0);
@@ -198,10 +194,10 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   reachable_limit_ = scenario.half_size() - scenario.robot_radius - scenario.obstacle_range - 0.01;
   stuck_ticks_ = std::max(1, static_cast<int>(std::lround(scenario.stuck_time * scenario.ticks_per_second)));
   const double body = 2 * scenario.robot_radius;
-  const double interaction = std::hypot(body + scenario.obstacle_range, body) + 2 * step_per_tick_;
+  interaction_reach_ = std::hypot(body + scenario.obstacle_range, body);
+  const double interaction = interaction_reach_ + 2 * step_per_tick_;
   robot_index_.configure(scenario.robots, interaction * 1.05);
   coarse_robot_index_.configure(scenario.robots, 3 * interaction * 1.05);
-  interaction_reach_ = std::hypot(body + scenario.obstacle_range, body);
   robot_clear_ticks_.assign(robots, 0);
   wall_clear_ticks_.assign(robots, 0);
   last_blocker_.assign(robots, -1);
@@ -313,7 +309,7 @@ void World::sense() {
     }
     const double slack = std::min(nearest, resource_far_distance_) - scenario_.pickup_range - 1e-9;
     if (proximity_shortcuts_)
-      resource_clear_ticks_[i] = static_cast<std::uint16_t>(std::clamp(std::floor(slack / step_per_tick_), 0.0, 1000.0));
+      resource_clear_ticks_[i] = ticks_within(slack, step_per_tick_);
   }
   reach_checks_.clear();
 }
@@ -405,10 +401,14 @@ void World::plan_travel(int robot) {
     signal_motion_done(i);
     return;
   }
-  const double heading = std::atan2(dy, dx);
-  const double delta = wrap_angle(heading - heading_[i]);
+  turn_then_drive(robot, std::atan2(dy, dx));
+}
+
+void World::turn_then_drive(int robot, double heading) {
+  const auto i = static_cast<std::size_t>(robot);
+  Motion& motion = motion_[i];
   motion.target_heading = heading;
-  motion.turn_ticks_left = static_cast<int>(std::ceil(std::abs(delta) / turn_per_tick_));
+  motion.turn_ticks_left = static_cast<int>(std::ceil(std::abs(wrap_angle(heading - heading_[i])) / turn_per_tick_));
   motion.phase = MotionPhase::turning;
   if (motion.turn_ticks_left == 0) {
     set_heading(robot, heading);
@@ -416,9 +416,7 @@ void World::plan_travel(int robot) {
   }
 }
 
-bool World::can_occupy(int robot, double x, double y) const {
-  const double wall = scenario_.half_size() - scenario_.robot_radius;
-  if (std::abs(x) > wall || std::abs(y) > wall) return false;
+bool World::clear_of_robots(int robot, double x, double y) const {
   if (robot_clear_ticks_[static_cast<std::size_t>(robot)] > 0) return true;
   const double minimum = 2 * scenario_.robot_radius;
   bool free = true;
@@ -461,8 +459,7 @@ ObstacleReading World::sense_obstacles(int robot) {
       reading.blocker = other;
       reading.turn_sign = lateral > 0 ? -1.0 : 1.0;  // obstacle on the left: turn right
     };
-    robot_index_.visit_ring(x, y, 0, look);
-    robot_index_.visit_ring(x, y, 1, look);
+    robot_index_.visit_near(x, y, look);
     reading.neighbour_seen = closest_squared <= reach * reach;
     last_blocker_[i] = reading.blocker;
     if (reading.blocked) return reading;
@@ -472,7 +469,7 @@ ObstacleReading World::sense_obstacles(int robot) {
   // Whatever its heading, a robot this far from every wall cannot sense one
   // for this many drive steps.
   const double wall_slack = wall - std::max(std::abs(x), std::abs(y)) - scenario_.obstacle_range - 1e-9;
-  wall_clear_ticks_[i] = static_cast<std::uint16_t>(std::clamp(std::floor(wall_slack / step_per_tick_), 0.0, 1000.0));
+  wall_clear_ticks_[i] = ticks_within(wall_slack, step_per_tick_);
   const double ahead_x = x + ux * scenario_.obstacle_range;
   const double ahead_y = y + uy * scenario_.obstacle_range;
   if (std::abs(ahead_x) > wall || std::abs(ahead_y) > wall) {
@@ -522,27 +519,30 @@ void World::remember_robot_clearance(int robot, double closest_squared) {
   // skip looking. Exact, not an approximation: nothing can be sensed or
   // touched in that time.
   const double slack = closest - interaction_reach_ - 1e-9;
-  robot_clear_ticks_[i] = static_cast<std::uint16_t>(std::clamp(std::floor(slack / (2 * step_per_tick_)), 0.0, 1000.0));
+  robot_clear_ticks_[i] = ticks_within(slack, 2 * step_per_tick_);
 }
 
 bool World::drive(int robot, double distance, bool corridor_clear) {
   const auto i = static_cast<std::size_t>(robot);
   const double x = x_[i] + direction_x_[i] * distance;
   const double y = y_[i] + direction_y_[i] * distance;
+  const double wall = scenario_.half_size() - scenario_.robot_radius;
+  if (std::abs(x) > wall || std::abs(y) > wall) return false;
   // A clear corridor (body width, sensing range ahead) already proves that a
   // step shorter than the range cannot touch another robot.
   const bool proven = corridor_clear && distance <= scenario_.obstacle_range;
-  if (!proven && !can_occupy(robot, x, y)) return false;
-  const double wall = scenario_.half_size() - scenario_.robot_radius;
-  if (std::abs(x) > wall || std::abs(y) > wall) return false;
-  move_forward(robot, distance);
+  if (!proven && !clear_of_robots(robot, x, y)) return false;
+  place(robot, x, y, distance);
   return true;
 }
 
 void World::move_forward(int robot, double distance) {
   const auto i = static_cast<std::size_t>(robot);
-  const double x = x_[i] + direction_x_[i] * distance;
-  const double y = y_[i] + direction_y_[i] * distance;
+  place(robot, x_[i] + direction_x_[i] * distance, y_[i] + direction_y_[i] * distance, distance);
+}
+
+void World::place(int robot, double x, double y, double distance) {
+  const auto i = static_cast<std::size_t>(robot);
   x_[i] = x;
   y_[i] = y;
   robot_index_.update(robot, x, y);

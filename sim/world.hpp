@@ -141,15 +141,17 @@ class World {
   void collect_due_timers();
   void advance_motion(int robot);
   void plan_travel(int robot);
+  void turn_then_drive(int robot, double heading);
   ObstacleReading sense_obstacles(int robot);
   bool still_blocked(int robot) const;
   void start_retreat(int robot, const ObstacleReading& reading);
   void finish_manoeuvre(int robot);
   void remember_robot_clearance(int robot, double closest_squared);
-  bool can_occupy(int robot, double x, double y) const;
+  bool clear_of_robots(int robot, double x, double y) const;
   bool drive(int robot, double distance, bool corridor_clear);
   void rotate_one_tick(int robot, double sign);
   void move_forward(int robot, double distance);  // unchecked: the caller proved the way free
+  void place(int robot, double x, double y, double distance);  // a step of `distance` to (x, y)
   void set_heading(int robot, double heading);
 
   Scenario scenario_;
@@ -178,7 +180,6 @@ class World {
   RobotIndex robot_index_;         // cells just wider than the interaction distance
   RobotIndex coarse_robot_index_;  // cells three times as wide, to prove a robot is alone
 
-  Distribution distribution_;
   BasicDistribution current_distribution_ = BasicDistribution::uniform;
   BasicDistribution initial_distribution_ = BasicDistribution::uniform;
   int redistributions_ = 0;
