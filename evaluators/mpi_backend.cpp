@@ -121,6 +121,14 @@ std::string describe(const SessionState& s, int rank) {
   return fmt::format("rank {} (host {}, pid {})", rank, s.peers[rank].host, s.peers[rank].pid);
 }
 
+// Why the run stops when `rank` falls silent, wherever that is noticed.
+std::string stopped_responding(const SessionState& s, int rank, const std::string& what) {
+  return fmt::format(
+      "MPI {} stopped responding: {}; the run stops here. A run directory keeps its last completed generation: "
+      "continue it with `forage resume DIR` (with or without mpirun)",
+      describe(s, rank), what);
+}
+
 [[noreturn]] void fail(SessionState& s, int code, const std::string& what) {
   s.broken = true;
   char text[MPI_MAX_ERROR_STRING];
@@ -700,11 +708,10 @@ std::vector<sim::RunResult> MpiTrialRunner::run(const sim::Scenario& scenario, c
         const double silent = Seconds(now - remote.last_heard).count();
         if (engaged && silent > s_.timeout_seconds) {
           s_.broken = true;
-          throw std::runtime_error(fmt::format(
-              "MPI {} stopped responding: nothing received for {:.0f} s (FORAGE_MPI_TIMEOUT) while it held {} "
-              "trial(s); the run stops here. A run directory keeps its last completed generation: continue it "
-              "with `forage resume DIR` (with or without mpirun)",
-              describe(s_, rank), silent, remote.held));
+          throw std::runtime_error(stopped_responding(
+              s_, rank,
+              fmt::format("nothing received for {:.0f} s (FORAGE_MPI_TIMEOUT) while it held {} trial(s)", silent,
+                          remote.held)));
         }
       }
       if (activity) poller.activity();
@@ -822,7 +829,14 @@ int MpiSession::finish(int exit_code) {
       const BytesPtr stop = to_message(writer);
       for (int rank = 1; rank < s->size; ++rank) send(*s, rank, kTagStop, stop);
       if (!drain_sends(*s, Seconds(s->timeout_seconds))) {
-        fmt::print(stderr, "forage: error: MPI: a worker rank did not take the stop message\n");
+        // A rank can fall silent after its last trial, when no batch is
+        // waiting for it; then it is the stop message it does not take.
+        for (const auto& pending : s->sends)
+          fmt::print(stderr, "forage: error: {}\n",
+                     stopped_responding(*s, pending.peer,
+                                        fmt::format("it did not take the stop message within {:.0f} s "
+                                                    "(FORAGE_MPI_TIMEOUT)",
+                                                    s->timeout_seconds)));
         s->broken = true;
       }
     } catch (const std::exception& error) {
