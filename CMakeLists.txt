@@ -33,6 +33,7 @@ find_package(Boost 1.74 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # checkpoint checksums
+find_package(pugixml REQUIRED)  # ARGoS experiment files (interop/)
 
 # The directories are the architecture: core (random numbers, input errors,
 # files) <- sim (robots) and ga (genomes) <- evaluators (joins them) <- tools.
@@ -41,6 +42,7 @@ add_subdirectory(sim)
 add_subdirectory(ga)
 add_subdirectory(analysis)
 add_subdirectory(evaluators)
+add_subdirectory(interop)
 add_subdirectory(tools)
 
 if(FORAGE_BUILD_TESTS)

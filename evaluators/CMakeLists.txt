@@ -14,6 +14,7 @@ add_library(forage_evaluators STATIC
   nlopt_baseline.cpp
   local_refinement.cpp
   ga_benchmark.cpp
+  fidelity.cpp
 )
 target_link_libraries(forage_evaluators PUBLIC forage_sim forage_ga forage_core OpenMP::OpenMP_CXX)
 # The comparison protocol and its report (statistics, pictures, summary.json).

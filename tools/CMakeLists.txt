@@ -2,6 +2,6 @@
 # and calling one library function. Every tools/*_command.cpp is picked up.
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cpp)
 add_executable(forage main.cpp common_options.cpp ${command_sources})
-target_link_libraries(forage PRIVATE forage_sim_picture forage_evaluators forage_analysis forage_sim forage_ga forage_core
+target_link_libraries(forage PRIVATE forage_sim_picture forage_interop forage_evaluators forage_analysis forage_sim forage_ga forage_core
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(forage PRIVATE FORAGE_PARAMS_DIR="${PROJECT_SOURCE_DIR}/params")

@@ -19,5 +19,7 @@ void add_resume_command(CLI::App& app, Action& action);
 void add_export_command(CLI::App& app, Action& action);
 void add_refine_command(CLI::App& app, Action& action);
 void add_compare_command(CLI::App& app, Action& action);
+void add_argos_xml_command(CLI::App& app, Action& action);
+void add_fidelity_command(CLI::App& app, Action& action);
 
 }  // namespace forage::tools

@@ -25,6 +25,8 @@ static int run_command(int argc, char** argv) {
   forage::tools::add_export_command(app, action);
   forage::tools::add_refine_command(app, action);
   forage::tools::add_compare_command(app, action);
+  forage::tools::add_argos_xml_command(app, action);
+  forage::tools::add_fidelity_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

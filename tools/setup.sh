@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev libnlopt-cxx-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libboost-dev libcairo2-dev libxxhash-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libopenmpi-dev openmpi-bin
+  libopenmpi-dev openmpi-bin libpugixml-dev
 )
 missing=()
 for package in "${packages[@]}"; do

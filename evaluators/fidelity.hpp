@@ -1,0 +1,98 @@
+#pragma once
+// `forage fidelity`: forage against ARGoS, cell by cell. A cell is one
+// strategy on one distribution; ARGoS's scores come from the CSV that
+// tools/argos/run_cells.sh writes, forage's from its own trials on the same
+// scenario. Per cell: both means, SDs, 95% CIs and sample sizes, the ratio
+// forage / ARGoS, Welch's p and whether forage is within +-10% of ARGoS
+// (docs/fidelity.md).
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "analysis/statistics.hpp"
+#include "evaluators/trial_runner.hpp"
+#include "sim/scenario.hpp"
+#include "sim/strategy.hpp"
+
+namespace forage::evaluators {
+
+// One ARGoS run: a row of the CSV
+//   cell,algorithm,distribution,seed,resources_delivered,argos_seconds
+// (algorithm is a strategy name such as CPFA_u or ddsa).
+struct ArgosRun {
+  std::string cell;
+  std::string algorithm;
+  std::string distribution;
+  std::uint64_t seed = 0;
+  double resources_delivered = 0.0;
+  double argos_seconds = 0.0;
+};
+
+// Reads the CSV; every malformed line is an InputError naming the file and line
+// (a missing column, a non-number, a cell whose algorithm or distribution
+// changes, the same seed twice in a cell). Lines starting with '#' are comments.
+std::vector<ArgosRun> read_argos_runs(const std::string& path);
+
+// A cell's ARGoS runs, in the order cells first appear in the CSV.
+struct ArgosCell {
+  std::string cell;
+  std::string algorithm;
+  std::string distribution;
+  std::vector<std::uint64_t> seeds;
+  std::vector<double> delivered;
+};
+std::vector<ArgosCell> group_cells(const std::vector<ArgosRun>& runs);
+
+// What forage runs for a cell.
+struct FidelityInput {
+  ArgosCell argos;
+  sim::StrategyFile strategy;
+  sim::Distribution distribution;
+};
+
+struct FidelityCell {
+  std::string cell;
+  std::string strategy;
+  std::string distribution;
+  std::vector<std::uint64_t> argos_seeds;
+  std::vector<double> argos;   // ARGoS's resources delivered, one per seed
+  std::vector<double> forage;  // forage's, one per trial
+  analysis::Summary argos_summary;
+  analysis::Summary forage_summary;
+  double ratio = 0.0;    // forage mean / ARGoS mean
+  double welch_p = 0.0;  // NaN when either side has fewer than 2 values
+  bool within_tolerance = false;  // |ratio - 1| <= tolerance
+};
+
+inline constexpr double kFidelityTolerance = 0.10;
+
+// Runs `trials` forage trials per cell (seeds derive_seed(seed, t), as forage
+// evaluate) and compares. Same inputs, same results at any thread count.
+std::vector<FidelityCell> compare_with_argos(const sim::Scenario& scenario, const std::vector<FidelityInput>& inputs,
+                                             int trials, std::uint64_t seed, TrialRunner& runner,
+                                             const std::function<void()>& on_trial_done = {});
+
+// What made the comparison, written into every output.
+struct FidelityProvenance {
+  std::string forage_version;
+  std::string forage_commit;
+  std::string argos_csv;      // path of ARGoS's scores
+  std::string scenario_yaml;  // the scenario forage ran (scenario_to_yaml)
+  std::string scenario_name;  // e.g. "default" or a file and its --set overrides
+  int forage_trials = 0;
+  std::uint64_t forage_seed = 0;
+};
+
+// fidelity.csv: one row per cell, '#' comment lines first with the provenance.
+std::string fidelity_csv(const std::vector<FidelityCell>& cells, const FidelityProvenance& provenance);
+// fidelity.md: the provenance and a markdown table of the cells.
+std::string fidelity_markdown(const std::vector<FidelityCell>& cells, const FidelityProvenance& provenance);
+// fidelity.png: per cell, ARGoS's and forage's box side by side.
+void fidelity_plot(const std::vector<FidelityCell>& cells, const FidelityProvenance& provenance,
+                   const std::string& path_png);
+
+// "1-20", "1-5 8 10-12": a sorted seed list, runs of consecutive seeds joined.
+std::string describe_seeds(std::vector<std::uint64_t> seeds);
+
+}  // namespace forage::evaluators

@@ -1,0 +1,196 @@
+// forage fidelity: ARGoS's scores read from the run_cells.sh CSV, forage's
+// trials on the same scenario, the per-cell comparison and its three files.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
+#include "core/input_error.hpp"
+#include "evaluators/fidelity.hpp"
+#include "evaluators/strategy_evaluation.hpp"
+#include "sim/scenario.hpp"
+#include "sim/strategy.hpp"
+
+namespace forage {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kHeader = "cell,algorithm,distribution,seed,resources_delivered,argos_seconds\n";
+
+class Fidelity : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = fs::temp_directory_path() / ("forage_fidelity_" + std::to_string(::getpid()) + "_" +
+                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(directory_);
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(directory_ / name) << text;
+    return (directory_ / name).string();
+  }
+  void expect_refused(const std::string& csv, const std::string& must_contain) {
+    const auto path = write("argos.csv", csv);
+    try {
+      evaluators::read_argos_runs(path);
+      ADD_FAILURE() << "expected a refusal containing '" << must_contain << "'";
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(path + ":" + must_contain), std::string::npos) << error.what();
+    }
+  }
+  fs::path directory_;
+};
+
+sim::Scenario tiny_scenario() {
+  Overrides overrides({"robots=6", "start_rows=1", "resources=60", "arena_size=8", "duration=240"});
+  return sim::default_scenario(&overrides);
+}
+
+sim::StrategyFile shipped(const std::string& name) {
+  return sim::load_strategy(std::string(FORAGE_SOURCE_DIR) + "/params/" + name + ".yaml");
+}
+
+TEST_F(Fidelity, ReadsRunsAndGroupsCellsInOrder) {
+  const auto path = write("argos.csv", std::string("# made by run_cells.sh\n") + kHeader +
+                                           "ddsa/uniform,ddsa,uniform,1,456,40.5\n"
+                                           "CPFA_u/uniform,CPFA_u,uniform,1,500,30\n"
+                                           "ddsa/uniform,ddsa,uniform,2,470,41\n");
+  const auto runs = evaluators::read_argos_runs(path);
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_EQ(runs[2].seed, 2u);
+  EXPECT_DOUBLE_EQ(runs[0].argos_seconds, 40.5);
+  const auto cells = evaluators::group_cells(runs);
+  ASSERT_EQ(cells.size(), 2u);
+  EXPECT_EQ(cells[0].cell, "ddsa/uniform");
+  EXPECT_EQ(cells[0].delivered, (std::vector<double>{456, 470}));
+  EXPECT_EQ(cells[1].algorithm, "CPFA_u");
+}
+
+TEST_F(Fidelity, BadCsvNamesFileAndLine) {
+  expect_refused("cell,seed\n", "1: expected the header");
+  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,1,500\n", "2: expected 6 comma-separated columns");
+  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,1,lots,3\n", "2: column resources_delivered");
+  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,x,5,3\n", "2: column seed");
+  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,1,5,3\na,CPFA_u,uniform,1,6,3\n", "3: cell 'a' has seed 1 twice");
+  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,1,5,3\na,CPFA_c,uniform,2,6,3\n", "3: cell 'a' was CPFA_u");
+  expect_refused(kHeader, "no runs after the header");
+}
+
+TEST_F(Fidelity, ComparesMeansAndToleranceAgainstForagesOwnTrials) {
+  const auto scenario = tiny_scenario();
+  const auto strategy = shipped("CPFA_u");
+  evaluators::OpenMpTrialRunner runner(1);
+  const auto forage_runs = evaluators::evaluate_strategy(scenario, strategy.strategy, sim::Distribution::uniform, 12, 5, runner);
+  double forage_mean = 0;
+  for (const auto& run : forage_runs) forage_mean += run.resources_delivered / 12.0;
+  ASSERT_GT(forage_mean, 0.0) << "the tiny scenario must deliver something";
+
+  // ARGoS's mean 5% below forage's (inside +-10%), and 20% below (outside).
+  auto cell = [&](const char* name, double argos_mean) {
+    evaluators::ArgosCell argos{name, "CPFA_u", "uniform", {1, 2, 3}, {argos_mean - 1, argos_mean, argos_mean + 1}};
+    return evaluators::FidelityInput{argos, strategy, sim::Distribution::uniform};
+  };
+  const auto cells = evaluators::compare_with_argos(
+      scenario, {cell("close", forage_mean / 1.05), cell("far", forage_mean / 1.2)}, 12, 5, runner);
+  ASSERT_EQ(cells.size(), 2u);
+  EXPECT_NEAR(cells[0].ratio, 1.05, 1e-9);
+  EXPECT_TRUE(cells[0].within_tolerance);
+  EXPECT_NEAR(cells[1].ratio, 1.2, 1e-9);
+  EXPECT_FALSE(cells[1].within_tolerance);
+  EXPECT_EQ(cells[0].forage.size(), 12u);
+  EXPECT_EQ(cells[0].argos_summary.count, 3u);
+  EXPECT_DOUBLE_EQ(cells[0].welch_p, analysis::welch_t_test(cells[0].forage, cells[0].argos).p_two_tailed);
+  EXPECT_LT(cells[1].welch_p, cells[0].welch_p) << "further apart, smaller p";
+
+  evaluators::OpenMpTrialRunner two(2);
+  const auto again = evaluators::compare_with_argos(scenario, {cell("close", forage_mean / 1.05)}, 12, 5, two);
+  EXPECT_EQ(again[0].forage, cells[0].forage) << "same seed, same trials at any thread count";
+}
+
+TEST_F(Fidelity, OneArgosRunHasNoSpreadAndNoTest) {
+  evaluators::OpenMpTrialRunner runner(1);
+  evaluators::ArgosCell argos{"one", "CPFA_u", "uniform", {4}, {10}};
+  const auto cells =
+      evaluators::compare_with_argos(tiny_scenario(), {{argos, shipped("CPFA_u"), sim::Distribution::uniform}}, 4, 1, runner);
+  EXPECT_TRUE(std::isnan(cells[0].welch_p));
+  evaluators::FidelityProvenance provenance{"0.1.0", "abc", "argos.csv", "robots: 6\n", "tiny", 4, 1};
+  const auto md = evaluators::fidelity_markdown(cells, provenance);
+  EXPECT_NE(md.find("| one | 10.0 (n 1) | 4 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| n/a |"), std::string::npos) << md;
+}
+
+TEST(FidelitySeeds, RunsOfConsecutiveSeedsAreJoined) {
+  EXPECT_EQ(evaluators::describe_seeds({3, 1, 2, 5, 7, 8}), "1-3 5 7-8");
+  EXPECT_EQ(evaluators::describe_seeds({9}), "9");
+  EXPECT_EQ(evaluators::describe_seeds({}), "");
+}
+
+struct Outcome {
+  int status;
+  std::string output;
+};
+
+Outcome run_forage(const std::string& arguments, const fs::path& directory) {
+  const std::string command =
+      "cd " + directory.string() + " && " + std::string(FORAGE_BINARY) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+TEST_F(Fidelity, HelpExampleWritesTableCsvAndPicture) {
+  write("reference.csv", std::string(kHeader) + "CPFA_u/uniform,CPFA_u,uniform,1,500,30\n"
+                                                "CPFA_u/uniform,CPFA_u,uniform,2,510,31\n"
+                                                "CPFA_u/uniform,CPFA_u,uniform,3,505,29\n");
+  const auto help = run_forage("fidelity --help", directory_);
+  const std::string example = "forage fidelity --argos reference.csv --out fidelity --forage-trials 20";
+  ASSERT_NE(help.output.find(example), std::string::npos) << help.output;
+  const auto outcome = run_forage(example.substr(std::string("forage ").size()), directory_);
+  ASSERT_EQ(outcome.status, 0) << outcome.output;
+
+  const auto md = read_whole_file((directory_ / "fidelity" / "fidelity.md").string());
+  EXPECT_NE(md.find(std::string("commit ") + forage_commit()), std::string::npos) << md;
+  EXPECT_NE(md.find("| CPFA_u/uniform | 505.0 (SD 5.0, CI ["), std::string::npos) << md;
+  EXPECT_NE(md.find("trials per cell"), std::string::npos) << md;
+  EXPECT_NE(md.find("robots: 24"), std::string::npos) << "the scenario is recorded\n" << md;
+
+  std::istringstream csv(read_whole_file((directory_ / "fidelity" / "fidelity.csv").string()));
+  std::string line, header, row;
+  while (std::getline(csv, line))
+    if (line.rfind("#", 0) != 0) (header.empty() ? header : row) = line;
+  EXPECT_EQ(header.substr(0, 30), "cell,strategy,distribution,arg");
+  EXPECT_EQ(row.rfind("CPFA_u/uniform,CPFA_u,uniform,3,505.0000,5.0000,", 0), 0u) << row;
+  EXPECT_NE(row.find(",1-3,20,"), std::string::npos) << row;
+  EXPECT_GT(fs::file_size(directory_ / "fidelity" / "fidelity.png"), 1000u);
+
+  // A second run refuses to replace the result unless told to.
+  const auto before = read_whole_file((directory_ / "fidelity" / "fidelity.md").string());
+  const auto again = run_forage(example.substr(std::string("forage ").size()), directory_);
+  EXPECT_EQ(again.status, 2) << again.output;
+  EXPECT_NE(again.output.find("--force"), std::string::npos) << again.output;
+  EXPECT_EQ(read_whole_file((directory_ / "fidelity" / "fidelity.md").string()), before);
+  EXPECT_EQ(run_forage(example.substr(std::string("forage ").size()) + " --force", directory_).status, 0);
+}
+
+TEST_F(Fidelity, UnknownStrategyOrDistributionIsRefusedBeforeAnyTrial) {
+  write("bad.csv", std::string(kHeader) + "x,CPFA_u,sideways,1,500,30\nx,CPFA_u,sideways,2,500,30\n");
+  const auto outcome = run_forage("fidelity --argos bad.csv --out out", directory_);
+  EXPECT_EQ(outcome.status, 2) << outcome.output;
+  EXPECT_NE(outcome.output.find("bad.csv: cell 'x'"), std::string::npos) << outcome.output;
+  EXPECT_FALSE(fs::exists(directory_ / "out"));
+}
+
+}  // namespace
+}  // namespace forage

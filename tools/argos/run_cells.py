@@ -1,0 +1,216 @@
+#!/usr/bin/env python3
+"""Runs ARGoS (CPFA-ARGoS / DDSA-ARGoS, built by tools/argos/build.sh) over
+N seeds per cell and appends each run's score to a CSV that
+`forage fidelity --argos CSV` reads:
+
+    cell,algorithm,distribution,seed,resources_delivered,argos_seconds
+
+A cell is STRATEGY/DISTRIBUTION (e.g. CPFA_u/uniform, ddsa/powerlaw). The
+experiment file of every run is written by `forage argos-xml`, so ARGoS runs
+the same scenario as forage (give the same --scenario/--set to both).
+
+Seeds are run in batches across all cells (every cell gets seeds 1-5, then
+6-10, ...) so a partial CSV is already usable. Each run has its own directory
+WORK/runs/CELL/seed-S (experiment.argos, stdout.txt, stderr.txt, result.txt);
+runs already in the CSV are skipped, so an interrupted sweep resumes where it
+stopped. argos_seconds is the CPU time (user + system) of the argos3 process.
+
+Python standard library only.
+"""
+import argparse
+import concurrent.futures
+import os
+import re
+import subprocess
+import sys
+import threading
+import time
+
+HEADER = "cell,algorithm,distribution,seed,resources_delivered,argos_seconds"
+DEFAULT_CELLS = [f"{s}/{d}" for s in ("CPFA_u", "CPFA_c", "ddsa") for d in ("uniform", "clustered", "powerlaw")]
+# Both plugins print "<simulated seconds>, <resources collected>" when the
+# experiment ends (PrintFinalScore="1"); the last such line is the score.
+SCORE_LINE = re.compile(r"^\s*(\d+(?:\.\d*)?),\s*(\d+(?:\.\d*)?)\s*$")
+
+
+def parse_seeds(text):
+    seeds = []
+    for part in text.split(","):
+        if "-" in part:
+            low, high = part.split("-", 1)
+            seeds.extend(range(int(low), int(high) + 1))
+        else:
+            seeds.append(int(part))
+    if not seeds or min(seeds) < 1:
+        raise ValueError("seeds must be whole numbers from 1 (ARGoS takes 0 as 'seed from the clock')")
+    return seeds
+
+
+def read_score(stdout_text):
+    score = None
+    for line in stdout_text.splitlines():
+        match = SCORE_LINE.match(line)
+        if match:
+            score = float(match.group(2))
+    return score
+
+
+def read_done(csv_path):
+    done = set()
+    if not os.path.exists(csv_path):
+        return done
+    with open(csv_path) as stream:
+        for number, line in enumerate(stream, 1):
+            line = line.strip()
+            if not line or line.startswith("#") or line == HEADER:
+                continue
+            fields = line.split(",")
+            if len(fields) != 6:
+                sys.exit(f"run_cells: {csv_path}:{number}: expected 6 columns ({HEADER})")
+            done.add((fields[0], int(fields[3])))
+    return done
+
+
+class Csv:
+    """Appends rows under a lock, each flushed to disk before the next run starts."""
+
+    def __init__(self, path):
+        self.path = path
+        self.lock = threading.Lock()
+        if not os.path.exists(path) or os.path.getsize(path) == 0:
+            with open(path, "w") as stream:
+                stream.write(HEADER + "\n")
+
+    def append(self, row):
+        with self.lock:
+            with open(self.path, "a") as stream:
+                stream.write(row + "\n")
+                stream.flush()
+                os.fsync(stream.fileno())
+
+
+def environment(work):
+    prefix = os.path.join(work, "prefix")
+    env = dict(os.environ)
+    libraries = [os.path.join(prefix, "lib", "argos3")]
+    for plugin in ("CPFA-ARGoS/source/CPFA", "CPFA-ARGoS/source/Base", "DDSA-ARGoS/source/DSA", "DDSA-ARGoS/source/Base"):
+        libraries.append(os.path.join(work, "build", plugin))
+    env["LD_LIBRARY_PATH"] = ":".join(libraries + ([env["LD_LIBRARY_PATH"]] if env.get("LD_LIBRARY_PATH") else []))
+    env["ARGOS_PLUGIN_PATH"] = os.path.join(prefix, "lib", "argos3")
+    return env, os.path.join(prefix, "bin", "argos3")
+
+
+def library_directory(work, strategy):
+    if strategy.lower() == "ddsa":
+        return os.path.join(work, "build", "DDSA-ARGoS", "source", "DSA")
+    return os.path.join(work, "build", "CPFA-ARGoS", "source", "CPFA")
+
+
+def run_one(args, env, argos3, cell, seed):
+    strategy, distribution = cell.split("/", 1)
+    directory = os.path.join(args.work, "runs", cell.replace("/", "_"), f"seed-{seed}")
+    os.makedirs(os.path.join(directory, "results"), exist_ok=True)
+    result_path = os.path.join(directory, "result.txt")
+    if os.path.exists(result_path):  # finished before the CSV row was written
+        with open(result_path) as stream:
+            score, seconds = stream.read().split()
+        return cell, strategy, distribution, seed, float(score), float(seconds), None
+    experiment = os.path.join(directory, "experiment.argos")
+    xml = [args.forage, "argos-xml", strategy, "-d", distribution, "--seed", str(seed),
+           "--library-dir", library_directory(args.work, strategy), "--out", experiment]
+    if args.scenario:
+        xml += ["--scenario", args.scenario]
+    for setting in args.set or []:
+        xml += ["--set", setting]
+    made = subprocess.run(xml, capture_output=True, text=True)
+    if made.returncode != 0:
+        return cell, strategy, distribution, seed, None, None, "forage argos-xml: " + made.stderr.strip()
+    with open(os.path.join(directory, "stdout.txt"), "w") as out, open(os.path.join(directory, "stderr.txt"), "w") as err:
+        process = subprocess.Popen(["nice", "-n", str(args.nice), argos3, "-n", "-z", "-c", experiment],
+                                   cwd=directory, env=env, stdout=out, stderr=err)
+        _, status, usage = os.wait4(process.pid, 0)
+        process.returncode = os.waitstatus_to_exitcode(status)
+    seconds = usage.ru_utime + usage.ru_stime
+    with open(os.path.join(directory, "stdout.txt")) as stream:
+        score = read_score(stream.read())
+    if process.returncode != 0 or score is None:
+        with open(os.path.join(directory, "stderr.txt")) as stream:
+            tail = stream.read().strip().splitlines()[-3:]
+        return cell, strategy, distribution, seed, None, None, f"argos3 exit {process.returncode}, no score; " + " | ".join(tail)
+    with open(result_path + ".tmp", "w") as stream:
+        stream.write(f"{score:g} {seconds:.2f}\n")
+    os.replace(result_path + ".tmp", result_path)
+    return cell, strategy, distribution, seed, score, seconds, None
+
+
+def write_status(path, csv_path, cells, seeds, failures, finished):
+    counts = {cell: 0 for cell in cells}
+    for cell, _ in read_done(csv_path):
+        counts[cell] = counts.get(cell, 0) + 1
+    lines = [f"# ARGoS runs: {csv_path}", "",
+             f"{'finished' if finished else 'running'}, updated {time.strftime('%Y-%m-%d %H:%M:%S UTC', time.gmtime())}; "
+             f"{sum(counts.values())} rows of {len(cells) * len(seeds)} (seeds {seeds[0]}-{seeds[-1]} per cell)", "",
+             "| cell | runs done |", "| --- | --- |"]
+    lines += [f"| {cell} | {counts.get(cell, 0)} |" for cell in cells]
+    if failures:
+        lines += ["", "Failed runs (see their stderr.txt):"] + [f"- {failure}" for failure in failures]
+    with open(path + ".tmp", "w") as stream:
+        stream.write("\n".join(lines) + "\n")
+    os.replace(path + ".tmp", path)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--work", default="/work/scratch/argos", help="build.sh's work directory (default: %(default)s)")
+    parser.add_argument("--forage", required=True, help="the forage program (build/tools/forage)")
+    parser.add_argument("--out", required=True, help="CSV to append to (created with its header)")
+    parser.add_argument("--cells", default=",".join(DEFAULT_CELLS), help="comma-separated STRATEGY/DISTRIBUTION (default: the nine)")
+    parser.add_argument("--seeds", default="1-20", help="e.g. 1-20 or 1,4,7 (default: %(default)s)")
+    parser.add_argument("--batch", type=int, default=5, help="seeds per cell before the next cell (default: %(default)s)")
+    parser.add_argument("--jobs", "-P", type=int, default=2, help="ARGoS runs at once (default: %(default)s)")
+    parser.add_argument("--nice", type=int, default=10, help="niceness of each argos3 run (default: %(default)s)")
+    parser.add_argument("--scenario", help="forage scenario file (as forage --scenario)")
+    parser.add_argument("--set", action="append", help="forage scenario override KEY=VALUE (repeatable)")
+    parser.add_argument("--status", help="also keep a markdown summary of progress in this file")
+    args = parser.parse_args()
+    try:
+        seeds = parse_seeds(args.seeds)
+    except ValueError as error:
+        parser.error(f"--seeds {args.seeds}: {error}")
+    cells = [cell for cell in args.cells.split(",") if cell]
+    for cell in cells:
+        if "/" not in cell:
+            parser.error(f"--cells: '{cell}' is not STRATEGY/DISTRIBUTION")
+    env, argos3 = environment(args.work)
+    if not os.access(argos3, os.X_OK):
+        sys.exit(f"run_cells: {argos3} not found: run tools/argos/build.sh --work {args.work} first")
+
+    csv = Csv(args.out)
+    done = read_done(args.out)
+    order = []  # every cell's first batch of seeds, then the next batch, ...
+    for start in range(0, len(seeds), args.batch):
+        for cell in cells:
+            order += [(cell, seed) for seed in seeds[start:start + args.batch] if (cell, seed) not in done]
+    print(f"run_cells: {len(order)} runs to do ({len(done)} already in {args.out}), {args.jobs} at a time", flush=True)
+    failures = []
+    if args.status:
+        write_status(args.status, args.out, cells, seeds, failures, False)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        futures = [pool.submit(run_one, args, env, argos3, cell, seed) for cell, seed in order]
+        for future in concurrent.futures.as_completed(futures):
+            cell, strategy, distribution, seed, score, seconds, error = future.result()
+            if error:
+                failures.append(f"{cell} seed {seed}: {error}")
+                print(f"run_cells: FAILED {cell} seed {seed}: {error}", file=sys.stderr, flush=True)
+            else:
+                csv.append(f"{cell},{strategy},{distribution},{seed},{score:g},{seconds:.2f}")
+                print(f"run_cells: {cell} seed {seed}: {score:g} resources ({seconds:.1f} s CPU)", flush=True)
+            if args.status:
+                write_status(args.status, args.out, cells, seeds, failures, False)
+    if args.status:
+        write_status(args.status, args.out, cells, seeds, failures, True)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,116 @@
+// forage fidelity --argos ARGOS.csv --out DIR: forage against ARGoS, cell by
+// cell (docs/fidelity.md).
+#include <cstdio>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
+#include "core/input_error.hpp"
+#include "core/progress_bar.hpp"
+#include "evaluators/backend.hpp"
+#include "evaluators/fidelity.hpp"
+#include "tools/commands.hpp"
+#include "tools/common_options.hpp"
+
+namespace forage::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct FidelityOptions {
+  std::string argos_csv;
+  std::string out;
+  ScenarioOptions scenario;
+  int trials = 100;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  bool force = false;
+};
+
+const char* kOutputs[] = {"fidelity.csv", "fidelity.md", "fidelity.png"};
+
+std::string scenario_name(const ScenarioOptions& options) {
+  std::string name = options.scenario_file.empty() ? "the default scenario (params/scenario.yaml)" : options.scenario_file;
+  for (const auto& setting : options.settings) name += " --set " + setting;
+  return name;
+}
+
+// Each cell's strategy and distribution, checked before any trial runs.
+std::vector<evaluators::FidelityInput> fidelity_inputs(const std::string& csv,
+                                                       const std::vector<evaluators::ArgosCell>& cells) {
+  std::vector<evaluators::FidelityInput> inputs;
+  for (const auto& cell : cells) {
+    const auto where = fmt::format("{}: cell '{}'", csv, cell.cell);
+    auto strategy = sim::load_strategy(resolve_strategy_path(cell.algorithm));
+    const auto distribution = sim::parse_distribution(cell.distribution, where);
+    inputs.push_back({cell, std::move(strategy), distribution});
+  }
+  return inputs;
+}
+
+void check_output_directory(const FidelityOptions& options) {
+  const fs::path directory(options.out);
+  if (fs::exists(directory) && !fs::is_directory(directory))
+    throw InputError(fmt::format("--out {}: exists and is not a directory", options.out));
+  if (options.force) return;
+  for (const char* name : kOutputs)
+    if (fs::exists(directory / name))
+      throw InputError(fmt::format("--out {}: {} exists; choose another directory or give --force to replace it",
+                                   options.out, name));
+}
+
+int run_fidelity(const FidelityOptions& options) {
+  // Everything is read and checked before any trial runs or any file is written.
+  const auto cells = evaluators::group_cells(evaluators::read_argos_runs(options.argos_csv));
+  const auto inputs = fidelity_inputs(options.argos_csv, cells);
+  Overrides overrides(options.scenario.settings);
+  const auto scenario = load_scenario_options(options.scenario, overrides);
+  overrides.reject_unused(sim::scenario_keys());
+  check_output_directory(options);
+
+  const evaluators::FidelityProvenance provenance{forage_version(), forage_commit(),   options.argos_csv,
+                                                  sim::scenario_to_yaml(scenario),
+                                                  scenario_name(options.scenario), options.trials, options.seed};
+  const auto runner = evaluators::make_trial_runner(options.threads);
+  ProgressBar progress(fmt::format("forage on {} cells", inputs.size()),
+                       static_cast<std::int64_t>(inputs.size()) * options.trials);
+  const auto compared =
+      evaluators::compare_with_argos(scenario, inputs, options.trials, options.seed, *runner, [&] { progress.advance(); });
+  progress.finish();
+
+  const fs::path directory(options.out);
+  fs::create_directories(directory);
+  write_file_atomically((directory / "fidelity.csv").string(), evaluators::fidelity_csv(compared, provenance));
+  const auto markdown = evaluators::fidelity_markdown(compared, provenance);
+  write_file_atomically((directory / "fidelity.md").string(), markdown);
+  evaluators::fidelity_plot(compared, provenance, (directory / "fidelity.png").string());
+  fmt::print("{}", markdown);
+  fmt::print("Written: {0}/fidelity.csv, {0}/fidelity.md, {0}/fidelity.png\n", options.out);
+  return 0;
+}
+
+}  // namespace
+
+void add_fidelity_command(CLI::App& app, Action& action) {
+  auto options = std::make_shared<FidelityOptions>();
+  auto* command = app.add_subcommand(
+      "fidelity", "Compare forage with ARGoS cell by cell (ARGoS scores from tools/argos/run_cells.sh)");
+  command->add_option("--argos", options->argos_csv,
+                      "ARGoS scores: CSV cell,algorithm,distribution,seed,resources_delivered,argos_seconds")
+      ->required();
+  command->add_option("--out", options->out, "Directory for fidelity.csv, fidelity.md and fidelity.png")->required();
+  add_scenario_options(*command, options->scenario);
+  command->add_option("--forage-trials", options->trials, "forage trials per cell")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000000));
+  add_seed_option(*command, options->seed);
+  add_threads_option(*command, options->threads);
+  command->add_flag("--force", options->force, "Replace the files of an earlier comparison in --out");
+  command->footer("Example: forage fidelity --argos reference.csv --out fidelity --forage-trials 20");
+  command->callback([options, &action] { action = [options] { return run_fidelity(*options); }; });
+}
+
+}  // namespace forage::tools
