@@ -187,10 +187,10 @@ def main():
 
     csv = Csv(args.out)
     done = read_done(args.out)
-    order = []  # every cell's first batch of seeds, then the next batch, ...
+    order = []  # every cell's first batch of seeds (seed by seed across the cells), then the next batch, ...
     for start in range(0, len(seeds), args.batch):
-        for cell in cells:
-            order += [(cell, seed) for seed in seeds[start:start + args.batch] if (cell, seed) not in done]
+        for seed in seeds[start:start + args.batch]:
+            order += [(cell, seed) for cell in cells if (cell, seed) not in done]
     print(f"run_cells: {len(order)} runs to do ({len(done)} already in {args.out}), {args.jobs} at a time", flush=True)
     failures = []
     if args.status:
