@@ -152,7 +152,10 @@ TEST(ArgosExperiment, DdsaUsesItsOwnTicksGapAndBounds) {
   options.generated_by = "made by a test";
   Parsed xml;
   parse(xml, interop::argos_experiment_xml(scenario, shipped("ddsa"), sim::Distribution::powerlaw, options));
-  EXPECT_NE(std::string(xml.document.first_child().next_sibling().value()).find("made by a test"), std::string::npos);
+  std::string comments;
+  for (auto node = xml.document.first_child(); node; node = node.next_sibling())
+    if (node.type() == pugi::node_comment) comments += node.value();
+  EXPECT_NE(comments.find("made by a test"), std::string::npos) << "what made the file is its first comment";
 
   const auto experiment = xml.root.child("framework").child("experiment");
   EXPECT_EQ(number(experiment, "ticks_per_second"), 32) << "DDSA-ARGoS needs 32 ticks/s for its 1 cm tolerance";

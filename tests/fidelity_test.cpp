@@ -82,7 +82,7 @@ TEST_F(Fidelity, BadCsvNamesFileAndLine) {
   expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,x,5,3\n", "2: column seed");
   expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,1,5,3\na,CPFA_u,uniform,1,6,3\n", "3: cell 'a' has seed 1 twice");
   expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,1,5,3\na,CPFA_c,uniform,2,6,3\n", "3: cell 'a' was CPFA_u");
-  expect_refused(kHeader, "no runs after the header");
+  expect_refused(kHeader, " no runs after the header");
 }
 
 TEST_F(Fidelity, ComparesMeansAndToleranceAgainstForagesOwnTrials) {
@@ -155,7 +155,7 @@ TEST_F(Fidelity, HelpExampleWritesTableCsvAndPicture) {
                                                 "CPFA_u/uniform,CPFA_u,uniform,2,510,31\n"
                                                 "CPFA_u/uniform,CPFA_u,uniform,3,505,29\n");
   const auto help = run_forage("fidelity --help", directory_);
-  const std::string example = "forage fidelity --argos reference.csv --out fidelity --forage-trials 20";
+  const std::string example = "forage fidelity --argos reference.csv --out fidelity --forage-trials 10";
   ASSERT_NE(help.output.find(example), std::string::npos) << help.output;
   const auto outcome = run_forage(example.substr(std::string("forage ").size()), directory_);
   ASSERT_EQ(outcome.status, 0) << outcome.output;
@@ -172,7 +172,7 @@ TEST_F(Fidelity, HelpExampleWritesTableCsvAndPicture) {
     if (line.rfind("#", 0) != 0) (header.empty() ? header : row) = line;
   EXPECT_EQ(header.substr(0, 30), "cell,strategy,distribution,arg");
   EXPECT_EQ(row.rfind("CPFA_u/uniform,CPFA_u,uniform,3,505.0000,5.0000,", 0), 0u) << row;
-  EXPECT_NE(row.find(",1-3,20,"), std::string::npos) << row;
+  EXPECT_NE(row.find(",1-3,10,"), std::string::npos) << row;
   EXPECT_GT(fs::file_size(directory_ / "fidelity" / "fidelity.png"), 1000u);
 
   // A second run refuses to replace the result unless told to.

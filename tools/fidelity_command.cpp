@@ -109,7 +109,7 @@ void add_fidelity_command(CLI::App& app, Action& action) {
   add_seed_option(*command, options->seed);
   add_threads_option(*command, options->threads);
   command->add_flag("--force", options->force, "Replace the files of an earlier comparison in --out");
-  command->footer("Example: forage fidelity --argos reference.csv --out fidelity --forage-trials 20");
+  command->footer("Example: forage fidelity --argos reference.csv --out fidelity --forage-trials 10");
   command->callback([options, &action] { action = [options] { return run_fidelity(*options); }; });
 }
 
