@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -117,6 +118,12 @@ std::vector<ArgosCell> group_cells(const std::vector<ArgosRun>& runs) {
     cell.seeds.push_back(run.seed);
     cell.delivered.push_back(run.resources_delivered);
   }
+  const auto& names = sim::distribution_names();
+  const auto rank = [&](const ArgosCell& cell) {
+    const auto at = std::find(names.begin(), names.end(), cell.distribution);
+    return std::make_tuple(at - names.begin(), cell.algorithm, cell.cell);
+  };
+  std::stable_sort(cells.begin(), cells.end(), [&](const ArgosCell& a, const ArgosCell& b) { return rank(a) < rank(b); });
   return cells;
 }
 

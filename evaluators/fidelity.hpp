@@ -34,7 +34,9 @@ struct ArgosRun {
 // changes, the same seed twice in a cell). Lines starting with '#' are comments.
 std::vector<ArgosRun> read_argos_runs(const std::string& path);
 
-// A cell's ARGoS runs, in the order cells first appear in the CSV.
+// Each cell's ARGoS runs (in CSV order). Cells are ordered by distribution
+// (uniform, clustered, powerlaw, jumble, mystery, then any other name), then by
+// algorithm and cell name, whatever order the runs finished in.
 struct ArgosCell {
   std::string cell;
   std::string algorithm;

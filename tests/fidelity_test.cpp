@@ -59,20 +59,23 @@ sim::StrategyFile shipped(const std::string& name) {
   return sim::load_strategy(std::string(FORAGE_SOURCE_DIR) + "/params/" + name + ".yaml");
 }
 
-TEST_F(Fidelity, ReadsRunsAndGroupsCellsInOrder) {
+TEST_F(Fidelity, ReadsRunsAndGroupsCellsByDistributionThenAlgorithm) {
   const auto path = write("argos.csv", std::string("# made by run_cells.sh\n") + kHeader +
+                                           "ddsa/clustered,ddsa,clustered,1,374,70\n"
                                            "ddsa/uniform,ddsa,uniform,1,456,40.5\n"
                                            "CPFA_u/uniform,CPFA_u,uniform,1,500,30\n"
                                            "ddsa/uniform,ddsa,uniform,2,470,41\n");
   const auto runs = evaluators::read_argos_runs(path);
-  ASSERT_EQ(runs.size(), 3u);
-  EXPECT_EQ(runs[2].seed, 2u);
-  EXPECT_DOUBLE_EQ(runs[0].argos_seconds, 40.5);
+  ASSERT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs[3].seed, 2u);
+  EXPECT_DOUBLE_EQ(runs[1].argos_seconds, 40.5);
   const auto cells = evaluators::group_cells(runs);
-  ASSERT_EQ(cells.size(), 2u);
-  EXPECT_EQ(cells[0].cell, "ddsa/uniform");
-  EXPECT_EQ(cells[0].delivered, (std::vector<double>{456, 470}));
-  EXPECT_EQ(cells[1].algorithm, "CPFA_u");
+  ASSERT_EQ(cells.size(), 3u);
+  EXPECT_EQ(cells[0].cell, "CPFA_u/uniform");
+  EXPECT_EQ(cells[1].cell, "ddsa/uniform");
+  EXPECT_EQ(cells[1].delivered, (std::vector<double>{456, 470}));
+  EXPECT_EQ(cells[1].seeds, (std::vector<std::uint64_t>{1, 2}));
+  EXPECT_EQ(cells[2].cell, "ddsa/clustered") << "uniform cells first, whatever order the runs finished in";
 }
 
 TEST_F(Fidelity, BadCsvNamesFileAndLine) {
