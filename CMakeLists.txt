@@ -9,6 +9,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The libraries are also linked into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(FORAGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FORAGE_BUILD_TESTS "Build the GoogleTest suite" ON)
@@ -25,6 +27,7 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(NLopt REQUIRED)
+find_package(pagmo 2.18 REQUIRED)  # Debian's libpagmo-dev: pagmo2's algorithms as optimisers
 find_package(OpenMP REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
@@ -44,6 +47,23 @@ add_subdirectory(analysis)
 add_subdirectory(evaluators)
 add_subdirectory(interop)
 add_subdirectory(tools)
+
+# The Python module, built when Debian's pybind11-dev and python3-dev are there.
+# Not in sanitizer builds: an ASan-instrumented module cannot be loaded by an
+# uninstrumented interpreter. The Debian interpreter is preferred over another
+# python3 on PATH, because the module's tests use Debian's numpy, DEAP, pytest.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 COMPONENTS Interpreter Development.Module QUIET)
+find_package(pybind11 2.6 CONFIG QUIET)
+include(CMakeDependentOption)
+cmake_dependent_option(FORAGE_WITH_PYTHON "Build the forage Python module (pybind11)" ON
+  "Python3_FOUND;pybind11_FOUND;NOT FORAGE_SANITIZE" OFF)
+message(STATUS "forage: Python module ${FORAGE_WITH_PYTHON}")
+if(FORAGE_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(FORAGE_BUILD_TESTS)
   enable_testing()

@@ -12,6 +12,7 @@ add_library(forage_evaluators STATIC
   cpfa_problem.cpp
   evolution_run.cpp
   nlopt_baseline.cpp
+  pagmo_optimizer.cpp
   local_refinement.cpp
   ga_benchmark.cpp
   fidelity.cpp
@@ -21,6 +22,8 @@ target_link_libraries(forage_evaluators PUBLIC forage_sim forage_ga forage_core 
 target_link_libraries(forage_evaluators PUBLIC forage_analysis PRIVATE nlohmann_json::nlohmann_json)
 # Evolution runs, NLopt baselines and local refinement (evolve/resume/export/refine).
 target_link_libraries(forage_evaluators PRIVATE NLopt::nlopt)
+# pagmo2's algorithms (--optimizer pagmo:NAME); their state is saved with Boost.Serialization.
+target_link_libraries(forage_evaluators PRIVATE Pagmo::pagmo)
 # MPI back-end (mpi_backend.cpp): on by default when an MPI is found; without
 # it mpi_backend.cpp compiles to stubs and every command uses OpenMP.
 find_package(MPI COMPONENTS CXX QUIET)

@@ -18,6 +18,7 @@
 #include "evaluators/backend.hpp"
 #include "evaluators/cpfa_problem.hpp"
 #include "evaluators/nlopt_baseline.hpp"
+#include "evaluators/pagmo_optimizer.hpp"
 #include "ga/checkpoint.hpp"
 #include "ga/history.hpp"
 
@@ -29,15 +30,19 @@ namespace fs = std::filesystem;
 // Configuration text
 
 const std::vector<std::string>& optimizer_names() {
-  static const std::vector<std::string> names{"ga", "nlopt:GN_ESCH", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> all{"ga", "nlopt:GN_ESCH", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES"};
+    for (const auto& algorithm : pagmo_algorithm_names()) all.push_back("pagmo:" + algorithm);
+    return all;
+  }();
   return names;
 }
 
 void check_optimizer(const std::string& optimizer, const std::string& where) {
   const auto& names = optimizer_names();
   if (std::find(names.begin(), names.end(), optimizer) != names.end()) return;
-  throw InputError(fmt::format("{}: unknown optimizer '{}'; expected ga, nlopt:GN_ESCH, nlopt:GN_CRS2_LM or nlopt:GN_ISRES",
-                               where, optimizer));
+  throw InputError(fmt::format("{}: unknown optimizer '{}'; expected one of {}", where, optimizer,
+                               fmt::join(names, ", ")));
 }
 
 std::string run_context(const RunConfig& config) {
@@ -207,6 +212,7 @@ std::string changed_key_list(const std::vector<ga::ConfigChange>& changes) {
 }
 
 bool is_nlopt(const std::string& optimizer) { return optimizer.rfind("nlopt:", 0) == 0; }
+bool is_pagmo(const std::string& optimizer) { return optimizer.rfind("pagmo:", 0) == 0; }
 
 }  // namespace
 
@@ -238,6 +244,9 @@ EvolutionRun EvolutionRun::prepare_evolve(const EvolveRequest& request) {
   RunPaths paths(request.directory);
   const RunConfig& config = request.config;
   check_optimizer(config.optimizer, "--optimizer");
+  if (is_pagmo(config.optimizer))
+    check_pagmo_algorithm(config.optimizer.substr(6), config.ga.population,
+                          static_cast<int>(cpfa_genome_spec().size()), "--optimizer");
   ga::GaState fresh_state = ga::GaState::start(config.ga, run_context(config));
   if (!directory_has_entries(request.directory))
     return EvolutionRun(paths, config, std::move(fresh_state), request.threads, true, false);
@@ -273,8 +282,9 @@ EvolutionRun EvolutionRun::prepare_evolve(const EvolveRequest& request) {
           "changed; pass --force to continue with the new configuration (the result will then differ from an "
           "uninterrupted run), or use `forage resume {} --generations G` to run more generations",
           request.directory, changed_key_list(changes), describe_changes(changes), request.directory));
-    if (is_nlopt(config.optimizer))
-      throw InputError(fmt::format("--optimizer {}: a GA run cannot be continued by NLopt", config.optimizer));
+    if (config.optimizer != saved.optimizer)
+      throw InputError(fmt::format("--optimizer {}: the run used --optimizer {}; the optimizer of a run cannot be changed",
+                                   config.optimizer, saved.optimizer));
     run.state_.settings = config.ga;
     run.state_.context = run_context(config);
     run.config_ = config;
@@ -360,7 +370,7 @@ void EvolutionRun::write_outputs(const ga::GaState& state) const {
   }
   analysis::line_plot(fmt::format("CPFA evolved on {} ({})", sim::distribution_name(config_.distribution),
                                   config_.optimizer == "ga" ? "GA" : config_.optimizer),
-                      config_.optimizer == "ga" ? "generation" : "block of population evaluations",
+                      is_nlopt(config_.optimizer) ? "block of population evaluations" : "generation",
                       fmt::format("resources delivered (mean of {} trials)", config_.ga.trials), x,
                       {{"best", best}, {"mean", mean}, {"best so far", best_so_far}}, paths_.fitness_png);
 }
@@ -399,6 +409,9 @@ RunOutcome EvolutionRun::execute() {
     ga::GeneticAlgorithm algorithm(state_);
     outcome.stop_reason = algorithm.run(problem, after_generation);
     outcome.state = algorithm.state();
+  } else if (is_pagmo(config_.optimizer)) {
+    outcome.state = state_;
+    outcome.stop_reason = run_pagmo_optimizer(config_.optimizer.substr(6), problem, outcome.state, after_generation);
   } else {
     outcome.state = state_;
     outcome.stop_reason = run_nlopt_baseline(config_.optimizer.substr(6), problem, outcome.state, after_generation);

@@ -69,6 +69,10 @@ struct GaState {
   int best_generation = -1;             // generation that found it; -1: none yet
   std::int64_t evaluations = 0;         // cumulative
   double wall_seconds = 0.0;            // cumulative, all sessions
+  // An external optimiser's own state (for example a pagmo algorithm and
+  // population), as opaque bytes it wrote after the last generation; empty for
+  // the GA. Saved in the checkpoint so such a run resumes bit for bit.
+  std::string optimizer_state;
 
   // A fresh run: Random seeded from settings.seed, nothing evaluated.
   static GaState start(const GaSettings& settings, std::string context = {});

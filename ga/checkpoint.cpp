@@ -180,6 +180,7 @@ std::string serialise_state(const GaState& state) {
   payload.i64(state.best_generation);
   payload.i64(state.evaluations);
   payload.real(state.wall_seconds);
+  payload.text(state.optimizer_state);
 
   Writer file;
   file.bytes().append(checkpoint_magic);
@@ -211,8 +212,8 @@ GaState parse_state(std::string_view bytes, const std::string& source) {
   const std::uint64_t stored = read_le(bytes, bytes.size() - trailer_size, 8);
   if (stored != checkpoint_checksum(bytes.substr(0, bytes.size() - trailer_size)))
     refuse("corrupted checkpoint: checksum mismatch (the file was changed or damaged after it was written)");
-  if (version != checkpoint_format_version)
-    refuse(fmt::format("checkpoint format version {}; this forage reads version {}", version,
+  if (version != checkpoint_format_version && version != 2)
+    refuse(fmt::format("checkpoint format version {}; this forage reads version {} (and 2)", version,
                        checkpoint_format_version));
 
   Reader reader(bytes.substr(header_size, payload_size), source);
@@ -264,6 +265,7 @@ GaState parse_state(std::string_view bytes, const std::string& source) {
   state.best_generation = static_cast<int>(best_generation);
   state.evaluations = reader.i64("the evaluation count");
   state.wall_seconds = reader.real("the wall time");
+  if (version >= 3) state.optimizer_state = reader.text("the optimizer state");
   if (!reader.done()) reader.fail("unexpected bytes after the last field");
   check_consistent(state, reader);
   return state;

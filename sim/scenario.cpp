@@ -124,6 +124,15 @@ const std::vector<std::string>& scenario_keys() {
   return keys;
 }
 
+const std::vector<std::string>& scenario_whole_number_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> whole;
+    for (const auto& field : kWholeFields) whole.emplace_back(field.key);
+    return whole;
+  }();
+  return keys;
+}
+
 Scenario load_scenario(const std::string& path, Overrides* overrides) {
   if (path.empty()) return default_scenario(overrides);
   YamlReader reader = YamlReader::load_file(path, overrides);

@@ -65,6 +65,8 @@ Scenario load_scenario(const std::string& path, Overrides* overrides);
 Scenario default_scenario(Overrides* overrides = nullptr);
 // The setting names, for --set error messages.
 const std::vector<std::string>& scenario_keys();
+// The settings among scenario_keys() that are whole numbers (the rest are reals).
+const std::vector<std::string>& scenario_whole_number_keys();
 // The scenario as YAML text, in the format load_scenario reads.
 std::string scenario_to_yaml(const Scenario& scenario);
 

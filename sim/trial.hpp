@@ -29,4 +29,9 @@ struct RunResult {
 RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribution distribution,
                     std::uint64_t seed);
 
+class World;
+// The result of a world run to its end (by run_trial or step by step, as the
+// Python module's trace does): the same numbers either way.
+RunResult final_result(const World& world);
+
 }  // namespace forage::sim

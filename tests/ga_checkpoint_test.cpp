@@ -50,6 +50,7 @@ void expect_same_state(const GaState& a, const GaState& b, bool with_wall_clock)
   EXPECT_EQ(std::bit_cast<std::uint64_t>(a.best_fitness), std::bit_cast<std::uint64_t>(b.best_fitness));
   EXPECT_EQ(a.best_generation, b.best_generation);
   EXPECT_EQ(a.evaluations, b.evaluations);
+  EXPECT_EQ(a.optimizer_state, b.optimizer_state);
   ASSERT_EQ(a.history.size(), b.history.size());
   for (std::size_t i = 0; i < a.history.size(); ++i) {
     HistoryRow x = a.history[i], y = b.history[i];
@@ -197,6 +198,27 @@ TEST(GaCheckpoint, WrongFormatVersionIsRefusedByName) {
                                      checkpoint_format_version + 1, checkpoint_format_version)),
             std::string::npos)
       << message;
+}
+
+TEST(GaCheckpoint, ExternalOptimizerStateRoundTripsByteForByte) {
+  GaState state = evolved_state(2);
+  state.optimizer_state = std::string("pagmo\0state\xff\x01", 13);  // arbitrary bytes, zeros included
+  const GaState loaded = parse_state(serialise_state(state), "memory");
+  EXPECT_EQ(loaded.optimizer_state, state.optimizer_state);
+  EXPECT_EQ(serialise_state(loaded), serialise_state(state));
+}
+
+TEST(GaCheckpoint, FormatVersion2IsStillRead) {
+  // Version 2 is version 3 without the optimizer state (an empty one is its 8-byte length).
+  const GaState state = evolved_state(2);
+  std::string bytes = serialise_state(state);
+  bytes.erase(bytes.size() - 16, 8);
+  bytes[8] = 2;
+  const std::uint64_t payload = bytes.size() - 20 - 8;
+  for (int i = 0; i < 8; ++i) bytes[12 + static_cast<std::size_t>(i)] = static_cast<char>(payload >> (8 * i));
+  const GaState loaded = parse_state(reseal(bytes), "version2.bin");
+  expect_same_state(state, loaded, true);
+  EXPECT_TRUE(loaded.optimizer_state.empty());
 }
 
 TEST(GaCheckpoint, MissingFileIsAClearError) {

@@ -1,7 +1,14 @@
 # The `forage` command line: one file per subcommand, each declaring its options
 # and calling one library function. Every tools/*_command.cpp is picked up.
+
+# Options and input loading shared by the subcommands and the Python module
+# (strategy names, scenario files with overrides), so both validate alike.
+add_library(forage_cli_options STATIC common_options.cpp)
+target_link_libraries(forage_cli_options PUBLIC forage_sim forage_core CLI11::CLI11)
+target_compile_definitions(forage_cli_options PRIVATE FORAGE_PARAMS_DIR="${PROJECT_SOURCE_DIR}/params")
+
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cpp)
-add_executable(forage main.cpp common_options.cpp ${command_sources})
-target_link_libraries(forage PRIVATE forage_sim_picture forage_interop forage_evaluators forage_analysis forage_sim forage_ga forage_core
-  CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+add_executable(forage main.cpp ${command_sources})
+target_link_libraries(forage PRIVATE forage_cli_options forage_sim_picture forage_interop forage_evaluators forage_analysis forage_sim
+  forage_ga forage_core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(forage PRIVATE FORAGE_PARAMS_DIR="${PROJECT_SOURCE_DIR}/params")

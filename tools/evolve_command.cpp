@@ -1,5 +1,5 @@
 // forage evolve --distribution D --out DIR: evolve the 7 CPFA parameters with
-// the GA (or an NLopt global optimiser as a baseline) into a run directory.
+// the GA (or an NLopt or pagmo optimiser) into a run directory.
 #include <optional>
 
 #include <fmt/format.h>
@@ -69,10 +69,12 @@ void add_evolve_command(CLI::App& app, Action& action) {
   command->add_flag("--resume", options->resume, "Continue the run already in --out (if there is one)");
   command->add_flag("--force", options->force,
                     "Without --resume: start over in a non-empty --out. With --resume: accept a changed configuration");
+  std::string optimizers;
+  for (const auto& name : evaluators::optimizer_names()) optimizers += (optimizers.empty() ? "" : ", ") + name;
   command
       ->add_option("--optimizer", options->optimizer,
-                   "ga, or an NLopt baseline at the same evaluation budget: nlopt:GN_ESCH, nlopt:GN_CRS2_LM, "
-                   "nlopt:GN_ISRES")
+                   "forage's GA, or another optimiser at the same evaluation budget (NLopt baselines cannot be "
+                   "resumed; pagmo runs can): " + optimizers)
       ->capture_default_str();
   command->callback([options, &action] { action = [options] { return run_evolve(*options); }; });
 }

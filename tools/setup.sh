@@ -9,6 +9,8 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libnlopt-cxx-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libboost-dev libcairo2-dev libxxhash-dev libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin libpugixml-dev
+  libpagmo-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-deap python3-matplotlib
 )
 missing=()
 for package in "${packages[@]}"; do
@@ -19,7 +21,7 @@ if ((${#missing[@]})); then
   sudo_prefix=""
   [[ $(id -u) -ne 0 ]] && sudo_prefix="sudo"
   $sudo_prefix apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo_prefix apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  DEBIAN_FRONTEND=noninteractive $sudo_prefix apt-get -o DPkg::Lock::Timeout=600 install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
 build_dir=${FORAGE_BUILD_DIR:-build}

@@ -1,0 +1,230 @@
+// What a run is made of, from Python: the genome spec, strategies (files in and
+// out) and scenarios. Every check is the command line's own (the same loaders).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "core/atomic_file.hpp"
+#include "core/input_error.hpp"
+#include "core/random.hpp"
+#include "evaluators/cpfa_problem.hpp"
+#include "evaluators/strategy_evaluation.hpp"
+#include "python/module.hpp"
+#include "tools/common_options.hpp"
+
+namespace py = pybind11;
+
+namespace forage::python {
+
+namespace {
+
+py::dict genome_spec() {
+  const ga::GenomeSpec& spec = evaluators::cpfa_genome_spec();
+  py::list names, keys, draws;
+  for (std::size_t g = 0; g < spec.genes().size(); ++g) {
+    names.append(spec.genes()[g].name);
+    keys.append(sim::cpfa_parameter_info()[g].key);
+    draws.append(spec.genes()[g].draw == ga::InitialDraw::uniform ? "uniform" : "exponential");
+  }
+  py::array_t<double> rates(spec.size());
+  for (Eigen::Index g = 0; g < spec.size(); ++g) rates.mutable_at(g) = spec.gene(g).rate;
+  py::dict result;
+  result["names"] = names;
+  result["keys"] = keys;
+  result["low"] = py::array_t<double>(spec.size(), spec.low().data());
+  result["high"] = py::array_t<double>(spec.size(), spec.high().data());
+  result["draw"] = draws;
+  result["rate"] = rates;
+  return result;
+}
+
+// `count` genomes drawn as the GA draws its first generation, from Random(seed).
+py::array_t<double> initial_genomes(py::ssize_t count, std::uint64_t seed) {
+  if (count < 0) throw py::value_error("count must be at least 0");
+  const ga::GenomeSpec& spec = evaluators::cpfa_genome_spec();
+  py::array_t<double> genomes({count, static_cast<py::ssize_t>(spec.size())});
+  Random random(seed);
+  Eigen::VectorXd genome(spec.size());
+  auto view = genomes.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < count; ++i) {
+    spec.draw(random, genome);
+    for (Eigen::Index g = 0; g < spec.size(); ++g) view(i, g) = genome(g);
+  }
+  return genomes;
+}
+
+sim::StrategyFile load_strategy(const std::string& path_or_name) {
+  return sim::load_strategy(tools::resolve_strategy_path(path_or_name));
+}
+
+sim::StrategyFile cpfa_strategy(const py::array_t<double, py::array::c_style | py::array::forcecast>& genome,
+                                const std::string& name, const std::string& evolved_for) {
+  if (genome.ndim() != 1) throw py::value_error("genome: expected a 1-D array of the 7 CPFA parameters");
+  if (!evolved_for.empty()) sim::parse_distribution(evolved_for, "evolved_for");
+  sim::StrategyFile file;
+  file.name = name;
+  file.evolved_for = evolved_for;
+  file.strategy = parameters_from_genome(genome.data(), genome.shape(0), "genome");
+  return file;
+}
+
+const sim::CpfaParameters& cpfa_of(const sim::StrategyFile& file, const char* what) {
+  const auto* parameters = std::get_if<sim::CpfaParameters>(&file.strategy);
+  if (!parameters)
+    throw py::value_error(fmt::format("{}: strategy {} is {}, not a CPFA parameter set", what, file.name,
+                                      sim::algorithm_name(file.strategy)));
+  return *parameters;
+}
+
+py::array_t<double> genome_of(const sim::CpfaParameters& parameters) {
+  const Eigen::VectorXd genome = evaluators::genome_from_cpfa(parameters);
+  return py::array_t<double>(genome.size(), genome.data());
+}
+
+py::dict strategy_parameters(const sim::StrategyFile& file) {
+  py::dict result;
+  if (const auto* cpfa = std::get_if<sim::CpfaParameters>(&file.strategy)) {
+    const std::vector<double> values = sim::to_vector(*cpfa);
+    for (std::size_t g = 0; g < values.size(); ++g) result[sim::cpfa_parameter_info()[g].key] = values[g];
+  } else if (const auto* adma = std::get_if<sim::AdmaSettings>(&file.strategy)) {
+    result["uniform_strategy"] = genome_of(adma->uniform_strategy);
+    result["clustered_strategy"] = genome_of(adma->clustered_strategy);
+    result["uniform_strategy_file"] = adma->uniform_strategy_file;
+    result["clustered_strategy_file"] = adma->clustered_strategy_file;
+    result["pickup_threshold"] = adma->pickup_threshold;
+    result["nest_threshold"] = adma->nest_threshold;
+  }
+  return result;
+}
+
+std::string strategy_yaml(const sim::StrategyFile& file) {
+  return sim::cpfa_strategy_to_yaml(file.name, file.evolved_for, cpfa_of(file, "to_yaml"), file.provenance);
+}
+
+// Written atomically; an existing file is kept unless `overwrite` (as `forage export`).
+void save_strategy(const sim::StrategyFile& file, const std::string& path, bool overwrite) {
+  const std::string text = strategy_yaml(file);
+  tools::check_output_path(path, "path");
+  if (std::filesystem::exists(path) && !overwrite)
+    throw InputError(fmt::format("path {}: the file exists; nothing was written (pass overwrite=True)", path));
+  write_file_atomically(path, text);
+}
+
+std::string strategy_repr(const sim::StrategyFile& file) {
+  return fmt::format("forage.Strategy(name='{}', algorithm='{}')", file.name, sim::algorithm_name(file.strategy));
+}
+
+// A keyword value as the text `--set key=value` would carry.
+std::string setting_text(const py::handle& value) {
+  if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
+  if (py::isinstance<py::float_>(value)) return py::repr(value).cast<std::string>();  // shortest round trip
+  return py::str(value).cast<std::string>();
+}
+
+sim::Scenario make_scenario(const std::string& file, const py::kwargs& settings) {
+  std::vector<std::string> assignments;
+  for (const auto& [key, value] : settings)
+    assignments.push_back(py::str(key).cast<std::string>() + "=" + setting_text(value));
+  Overrides overrides(assignments);
+  sim::Scenario scenario = sim::load_scenario(file, &overrides);
+  overrides.reject_unused(sim::scenario_keys());
+  return scenario;
+}
+
+py::dict scenario_settings(const sim::Scenario& scenario) {
+  const auto& whole = sim::scenario_whole_number_keys();
+  py::dict result;
+  const std::string text = sim::scenario_to_yaml(scenario);
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string line = text.substr(start, end - start);
+    start = end + 1;
+    const std::size_t colon = line.find(": ");
+    if (colon == std::string::npos) continue;
+    const std::string key = line.substr(0, colon), value = line.substr(colon + 2);
+    if (std::find(whole.begin(), whole.end(), key) != whole.end())
+      result[key.c_str()] = std::stoll(value);
+    else
+      result[key.c_str()] = std::stod(value);
+  }
+  return result;
+}
+
+}  // namespace
+
+sim::CpfaParameters parameters_from_genome(const double* values, py::ssize_t count, const std::string& where) {
+  const ga::GenomeSpec& spec = evaluators::cpfa_genome_spec();
+  if (count != spec.size())
+    throw py::value_error(fmt::format("{}: expected {} values (the CPFA parameters {}), got {}", where, spec.size(),
+                                      fmt::join(spec.names(), ", "), count));
+  for (Eigen::Index g = 0; g < spec.size(); ++g) {
+    const double value = values[g];
+    if (!std::isfinite(value) || value < spec.low()(g) || value > spec.high()(g))
+      throw py::value_error(fmt::format("{}: {} = {} is outside its bounds [{}, {}]", where, spec.gene(g).name, value,
+                                        spec.low()(g), spec.high()(g)));
+  }
+  return sim::cpfa_from_vector(std::vector<double>(values, values + count));
+}
+
+const sim::Scenario& scenario_or_default(const py::object& scenario) {
+  static const sim::Scenario default_scenario = sim::default_scenario();
+  if (scenario.is_none()) return default_scenario;
+  return scenario.cast<const sim::Scenario&>();
+}
+
+void bind_inputs(py::module_& module) {
+  module.def("genome_spec", &genome_spec,
+             "The CPFA genome: gene names (symbols), strategy-file keys, low and high bounds, initial draw and its "
+             "rate, in genome order.");
+  module.def("initial_genomes", &initial_genomes, py::arg("count"), py::arg("seed") = 1,
+             "count x 7 genomes drawn as forage's GA draws its first generation (uniform within bounds; lambda_id "
+             "and lambda_pd exponential), from the given seed.");
+  module.def("distributions", &sim::distribution_names, "The resource distribution names.");
+  module.def(
+      "trial_seeds",
+      [](std::uint64_t seed, int trials) {
+        if (trials < 0) throw py::value_error("trials must be at least 0");
+        const auto seeds = evaluators::trial_seeds(seed, trials);
+        return py::array_t<std::uint64_t>(static_cast<py::ssize_t>(seeds.size()), seeds.data());
+      },
+      py::arg("seed"), py::arg("trials"),
+      "The seed of each trial of evaluate(..., seed=seed) (and of `forage evaluate --seed`): pass one to trace().");
+
+  py::class_<sim::StrategyFile>(module, "Strategy",
+                                "What a swarm runs: a CPFA parameter set, ADMA settings or DDSA. Made by "
+                                "load_strategy() or cpfa_strategy().")
+      .def_readonly("name", &sim::StrategyFile::name)
+      .def_readonly("evolved_for", &sim::StrategyFile::evolved_for)
+      .def_property_readonly("algorithm", [](const sim::StrategyFile& file) { return sim::algorithm_name(file.strategy); })
+      .def_property_readonly(
+          "genome", [](const sim::StrategyFile& file) { return genome_of(cpfa_of(file, "genome")); },
+          "The 7 CPFA parameters in genome order (CPFA strategies only).")
+      .def_property_readonly("parameters", &strategy_parameters,
+                             "CPFA: the parameters by strategy-file key; ADMA: its two genomes and thresholds.")
+      .def("to_yaml", &strategy_yaml, "The strategy file's text (CPFA strategies).")
+      .def("save", &save_strategy, py::arg("path"), py::arg("overwrite") = false,
+           "Write the strategy file atomically; an existing file is refused unless overwrite=True.")
+      .def("__repr__", &strategy_repr);
+  module.def("load_strategy", &load_strategy, py::arg("path_or_name"),
+             "A strategy file, or a shipped name (CPFA_u, CPFA_c, CPFA_p, CPFA_j, CPFA_m, adma, ddsa), resolved as "
+             "`forage evaluate` does.");
+  module.def("cpfa_strategy", &cpfa_strategy, py::arg("genome"), py::arg("name") = "CPFA_python",
+             py::arg("evolved_for") = "", "A CPFA strategy from a genome (7 values within the genome_spec() bounds).");
+
+  py::class_<sim::Scenario>(module, "Scenario",
+                            "Every setting of the simulated world. Scenario() is the default; Scenario(file) reads a "
+                            "scenario file; keywords override settings (Scenario(robots=6, duration=120)), checked "
+                            "as `--set key=value` is.")
+      .def(py::init(&make_scenario), py::arg("file") = "")
+      .def_property_readonly("settings", &scenario_settings, "Every setting by name.")
+      .def("to_yaml", &sim::scenario_to_yaml, "The scenario as a scenario file's text.")
+      .def("__repr__", [](const sim::Scenario& scenario) {
+        return fmt::format("forage.Scenario({})", py::repr(scenario_settings(scenario)).cast<std::string>());
+      });
+}
+
+}  // namespace forage::python
