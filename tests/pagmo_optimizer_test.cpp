@@ -46,7 +46,8 @@ void expect_same_run(const ga::GaState& a, const ga::GaState& b, const std::stri
   EXPECT_EQ(a.best_genome, b.best_genome) << what;
   EXPECT_EQ(std::bit_cast<std::uint64_t>(a.best_fitness), std::bit_cast<std::uint64_t>(b.best_fitness)) << what;
   EXPECT_EQ(a.evaluations, b.evaluations) << what;
-  EXPECT_EQ(a.optimizer_state, b.optimizer_state) << what;
+  // (Not the optimizer state's bytes: pagmo's archives are not canonical. What
+  // it does next is checked by the populations and history that follow.)
   ASSERT_EQ(a.history.size(), b.history.size()) << what;
   for (std::size_t i = 0; i < a.history.size(); ++i) {
     ga::HistoryRow x = a.history[i], y = b.history[i];
