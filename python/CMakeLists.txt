@@ -13,7 +13,6 @@ set_target_properties(forage_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(forage_python PRIVATE forage_cli_options forage_evaluators forage_analysis forage_sim forage_ga
   forage_core fmt::fmt)
-target_compile_definitions(forage_python PRIVATE FORAGE_VERSION="${PROJECT_VERSION}")
 
 set(FORAGE_PYTHON_INSTALL_DIR
   "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"

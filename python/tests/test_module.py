@@ -38,7 +38,8 @@ def expect_same_as_cli(columns, row, cli_rows):
 
 
 def test_version_and_genome_spec():
-    assert forage.__version__
+    assert forage.__version__ and run_forage("--version").stdout.split()[1] == forage.__version__
+    assert forage.__commit__
     spec = forage.genome_spec()
     assert spec["names"] == ["p_s", "p_r", "omega", "lambda_id", "lambda_sf", "lambda_lp", "lambda_pd"]
     assert spec["keys"][0] == "probability_of_switching_to_search"
