@@ -48,7 +48,14 @@ add_subdirectory(evaluators)
 add_subdirectory(interop)
 add_subdirectory(tools)
 
-# The Python module, built when Debian's pybind11-dev and python3-dev are there.
+if(FORAGE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+# The Python module, built when Debian's pybind11-dev and python3-dev are there
+# (after enable_testing(), so its pytest suite is a ctest test).
 # Not in sanitizer builds: an ASan-instrumented module cannot be loaded by an
 # uninstrumented interpreter. The Debian interpreter is preferred over another
 # python3 on PATH, because the module's tests use Debian's numpy, DEAP, pytest.
@@ -63,10 +70,4 @@ cmake_dependent_option(FORAGE_WITH_PYTHON "Build the forage Python module (pybin
 message(STATUS "forage: Python module ${FORAGE_WITH_PYTHON}")
 if(FORAGE_WITH_PYTHON)
   add_subdirectory(python)
-endif()
-
-if(FORAGE_BUILD_TESTS)
-  enable_testing()
-  find_package(GTest REQUIRED)
-  add_subdirectory(tests)
 endif()
