@@ -722,13 +722,18 @@ void line_plot(const std::string& title, const std::string& x_label, const std::
       throw std::invalid_argument(fmt::format("line plot '{}': series '{}' has {} values for {} x values", title,
                                               s.name, s.values.size(), x.size()));
     }
-    for (const double value : s.values) {
-      if (std::isinf(value)) {
-        throw std::invalid_argument(fmt::format("line plot '{}': series '{}' has an infinite value", title, s.name));
-      }
-      if (std::isfinite(value)) {
-        y_low = std::min(y_low, value);
-        y_high = std::max(y_high, value);
+    if (s.band_low.size() != s.band_high.size() || (!s.band_low.empty() && s.band_low.size() != x.size()))
+      throw std::invalid_argument(fmt::format("line plot '{}': series '{}' has a band of {} and {} values for {} x values",
+                                              title, s.name, s.band_low.size(), s.band_high.size(), x.size()));
+    for (const auto* values : {&s.values, &s.band_low, &s.band_high}) {
+      for (const double value : *values) {
+        if (std::isinf(value)) {
+          throw std::invalid_argument(fmt::format("line plot '{}': series '{}' has an infinite value", title, s.name));
+        }
+        if (std::isfinite(value)) {
+          y_low = std::min(y_low, value);
+          y_high = std::max(y_high, value);
+        }
       }
     }
   }
@@ -779,6 +784,36 @@ void line_plot(const std::string& title, const std::string& x_label, const std::
 
     cairo_save(cr);
     page.clip_to_area();
+    // Bands first, under every line.
+    for (std::size_t j = 0; j < series.size(); ++j) {
+      const auto& s = series[j];
+      if (s.band_low.empty()) continue;
+      bool open = false;
+      for (std::size_t i = 0; i <= x.size(); ++i) {
+        const bool gap = i == x.size() || std::isnan(s.band_low[i]) || std::isnan(s.band_high[i]);
+        if (gap) {
+          if (open) {
+            // Close the run back along the high edge.
+            std::size_t k = i;
+            while (k-- > 0 && !(std::isnan(s.band_low[k]) || std::isnan(s.band_high[k]))) {
+              cairo_line_to(cr, px_x(x[k]), page.y(s.band_high[k]));
+              if (k == 0) break;
+            }
+            cairo_close_path(cr);
+            p.colour(palette(j), 0.18);
+            cairo_fill(cr);
+            open = false;
+          }
+          continue;
+        }
+        if (open) {
+          cairo_line_to(cr, px_x(x[i]), page.y(s.band_low[i]));
+        } else {
+          cairo_move_to(cr, px_x(x[i]), page.y(s.band_low[i]));
+          open = true;
+        }
+      }
+    }
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     for (std::size_t j = 0; j < series.size(); ++j) {
       const auto& values = series[j].values;

@@ -30,6 +30,10 @@ struct BoxGroup {
 struct Series {
   std::string name;
   std::vector<double> values;
+  // Line plots only, optional: a shaded band from band_low to band_high
+  // around the line (both empty, or both as long as values).
+  std::vector<double> band_low = {};
+  std::vector<double> band_high = {};
 };
 
 // Box-and-whisker per group, left to right in the given order: box from Q1 to
@@ -42,7 +46,7 @@ void box_plot(const std::string& title, const std::string& y_label,
               const std::string& path_svg, PlotSize size = {});
 
 // One line per series over shared x values (e.g. best and mean fitness per
-// generation), with a legend. Every series must have x.size() values; a NaN
+// generation), with a legend; a series with a band gets it shaded in its colour. Every series must have x.size() values; a NaN
 // value leaves a gap in its line. x must be finite and non-empty.
 void line_plot(const std::string& title, const std::string& x_label, const std::string& y_label,
                const std::vector<double>& x, const std::vector<Series>& series,

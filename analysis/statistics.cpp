@@ -10,6 +10,8 @@
 #include <boost/math/distributions/students_t.hpp>
 #include <fmt/format.h>
 
+#include "core/random.hpp"
+
 namespace forage::analysis {
 
 namespace {
@@ -142,6 +144,165 @@ WelchResult welch_t_test(std::span<const double> a, std::span<const double> b) {
   // where 1 - cdf would round to 0.
   result.p_two_tailed =
       std::min(1.0, 2.0 * boost::math::cdf(boost::math::complement(t_distribution, std::abs(result.t))));
+  return result;
+}
+
+namespace {
+
+void require_pairs(std::span<const double> a, std::span<const double> b, const char* what, std::size_t minimum) {
+  if (a.size() != b.size())
+    throw std::invalid_argument(fmt::format("{}: the samples are not paired ({} and {} values)", what, a.size(), b.size()));
+  if (a.size() < minimum)
+    throw std::invalid_argument(fmt::format("{} needs at least {} pairs (got {})", what, minimum, a.size()));
+  require_finite(a, what);
+  require_finite(b, what);
+}
+
+std::vector<double> differences(std::span<const double> a, std::span<const double> b) {
+  std::vector<double> d(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) d[i] = a[i] - b[i];
+  return d;
+}
+
+// The two-tailed normal p value of z.
+double normal_p(double z) {
+  return std::min(1.0, 2.0 * boost::math::cdf(boost::math::complement(boost::math::normal(), std::abs(z))));
+}
+
+}  // namespace
+
+PairedTResult paired_t_test(std::span<const double> a, std::span<const double> b) {
+  require_pairs(a, b, "paired t-test", 2);
+  const auto d = differences(a, b);
+  const MeanVariance moments = mean_variance(d);
+  const double n = static_cast<double>(d.size());
+  PairedTResult result;
+  result.mean_difference = moments.mean;
+  result.degrees_of_freedom = n - 1.0;
+  const boost::math::students_t t_distribution(result.degrees_of_freedom);
+  const double standard_error = std::sqrt(moments.variance / n);
+  const double t_critical = boost::math::quantile(boost::math::complement(t_distribution, 0.025));
+  result.ci95_low = moments.mean - t_critical * standard_error;
+  result.ci95_high = moments.mean + t_critical * standard_error;
+  if (standard_error == 0.0) {
+    // Every difference the same: certainly zero or certainly not.
+    result.t = moments.mean == 0.0 ? 0.0 : std::copysign(std::numeric_limits<double>::infinity(), moments.mean);
+    result.p_two_tailed = moments.mean == 0.0 ? 1.0 : 0.0;
+    return result;
+  }
+  result.t = moments.mean / standard_error;
+  result.p_two_tailed =
+      std::min(1.0, 2.0 * boost::math::cdf(boost::math::complement(t_distribution, std::abs(result.t))));
+  return result;
+}
+
+WilcoxonResult wilcoxon_signed_rank(std::span<const double> a, std::span<const double> b) {
+  require_pairs(a, b, "Wilcoxon signed-rank test", 1);
+  std::vector<double> d;
+  for (const double value : differences(a, b))
+    if (value != 0.0) d.push_back(value);
+  WilcoxonResult result;
+  result.nonzero = d.size();
+  if (d.empty()) return result;  // no evidence either way: p = 1
+
+  // Mid-ranks of |d|.
+  std::vector<std::size_t> order(d.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return std::abs(d[x]) < std::abs(d[y]); });
+  std::vector<double> rank(d.size());
+  double tie_term = 0.0;  // sum of t^3 - t over groups of tied |d|
+  for (std::size_t start = 0; start < order.size();) {
+    std::size_t end = start + 1;
+    while (end < order.size() && std::abs(d[order[end]]) == std::abs(d[order[start]])) ++end;
+    const double mid = (static_cast<double>(start + 1) + static_cast<double>(end)) / 2.0;
+    for (std::size_t k = start; k < end; ++k) rank[order[k]] = mid;
+    const double t = static_cast<double>(end - start);
+    tie_term += t * t * t - t;
+    start = end;
+  }
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d[i] > 0) result.w_plus += rank[i];
+
+  const std::size_t n = d.size();
+  const double nd = static_cast<double>(n);
+  result.exact = tie_term == 0.0 && n <= 50;
+  if (result.exact) {
+    // counts[w] = number of sign patterns of ranks 1..n whose positive ranks sum to w.
+    const std::size_t maximum = n * (n + 1) / 2;
+    std::vector<double> counts(maximum + 1, 0.0);
+    counts[0] = 1.0;
+    for (std::size_t r = 1; r <= n; ++r)
+      for (std::size_t w = maximum; w >= r; --w) counts[w] += counts[w - r];
+    const auto w = static_cast<std::size_t>(std::llround(result.w_plus));
+    double below = 0.0, above = 0.0;
+    for (std::size_t k = 0; k <= maximum; ++k) {
+      if (k <= w) below += counts[k];
+      if (k >= w) above += counts[k];
+    }
+    const double total = std::ldexp(1.0, static_cast<int>(n));
+    result.p_two_tailed = std::min(1.0, 2.0 * std::min(below, above) / total);
+    return result;
+  }
+  const double centre = nd * (nd + 1.0) / 4.0;
+  const double variance = nd * (nd + 1.0) * (2.0 * nd + 1.0) / 24.0 - tie_term / 48.0;
+  const double offset = result.w_plus - centre;
+  const double corrected = offset == 0.0 ? 0.0 : offset - std::copysign(0.5, offset);
+  result.z = variance > 0.0 ? corrected / std::sqrt(variance) : 0.0;
+  result.p_two_tailed = normal_p(result.z);
+  return result;
+}
+
+std::vector<double> holm_adjust(std::span<const double> p_values) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < p_values.size(); ++i)
+    if (!std::isnan(p_values[i])) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return p_values[x] < p_values[y]; });
+  std::vector<double> adjusted(p_values.size(), kNaN);
+  const double m = static_cast<double>(order.size());
+  double running = 0.0;
+  for (std::size_t j = 0; j < order.size(); ++j) {
+    running = std::max(running, std::min(1.0, (m - static_cast<double>(j)) * p_values[order[j]]));
+    adjusted[order[j]] = running;
+  }
+  return adjusted;
+}
+
+namespace {
+
+// Percentile interval of a statistic over bootstrap resamples of n indices.
+template <typename Statistic>
+Interval bootstrap_percentile(std::size_t n, std::uint64_t seed, int replicates, Statistic statistic) {
+  if (replicates < 2) throw std::invalid_argument("bootstrap: at least 2 replicates");
+  Random random(seed);
+  std::vector<std::size_t> indices(n);
+  std::vector<double> values(static_cast<std::size_t>(replicates));
+  for (auto& value : values) {
+    for (auto& index : indices) index = static_cast<std::size_t>(random.below(n));
+    value = statistic(indices);
+  }
+  std::sort(values.begin(), values.end());
+  return {quantile_sorted(values, 0.025), quantile_sorted(values, 0.975)};
+}
+
+}  // namespace
+
+Interval bootstrap_mean_ci(std::span<const double> samples, std::uint64_t seed, int replicates) {
+  if (samples.empty()) throw std::invalid_argument("bootstrap: the sample is empty");
+  require_finite(samples, "bootstrap");
+  return bootstrap_percentile(samples.size(), seed, replicates, [&](const std::vector<std::size_t>& indices) {
+    double sum = 0.0;
+    for (const auto index : indices) sum += samples[index];
+    return sum / static_cast<double>(indices.size());
+  });
+}
+
+Difference paired_mean_difference(std::span<const double> a, std::span<const double> b, std::uint64_t seed,
+                                  int replicates) {
+  require_pairs(a, b, "paired difference", 1);
+  const auto d = differences(a, b);
+  Difference result;
+  result.mean_difference = mean_variance(d).mean;
+  result.ci95 = bootstrap_mean_ci(d, seed, replicates);
   return result;
 }
 

@@ -5,6 +5,7 @@
 // Distribution functions (Student's t, normal) come from Boost.Math; nothing
 // here is a hand-written special function.
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -64,6 +65,62 @@ struct WelchResult {
 // Throws std::invalid_argument when either sample has fewer than 2 values or
 // holds a non-finite value.
 WelchResult welch_t_test(std::span<const double> a, std::span<const double> b);
+
+// Paired t-test of mean(a - b) = 0 (a[i] and b[i] share seed i).
+struct PairedTResult {
+  double t = 0.0;  // mean(d) / (sd(d) / sqrt(n)); +-infinity when d is constant and non-zero, 0 when all zero
+  double degrees_of_freedom = 0.0;  // n - 1
+  double p_two_tailed = 1.0;        // Boost.Math's Student's t complement; 1 / 0 for constant d as above
+  double mean_difference = 0.0;     // mean(a - b)
+  double ci95_low = 0.0;            // mean(d) -/+ t(0.975, n - 1) sd(d) / sqrt(n)
+  double ci95_high = 0.0;
+};
+// Throws std::invalid_argument for samples of different sizes, fewer than 2
+// pairs or non-finite values.
+PairedTResult paired_t_test(std::span<const double> a, std::span<const double> b);
+
+// Wilcoxon signed-rank test of the differences d = a - b (paired samples).
+// Zero differences are dropped (Wilcoxon's convention, as R's wilcox.test);
+// tied |d| get their mean rank. With no ties and at most 50 non-zero
+// differences the p value is exact (the null distribution of W+ by counting
+// the 2^n sign patterns, two-tailed as 2 min(P(W+ <= w), P(W+ >= w)), capped
+// at 1); otherwise it is the normal approximation with the tie-corrected
+// variance n(n+1)(2n+1)/24 - sum(t^3 - t)/48 and a continuity correction of
+// 1/2 (R's wilcox.test(..., paired = TRUE, exact = NULL, correct = TRUE)).
+struct WilcoxonResult {
+  double w_plus = 0.0;        // sum of the ranks of the positive differences (R's V)
+  std::size_t nonzero = 0;    // pairs with d != 0
+  bool exact = true;          // which p value (see above)
+  double z = 0.0;             // the normal approximation's statistic (0 when exact)
+  double p_two_tailed = 1.0;  // 1 when every difference is zero
+};
+WilcoxonResult wilcoxon_signed_rank(std::span<const double> a, std::span<const double> b);
+
+// Holm's step-down adjustment of a family of p values, returned in the
+// given order: sorted ascending p_(1) <= ... <= p_(m), the adjusted p_(i) is
+// max over j <= i of min(1, (m - j + 1) p_(j)). NaN p values are left NaN and
+// not counted in m.
+std::vector<double> holm_adjust(std::span<const double> p_values);
+
+// Bootstrap percentile 95% interval of the mean: `replicates` resamples of
+// the sample (with replacement, indices from core/random.hpp seeded with
+// `seed`), the 2.5% and 97.5% type-7 quantiles of their means. It never
+// leaves [min, max] of the data. Deterministic for a given seed.
+struct Interval {
+  double low = 0.0;
+  double high = 0.0;
+};
+Interval bootstrap_mean_ci(std::span<const double> samples, std::uint64_t seed, int replicates = 10000);
+
+// The effect size of a paired comparison: the difference of means, mean(a) -
+// mean(b), with a bootstrap percentile 95% interval that resamples the pairs
+// (the seeds) together.
+struct Difference {
+  double mean_difference = 0.0;
+  Interval ci95;
+};
+Difference paired_mean_difference(std::span<const double> a, std::span<const double> b, std::uint64_t seed,
+                                  int replicates = 10000);
 
 // "<0.0001" below 1e-4, otherwise four decimals ("0.0123", "1.0000"); "n/a" for NaN.
 std::string format_p_value(double p);

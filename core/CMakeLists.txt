@@ -11,8 +11,9 @@ add_library(forage_core STATIC
   yaml_reader.cpp
   atomic_file.cpp
   progress_bar.cpp
+  command_line.cpp
   ${FORAGE_BUILD_INFO}
 )
 add_dependencies(forage_core forage_build_info)
 target_include_directories(forage_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(forage_core PUBLIC yaml-cpp fmt::fmt)
+target_link_libraries(forage_core PUBLIC yaml-cpp fmt::fmt PRIVATE PkgConfig::XXHASH)

@@ -1,6 +1,8 @@
 #include "core/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
+#include <xxhash.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -20,21 +22,67 @@ static std::runtime_error system_error(const std::string& what, const std::strin
   return std::runtime_error(fmt::format("{}: {}: {}", path, what, std::strerror(errno)));
 }
 
-void write_file_atomically(const std::string& path, std::string_view contents) {
-  const std::filesystem::path target(path);
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  const int descriptor = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (descriptor < 0) throw system_error("cannot create", temporary);
+namespace {
+
+void write_all(int descriptor, std::string_view contents, const std::string& path) {
   std::size_t written = 0;
   while (written < contents.size()) {
     const ssize_t result = ::write(descriptor, contents.data() + written, contents.size() - written);
     if (result < 0) {
       if (errno == EINTR) continue;
-      ::close(descriptor);
-      ::unlink(temporary.c_str());
-      throw system_error("cannot write", temporary);
+      throw system_error("cannot write", path);
     }
     written += static_cast<std::size_t>(result);
+  }
+}
+
+// A device or a pipe: written into, never renamed over.
+void write_into_special(const std::string& path, std::string_view contents) {
+  const int descriptor = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (descriptor < 0) throw system_error("cannot open for writing", path);
+  try {
+    write_all(descriptor, contents, path);
+  } catch (...) {
+    ::close(descriptor);
+    throw;
+  }
+  ::close(descriptor);
+}
+
+}  // namespace
+
+std::string content_hash(std::string_view bytes) {
+  return fmt::format("xxh64:{:016x}", XXH64(bytes.data(), bytes.size(), 0));
+}
+
+void write_file_atomically(const std::string& given_path, std::string_view contents) {
+  std::string path = given_path;
+  struct stat status {};
+  if (::stat(path.c_str(), &status) == 0) {  // follows links
+    if (S_ISDIR(status.st_mode)) throw std::runtime_error(fmt::format("{}: is a directory, not a file", path));
+    if (!S_ISREG(status.st_mode)) {
+      write_into_special(path, contents);  // a device or a pipe, also through a link (/dev/stdout)
+      return;
+    }
+    struct stat link {};
+    if (::lstat(path.c_str(), &link) == 0 && S_ISLNK(link.st_mode)) {
+      // A link to a regular file: replace the file, keep the link.
+      std::error_code error;
+      const auto resolved = std::filesystem::canonical(path, error);
+      if (error) throw std::runtime_error(fmt::format("{}: cannot resolve the link: {}", path, error.message()));
+      path = resolved.string();
+    }
+  }
+  const std::filesystem::path target(path);
+  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  const int descriptor = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (descriptor < 0) throw system_error("cannot create", temporary);
+  try {
+    write_all(descriptor, contents, temporary);
+  } catch (...) {
+    ::close(descriptor);
+    ::unlink(temporary.c_str());
+    throw;
   }
   if (::fsync(descriptor) != 0 || ::close(descriptor) != 0) {
     ::unlink(temporary.c_str());

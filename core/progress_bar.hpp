@@ -1,6 +1,8 @@
 #pragma once
-// A one-line progress bar on stderr, drawn only when stderr is a terminal
-// (CI logs and pipes stay clean). Thread-safe: workers may call advance().
+// Progress on stderr. On a terminal: a one-line bar redrawn in place. Not on a
+// terminal (a log, a pipe): one plain line every FORAGE_PROGRESS_SECONDS
+// seconds (default 5), and a last line at the end if any was printed, so a
+// command that ends quickly prints nothing. Thread-safe: workers may call advance().
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -21,6 +23,8 @@ class ProgressBar {
   void set_status(const std::string& status);
   void finish();
   static bool enabled();  // stderr is a terminal
+  // Seconds between lines when stderr is not a terminal.
+  static double log_interval();
 
  private:
   void draw(bool force);
@@ -31,7 +35,10 @@ class ProgressBar {
   std::mutex mutex_;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;
+  void log_line(bool last);
   bool enabled_;
+  double log_interval_;
+  bool logged_ = false;  // a plain line was printed
   bool finished_ = false;
 };
 

@@ -66,6 +66,12 @@ YamlReader YamlReader::load_file(const std::string& path, Overrides* overrides) 
 
 bool YamlReader::has(const std::string& key) const { return static_cast<bool>(root_[key]); }
 
+bool YamlReader::given(const std::string& key) const { return has(key) || (overrides_ && overrides_->contains(key)); }
+
+bool Overrides::contains(const std::string& key) const {
+  return std::any_of(entries_.begin(), entries_.end(), [&](const auto& entry) { return entry.first == key; });
+}
+
 bool YamlReader::lookup(const std::string& key, Value& value) {
   if (std::find(keys_read_.begin(), keys_read_.end(), key) == keys_read_.end()) keys_read_.push_back(key);
   if (overrides_) {

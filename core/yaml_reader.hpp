@@ -27,6 +27,7 @@ class Overrides {
   // The value given for `key`, or nullptr. Marks it as used.
   const std::string* take(const std::string& key);
   bool empty() const { return entries_.empty(); }
+  bool contains(const std::string& key) const;
   // Throws for the first assignment no reader took, naming the known keys.
   void reject_unused(const std::vector<std::string>& known_keys) const;
   // "key=value" pairs in the order given (for recording a run's settings).
@@ -47,6 +48,8 @@ class YamlReader {
 
   const std::string& source() const { return source_; }
   bool has(const std::string& key) const;
+  // Whether `key` is given at all: in the file or by a --set.
+  bool given(const std::string& key) const;
 
   double real(const std::string& key, double low, double high, double fallback);
   double real_required(const std::string& key, double low, double high);

@@ -9,6 +9,7 @@ add_library(forage_evaluators STATIC
   test_problems.cpp
   comparison.cpp
   comparison_report.cpp
+  output_schema.cpp
   cpfa_problem.cpp
   evolution_run.cpp
   nlopt_baseline.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <limits>
 #include <stdexcept>
 
 #include "core/input_error.hpp"
@@ -43,13 +44,14 @@ std::vector<double> delivered_of(const std::vector<const ComparisonRun*>& runs) 
 
 }  // namespace
 
-const std::vector<ComparisonAlgorithmInfo>& comparison_algorithms() {
-  static const std::vector<ComparisonAlgorithmInfo> algorithms = {
-      {"ADMA", "adma", "adma"},       {"CPFA_u", "CPFA_u", "cpfa"}, {"CPFA_c", "CPFA_c", "cpfa"},
-      {"CPFA_p", "CPFA_p", "cpfa"},   {"CPFA_j", "CPFA_j", "cpfa"}, {"CPFA_m", "CPFA_m", "cpfa"},
-      {"DDSA", "ddsa", "ddsa"},
-  };
-  return algorithms;
+std::size_t reference_index(const std::vector<ComparisonAlgorithm>& algorithms) {
+  const auto named = std::find_if(algorithms.begin(), algorithms.end(),
+                                  [](const ComparisonAlgorithm& a) { return a.name == kComparisonReference; });
+  if (named != algorithms.end()) return static_cast<std::size_t>(named - algorithms.begin());
+  const auto adma = std::find_if(algorithms.begin(), algorithms.end(), [](const ComparisonAlgorithm& a) {
+    return std::holds_alternative<sim::AdmaSettings>(a.strategy);
+  });
+  return adma == algorithms.end() ? 0 : static_cast<std::size_t>(adma - algorithms.begin());
 }
 
 std::vector<std::string> parse_name_list(const std::string& list, const std::vector<std::string>& known,
@@ -125,31 +127,67 @@ ComparisonResults run_comparison(const sim::Scenario& scenario, const Comparison
   return results;
 }
 
+namespace {
+
+// Bootstrap seeds: fixed by the plan's seed, the distribution and the pair
+// compared, so a report is reproducible.
+std::uint64_t bootstrap_seed(std::uint64_t seed, std::size_t distribution, std::size_t a, std::size_t b) {
+  return derive_seed(derive_seed(seed, 0x424f4f54ULL /* "BOOT" */), (distribution * 1000 + a) * 1000 + b);
+}
+
+// Holm-adjusted Wilcoxon p of every algorithm against `against` (NaN for it).
+std::vector<double> wilcoxon_holm_against(const std::vector<std::vector<double>>& delivered, std::size_t against) {
+  std::vector<double> p(delivered.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t a = 0; a < delivered.size(); ++a)
+    if (a != against) p[a] = analysis::wilcoxon_signed_rank(delivered[a], delivered[against]).p_two_tailed;
+  return analysis::holm_adjust(p);
+}
+
+}  // namespace
+
 ComparisonStatistics compare_statistics(const ComparisonPlan& plan, const ComparisonResults& results, double alpha) {
   ComparisonStatistics statistics;
   statistics.alpha = alpha;
-  const auto reference = std::find_if(plan.algorithms.begin(), plan.algorithms.end(),
-                                      [](const ComparisonAlgorithm& a) { return a.name == kComparisonReference; });
-  statistics.reference_index =
-      reference == plan.algorithms.end() ? 0 : static_cast<std::size_t>(reference - plan.algorithms.begin());
+  statistics.reference_index = reference_index(plan.algorithms);
   statistics.reference = plan.algorithms.at(statistics.reference_index).name;
+  const std::size_t reference = statistics.reference_index;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
   for (std::size_t d = 0; d < plan.distributions.size(); ++d) {
     DistributionStatistics row;
     row.distribution = plan.distributions[d];
-    const auto reference_delivered = delivered_of(results.runs_of(d, statistics.reference_index, plan));
+    std::vector<std::vector<double>> delivered;
+    for (std::size_t a = 0; a < plan.algorithms.size(); ++a) delivered.push_back(delivered_of(results.runs_of(d, a, plan)));
+    std::vector<double> paired_p(plan.algorithms.size(), kNaN), wilcoxon_p(plan.algorithms.size(), kNaN);
     for (std::size_t a = 0; a < plan.algorithms.size(); ++a) {
       AlgorithmStatistics algorithm;
       algorithm.algorithm = plan.algorithms[a].name;
-      const auto delivered = delivered_of(results.runs_of(d, a, plan));
-      algorithm.delivered = analysis::summarise(delivered);
-      if (a != statistics.reference_index)
-        algorithm.against_reference = analysis::welch_t_test(delivered, reference_delivered);
+      algorithm.delivered = analysis::summarise(delivered[a]);
+      algorithm.bootstrap_ci95 = analysis::bootstrap_mean_ci(delivered[a], bootstrap_seed(plan.seed, d, a, a),
+                                                             statistics.bootstrap_replicates);
+      if (a != reference) {
+        algorithm.against_reference = analysis::welch_t_test(delivered[a], delivered[reference]);
+        algorithm.paired_t = analysis::paired_t_test(delivered[a], delivered[reference]);
+        algorithm.wilcoxon = analysis::wilcoxon_signed_rank(delivered[a], delivered[reference]);
+        algorithm.difference = analysis::paired_mean_difference(
+            delivered[a], delivered[reference], bootstrap_seed(plan.seed, d, a, reference),
+            statistics.bootstrap_replicates);
+        paired_p[a] = algorithm.paired_t->p_two_tailed;
+        wilcoxon_p[a] = algorithm.wilcoxon->p_two_tailed;
+      }
       if (a > 0 && algorithm.delivered.mean > row.algorithms[row.best].delivered.mean) row.best = a;
       row.algorithms.push_back(std::move(algorithm));
     }
-    const auto& best = row.algorithms[row.best];
-    row.best_differs_from_reference = best.against_reference && best.against_reference->p_two_tailed < alpha;
+    const auto paired_holm = analysis::holm_adjust(paired_p);
+    const auto wilcoxon_holm = analysis::holm_adjust(wilcoxon_p);
+    const auto against_best = wilcoxon_holm_against(delivered, row.best);
+    for (std::size_t a = 0; a < row.algorithms.size(); ++a) {
+      row.algorithms[a].paired_t_holm = paired_holm[a];
+      row.algorithms[a].wilcoxon_holm = wilcoxon_holm[a];
+      row.algorithms[a].wilcoxon_against_best_holm = against_best[a];
+      if (a != row.best && against_best[a] >= alpha) row.indistinguishable_from_best.push_back(a);
+    }
+    row.best_differs_from_reference = row.best != reference && wilcoxon_holm[row.best] < alpha;
     statistics.distributions.push_back(std::move(row));
   }
   return statistics;
@@ -157,13 +195,11 @@ ComparisonStatistics compare_statistics(const ComparisonPlan& plan, const Compar
 
 StrategyShare strategy_share(const ComparisonPlan& plan, const ComparisonResults& results) {
   StrategyShare share;
-  const auto adma = std::find_if(plan.algorithms.begin(), plan.algorithms.end(),
-                                 [](const ComparisonAlgorithm& a) { return a.name == kComparisonReference; });
-  if (adma == plan.algorithms.end()) {
-    share.omitted_because = "ADMA is not among the algorithms compared";
+  const auto adma_index = reference_index(plan.algorithms);
+  if (!std::holds_alternative<sim::AdmaSettings>(plan.algorithms.at(adma_index).strategy)) {
+    share.omitted_because = "no ADMA strategy is among the algorithms compared";
     return share;
   }
-  const auto adma_index = static_cast<std::size_t>(adma - plan.algorithms.begin());
   for (std::size_t d = 0; d < plan.distributions.size(); ++d) {
     if (!is_basic(plan.distributions[d])) continue;
     std::size_t uniform = 0, decisions = 0, isolated = 0, resources = 0;

@@ -28,15 +28,11 @@
 
 namespace forage::evaluators {
 
-// The algorithms of the published comparison, in table order, and the shipped
-// strategy file (params/STEM.yaml) each is read from.
-struct ComparisonAlgorithmInfo {
-  const char* name;           // ADMA, CPFA_u, ..., DDSA
-  const char* strategy_stem;  // adma, CPFA_u, ..., ddsa
-  const char* algorithm;      // what the file's `algorithm:` must say: adma, cpfa or ddsa
-};
-const std::vector<ComparisonAlgorithmInfo>& comparison_algorithms();
-// The reference every other algorithm is tested against.
+// The algorithms of the published comparison, in table order: strategy
+// names looked up in the strategy library (sim/strategy_library.hpp).
+inline constexpr const char* kDefaultComparisonAlgorithms = "ADMA,CPFA_u,CPFA_c,CPFA_p,CPFA_j,CPFA_m,DDSA";
+// The reference every other algorithm is tested against: the algorithm
+// labelled ADMA, else the first ADMA strategy, else the first algorithm.
 inline constexpr const char* kComparisonReference = "ADMA";
 
 // Parses a comma-separated list of names against `known` (case-insensitive,
@@ -47,10 +43,15 @@ std::vector<std::string> parse_name_list(const std::string& list, const std::vec
                                          const std::string& option);
 
 struct ComparisonAlgorithm {
-  std::string name;  // as in the tables
+  std::string name;  // as in the tables: the strategy file's `name:`
   std::string strategy_file;  // where it was read from, for the record
   sim::Strategy strategy;
+  std::vector<std::string> files;   // every file read (an ADMA file, then its two CPFA files)
+  std::vector<std::string> hashes;  // their content hashes
 };
+
+// The index of the reference algorithm of a plan (see kComparisonReference).
+std::size_t reference_index(const std::vector<ComparisonAlgorithm>& algorithms);
 
 // The base seed of `distribution`'s runs (see the top of this file).
 std::uint64_t distribution_seed(std::uint64_t seed, sim::Distribution distribution);
@@ -85,20 +86,38 @@ struct ComparisonResults {
 ComparisonResults run_comparison(const sim::Scenario& scenario, const ComparisonPlan& plan, TrialRunner& runner,
                                  const std::function<void()>& on_trial_done = {});
 
-// Resources delivered by one algorithm on one distribution, and its two-tailed
-// Welch t-test against the reference (none for the reference itself).
+// Resources delivered by one algorithm on one distribution and its tests
+// against the reference (none for the reference itself). Runs of a
+// distribution share seeds, so the paired tests (paired t, Wilcoxon
+// signed-rank) are the ones that use the design; Welch's unpaired t-test is
+// kept because it is the published protocol. The paired tests' p values are
+// Holm-adjusted across the comparisons of the distribution (one family per
+// test: the algorithms other than the reference).
 struct AlgorithmStatistics {
   std::string algorithm;
   analysis::Summary delivered;
-  std::optional<analysis::WelchResult> against_reference;
+  analysis::Interval bootstrap_ci95;  // percentile bootstrap of the mean (never outside [min, max])
+  std::optional<analysis::WelchResult> against_reference;  // unadjusted
+  std::optional<analysis::PairedTResult> paired_t;
+  std::optional<analysis::WilcoxonResult> wilcoxon;
+  double paired_t_holm = 0.0;  // Holm-adjusted p of paired_t
+  double wilcoxon_holm = 0.0;  // Holm-adjusted p of wilcoxon
+  std::optional<analysis::Difference> difference;  // mean(this) - mean(reference), paired bootstrap 95% CI
+  // Against the best algorithm of the distribution: Wilcoxon signed-rank,
+  // Holm-adjusted across the others (NaN for the best itself).
+  double wilcoxon_against_best_holm = 0.0;
 };
 
 struct DistributionStatistics {
   sim::Distribution distribution;
   std::vector<AlgorithmStatistics> algorithms;  // plan order
   std::size_t best = 0;  // highest mean delivered (the first of equals)
-  // The best differs from the reference at alpha (false when the best is the reference).
+  // The best differs from the reference at alpha by the Holm-adjusted
+  // Wilcoxon signed-rank test (false when the best is the reference).
   bool best_differs_from_reference = false;
+  // Algorithms whose Holm-adjusted Wilcoxon p against the best is at least
+  // alpha: statistically indistinguishable from it (the best not included).
+  std::vector<std::size_t> indistinguishable_from_best;
 };
 
 struct ComparisonStatistics {
@@ -107,6 +126,7 @@ struct ComparisonStatistics {
   std::string reference;
   std::size_t reference_index = 0;
   double alpha = 0.05;
+  int bootstrap_replicates = 10000;
   std::vector<DistributionStatistics> distributions;  // plan order
 };
 

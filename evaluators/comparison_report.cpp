@@ -10,6 +10,7 @@
 
 #include "analysis/plots.hpp"
 #include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
 
 namespace forage::evaluators {
 
@@ -49,17 +50,55 @@ std::string pad_left(const std::string& text, std::size_t width) {
   return columns >= width ? text : std::string(width - columns, ' ') + text;
 }
 
+std::string p_text_of(double p) { return std::isnan(p) ? kDash : analysis::format_p_value(p); }
+
+std::string p_phrase(double p) {
+  const std::string text = analysis::format_p_value(p);
+  return text.front() == '<' ? "< " + text.substr(1) : "= " + text;
+}
+
+std::string paired_t_text(const AlgorithmStatistics& algorithm) {
+  return algorithm.paired_t ? p_text_of(algorithm.paired_t_holm) : kDash;
+}
+
+std::string wilcoxon_text(const AlgorithmStatistics& algorithm) {
+  return algorithm.wilcoxon ? p_text_of(algorithm.wilcoxon_holm) + (algorithm.wilcoxon->exact ? "" : "*") : kDash;
+}
+
+std::string difference_text(const AlgorithmStatistics& algorithm) {
+  if (!algorithm.difference) return kDash;
+  const auto& d = *algorithm.difference;
+  return fmt::format("{:+.2f} [{:+.2f}, {:+.2f}]", d.mean_difference, d.ci95.low, d.ci95.high);
+}
+
+std::string indistinguishable_text(const DistributionStatistics& row) {
+  std::string names;
+  for (const auto index : row.indistinguishable_from_best)
+    names += (names.empty() ? "" : ", ") + row.algorithms[index].algorithm;
+  return names.empty() ? "none" : names;
+}
+
 std::string best_sentence(const ComparisonStatistics& statistics, const DistributionStatistics& row) {
   const auto& best = row.algorithms[row.best];
-  std::string sentence = fmt::format("best: {} (mean {:.2f})", best.algorithm, best.delivered.mean);
-  if (!best.against_reference)
-    return sentence;  // the reference itself
-  const double p = best.against_reference->p_two_tailed;
-  const std::string p_text = analysis::format_p_value(p);
-  return sentence + fmt::format(", {} from {} at alpha {} (p {})",
+  std::string sentence = fmt::format("best: {} (mean {:.2f}); statistically indistinguishable from it (Holm-adjusted "
+                                     "Wilcoxon signed-rank p >= {}): {}",
+                                     best.algorithm, best.delivered.mean, statistics.alpha, indistinguishable_text(row));
+  if (!best.wilcoxon) return sentence;  // the reference itself
+  return sentence + fmt::format("; {} from {} (Holm-adjusted Wilcoxon p {})",
                                 row.best_differs_from_reference ? "differs significantly" : "not significantly different",
-                                statistics.reference, statistics.alpha,
-                                p_text.front() == '<' ? "< " + p_text.substr(1) : "= " + p_text);
+                                statistics.reference, p_phrase(best.wilcoxon_holm));
+}
+
+// What each column of the tables is, in one sentence each.
+std::string columns_legend(const ComparisonStatistics& statistics) {
+  return fmt::format(
+      "95% CI: bootstrap percentile interval of the mean (10000 resamples; never outside the data). "
+      "Welch p: two-tailed Welch t-test against {0}, unadjusted (the published protocol). "
+      "paired t p: two-tailed paired t-test against {0} (run r of every algorithm shares seed r), Holm-adjusted "
+      "across this distribution's comparisons. Wilcoxon p: two-tailed Wilcoxon signed-rank test against {0}, "
+      "exact, or * the tie-corrected normal approximation with continuity correction, Holm-adjusted likewise. "
+      "difference: mean minus {0}'s mean with a 95% bootstrap interval over the paired runs. alpha {1}.",
+      statistics.reference, statistics.alpha);
 }
 
 nlohmann::json scenario_json(const std::string& yaml) {
@@ -82,19 +121,75 @@ std::string box_plot_name(sim::Distribution distribution, const char* extension)
   return fmt::format("boxplot_{}.{}", name_of(distribution), extension);
 }
 
+std::string deliveries_plot_name(sim::Distribution distribution, const char* extension) {
+  return fmt::format("deliveries_{}.{}", name_of(distribution), extension);
+}
+
+// Mean cumulative deliveries per minute of each algorithm on distribution d,
+// with the runs' interquartile range as the band.
+void deliveries_plot(const ComparisonPlan& plan, const ComparisonResults& results, std::size_t d,
+                     const ComparisonRecord& record, const std::string& png, const std::string& svg) {
+  std::vector<analysis::Series> series;
+  std::size_t minutes = 0;
+  for (std::size_t a = 0; a < plan.algorithms.size(); ++a)
+    for (const auto* run : results.runs_of(d, a, plan)) minutes = std::max(minutes, run->result.delivered_by_minute.size());
+  if (minutes == 0) return;
+  std::vector<double> x = {0.0};  // every run starts with nothing delivered
+  for (std::size_t m = 0; m < minutes; ++m) x.push_back(static_cast<double>(m + 1));
+  for (std::size_t a = 0; a < plan.algorithms.size(); ++a) {
+    analysis::Series line{plan.algorithms[a].name, {0.0}, {0.0}, {0.0}};
+    const auto runs = results.runs_of(d, a, plan);
+    for (std::size_t m = 0; m < minutes; ++m) {
+      std::vector<double> values;
+      for (const auto* run : runs) {
+        const auto& by_minute = run->result.delivered_by_minute;
+        if (!by_minute.empty()) values.push_back(by_minute[std::min(m, by_minute.size() - 1)]);
+      }
+      const auto summary = analysis::summarise(values);
+      line.values.push_back(summary.mean);
+      line.band_low.push_back(summary.q1);
+      line.band_high.push_back(summary.q3);
+    }
+    series.push_back(std::move(line));
+  }
+  analysis::line_plot(fmt::format("Cumulative deliveries over time, {} distribution ({} robots, {} runs each)",
+                                  name_of(plan.distributions[d]), record.scenario.robots, plan.runs),
+                      "simulated minute", "resources delivered so far (mean; band: Q1 to Q3 of the runs)", x, series,
+                      png, svg, {1200, 700});
+}
+
 }  // namespace
 
-std::string comparison_runs_csv(const ComparisonPlan& plan, const ComparisonResults& results) {
-  std::string csv =
-      "distribution,algorithm,run,seed,delivered,collisions,cpfa_u_choices,cpfa_c_choices,placed_distribution,"
-      "initially_isolated,initial_resources\n";
-  for (const auto& run : results.runs) {
-    const auto& r = run.result;
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", name_of(run.distribution),
-                       plan.algorithms.at(run.algorithm).name, run.run, run.seed, r.resources_delivered, r.collisions,
-                       r.uniform_strategy_choices, r.clustered_strategy_choices, r.placed_distribution,
-                       r.initially_isolated_resources, r.initial_resources);
-  }
+OutputProvenance comparison_provenance(const ComparisonPlan& plan, const ComparisonRecord& record) {
+  OutputProvenance provenance;
+  provenance.command = record.command;
+  provenance.scenario_source = record.scenario_source.empty() ? "built-in default" : record.scenario_source;
+  provenance.overrides = record.settings;
+  provenance.scenario = record.scenario;
+  provenance.seeds = fmt::format(
+      "seed {}; run r of distribution D uses derive_seed(distribution_seed, r) for every algorithm, "
+      "distribution_seed = derive_seed({}, index of D in uniform, clustered, powerlaw, jumble, mystery)",
+      plan.seed, plan.seed);
+  for (const auto& algorithm : plan.algorithms)
+    provenance.strategies.push_back(
+        {algorithm.name, sim::algorithm_name(algorithm.strategy), algorithm.files, algorithm.hashes});
+  return provenance;
+}
+
+std::string comparison_runs_csv(const ComparisonPlan& plan, const ComparisonResults& results,
+                                const ComparisonRecord& record) {
+  std::string csv = provenance_comment(comparison_provenance(plan, record)) + run_csv_header();
+  for (const auto& run : results.runs)
+    csv += run_csv_row(name_of(run.distribution), plan.algorithms.at(run.algorithm).name, run.run, run.seed,
+                       run.result);
+  return csv;
+}
+
+std::string comparison_minutes_csv(const ComparisonPlan& plan, const ComparisonResults& results,
+                                   const ComparisonRecord& record) {
+  std::string csv = provenance_comment(comparison_provenance(plan, record)) + minute_csv_header();
+  for (const auto& run : results.runs)
+    csv += minute_csv_rows(name_of(run.distribution), plan.algorithms.at(run.algorithm).name, run.run, run.result);
   return csv;
 }
 
@@ -102,7 +197,8 @@ std::string comparison_summary_json(const ComparisonPlan& plan, const Comparison
                                     const StrategyShare& share, const ComparisonRecord& record) {
   nlohmann::json json;
   json["format"] = "forage-comparison";
-  json["format_version"] = 1;
+  json["format_version"] = 2;
+  json["provenance"] = provenance_json(comparison_provenance(plan, record));
   json["seed"] = plan.seed;
   json["seed_rule"] =
       "run r of distribution D uses derive_seed(distribution_seed, r) for every algorithm, where distribution_seed = "
@@ -111,7 +207,18 @@ std::string comparison_summary_json(const ComparisonPlan& plan, const Comparison
   json["runs"] = plan.runs;
   json["reference"] = statistics.reference;
   json["alpha"] = statistics.alpha;
-  json["test"] = "two-tailed Welch t-test of resources delivered against the reference";
+  json["tests"] = {
+      {"ci95", "95% bootstrap percentile interval of the mean (10000 resamples of the runs)"},
+      {"p_value", "two-tailed Welch t-test against the reference, unadjusted (the published protocol)"},
+      {"paired_t_p_holm", "two-tailed paired t-test against the reference (runs share seeds), Holm-adjusted across "
+                          "the distribution's comparisons"},
+      {"wilcoxon_p_holm", "two-tailed Wilcoxon signed-rank test against the reference (exact without ties and up to "
+                          "50 non-zero differences, else the tie-corrected normal approximation with continuity "
+                          "correction), Holm-adjusted across the distribution's comparisons"},
+      {"difference", "mean(algorithm) - mean(reference) with a 95% bootstrap percentile interval resampling the "
+                     "paired runs"},
+      {"indistinguishable_from_best", "algorithms whose Holm-adjusted Wilcoxon signed-rank p against the best is at "
+                                      "least alpha"}};
   json["scenario_source"] = record.scenario_source.empty() ? "built-in default" : record.scenario_source;
   json["settings"] = nlohmann::json::object();
   for (const auto& [key, value] : record.settings) json["settings"][key] = value;
@@ -129,13 +236,17 @@ std::string comparison_summary_json(const ComparisonPlan& plan, const Comparison
     distribution["distribution_seed"] = distribution_seed(plan.seed, row.distribution);
     distribution["best"] = row.algorithms[row.best].algorithm;
     distribution["best_differs_from_reference"] = row.best_differs_from_reference;
+    distribution["indistinguishable_from_best"] = nlohmann::json::array();
+    for (const auto index : row.indistinguishable_from_best)
+      distribution["indistinguishable_from_best"].push_back(row.algorithms[index].algorithm);
     distribution["algorithms"] = nlohmann::json::array();
     for (const auto& algorithm : row.algorithms) {
       const auto& s = algorithm.delivered;
       nlohmann::json entry = {
           {"algorithm", algorithm.algorithm}, {"n", s.count},
           {"mean", number(s.mean)},           {"sd", number(s.sd)},
-          {"ci95_low", number(s.ci95_low)},   {"ci95_high", number(s.ci95_high)},
+          {"ci95_low", number(algorithm.bootstrap_ci95.low)},   {"ci95_high", number(algorithm.bootstrap_ci95.high)},
+          {"t_ci95_low", number(s.ci95_low)}, {"t_ci95_high", number(s.ci95_high)},
           {"median", number(s.median)},       {"q1", number(s.q1)},
           {"q3", number(s.q3)},               {"min", number(s.min)},
           {"max", number(s.max)},             {"p_value_text", p_value_text(algorithm)},
@@ -147,9 +258,19 @@ std::string comparison_summary_json(const ComparisonPlan& plan, const Comparison
         entry["degrees_of_freedom"] = number(w.degrees_of_freedom);
         entry["mean_difference"] = number(w.mean_difference);
         entry["significant"] = w.p_two_tailed < statistics.alpha;
+        entry["paired_t"] = number(algorithm.paired_t->t);
+        entry["paired_t_p"] = number(algorithm.paired_t->p_two_tailed);
+        entry["paired_t_p_holm"] = number(algorithm.paired_t_holm);
+        entry["wilcoxon_w_plus"] = number(algorithm.wilcoxon->w_plus);
+        entry["wilcoxon_exact"] = algorithm.wilcoxon->exact;
+        entry["wilcoxon_p"] = number(algorithm.wilcoxon->p_two_tailed);
+        entry["wilcoxon_p_holm"] = number(algorithm.wilcoxon_holm);
+        entry["difference"] = number(algorithm.difference->mean_difference);
+        entry["difference_ci95"] = {number(algorithm.difference->ci95.low), number(algorithm.difference->ci95.high)};
       } else {
         entry["p_value"] = nullptr;  // the reference itself
       }
+      entry["wilcoxon_p_holm_against_best"] = number(algorithm.wilcoxon_against_best_holm);
       distribution["algorithms"].push_back(std::move(entry));
     }
     json["distributions"].push_back(std::move(distribution));
@@ -181,18 +302,20 @@ std::string comparison_tables(const ComparisonPlan& plan, const ComparisonStatis
                               const StrategyShare& share) {
   std::string text;
   for (const auto& row : statistics.distributions) {
-    text += fmt::format("{}: resources delivered, {} runs per algorithm (p: two-tailed Welch t-test against {})\n",
+    text += fmt::format("{}: resources delivered, {} runs per algorithm, tests against {}\n",
                         name_of(row.distribution), plan.runs, statistics.reference);
-    text += fmt::format("  {:<10} {:>5} {:>9} {:>8} {:>20} {:>8} {:>11}\n", "algorithm", "n", "mean", "SD", "95% CI",
-                        "median", "p vs " + statistics.reference);
+    text += fmt::format("  {:<12} {:>4} {:>8} {:>8} {:>18} {:>7} {:>8} {:>9} {:>9} {:>28}\n", "algorithm", "n", "mean",
+                        "SD", "95% CI", "median", "Welch p", "paired p", "Wilcoxon", "difference [95% CI]");
     for (const auto& algorithm : row.algorithms) {
       const auto& s = algorithm.delivered;
-      text += fmt::format("  {:<10} {:>5} {:>9} {:>8} {:>20} {:>8} {}\n", algorithm.algorithm, s.count,
-                          fixed(s.mean), fixed(s.sd), interval(s.ci95_low, s.ci95_high), fixed(s.median, 1),
-                          pad_left(p_value_text(algorithm), 11));
+      text += fmt::format("  {:<12} {:>4} {:>8} {:>8} {:>18} {:>7} {} {} {} {}\n", algorithm.algorithm, s.count,
+                          fixed(s.mean), fixed(s.sd), interval(algorithm.bootstrap_ci95.low, algorithm.bootstrap_ci95.high),
+                          fixed(s.median, 1), pad_left(p_value_text(algorithm), 8), pad_left(paired_t_text(algorithm), 9),
+                          pad_left(wilcoxon_text(algorithm), 9), pad_left(difference_text(algorithm), 28));
     }
     text += "  " + best_sentence(statistics, row) + "\n\n";
   }
+  text += columns_legend(statistics) + "\n\n";
   if (share.rows.empty()) {
     text += "ADMA strategy share: not drawn (" + share.omitted_because + ")\n";
   } else {
@@ -230,29 +353,56 @@ std::string comparison_report_markdown(const ComparisonPlan& plan, const Compari
     md += fmt::format("{} {} (`{}`)", i == 0 ? "" : ",", plan.algorithms[i].name,
                       std::filesystem::path(plan.algorithms[i].strategy_file).filename().string());
   md += "\n";
-  md += fmt::format("- Statistics: mean, sample SD, 95% confidence interval of the mean (Student's t), median; "
-                    "p is the two-tailed Welch t-test against {} (alpha {}; \"<0.0001\" below that). "
-                    "Box plots: box Q1 to Q3 with the median, Tukey whiskers (1.5 IQR), outliers as circles, "
-                    "the mean as a diamond.\n\n",
-                    statistics.reference, statistics.alpha);
+  md += "- forage " + std::string(forage_version()) + ", commit " + forage_commit() + "\n";
+  md += "- Strategy files (content hash):";
+  for (const auto& algorithm : plan.algorithms)
+    for (std::size_t i = 0; i < algorithm.files.size(); ++i)
+      md += fmt::format(" `{}` {}{}", algorithm.files[i], i < algorithm.hashes.size() ? algorithm.hashes[i] : "",
+                        &algorithm == &plan.algorithms.back() && i + 1 == algorithm.files.size() ? "" : ";");
+  md += "\n";
+  md += "- Statistics: mean, sample SD, median; " + columns_legend(statistics) +
+        " \"<0.0001\" below that. Box plots: box Q1 to Q3 with the median, Tukey whiskers (1.5 IQR), outliers as "
+        "circles, the mean as a diamond.\n\n";
+
+  md += "## Summary\n\n| distribution | best (mean) | statistically indistinguishable from the best | best vs " +
+        statistics.reference + " |\n| --- | --- | --- | --- |\n";
+  for (const auto& row : statistics.distributions) {
+    const auto& best = row.algorithms[row.best];
+    md += fmt::format("| {} | {} ({}) | {} | {} |\n", name_of(row.distribution), best.algorithm,
+                      fixed(best.delivered.mean), indistinguishable_text(row),
+                      !best.wilcoxon ? "is the reference"
+                                     : (row.best_differs_from_reference ? "differs, Wilcoxon p " : "no significant "
+                                                                                                   "difference, Wilcoxon p ") +
+                                           p_phrase(best.wilcoxon_holm));
+  }
+  md += "\n\"Indistinguishable\": Holm-adjusted Wilcoxon signed-rank p against the best of at least " +
+        fmt::format("{}", statistics.alpha) + ".\n\n";
 
   for (const auto& row : statistics.distributions) {
     md += fmt::format("## {}\n\nBase seed {}.\n\n", name_of(row.distribution),
                       distribution_seed(plan.seed, row.distribution));
-    md += fmt::format("| algorithm | n | mean | SD | 95% CI | median | p vs {} |\n", statistics.reference);
-    md += "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+    md += fmt::format("| algorithm | n | mean | SD | 95% CI (bootstrap) | median | Welch p | paired t p (Holm) | "
+                      "Wilcoxon p (Holm) | difference vs {} [95% CI] |\n",
+                      statistics.reference);
+    md += "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
     for (std::size_t a = 0; a < row.algorithms.size(); ++a) {
       const auto& algorithm = row.algorithms[a];
       const auto& s = algorithm.delivered;
       const std::string mean = a == row.best ? "**" + fixed(s.mean) + "**" : fixed(s.mean);
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", algorithm.algorithm, s.count, mean, fixed(s.sd),
-                        interval(s.ci95_low, s.ci95_high), fixed(s.median, 1), p_value_text(algorithm));
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", algorithm.algorithm, s.count, mean,
+                        fixed(s.sd), interval(algorithm.bootstrap_ci95.low, algorithm.bootstrap_ci95.high),
+                        fixed(s.median, 1), p_value_text(algorithm), paired_t_text(algorithm), wilcoxon_text(algorithm),
+                        difference_text(algorithm));
     }
     std::string best = best_sentence(statistics, row);
     best[0] = 'B';
     md += "\n" + best + ".\n\n";
     md += fmt::format("![Resources delivered on {0}]({1})\n\n[SVG]({2})\n\n", name_of(row.distribution),
                       box_plot_name(row.distribution, "png"), box_plot_name(row.distribution, "svg"));
+    md += fmt::format("![Mean cumulative deliveries over time on {0}, the runs' interquartile range shaded]({1})\n\n"
+                      "[SVG]({2}); per-minute data of every run in `deliveries_by_minute.csv`.\n\n",
+                      name_of(row.distribution), deliveries_plot_name(row.distribution, "png"),
+                      deliveries_plot_name(row.distribution, "svg"));
   }
 
   md += "## ADMA strategy choices\n\n";
@@ -280,10 +430,13 @@ std::string comparison_report_markdown(const ComparisonPlan& plan, const Compari
 }
 
 std::vector<std::string> comparison_file_names(const ComparisonPlan& plan, const StrategyShare& share) {
-  std::vector<std::string> names = {"runs.csv", "summary.json", "scenario.yaml", "report.md"};
+  std::vector<std::string> names = {"runs.csv", "deliveries_by_minute.csv", "summary.json", "scenario.yaml",
+                                     "report.md"};
   for (const auto distribution : plan.distributions) {
     names.push_back(box_plot_name(distribution, "png"));
     names.push_back(box_plot_name(distribution, "svg"));
+    names.push_back(deliveries_plot_name(distribution, "png"));
+    names.push_back(deliveries_plot_name(distribution, "svg"));
   }
   if (!share.rows.empty()) {
     names.push_back("strategy_share.png");
@@ -319,8 +472,9 @@ std::vector<std::string> write_comparison_report(const std::string& directory, c
     if (name == "report.md" || std::find(wanted.begin(), wanted.end(), name) == wanted.end())
       fs::remove(path(name));
 
-  write("runs.csv", comparison_runs_csv(plan, results));
-  write("scenario.yaml", sim::scenario_to_yaml(record.scenario));
+  write("runs.csv", comparison_runs_csv(plan, results, record));
+  write("deliveries_by_minute.csv", comparison_minutes_csv(plan, results, record));
+  write("scenario.yaml", provenance_comment(comparison_provenance(plan, record)) + sim::scenario_to_yaml(record.scenario));
 
   const analysis::PlotSize size{1200, 700};
   const std::string minutes = fmt::format("{:g}", record.scenario.duration / 60.0);
@@ -338,6 +492,10 @@ std::vector<std::string> write_comparison_report(const std::string& directory, c
                        path(box_plot_name(distribution, "svg")), size);
     written.push_back(path(box_plot_name(distribution, "png")));
     written.push_back(path(box_plot_name(distribution, "svg")));
+    deliveries_plot(plan, results, d, record, path(deliveries_plot_name(distribution, "png")),
+                    path(deliveries_plot_name(distribution, "svg")));
+    written.push_back(path(deliveries_plot_name(distribution, "png")));
+    written.push_back(path(deliveries_plot_name(distribution, "svg")));
   }
 
   if (!share.rows.empty()) {

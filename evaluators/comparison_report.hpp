@@ -1,10 +1,17 @@
 #pragma once
 // The files of a comparison (`forage compare --out DIR`), each written
 // atomically (temporary file, fsync, rename):
-//   runs.csv          one row per (distribution, algorithm, run)
-//   summary.json      per distribution and algorithm: n, mean, SD, 95% CI,
-//                     median, quartiles, Welch test against the reference;
-//                     the best algorithm; ADMA's strategy share; the scenario
+//   runs.csv          one row per (distribution, algorithm, run), the columns
+//                     of docs/outputs.md, provenance in '#' lines first
+//   deliveries_by_minute.csv  cumulative deliveries at the end of every
+//                     minute of every run (long format)
+//   summary.json      per distribution and algorithm: n, mean, SD, bootstrap
+//                     95% CI, median, quartiles, Welch, paired t and Wilcoxon
+//                     against the reference (Holm-adjusted), the difference
+//                     of means with its CI; the best algorithm and those
+//                     indistinguishable from it; ADMA's strategy share; provenance
+//   deliveries_D.png/.svg mean cumulative deliveries over time per algorithm
+//                     on distribution D, the runs' interquartile range shaded
 //   boxplot_D.png/.svg resources delivered per algorithm on distribution D
 //   strategy_share.png/.svg ADMA's CPFA_u share beside the isolated share,
 //                     per basic distribution (only when there is one to draw)
@@ -16,6 +23,7 @@
 #include <vector>
 
 #include "evaluators/comparison.hpp"
+#include "evaluators/output_schema.hpp"
 
 namespace forage::evaluators {
 
@@ -27,7 +35,13 @@ struct ComparisonRecord {
   std::string command;          // a command line that reproduces the run
 };
 
-std::string comparison_runs_csv(const ComparisonPlan& plan, const ComparisonResults& results);
+// The provenance every comparison file records (evaluators/output_schema.hpp).
+OutputProvenance comparison_provenance(const ComparisonPlan& plan, const ComparisonRecord& record);
+
+std::string comparison_runs_csv(const ComparisonPlan& plan, const ComparisonResults& results,
+                                const ComparisonRecord& record);
+std::string comparison_minutes_csv(const ComparisonPlan& plan, const ComparisonResults& results,
+                                   const ComparisonRecord& record);
 std::string comparison_summary_json(const ComparisonPlan& plan, const ComparisonStatistics& statistics,
                                     const StrategyShare& share, const ComparisonRecord& record);
 // The tables printed on the terminal: one per distribution, then the strategy share.

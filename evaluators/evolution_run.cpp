@@ -13,11 +13,14 @@
 
 #include "analysis/plots.hpp"
 #include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
 #include "core/input_error.hpp"
 #include "core/progress_bar.hpp"
+#include "core/random.hpp"
 #include "evaluators/backend.hpp"
 #include "evaluators/cpfa_problem.hpp"
 #include "evaluators/nlopt_baseline.hpp"
+#include "evaluators/output_schema.hpp"
 #include "evaluators/pagmo_optimizer.hpp"
 #include "ga/checkpoint.hpp"
 #include "ga/history.hpp"
@@ -45,9 +48,27 @@ void check_optimizer(const std::string& optimizer, const std::string& where) {
                                fmt::join(names, ", ")));
 }
 
+void take_rescore_settings(Overrides& overrides, RunConfig& config) {
+  const auto take = [&](const char* key, int low, int high, int& value) {
+    const std::string* text = overrides.take(key);
+    if (!text) return;
+    try {
+      std::size_t used = 0;
+      const long parsed = std::stol(*text, &used);
+      if (used != text->size() || parsed < low || parsed > high) throw std::invalid_argument(*text);
+      value = static_cast<int>(parsed);
+    } catch (const std::exception&) {
+      throw InputError(fmt::format("--set {}={}: expected a whole number from {} to {}", key, *text, low, high));
+    }
+  };
+  take("rescore_trials", 2, 100000, config.rescore_trials);
+  take("rescore_finalists", 1, 100000, config.rescore_finalists);
+}
+
 std::string run_context(const RunConfig& config) {
-  std::string text = fmt::format("distribution: {}\noptimizer: {}\n", sim::distribution_name(config.distribution),
-                                 config.optimizer);
+  std::string text = fmt::format("distribution: {}\noptimizer: {}\nrescore_trials: {}\nrescore_finalists: {}\n",
+                                 sim::distribution_name(config.distribution), config.optimizer, config.rescore_trials,
+                                 config.rescore_finalists);
   return text + sim::scenario_to_yaml(config.scenario);
 }
 
@@ -59,6 +80,8 @@ std::vector<std::string> run_config_keys() {
   std::vector<std::string> keys = ga::ga_setting_keys();
   keys.push_back("distribution");
   keys.push_back("optimizer");
+  keys.push_back("rescore_trials");
+  keys.push_back("rescore_finalists");
   for (const auto& key : sim::scenario_keys()) keys.push_back(key);
   return keys;
 }
@@ -91,6 +114,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
     config.distribution = sim::parse_distribution(*distribution, "distribution");
     if (const std::string* optimizer = overrides.take("optimizer")) config.optimizer = *optimizer;
     check_optimizer(config.optimizer, "optimizer");
+    take_rescore_settings(overrides, config);
     overrides.reject_unused(run_config_keys());
   } catch (const InputError& error) {
     std::string message = error.what();
@@ -100,8 +124,20 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
   return config;
 }
 
+OutputProvenance evolution_provenance(const RunConfig& config) {
+  OutputProvenance provenance;
+  provenance.command = command_line();
+  provenance.scenario_source = describe_scenario(config.scenario);
+  provenance.scenario = config.scenario;
+  provenance.seeds = fmt::format(
+      "GA seed {}: the GA's xoshiro256** stream draws every generation's trial seeds; re-scoring trial t uses "
+      "derive_seed(derive_seed({}, {:#x}), t)",
+      config.ga.seed, config.ga.seed, kRescoreStream);
+  return provenance;
+}
+
 std::string run_config_yaml(const RunConfig& config) {
-  return "# forage evolve: the resolved configuration of this run (GA settings, distribution, optimizer,\n"
+  return provenance_comment(evolution_provenance(config)) + "# forage evolve: the resolved configuration of this run (GA settings, distribution, optimizer,\n"
          "# scenario). `forage resume` compares it with checkpoint.bin and refuses a changed key unless\n"
          "# --force; to run more generations use `forage resume DIR --generations G` instead of editing.\n" +
          run_config_text(config);
@@ -137,7 +173,112 @@ RunPaths::RunPaths(const std::string& directory_path)
       checkpoint((fs::path(directory_path) / "checkpoint.bin").string()),
       history((fs::path(directory_path) / "history.csv").string()),
       best((fs::path(directory_path) / "best.yaml").string()),
-      fitness_png((fs::path(directory_path) / "fitness.png").string()) {}
+      fitness_png((fs::path(directory_path) / "fitness.png").string()),
+      rescored((fs::path(directory_path) / "rescored.csv").string()) {}
+
+// ---------------------------------------------------------------------------
+// Re-scoring
+
+std::vector<std::uint64_t> rescore_seeds(const RunConfig& config) {
+  const std::uint64_t base = derive_seed(config.ga.seed, kRescoreStream);
+  std::vector<std::uint64_t> seeds;
+  for (int t = 0; t < config.rescore_trials; ++t) seeds.push_back(derive_seed(base, static_cast<std::uint64_t>(t)));
+  return seeds;
+}
+
+namespace {
+
+bool same_genome(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return a.size() == b.size() && (a.array() == b.array()).all();
+}
+
+std::vector<RescoredCandidate> candidates_of(const RunConfig& config, const ga::GaState& state) {
+  std::vector<RescoredCandidate> candidates;
+  const auto add = [&](std::string source, int generation, const Eigen::VectorXd& genome, double fitness) {
+    for (const auto& known : candidates)
+      if (same_genome(known.genome, genome)) return;
+    candidates.push_back({std::move(source), generation, genome, fitness, {}});
+  };
+  for (const auto& row : state.history)
+    add(fmt::format("best of generation {}", row.generation + 1), row.generation + 1, row.best_genome, row.best);
+  const auto& population = state.population;
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(population.fitness.size()));
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<Eigen::Index>(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](Eigen::Index a, Eigen::Index b) { return population.fitness(a) > population.fitness(b); });
+  const std::size_t finalists = std::min(order.size(), static_cast<std::size_t>(config.rescore_finalists));
+  for (std::size_t rank = 0; rank < finalists; ++rank)
+    add(fmt::format("final generation, rank {}", rank + 1), state.generation,
+        population.genomes.row(order[rank]).transpose(), population.fitness(order[rank]));
+  return candidates;
+}
+
+// history.csv's re-scored columns: each generation's best genome's re-scored
+// mean and 95% CI (empty before the run stops).
+std::vector<ga::ExtraColumn> history_rescored_columns(const ga::GaState& state, const Rescoring* rescoring) {
+  std::vector<ga::ExtraColumn> columns = {{"rescored_mean", {}}, {"rescored_ci95_low", {}}, {"rescored_ci95_high", {}}};
+  for (const auto& row : state.history) {
+    const RescoredCandidate* match = nullptr;
+    if (rescoring)
+      for (const auto& candidate : rescoring->candidates)
+        if (same_genome(candidate.genome, row.best_genome)) match = &candidate;
+    columns[0].cells.push_back(match ? fmt::format("{}", match->rescored.mean) : "");
+    columns[1].cells.push_back(match ? fmt::format("{}", match->rescored.ci95_low) : "");
+    columns[2].cells.push_back(match ? fmt::format("{}", match->rescored.ci95_high) : "");
+  }
+  return columns;
+}
+
+}  // namespace
+
+Rescoring rescore_candidates(const RunConfig& config, const ga::GaState& state, TrialRunner& runner,
+                             const std::function<void()>& on_trial_done) {
+  Rescoring rescoring;
+  rescoring.generation = state.generation;
+  rescoring.seed = derive_seed(config.ga.seed, kRescoreStream);
+  rescoring.trials = config.rescore_trials;
+  rescoring.candidates = candidates_of(config, state);
+  if (rescoring.candidates.empty()) return rescoring;
+  const auto seeds = rescore_seeds(config);
+  Eigen::MatrixXd genomes(static_cast<Eigen::Index>(rescoring.candidates.size()), cpfa_genome_spec().size());
+  for (std::size_t i = 0; i < rescoring.candidates.size(); ++i)
+    genomes.row(static_cast<Eigen::Index>(i)) = rescoring.candidates[i].genome.transpose();
+  CpfaProblem problem(config.scenario, config.distribution, runner);
+  if (on_trial_done) problem.set_on_trial_done(on_trial_done);
+  Eigen::MatrixXd scores;
+  ga::evaluate_checked(problem, genomes, seeds, scores);
+  for (std::size_t i = 0; i < rescoring.candidates.size(); ++i) {
+    const Eigen::VectorXd row = scores.row(static_cast<Eigen::Index>(i)).transpose();
+    rescoring.candidates[i].rescored = analysis::summarise(std::span<const double>(row.data(), row.size()));
+    if (rescoring.candidates[i].rescored.mean > rescoring.candidates[rescoring.chosen].rescored.mean)
+      rescoring.chosen = i;
+  }
+  return rescoring;
+}
+
+std::string rescoring_csv(const Rescoring& rescoring, const std::vector<std::string>& gene_names) {
+  std::string csv = "candidate,source,generation,evolution_fitness,rescored_mean,rescored_sd,rescored_ci95_low,"
+                    "rescored_ci95_high,rescored_trials,rescore_seed,chosen";
+  for (const auto& name : gene_names) {
+    csv += ',';
+    csv += name;
+  }
+  csv += "\n";
+  for (std::size_t i = 0; i < rescoring.candidates.size(); ++i) {
+    const auto& c = rescoring.candidates[i];
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}", i + 1, c.source, c.generation, c.evolution_fitness,
+                       c.rescored.mean, c.rescored.sd, c.rescored.ci95_low, c.rescored.ci95_high, rescoring.trials,
+                       rescoring.seed, i == rescoring.chosen ? 1 : 0);
+    for (Eigen::Index g = 0; g < c.genome.size(); ++g) csv += fmt::format(",{}", c.genome(g));
+    csv += "\n";
+  }
+  return csv;
+}
+
+std::string describe_rescored(const analysis::Summary& rescored) {
+  return fmt::format("re-scored {:.2f} [{:.2f}, {:.2f}] (95% CI) over {} fresh trials", rescored.mean,
+                     rescored.ci95_low, rescored.ci95_high, rescored.count);
+}
 
 // ---------------------------------------------------------------------------
 // Interrupts: the handler only sets a flag (and, on a second signal, writes a
@@ -256,7 +397,7 @@ EvolutionRun EvolutionRun::prepare_evolve(const EvolveRequest& request) {
     std::string what = "holds files";
     if (fs::exists(paths.checkpoint)) {
       try {
-        what = fmt::format("holds a run at generation {}", ga::load_checkpoint(paths.checkpoint).generation);
+        what = fmt::format("holds a run with {} generations done", ga::load_checkpoint(paths.checkpoint).generation);
       } catch (const InputError&) {
         what = "holds a run (its checkpoint is unreadable)";
       }
@@ -338,31 +479,52 @@ EvolutionRun EvolutionRun::prepare_resume(const ResumeRequest& request) {
 // Outputs
 
 std::string best_strategy_yaml(const std::string& name, const RunConfig& config, const ga::GaState& state,
-                               const std::string& source) {
+                               const std::string& source, const Rescoring* rescoring) {
   sim::Provenance provenance;
   provenance.distribution = sim::distribution_name(config.distribution);
   provenance.scenario = describe_scenario(config.scenario);
   provenance.seed = fmt::format("{}", config.ga.seed);
-  provenance.generation = fmt::format("{}", state.best_generation);
-  provenance.fitness = fmt::format("{}", state.best_fitness);
+  Eigen::VectorXd genome = state.best_genome;
+  std::string chosen_by = "the best score of any generation";
+  if (rescoring && !rescoring->candidates.empty()) {
+    const auto& chosen = rescoring->candidates[rescoring->chosen];
+    genome = chosen.genome;
+    provenance.generation = fmt::format("{}", chosen.generation);
+    provenance.fitness = fmt::format("{}", chosen.evolution_fitness);
+    provenance.rescored_mean = fmt::format("{}", chosen.rescored.mean);
+    provenance.rescored_ci95_low = fmt::format("{}", chosen.rescored.ci95_low);
+    provenance.rescored_ci95_high = fmt::format("{}", chosen.rescored.ci95_high);
+    provenance.rescored_trials = fmt::format("{}", rescoring->trials);
+    provenance.rescored_seed = fmt::format("{}", rescoring->seed);
+    chosen_by = fmt::format("the best re-scored mean of {} candidates ({})", rescoring->candidates.size(),
+                            chosen.source);
+  } else {
+    provenance.generation = fmt::format("{}", state.best_generation + 1);
+    provenance.fitness = fmt::format("{}", state.best_fitness);
+  }
   provenance.source = fmt::format("{} (optimizer {}, {} generations of population {} completed, fitness = mean "
-                                  "resources delivered over {} trials of its generation)",
-                                  source, config.optimizer, state.generation, config.ga.population, config.ga.trials);
-  return sim::cpfa_strategy_to_yaml(name, sim::distribution_name(config.distribution),
-                                    cpfa_from_genome(state.best_genome), provenance);
+                                  "resources delivered over {} trials of its generation; chosen by {})",
+                                  source, config.optimizer, state.generation, config.ga.population, config.ga.trials,
+                                  chosen_by);
+  return sim::cpfa_strategy_to_yaml(name, sim::distribution_name(config.distribution), cpfa_from_genome(genome),
+                                    provenance);
 }
 
-void EvolutionRun::write_outputs(const ga::GaState& state) const {
+void EvolutionRun::write_outputs(const ga::GaState& state, const Rescoring* rescoring) const {
   save_checkpoint(paths_.checkpoint, state);  // first: the one file a resume needs
   if (state.generation == 0) return;
-  ga::write_history_csv(paths_.history, state.history, state.gene_names);
+  const std::string head = provenance_comment(evolution_provenance(config_));
+  write_file_atomically(paths_.history,
+                        head + ga::history_csv(state.history, state.gene_names, history_rescored_columns(state, rescoring)));
+  if (rescoring) write_file_atomically(paths_.rescored, head + rescoring_csv(*rescoring, state.gene_names));
   write_file_atomically(paths_.best,
                         best_strategy_yaml(fmt::format("CPFA_evolved_{}", sim::distribution_name(config_.distribution)),
-                                           config_, state, fmt::format("forage evolve --out {}", paths_.directory)));
+                                           config_, state, fmt::format("forage evolve --out {}", paths_.directory),
+                                           rescoring));
   std::vector<double> x, best, mean, best_so_far;
   double running = 0.0;
   for (const auto& row : state.history) {
-    x.push_back(row.generation);
+    x.push_back(row.generation + 1);
     best.push_back(row.best);
     mean.push_back(row.mean);
     running = best_so_far.empty() ? row.best : std::max(running, row.best);
@@ -400,7 +562,7 @@ RunOutcome EvolutionRun::execute() {
     write_outputs(state);
     ++outcome.generations_run;
     const ga::HistoryRow& row = state.history.back();
-    progress.set_status(fmt::format("gen {}/{} best {:.1f} mean {:.1f} ({:.0f} eval/s)", state.generation,
+    progress.set_status(fmt::format("generation {}/{} best {:.1f} mean {:.1f} ({:.0f} eval/s)", state.generation,
                                     state.settings.generations, row.best, row.mean, row.evaluations_per_second));
     return !interrupt_requested();
   };
@@ -417,9 +579,19 @@ RunOutcome EvolutionRun::execute() {
     outcome.stop_reason = run_nlopt_baseline(config_.optimizer.substr(6), problem, outcome.state, after_generation);
   }
   progress.finish();
-  if (outcome.generations_run == 0) write_outputs(outcome.state);  // refresh derived files
   outcome.interrupted = outcome.stop_reason == ga::StopReason::requested &&
                         outcome.state.generation < outcome.state.settings.generations;
+  if (!outcome.interrupted && outcome.state.generation > 0) {
+    // The run stopped: re-score its candidates on fresh seeds and choose best.yaml by that.
+    ProgressBar rescore_progress("re-scoring candidates on fresh seeds",
+                                 static_cast<std::int64_t>(config_.rescore_trials) *
+                                     static_cast<std::int64_t>(candidates_of(config_, outcome.state).size()));
+    outcome.rescoring = rescore_candidates(config_, outcome.state, *runner, [&] { rescore_progress.advance(); });
+    rescore_progress.finish();
+    write_outputs(outcome.state, &*outcome.rescoring);
+  } else if (outcome.generations_run == 0) {
+    write_outputs(outcome.state);  // refresh derived files
+  }
   if (outcome.stop_reason == ga::StopReason::requested && !outcome.interrupted)
     outcome.stop_reason = ga::StopReason::generations;
   return outcome;
@@ -428,17 +600,25 @@ RunOutcome EvolutionRun::execute() {
 // ---------------------------------------------------------------------------
 // Export
 
-ExportResult export_best(const std::string& directory, const std::string& name, const std::string& to, bool force) {
+std::string exported_distribution(const std::string& directory) {
+  const RunPaths paths(directory);
+  if (!fs::is_directory(directory)) throw InputError(fmt::format("forage export {}: no such run directory", directory));
+  if (!fs::exists(paths.checkpoint))
+    throw InputError(fmt::format("forage export {}: no checkpoint.bin in it (not a forage evolve run directory?)",
+                                 directory));
+  const ga::GaState state = ga::load_checkpoint(paths.checkpoint);
+  return sim::distribution_name(parse_run_config(ga::config_text(state), paths.checkpoint).distribution);
+}
+
+ExportResult export_best(const std::string& directory, const std::string& name, const std::string& to, bool force,
+                         int threads) {
   static const std::regex valid_name("[A-Za-z0-9_.+-]+");
   if (!std::regex_match(name, valid_name))
     throw InputError(fmt::format("--name '{}': use letters, digits and _ . + - only (it becomes a YAML value and "
                                  "usually a file name)",
                                  name));
   const RunPaths paths(directory);
-  if (!fs::is_directory(directory)) throw InputError(fmt::format("forage export {}: no such run directory", directory));
-  if (!fs::exists(paths.checkpoint))
-    throw InputError(fmt::format("forage export {}: no checkpoint.bin in it (not a forage evolve run directory?)",
-                                 directory));
+  exported_distribution(directory);  // the directory checks
   const ga::GaState state = ga::load_checkpoint(paths.checkpoint);
   if (state.generation == 0 || state.best_generation < 0)
     throw InputError(fmt::format("forage export {}: the run has not completed a generation yet", directory));
@@ -448,8 +628,19 @@ ExportResult export_best(const std::string& directory, const std::string& name, 
     throw InputError(fmt::format("--to {}: the directory {} does not exist", to, parent.string()));
   if (fs::exists(to) && !force)
     throw InputError(fmt::format("--to {}: the file exists; nothing was written (pass --force to overwrite it)", to));
-  write_file_atomically(to, best_strategy_yaml(name, config, state, fmt::format("forage export {}", directory)));
-  return {to, cpfa_from_genome(state.best_genome), state.best_fitness, state.best_generation};
+  // Re-scoring is deterministic, so doing it again gives what the run
+  // recorded when it stopped; an interrupted run has not recorded one.
+  const auto runner = make_trial_runner(threads);
+  ProgressBar progress("re-scoring candidates on fresh seeds",
+                       static_cast<std::int64_t>(config.rescore_trials) *
+                           static_cast<std::int64_t>(candidates_of(config, state).size()));
+  const Rescoring rescoring = rescore_candidates(config, state, *runner, [&] { progress.advance(); });
+  progress.finish();
+  write_file_atomically(to, best_strategy_yaml(name, config, state, fmt::format("forage export {}", directory),
+                                               &rescoring));
+  const auto& chosen = rescoring.candidates[rescoring.chosen];
+  return {to, cpfa_from_genome(chosen.genome), chosen.evolution_fitness, chosen.generation,
+          describe_rescored(chosen.rescored)};
 }
 
 }  // namespace forage::evaluators

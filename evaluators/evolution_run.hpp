@@ -10,8 +10,12 @@
 //                       generation (and once before the first), so a kill at
 //                       any moment loses at most the generation in progress
 //   DIR/history.csv     one row per generation (ga/history.hpp)
-//   DIR/best.yaml       the best genome so far as a CPFA strategy file with
-//                       provenance (usable by `forage evaluate` directly)
+//   DIR/best.yaml       during the run: the best genome so far by its
+//                       generation's (noisy) score; once the run stops: the
+//                       candidate with the best re-scored fitness on fresh
+//                       seeds (see Rescoring). A CPFA strategy file with
+//                       provenance, usable by `forage evaluate` directly
+//   DIR/rescored.csv    once the run stops: every re-scored candidate
 //   DIR/fitness.png     best and mean fitness per generation
 //
 // Every check (directory state, checkpoint readable, configuration unchanged)
@@ -21,6 +25,9 @@
 #include <string>
 #include <vector>
 
+#include "analysis/statistics.hpp"
+#include "evaluators/output_schema.hpp"
+#include "evaluators/trial_runner.hpp"
 #include "ga/algorithm.hpp"
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
@@ -36,7 +43,16 @@ struct RunConfig {
   sim::Scenario scenario;
   sim::Distribution distribution = sim::Distribution::uniform;
   std::string optimizer = "ga";  // "ga" or "nlopt:GN_ESCH" | "nlopt:GN_CRS2_LM" | "nlopt:GN_ISRES"
+  // Re-scoring when the run stops: trials per candidate on fresh seeds (40
+  // gives a 95% CI of about +-3% of the mean at a 10% coefficient of
+  // variation), and how many of the final generation's best are candidates
+  // beside the best of every generation.
+  int rescore_trials = 40;
+  int rescore_finalists = 5;
 };
+
+// Takes rescore_trials / rescore_finalists from --set overrides (range-checked).
+void take_rescore_settings(Overrides& overrides, RunConfig& config);
 
 // The optimizer spellings accepted by --optimizer.
 const std::vector<std::string>& optimizer_names();
@@ -52,15 +68,52 @@ std::string run_config_text(const RunConfig& config);
 RunConfig parse_run_config(const std::string& text, const std::string& source);
 // Every key of a config text (for unknown-key messages).
 std::vector<std::string> run_config_keys();
-// config.yaml: a comment header then run_config_text().
+// The provenance of a run's files (evaluators/output_schema.hpp).
+OutputProvenance evolution_provenance(const RunConfig& config);
+// config.yaml: a comment header (provenance) then run_config_text().
 std::string run_config_yaml(const RunConfig& config);
 // "default scenario" or "default scenario with robots=6, duration=120" (for provenance).
 std::string describe_scenario(const sim::Scenario& scenario);
 
 struct RunPaths {
   explicit RunPaths(const std::string& directory);
-  std::string directory, config, checkpoint, history, best, fitness_png;
+  std::string directory, config, checkpoint, history, best, fitness_png, rescored;
 };
+
+// Re-scoring the candidates of a stopped evolution on fresh seeds.
+//
+// A GA's best score is optimistic: it is the maximum of many noisy means on a
+// few shared seeds. The candidates (the best genome of every generation and
+// the final generation's `rescore_finalists` best, duplicates dropped) are
+// each run on the same `rescore_trials` seeds, drawn from their own stream
+// derive_seed(derive_seed(GA seed, kRescoreStream), t) that no generation
+// draws from (generations draw from the GA's xoshiro stream), and the one
+// with the highest re-scored mean becomes best.yaml.
+inline constexpr std::uint64_t kRescoreStream = 0x52455343'4f524553ULL;  // "RESCORES"
+std::vector<std::uint64_t> rescore_seeds(const RunConfig& config);
+
+struct RescoredCandidate {
+  std::string source;              // "best of generation 7" / "final generation, rank 2"
+  int generation = 0;              // 1-based generation it comes from
+  Eigen::VectorXd genome;
+  double evolution_fitness = 0.0;  // its score during the evolution
+  analysis::Summary rescored;      // resources delivered on the fresh seeds
+};
+
+struct Rescoring {
+  int generation = 0;  // generations completed when it was made
+  std::uint64_t seed = 0;  // derive_seed(GA seed, kRescoreStream): trial t uses derive_seed(seed, t)
+  int trials = 0;
+  std::vector<RescoredCandidate> candidates;
+  std::size_t chosen = 0;  // highest re-scored mean (the first of equals)
+};
+
+Rescoring rescore_candidates(const RunConfig& config, const ga::GaState& state, TrialRunner& runner,
+                             const std::function<void()>& on_trial_done = {});
+// rescored.csv: one row per candidate.
+std::string rescoring_csv(const Rescoring& rescoring, const std::vector<std::string>& gene_names);
+// "re-scored 312.4 [305.1, 319.7] (95% CI) over 40 fresh trials"
+std::string describe_rescored(const analysis::Summary& rescored);
 
 struct EvolveRequest {
   std::string directory;
@@ -83,6 +136,7 @@ struct RunOutcome {
   bool interrupted = false;   // SIGINT/SIGTERM: the last completed generation is saved
   int generations_run = 0;    // in this session
   ga::GaState state;          // the final state
+  std::optional<Rescoring> rescoring;  // when the run stopped (not when interrupted)
   std::vector<std::string> notes;  // things the user should know (forced config changes, ...)
 };
 
@@ -105,7 +159,7 @@ class EvolutionRun {
 
  private:
   EvolutionRun(RunPaths paths, RunConfig config, ga::GaState state, int threads, bool fresh, bool start_over);
-  void write_outputs(const ga::GaState& state) const;
+  void write_outputs(const ga::GaState& state, const Rescoring* rescoring = nullptr) const;
 
   RunPaths paths_;
   RunConfig config_;
@@ -116,20 +170,29 @@ class EvolutionRun {
   std::vector<std::string> notes_;
 };
 
-// The best-so-far genome of a state as a strategy file's text, with provenance.
+// The best genome of a state as a strategy file's text, with provenance:
+// the re-scored choice when `rescoring` is given, else the best so far.
 std::string best_strategy_yaml(const std::string& name, const RunConfig& config, const ga::GaState& state,
-                               const std::string& source);
+                               const std::string& source, const Rescoring* rescoring = nullptr);
 
 // `forage export DIR --name NAME --to FILE`: the run's best genome into a
 // strategy file. Refuses (InputError) a missing/corrupt checkpoint, a run with
 // no completed generation, and an existing FILE unless `force`.
+// The genome exported is the re-scored choice: the run's own re-scoring when
+// it stopped at its last generation, otherwise the candidates are re-scored
+// now (on `threads` workers).
 struct ExportResult {
   std::string path;
   sim::CpfaParameters parameters;
-  double fitness = 0.0;
-  int generation = 0;
+  double fitness = 0.0;  // during evolution
+  int generation = 0;    // 1-based
+  std::string rescored;  // describe_rescored()
 };
-ExportResult export_best(const std::string& directory, const std::string& name, const std::string& to, bool force);
+ExportResult export_best(const std::string& directory, const std::string& name, const std::string& to, bool force,
+                         int threads = 0);
+// The distribution a run directory's evolution was for (InputError when it
+// holds no readable checkpoint).
+std::string exported_distribution(const std::string& directory);
 
 // Whether SIGINT/SIGTERM arrived since the handlers were installed (by execute()).
 bool interrupt_requested();

@@ -117,7 +117,7 @@ sim::Strategy get_strategy(Reader& reader) {
 }
 
 void put_result(Writer& writer, const sim::RunResult& r) {
-  [[maybe_unused]] const auto& [a, b, c, d, e, f, g, h, i, j, k, l] = r;  // 12 fields, as sent
+  [[maybe_unused]] const auto& [a, b, c, d, e, f, g, h, i, j, k, l, m] = r;  // 13 fields, as sent
   writer.put(r.resources_delivered);
   writer.put(r.deliveries_per_minute);
   writer.put(r.collisions);
@@ -130,6 +130,8 @@ void put_result(Writer& writer, const sim::RunResult& r) {
   writer.put(r.initial_resources);
   writer.put(placed_code(r.placed_distribution));
   writer.put(r.delivery_hash);
+  writer.put(static_cast<std::uint32_t>(r.delivered_by_minute.size()));
+  for (const int delivered : r.delivered_by_minute) writer.put(delivered);
 }
 
 sim::RunResult get_result(Reader& reader) {
@@ -146,6 +148,9 @@ sim::RunResult get_result(Reader& reader) {
   r.initial_resources = reader.get<int>();
   r.placed_distribution = placed_name(reader.get<std::uint8_t>());
   r.delivery_hash = reader.get<std::uint64_t>();
+  const auto minutes = reader.get<std::uint32_t>();
+  r.delivered_by_minute.reserve(std::min<std::uint32_t>(minutes, 1u << 20));  // a corrupt count fails on reading, not allocating
+  for (std::uint32_t m = 0; m < minutes; ++m) r.delivered_by_minute.push_back(reader.get<int>());
   return r;
 }
 

@@ -20,19 +20,4 @@ std::vector<sim::RunResult> evaluate_strategy(const sim::Scenario& scenario, con
   return runner.run(scenario, tasks, on_trial_done);
 }
 
-std::string trials_to_csv(const std::vector<std::uint64_t>& seeds, const std::vector<sim::RunResult>& results) {
-  std::string csv =
-      "trial,seed,delivered,deliveries_per_minute,collisions,pheromones_laid,site_fidelity_returns,distance_driven,"
-      "uniform_strategy_choices,clustered_strategy_choices,initially_isolated_resources,initial_resources,"
-      "placed_distribution\n";
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const sim::RunResult& r = results[i];
-    csv += fmt::format("{},{},{},{:.4f},{},{},{},{:.3f},{},{},{},{},{}\n", i, seeds[i], r.resources_delivered,
-                       r.deliveries_per_minute, r.collisions, r.pheromones_laid, r.site_fidelity_returns,
-                       r.distance_driven, r.uniform_strategy_choices, r.clustered_strategy_choices,
-                       r.initially_isolated_resources, r.initial_resources, r.placed_distribution);
-  }
-  return csv;
-}
-
 }  // namespace forage::evaluators

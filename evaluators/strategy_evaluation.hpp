@@ -16,7 +16,4 @@ std::vector<sim::RunResult> evaluate_strategy(const sim::Scenario& scenario, con
                                               sim::Distribution distribution, int trials, std::uint64_t seed,
                                               TrialRunner& runner, const std::function<void()>& on_trial_done = {});
 
-// One CSV row per trial: trial, seed and every RunResult field.
-std::string trials_to_csv(const std::vector<std::uint64_t>& seeds, const std::vector<sim::RunResult>& results);
-
 }  // namespace forage::evaluators

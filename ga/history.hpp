@@ -10,9 +10,19 @@
 
 namespace forage::ga {
 
-std::string history_csv(const std::vector<HistoryRow>& history, const std::vector<std::string>& gene_names);
+//
+// `generation` is 1-based in the file (the first generation is 1), as in
+// every message forage prints. `extra` columns (a caller's, for example
+// re-scored fitness) go after the fixed ones and before the genes; each holds
+// one cell per row (an empty cell: no value).
+struct ExtraColumn {
+  std::string name;
+  std::vector<std::string> cells;
+};
+std::string history_csv(const std::vector<HistoryRow>& history, const std::vector<std::string>& gene_names,
+                        const std::vector<ExtraColumn>& extra = {});
 // Written atomically; throws std::runtime_error when the file cannot be written.
 void write_history_csv(const std::string& path, const std::vector<HistoryRow>& history,
-                       const std::vector<std::string>& gene_names);
+                       const std::vector<std::string>& gene_names, const std::vector<ExtraColumn>& extra = {});
 
 }  // namespace forage::ga

@@ -1,6 +1,7 @@
 add_library(forage_sim STATIC
   scenario.cpp
   strategy.cpp
+  strategy_library.cpp
   resource_field.cpp
   placement.cpp
   pheromone_board.cpp

@@ -1,6 +1,7 @@
 #include "sim/arena_picture.hpp"
 
 #include <cairo.h>
+#include <cairo-svg.h>
 
 #include <cmath>
 #include <memory>
@@ -102,8 +103,14 @@ void draw_legend(cairo_t* cr, const World& world, const PictureOptions& options,
 void write_arena_picture(const World& world, const std::string& path, const PictureOptions& options) {
   const int size = options.pixels;
   const double top = 48;
+  // A path ending in .svg gets SVG (cairo's SVG surface), anything else PNG.
+  const bool svg = path.size() >= 4 && path.compare(path.size() - 4, 4, ".svg") == 0;
+  std::string bytes;
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-      cairo_image_surface_create(CAIRO_FORMAT_RGB24, size, size + static_cast<int>(top)), cairo_surface_destroy);
+      svg ? cairo_svg_surface_create_for_stream(append_bytes, &bytes, size, size + top)
+          : cairo_image_surface_create(CAIRO_FORMAT_RGB24, size, size + static_cast<int>(top)),
+      cairo_surface_destroy);
+  {
   std::unique_ptr<cairo_t, decltype(&cairo_destroy)> context(cairo_create(surface.get()), cairo_destroy);
   cairo_t* cr = context.get();
   cairo_set_source_rgb(cr, 1, 1, 1);
@@ -125,10 +132,15 @@ void write_arena_picture(const World& world, const std::string& path, const Pict
   draw_pheromones(cr, world, frame);
   draw_resources(cr, world, frame);
   draw_robots(cr, world, frame);
-  std::string png;
-  if (cairo_surface_write_to_png_stream(surface.get(), append_bytes, &png) != CAIRO_STATUS_SUCCESS)
+  }
+  if (svg) {
+    cairo_surface_finish(surface.get());  // flushes the SVG into `bytes`
+    if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS)
+      throw std::runtime_error(path + ": cannot encode the SVG");
+  } else if (cairo_surface_write_to_png_stream(surface.get(), append_bytes, &bytes) != CAIRO_STATUS_SUCCESS) {
     throw std::runtime_error(path + ": cannot encode the PNG");
-  write_file_atomically(path, png);
+  }
+  write_file_atomically(path, bytes);
 }
 
 }  // namespace forage::sim

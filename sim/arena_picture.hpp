@@ -14,7 +14,8 @@ struct PictureOptions {
   std::string title;
 };
 
-// Writes a PNG (atomically); throws std::runtime_error naming the path on failure.
+// Writes an SVG when `path` ends in .svg, else a PNG (atomically); throws
+// std::runtime_error naming the path on failure.
 void write_arena_picture(const World& world, const std::string& path, const PictureOptions& options);
 
 }  // namespace forage::sim

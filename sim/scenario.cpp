@@ -1,5 +1,6 @@
 #include "sim/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -89,7 +90,9 @@ std::vector<std::string> make_keys() {
 // Checks that need more than one setting.
 void check_consistency(const Scenario& scenario, const std::string& source) {
   if (scenario.start_rows == 0 || scenario.start_columns * scenario.start_rows < scenario.robots)
-    throw InputError(fmt::format("{}: the start grid start_columns x start_rows = {} x {} holds fewer than robots = {}",
+    throw InputError(fmt::format("{}: the start grid start_columns x start_rows = {} x {} holds fewer than robots = {}; "
+                                 "set start_columns and start_rows so that they hold it (or leave both out and the "
+                                 "grid grows with robots)",
                                  source, scenario.start_columns, scenario.start_rows, scenario.robots));
   const double grid_half_width = (scenario.start_columns - 1) * scenario.start_spacing / 2 + scenario.robot_radius;
   const double grid_half_depth = (scenario.start_rows - 1) * scenario.start_spacing / 2 + scenario.robot_radius;
@@ -105,14 +108,26 @@ void check_consistency(const Scenario& scenario, const std::string& source) {
                                  scenario.start_spacing, scenario.robot_radius));
 }
 
+// When neither start_columns nor start_rows is given, the start grid grows to
+// hold `robots` (3 columns for every 2 rows, as the default 6 x 4); it never
+// shrinks, so every swarm that fits the default grid starts as before.
+void grow_start_grid(Scenario& scenario) {
+  if (scenario.start_columns * scenario.start_rows >= scenario.robots) return;
+  const int columns = static_cast<int>(std::ceil(std::sqrt(1.5 * scenario.robots)));
+  scenario.start_columns = std::max(scenario.start_columns, columns);
+  scenario.start_rows = std::max(scenario.start_rows, (scenario.robots + scenario.start_columns - 1) / scenario.start_columns);
+}
+
 Scenario read_scenario(YamlReader& reader) {
   Scenario scenario;
+  const bool grid_given = reader.given("start_columns") || reader.given("start_rows");
   for (const auto& field : kWholeFields)
     scenario.*field.member =
         static_cast<int>(reader.whole(field.key, field.low, field.high, scenario.*field.member));
   for (const auto& field : kRealFields)
     scenario.*field.member = reader.real(field.key, field.low, field.high, scenario.*field.member);
   reader.reject_unknown_keys();
+  if (!grid_given) grow_start_grid(scenario);
   check_consistency(scenario, reader.source());
   return scenario;
 }

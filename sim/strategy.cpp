@@ -47,6 +47,11 @@ std::optional<Provenance> read_provenance(YamlReader& reader) {
   provenance.generation = reader.text("provenance_generation", "");
   provenance.fitness = reader.text("provenance_fitness", "");
   provenance.source = reader.text("provenance_source", "");
+  provenance.rescored_mean = reader.text("provenance_rescored_mean", "");
+  provenance.rescored_ci95_low = reader.text("provenance_rescored_ci95_low", "");
+  provenance.rescored_ci95_high = reader.text("provenance_rescored_ci95_high", "");
+  provenance.rescored_trials = reader.text("provenance_rescored_trials", "");
+  provenance.rescored_seed = reader.text("provenance_rescored_seed", "");
   if (provenance.distribution.empty() && provenance.source.empty() && provenance.seed.empty()) return std::nullopt;
   return provenance;
 }
@@ -127,8 +132,27 @@ std::string cpfa_strategy_to_yaml(const std::string& name, const std::string& ev
     text += fmt::format("provenance_generation: \"{}\"\n", provenance->generation);
     text += fmt::format("provenance_fitness: \"{}\"\n", provenance->fitness);
     text += fmt::format("provenance_source: \"{}\"\n", provenance->source);
+    if (!provenance->rescored_mean.empty()) {
+      text += fmt::format("provenance_rescored_mean: \"{}\"  # resources delivered on fresh seeds\n",
+                          provenance->rescored_mean);
+      text += fmt::format("provenance_rescored_ci95_low: \"{}\"\n", provenance->rescored_ci95_low);
+      text += fmt::format("provenance_rescored_ci95_high: \"{}\"\n", provenance->rescored_ci95_high);
+      text += fmt::format("provenance_rescored_trials: \"{}\"\n", provenance->rescored_trials);
+      text += fmt::format("provenance_rescored_seed: \"{}\"  # trial t: derive_seed(this, t)\n",
+                          provenance->rescored_seed);
+    }
   }
   return text;
+}
+
+std::string adma_strategy_to_yaml(const std::string& name, const std::string& uniform_strategy_file,
+                                  const std::string& clustered_strategy_file, double pickup_threshold,
+                                  double nest_threshold) {
+  return fmt::format(
+      "# ADMA: every robot starts on the uniform strategy and re-decides by response thresholds.\n"
+      "name: {}\nalgorithm: adma\nuniform_strategy: \"{}\"  # relative to this file\n"
+      "clustered_strategy: \"{}\"\npickup_threshold: {}  # theta_1\nnest_threshold: {}  # theta_2\n",
+      name, uniform_strategy_file, clustered_strategy_file, pickup_threshold, nest_threshold);
 }
 
 const char* algorithm_name(const Strategy& strategy) {

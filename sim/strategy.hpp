@@ -54,8 +54,14 @@ struct Provenance {
   std::string scenario;
   std::string seed;
   std::string generation;
-  std::string fitness;
+  std::string fitness;  // its score during the evolution
   std::string source;
+  // Re-scored on fresh seeds when the evolution stopped (empty before).
+  std::string rescored_mean;
+  std::string rescored_ci95_low;
+  std::string rescored_ci95_high;
+  std::string rescored_trials;
+  std::string rescored_seed;  // trial t used derive_seed(rescored_seed, t)
 };
 
 struct StrategyFile {
@@ -70,6 +76,11 @@ StrategyFile load_strategy(const std::string& path);
 // The YAML text of a CPFA strategy file (what `forage export` writes).
 std::string cpfa_strategy_to_yaml(const std::string& name, const std::string& evolved_for,
                                   const CpfaParameters& parameters, const std::optional<Provenance>& provenance);
+// The YAML text of an ADMA strategy file naming its two CPFA files (paths as
+// given: relative ones are read relative to the ADMA file).
+std::string adma_strategy_to_yaml(const std::string& name, const std::string& uniform_strategy_file,
+                                  const std::string& clustered_strategy_file, double pickup_threshold,
+                                  double nest_threshold);
 const char* algorithm_name(const Strategy& strategy);  // "cpfa", "adma" or "ddsa"
 
 }  // namespace forage::sim

@@ -2,13 +2,28 @@
 
 #include "sim/world.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace forage::sim {
 
 RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribution distribution,
                     std::uint64_t seed) {
   World world(scenario, strategy, distribution, seed);
-  world.run_to_end();
-  return final_result(world);
+  // Minute by minute (the same run as one run_to_end: run_until only stops
+  // between ticks), recording the cumulative deliveries.
+  const std::int64_t total = scenario.total_ticks();
+  const auto minute = std::max<std::int64_t>(1, std::llround(60.0 * scenario.ticks_per_second));
+  std::vector<int> by_minute;
+  by_minute.reserve(static_cast<std::size_t>((total + minute - 1) / minute));
+  for (std::int64_t tick = minute;; tick += minute) {
+    world.run_until(std::min(tick, total));
+    by_minute.push_back(world.resources_delivered());
+    if (tick >= total) break;
+  }
+  RunResult result = final_result(world);
+  result.delivered_by_minute = std::move(by_minute);
+  return result;
 }
 
 RunResult final_result(const World& world) {

@@ -1,6 +1,7 @@
 #pragma once
 // One simulated run, start to end: the entry point for evaluators and tools.
 #include <cstdint>
+#include <vector>
 
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
@@ -22,6 +23,9 @@ struct RunResult {
   int initial_resources = 0;
   const char* placed_distribution = "";  // the basic distribution used first (jumble, mystery: the draw)
   std::uint64_t delivery_hash = 0;  // hash of every (tick, robot) delivery, for determinism checks
+  // Cumulative resources delivered at the end of each simulated minute (the
+  // last entry at the end of the run, also when the duration is not whole minutes).
+  std::vector<int> delivered_by_minute;
 };
 
 // Placements depend on (scenario, distribution, seed) only, so two strategies

@@ -215,3 +215,167 @@ TEST(AnalysisShare, WilsonInterval) {
   EXPECT_TRUE(std::isnan(fa::share_of(0, 0).share));
   EXPECT_THROW(fa::share_of(3, 2), std::invalid_argument);
 }
+
+// ---------------------------------------------------------------------------
+// Paired tests, Holm, bootstrap. Reference values: mpmath 1.3.0 at 40 digits
+// (t tails by quadrature of the t density as above, the critical t by root
+// finding on it); Wilcoxon references by brute force in Python: every one of
+// the 2^n sign patterns enumerated with exact fractions for the exact p, and
+// the tie-corrected normal approximation with continuity correction from its
+// textbook formula (erfc in mpmath). R's documented outputs are quoted where
+// R prints them.
+
+namespace {
+// Twelve differences with distinct |d| (no ties): an exact Wilcoxon case.
+const std::vector<double> kC = {3.1, -0.4, 2.2, 5.6, 1.2, -1.9, 0.7, 4.4, 2.9, -0.2, 1.8, 3.3};
+}  // namespace
+
+TEST(AnalysisPaired, TTestMatchesRSleepExample) {
+  // R: t.test(extra ~ group, data = sleep, paired = TRUE) prints
+  //   t = -4.0621, df = 9, p-value = 0.002833, 95% CI -2.4598858 -0.7001142
+  // mpmath: t = -4.0621276833820361, p = 0.0028328901973842727,
+  // CI [-2.4598857632769828, -0.70011423672301720].
+  const fa::PairedTResult r = fa::paired_t_test(kSleep1, kSleep2);
+  EXPECT_NEAR(r.t, -4.0621276833820361, 1e-12);
+  EXPECT_EQ(r.degrees_of_freedom, 9.0);
+  EXPECT_NEAR(r.p_two_tailed, 0.0028328901973842727, 1e-14);
+  EXPECT_NEAR(r.mean_difference, -1.58, 1e-12);
+  EXPECT_NEAR(r.ci95_low, -2.4598857632769828, 1e-12);
+  EXPECT_NEAR(r.ci95_high, -0.70011423672301720, 1e-12);
+  // Pairing matters: Welch on the same data gives p = 0.0794 (above).
+  EXPECT_LT(r.p_two_tailed, fa::welch_t_test(kSleep1, kSleep2).p_two_tailed);
+}
+
+TEST(AnalysisPaired, TTestSecondCase) {
+  // mpmath, the first 7 of kA against kB: t = -4.0117908228239611,
+  // p = 0.0070240778662565605, CI [-7.9576543383051444, -1.9280599474091413].
+  const std::vector<double> a(kA.begin(), kA.begin() + 7);
+  const fa::PairedTResult r = fa::paired_t_test(a, kB);
+  EXPECT_NEAR(r.t, -4.0117908228239611, 1e-12);
+  EXPECT_NEAR(r.p_two_tailed, 0.0070240778662565605, 1e-14);
+  EXPECT_NEAR(r.ci95_low, -7.9576543383051444, 1e-11);
+  EXPECT_NEAR(r.ci95_high, -1.9280599474091413, 1e-11);
+}
+
+TEST(AnalysisPaired, TTestRefusesUnpairedAndHandlesConstantDifferences) {
+  EXPECT_THROW(fa::paired_t_test(kA, kB), std::invalid_argument);  // 8 against 7
+  const std::vector<double> x = {1, 2, 3}, shifted = {3, 4, 5};
+  const auto r = fa::paired_t_test(x, shifted);
+  EXPECT_EQ(r.p_two_tailed, 0.0);
+  EXPECT_TRUE(std::isinf(r.t) && r.t < 0);
+  EXPECT_EQ(fa::paired_t_test(x, x).p_two_tailed, 1.0);
+}
+
+TEST(AnalysisWilcoxon, TiedSleepDataUseTheCorrectedNormalApproximation) {
+  // R: wilcox.test(extra ~ group, data = sleep, paired = TRUE) prints
+  //   V = 0, p-value = 0.009091 (with a warning: ties and zeroes, so not exact).
+  // One difference is zero (dropped: n = 9); |d| = 1.3 is tied.
+  // Python/mpmath: z = -2.6086243336065097, p = 0.0090906980159250620.
+  const fa::WilcoxonResult r = fa::wilcoxon_signed_rank(kSleep1, kSleep2);
+  EXPECT_EQ(r.w_plus, 0.0);
+  EXPECT_EQ(r.nonzero, 9u);
+  EXPECT_FALSE(r.exact);
+  EXPECT_NEAR(r.z, -2.6086243336065097, 1e-12);
+  EXPECT_NEAR(r.p_two_tailed, 0.0090906980159250620, 1e-14);
+}
+
+TEST(AnalysisWilcoxon, TiesAmongSevenPairs) {
+  // First 7 of kA against kB: d has the tie |-6.1| twice, so midranks and the
+  // normal approximation. Python: W+ = 1, z = -2.1166687833365083,
+  // p = 0.034287967973591765.
+  const std::vector<double> a(kA.begin(), kA.begin() + 7);
+  const fa::WilcoxonResult r = fa::wilcoxon_signed_rank(a, kB);
+  EXPECT_EQ(r.w_plus, 1.0);
+  EXPECT_FALSE(r.exact);
+  EXPECT_NEAR(r.z, -2.1166687833365083, 1e-12);
+  EXPECT_NEAR(r.p_two_tailed, 0.034287967973591765, 1e-14);
+}
+
+TEST(AnalysisWilcoxon, ExactWithoutTies) {
+  // kC against zero: W+ = 69 of a maximum 78; enumerating the 4096 sign
+  // patterns gives p = 2 * 33 / 4096 = 0.01611328125 exactly (R's
+  // wilcox.test(kC) prints V = 69, p-value = 0.01611). The normal
+  // approximation would say 0.0207 (Python: 0.020658377241239023).
+  const std::vector<double> zero(kC.size(), 0.0);
+  const fa::WilcoxonResult r = fa::wilcoxon_signed_rank(kC, zero);
+  EXPECT_EQ(r.w_plus, 69.0);
+  EXPECT_TRUE(r.exact);
+  EXPECT_DOUBLE_EQ(r.p_two_tailed, 0.01611328125);
+  // Swapping the samples mirrors W+ and keeps p.
+  const fa::WilcoxonResult swapped = fa::wilcoxon_signed_rank(zero, kC);
+  EXPECT_EQ(swapped.w_plus, 78.0 - 69.0);
+  EXPECT_DOUBLE_EQ(swapped.p_two_tailed, r.p_two_tailed);
+}
+
+TEST(AnalysisWilcoxon, AllZeroDifferencesGiveOne) {
+  const auto r = fa::wilcoxon_signed_rank(kA, kA);
+  EXPECT_EQ(r.nonzero, 0u);
+  EXPECT_EQ(r.p_two_tailed, 1.0);
+  EXPECT_THROW(fa::wilcoxon_signed_rank(kA, kB), std::invalid_argument);
+}
+
+TEST(AnalysisHolm, MatchesHandWorkedAdjustment) {
+  // By hand (R's p.adjust(c(0.01, 0.04, 0.03, 0.005), "holm") gives the same):
+  // sorted 0.005, 0.01, 0.03, 0.04 times 4, 3, 2, 1 = 0.02, 0.03, 0.06, 0.04;
+  // running maximum 0.02, 0.03, 0.06, 0.06; back in the given order:
+  const std::vector<double> p = {0.01, 0.04, 0.03, 0.005};
+  const auto adjusted = fa::holm_adjust(p);
+  ASSERT_EQ(adjusted.size(), 4u);
+  EXPECT_NEAR(adjusted[0], 0.03, 1e-15);
+  EXPECT_NEAR(adjusted[1], 0.06, 1e-15);
+  EXPECT_NEAR(adjusted[2], 0.06, 1e-15);
+  EXPECT_NEAR(adjusted[3], 0.02, 1e-15);
+  // NaN is left out of the family (m = 2): 2 * 0.3 = 0.6, then max(0.6, 1 * 0.6).
+  const std::vector<double> with_nan = {0.6, std::numeric_limits<double>::quiet_NaN(), 0.3};
+  const auto adjusted_nan = fa::holm_adjust(with_nan);
+  EXPECT_NEAR(adjusted_nan[2], 0.6, 1e-15);
+  EXPECT_NEAR(adjusted_nan[0], 0.6, 1e-15);
+  EXPECT_TRUE(std::isnan(adjusted_nan[1]));
+  // Capped at 1: 2 * 0.6 = 1.2 -> 1, then max(1, 0.7) = 1.
+  const std::vector<double> large = {0.7, 0.6};
+  const auto capped = fa::holm_adjust(large);
+  EXPECT_EQ(capped[0], 1.0);
+  EXPECT_EQ(capped[1], 1.0);
+}
+
+TEST(AnalysisBootstrap, PercentileIntervalMatchesTheExactBootstrapDistribution) {
+  // For x = {2, 3, 5, 11, 19} the bootstrap distribution of the mean has
+  // 5^5 = 3125 equally likely resamples; enumerating them (Python, exact
+  // fractions) puts its 2% and 3% quantiles at 3.0 and 3.2 and its 97% and
+  // 98% at 14.0 and 14.2. With 10000 replicates the 2.5% and 97.5% estimates
+  // are within a few tenths of a percent of probability, inside those bands.
+  const std::vector<double> x = {2, 3, 5, 11, 19};
+  const fa::Interval ci = fa::bootstrap_mean_ci(x, 12345, 10000);
+  EXPECT_GE(ci.low, 3.0);
+  EXPECT_LE(ci.low, 3.2);
+  EXPECT_GE(ci.high, 14.0);
+  EXPECT_LE(ci.high, 14.2);
+  // Deterministic for a seed.
+  const fa::Interval again = fa::bootstrap_mean_ci(x, 12345, 10000);
+  EXPECT_EQ(ci.low, again.low);
+  EXPECT_EQ(ci.high, again.high);
+}
+
+TEST(AnalysisBootstrap, NeverLeavesTheRangeOfTheData) {
+  // A skewed count sample where mean -/+ t SE goes below zero (as the mystery
+  // CPFA_j row did): the t interval's low end is negative, the bootstrap's is not.
+  const std::vector<double> counts = {0, 0, 0, 1, 2, 0, 0, 450, 0, 3};
+  const fa::Summary summary = fa::summarise(counts);
+  EXPECT_LT(summary.ci95_low, 0.0);
+  const fa::Interval ci = fa::bootstrap_mean_ci(counts, 7);
+  EXPECT_GE(ci.low, 0.0);
+  EXPECT_LE(ci.high, 450.0);
+  EXPECT_LT(ci.low, summary.mean);
+  EXPECT_GT(ci.high, summary.mean);
+}
+
+TEST(AnalysisBootstrap, PairedDifferenceResamplesPairs) {
+  // Differences sleep1 - sleep2 all <= 0: the interval of the mean difference
+  // lies in [min d, max d] = [-4.6, 0] and contains the mean -1.58.
+  const fa::Difference d = fa::paired_mean_difference(kSleep1, kSleep2, 3);
+  EXPECT_NEAR(d.mean_difference, -1.58, 1e-12);
+  EXPECT_GE(d.ci95.low, -4.6);
+  EXPECT_LE(d.ci95.high, 0.0);
+  EXPECT_LT(d.ci95.low, -1.58);
+  EXPECT_GT(d.ci95.high, -1.58);
+}

@@ -37,6 +37,7 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   std::istringstream lines(text);
   std::string line;
   while (std::getline(lines, line)) {
+    if (line.rfind('#', 0) == 0) continue;  // provenance lines
     std::vector<std::string> cells;
     std::istringstream fields(line);
     std::string cell;
@@ -103,25 +104,28 @@ TEST_F(CompareCommand, ThreeRunsWriteEveryFileWithTheExpectedRowsAndKeys) {
   // runs.csv: one row per (distribution, algorithm, run), every algorithm on the same seed per run.
   const auto rows = csv_rows(read(dir / "runs.csv"));
   ASSERT_FALSE(rows.empty());
-  EXPECT_EQ(rows[0], (std::vector<std::string>{"distribution", "algorithm", "run", "seed", "delivered", "collisions",
-                                               "cpfa_u_choices", "cpfa_c_choices", "placed_distribution",
-                                               "initially_isolated", "initial_resources"}));
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"distribution", "strategy", "trial", "seed", "delivered",
+                                               "deliveries_per_minute", "collisions", "pheromones_laid",
+                                               "site_fidelity_returns", "distance_driven", "uniform_strategy_choices",
+                                               "clustered_strategy_choices", "initially_isolated_resources",
+                                               "initial_resources", "placed_distribution"}));
   ASSERT_EQ(rows.size(), 1 + kDistributions.size() * kAlgorithms.size() * 3);
   std::set<std::tuple<std::string, std::string, std::string>> seen;
   std::map<std::pair<std::string, std::string>, std::string> seed_of_run, isolated_of_run;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     const auto& r = rows[i];
-    ASSERT_EQ(r.size(), 11u) << "row " << i;
+    ASSERT_EQ(r.size(), 15u) << "row " << i;
     EXPECT_TRUE(seen.insert({r[0], r[1], r[2]}).second) << "duplicate row " << i;
     EXPECT_NE(std::find(kDistributions.begin(), kDistributions.end(), r[0]), kDistributions.end());
     EXPECT_NE(std::find(kAlgorithms.begin(), kAlgorithms.end(), r[1]), kAlgorithms.end());
     const auto [seed, fresh] = seed_of_run.emplace(std::make_pair(r[0], r[2]), r[3]);
     EXPECT_EQ(seed->second, r[3]) << "run " << r[2] << " of " << r[0] << ": " << r[1] << " got another seed";
-    const auto [isolated, first] = isolated_of_run.emplace(std::make_pair(r[0], r[2]), r[9] + "/" + r[10] + "/" + r[8]);
-    EXPECT_EQ(isolated->second, r[9] + "/" + r[10] + "/" + r[8]) << "different placements for " << r[1];
-    EXPECT_EQ(r[10], "100");
+    const auto [isolated, first] =
+        isolated_of_run.emplace(std::make_pair(r[0], r[2]), r[12] + "/" + r[13] + "/" + r[14]);
+    EXPECT_EQ(isolated->second, r[12] + "/" + r[13] + "/" + r[14]) << "different placements for " << r[1];
+    EXPECT_EQ(r[13], "100");
     if (r[1] != "ADMA") {
-      EXPECT_EQ(r[6] + r[7], "00") << "only ADMA records decisions";
+      EXPECT_EQ(r[10] + r[11], "00") << "only ADMA records decisions";
     }
   }
   EXPECT_EQ(seen.size(), kDistributions.size() * kAlgorithms.size() * 3);
@@ -193,6 +197,7 @@ TEST_F(CompareCommand, UnknownNamesExitTwoAndCreateNothing) {
   const auto dir = root_ / "never";
   auto outcome = forage("compare --out " + dir.string() + " --runs 3 --algorithms ADMA,CPFA_x " + kReduced);
   EXPECT_EQ(outcome.status, 2);
+  EXPECT_NE(outcome.err.find("did you mean"), std::string::npos) << outcome.err;
   EXPECT_NE(outcome.err.find("CPFA_x"), std::string::npos) << outcome.err;
   EXPECT_FALSE(fs::exists(dir));
 
@@ -244,7 +249,7 @@ TEST_F(CompareCommand, WithoutAdmaTheStrategySharePictureIsOmittedAndSaidSo) {
   const auto summary = nlohmann::json::parse(read(dir / "summary.json"));
   EXPECT_TRUE(summary.at("strategy_share").is_null());
   EXPECT_EQ(summary.at("reference"), "CPFA_u");  // the first algorithm when ADMA is absent
-  EXPECT_NE(read(dir / "report.md").find("Not drawn: ADMA is not among"), std::string::npos);
+  EXPECT_NE(read(dir / "report.md").find("Not drawn: no ADMA strategy is among"), std::string::npos);
   EXPECT_NE(outcome.out.find("not drawn"), std::string::npos);
   EXPECT_EQ(csv_rows(read(dir / "runs.csv")).size(), 1u + 2 * 2 * 2);
 }
@@ -255,13 +260,16 @@ TEST_F(CompareCommand, SameSeedGivesIdenticalRunsAtOneAndTwoThreads) {
   ASSERT_EQ(one.status, 0) << one.err;
   const auto two = forage("compare --out " + (root_ / "two").string() + " --threads 2" + common);
   ASSERT_EQ(two.status, 0) << two.err;
-  const auto csv = read(root_ / "one" / "runs.csv");
-  EXPECT_EQ(csv_rows(csv).size(), 1 + kDistributions.size() * kAlgorithms.size() * 3);
-  EXPECT_EQ(csv, read(root_ / "two" / "runs.csv"));
+  // The rows (the '#' provenance lines name each command's --out).
+  const auto csv = csv_rows(read(root_ / "one" / "runs.csv"));
+  EXPECT_EQ(csv.size(), 1 + kDistributions.size() * kAlgorithms.size() * 3);
+  EXPECT_EQ(csv, csv_rows(read(root_ / "two" / "runs.csv")));
+  EXPECT_EQ(csv_rows(read(root_ / "one" / "deliveries_by_minute.csv")),
+            csv_rows(read(root_ / "two" / "deliveries_by_minute.csv")));
   // Another seed gives other runs (the test can tell seeds apart).
   const auto other = forage("compare --out " + (root_ / "other").string() + " --threads 2 --runs 3 --seed 43 " + kReduced);
   ASSERT_EQ(other.status, 0) << other.err;
-  EXPECT_NE(csv, read(root_ / "other" / "runs.csv"));
+  EXPECT_NE(csv, csv_rows(read(root_ / "other" / "runs.csv")));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "analysis/statistics.hpp"
 #include "core/input_error.hpp"
 #include "evaluators/comparison.hpp"
+#include "sim/strategy_library.hpp"
 #include "evaluators/comparison_report.hpp"
 #include "evaluators/strategy_evaluation.hpp"
 #include "evaluators/trial_runner.hpp"
@@ -33,10 +34,8 @@ ComparisonPlan plan_of(std::vector<sim::Distribution> distributions, std::vector
   plan.runs = runs;
   plan.seed = 7;
   for (const auto& name : names) {
-    const auto& info = *std::find_if(comparison_algorithms().begin(), comparison_algorithms().end(),
-                                     [&](const auto& a) { return name == a.name; });
-    const std::string path = std::string(FORAGE_SOURCE_DIR) + "/params/" + info.strategy_stem + ".yaml";
-    plan.algorithms.push_back({name, path, sim::load_strategy(path).strategy});
+    const auto found = sim::find_strategy(name, std::string(FORAGE_SOURCE_DIR) + "/params", "test");
+    plan.algorithms.push_back({found.file.name, found.path, found.file.strategy, found.files, found.hashes});
   }
   return plan;
 }
@@ -120,15 +119,39 @@ TEST(CompareProtocol, StatisticsTestEveryAlgorithmAgainstAdmaAndPickTheBest) {
         const auto welch = analysis::welch_t_test(delivered[a], delivered[1]);
         EXPECT_DOUBLE_EQ(row.algorithms[a].against_reference->p_two_tailed, welch.p_two_tailed);
         EXPECT_DOUBLE_EQ(row.algorithms[a].against_reference->t, welch.t);
+        // The paired tests pair run r with run r (the same seed).
+        const auto paired = analysis::paired_t_test(delivered[a], delivered[1]);
+        const auto wilcoxon = analysis::wilcoxon_signed_rank(delivered[a], delivered[1]);
+        EXPECT_DOUBLE_EQ(row.algorithms[a].paired_t->p_two_tailed, paired.p_two_tailed);
+        EXPECT_DOUBLE_EQ(row.algorithms[a].wilcoxon->p_two_tailed, wilcoxon.p_two_tailed);
+        EXPECT_GE(row.algorithms[a].wilcoxon_holm, wilcoxon.p_two_tailed);  // Holm never lowers a p
+        EXPECT_DOUBLE_EQ(row.algorithms[a].difference->mean_difference, paired.mean_difference);
       }
+      // The bootstrap interval stays within the data.
+      EXPECT_GE(row.algorithms[a].bootstrap_ci95.low, summary.min);
+      EXPECT_LE(row.algorithms[a].bootstrap_ci95.high, summary.max);
       if (summary.mean > analysis::summarise(delivered[best]).mean) best = a;
     }
     EXPECT_EQ(row.best, best);
+    // The family of two comparisons against ADMA, Holm-adjusted by hand.
+    const std::vector<double> raw = {row.algorithms[0].wilcoxon->p_two_tailed, row.algorithms[2].wilcoxon->p_two_tailed};
+    const double low = std::min(raw[0], raw[1]), high = std::max(raw[0], raw[1]);
+    const double adjusted_low = std::min(1.0, 2 * low), adjusted_high = std::max(adjusted_low, high);
+    EXPECT_DOUBLE_EQ(std::min(row.algorithms[0].wilcoxon_holm, row.algorithms[2].wilcoxon_holm), adjusted_low);
+    EXPECT_DOUBLE_EQ(std::max(row.algorithms[0].wilcoxon_holm, row.algorithms[2].wilcoxon_holm), adjusted_high);
+    // Indistinguishable from the best: exactly those with Holm p >= alpha against it.
+    for (std::size_t a = 0; a < 3; ++a) {
+      const bool listed = std::find(row.indistinguishable_from_best.begin(), row.indistinguishable_from_best.end(),
+                                    a) != row.indistinguishable_from_best.end();
+      EXPECT_EQ(listed, a != row.best && row.algorithms[a].wilcoxon_against_best_holm >= statistics.alpha) << a;
+    }
   }
   // The printed tables say "—" for the reference's own p value.
   const auto tables = comparison_tables(plan, statistics, strategy_share(plan, results));
   EXPECT_NE(tables.find("\u2014"), std::string::npos);
-  EXPECT_NE(tables.find("p vs ADMA"), std::string::npos);
+  EXPECT_NE(tables.find("Welch p"), std::string::npos);
+  EXPECT_NE(tables.find("Wilcoxon"), std::string::npos);
+  EXPECT_NE(tables.find("indistinguishable"), std::string::npos);
 }
 
 TEST(CompareProtocol, StrategySharePoolsAdmaDecisionsAndIsolatedResources) {
@@ -160,9 +183,7 @@ TEST(CompareProtocol, StrategySharePoolsAdmaDecisionsAndIsolatedResources) {
 }
 
 TEST(CompareProtocol, NameListsAreCheckedAndCanonical) {
-  std::vector<std::string> known;
-  for (const auto& info : comparison_algorithms()) known.push_back(info.name);
-  EXPECT_EQ(known, (std::vector<std::string>{"ADMA", "CPFA_u", "CPFA_c", "CPFA_p", "CPFA_j", "CPFA_m", "DDSA"}));
+  const std::vector<std::string> known = {"ADMA", "CPFA_u", "CPFA_c", "CPFA_p", "CPFA_j", "CPFA_m", "DDSA"};
   EXPECT_EQ(parse_name_list("adma, cpfa_U,DDSA", known, "--algorithms"),
             (std::vector<std::string>{"ADMA", "CPFA_u", "DDSA"}));
   EXPECT_THROW(parse_name_list("ADMA,,DDSA", known, "--algorithms"), InputError);

@@ -83,6 +83,7 @@ std::string history_without_clock(const fs::path& dir) {
   std::istringstream lines(read_whole_file((dir / "history.csv").string()));
   std::string line, out;
   while (std::getline(lines, line)) {
+    if (line.rfind('#', 0) == 0) continue;  // provenance: the command line differs between sessions
     std::vector<std::string> cells;
     std::stringstream cell_stream(line);
     std::string cell;
@@ -209,9 +210,13 @@ TEST(EvolveCli, SigintSavesExitsWith130AndSaysHowToResume) {
   EXPECT_NE(output.find("forage resume " + dir.string()), std::string::npos) << output;
   const ga::GaState state = ga::load_checkpoint((dir / "checkpoint.bin").string());
   EXPECT_GE(state.generation, 1);
-  // The history on disk is the checkpoint's: header plus one row per generation.
-  const std::string history = read_whole_file((dir / "history.csv").string());
-  EXPECT_EQ(std::count(history.begin(), history.end(), '\n'), state.generation + 1);
+  // The history on disk is the checkpoint's: header plus one row per generation
+  // (after the '#' provenance lines); an interrupted run is not re-scored.
+  std::istringstream history(read_whole_file((dir / "history.csv").string()));
+  int rows = 0;
+  for (std::string line; std::getline(history, line);) rows += line.rfind('#', 0) != 0;
+  EXPECT_EQ(rows, state.generation + 1);
+  EXPECT_FALSE(fs::exists(dir / "rescored.csv"));
 }
 
 TEST(EvolveCli, CorruptedCheckpointIsRefusedAndNothingIsOverwritten) {
@@ -299,14 +304,22 @@ TEST(EvolveCli, ExportWritesAStrategyThatReadsBackExactly) {
   const sim::StrategyFile file = sim::load_strategy(to.string());
   EXPECT_EQ(file.name, "CPFA_test");
   EXPECT_EQ(file.evolved_for, "uniform");
-  const ga::GaState state = ga::load_checkpoint((dir / "checkpoint.bin").string());
-  expect_same_parameters(std::get<sim::CpfaParameters>(file.strategy),
-                         evaluators::cpfa_from_genome(state.best_genome));
+  // The export is the run's re-scored choice (re-scoring is deterministic,
+  // so export's own re-scoring chooses what the run wrote into best.yaml).
+  const sim::StrategyFile best = sim::load_strategy((dir / "best.yaml").string());
+  expect_same_parameters(std::get<sim::CpfaParameters>(file.strategy), best_parameters(dir));
   ASSERT_TRUE(file.provenance);
-  EXPECT_EQ(file.provenance->generation, std::to_string(state.best_generation));
+  ASSERT_TRUE(best.provenance);
+  EXPECT_EQ(file.provenance->generation, best.provenance->generation);
   EXPECT_EQ(file.provenance->seed, "11");
   EXPECT_NE(file.provenance->scenario.find("robots=6"), std::string::npos);
-  EXPECT_EQ(std::stod(file.provenance->fitness), state.best_fitness);
+  EXPECT_EQ(file.provenance->fitness, best.provenance->fitness);
+  EXPECT_EQ(file.provenance->rescored_mean, best.provenance->rescored_mean);
+  EXPECT_FALSE(file.provenance->rescored_mean.empty());
+  // The chosen genome is the rescored.csv row with the highest re-scored mean.
+  const ga::GaState state = ga::load_checkpoint((dir / "checkpoint.bin").string());
+  EXPECT_GE(std::stoi(file.provenance->generation), 1);
+  EXPECT_LE(std::stoi(file.provenance->generation), state.generation);
 
   // Refuses to overwrite without --force.
   write_file_atomically(to.string(), "precious\n");

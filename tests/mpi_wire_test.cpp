@@ -83,6 +83,8 @@ TEST(MpiWire, RealResultRoundTripsBitForBit) {
     EXPECT_STREQ(back.placed_distribution, result.placed_distribution);
     EXPECT_NE(std::string(back.placed_distribution), "");
     EXPECT_EQ(back.delivery_hash, result.delivery_hash);
+    EXPECT_EQ(back.delivered_by_minute, result.delivered_by_minute);
+    EXPECT_EQ(back.delivered_by_minute.size(), 1u);  // one minute simulated
   }
 }
 

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/progress_bar.hpp"
 #include "evaluators/ga_benchmark.hpp"
 #include "evaluators/simulation_benchmark.hpp"
 #include "tools/commands.hpp"
@@ -57,15 +58,19 @@ int run_ga_bench(const BenchOptions& options) {
 
 int run_bench(const BenchOptions& options) {
   if (options.ga) return run_ga_bench(options);
-  const auto file = sim::load_strategy(resolve_strategy_path(options.strategy));
+  const auto file = find_strategy_option(options.strategy, "--strategy").file;
   const auto cases = evaluators::standard_bench_cases(file.strategy, options.quick);
   nlohmann::json json = nlohmann::json::array();
   std::vector<evaluators::BenchFigure> figures;
   if (!options.json)
     fmt::print("{:<52} {:>10} {:>14} {:>16} {:>12}\n", "case (" + file.name + " on uniform, one core)", "median s",
                "s per sim hour", "robot-ticks/s", "ns/robot-tick");
+  // Progress on stderr, per case (the table goes to stdout).
+  ProgressBar progress(fmt::format("bench ({} cases)", cases.size()), static_cast<std::int64_t>(cases.size()));
   for (const auto& bench_case : cases) {
+    progress.set_status(bench_case.name);
     const auto figure = evaluators::run_bench_case(bench_case);
+    progress.advance();
     figures.push_back(figure);
     if (options.json) {
       json.push_back({{"name", figure.name},
@@ -83,6 +88,7 @@ int run_bench(const BenchOptions& options) {
                  figure.seconds_per_simulated_hour, figure.robot_ticks_per_second, figure.nanoseconds_per_robot_tick);
     }
   }
+  progress.finish();
   if (options.json) {
     fmt::print("{}\n", json.dump(2));
     return 0;

@@ -35,7 +35,7 @@ sim::Scenario load_scenario_options(const ScenarioOptions& options, Overrides& o
 
 StrategyRunInputs load_strategy_run_inputs(const std::string& strategy, const std::string& distribution,
                                            const ScenarioOptions& scenario_options) {
-  auto file = sim::load_strategy(resolve_strategy_path(strategy));
+  auto file = find_strategy_option(strategy);
   const auto parsed = sim::parse_distribution(distribution);
   Overrides overrides(scenario_options.settings);
   auto scenario = load_scenario_options(scenario_options, overrides);
@@ -48,11 +48,12 @@ std::string params_directory() {
   return FORAGE_PARAMS_DIR;
 }
 
-std::string resolve_strategy_path(const std::string& path_or_name) {
-  if (std::filesystem::exists(path_or_name)) return path_or_name;
-  const auto shipped = std::filesystem::path(params_directory()) / (path_or_name + ".yaml");
-  if (path_or_name.find('/') == std::string::npos && std::filesystem::exists(shipped)) return shipped.string();
-  return path_or_name;  // load_strategy reports the missing file
+sim::FoundStrategy find_strategy_option(const std::string& spec, const std::string& option) {
+  return sim::find_strategy(spec, params_directory(), option);
+}
+
+std::vector<sim::FoundStrategy> find_strategies_option(const std::string& spec, const std::string& option) {
+  return sim::find_strategies(spec, params_directory(), option);
 }
 
 }  // namespace forage::tools

@@ -9,6 +9,7 @@
 #include "core/yaml_reader.hpp"
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
+#include "sim/strategy_library.hpp"
 
 namespace forage::tools {
 
@@ -30,19 +31,22 @@ sim::Scenario load_scenario_options(const ScenarioOptions& options, Overrides& o
 // distribution and the scenario with its --set overrides (any --set it does
 // not know is refused). Every error is an InputError; nothing has run yet.
 struct StrategyRunInputs {
-  sim::StrategyFile strategy;
+  sim::FoundStrategy strategy;
   sim::Distribution distribution;
   sim::Scenario scenario;
 };
 StrategyRunInputs load_strategy_run_inputs(const std::string& strategy, const std::string& distribution,
                                            const ScenarioOptions& scenario_options);
 
-// A strategy name like CPFA_u, adma or ddsa resolves to params/NAME.yaml when
-// no such file exists in the working directory.
-std::string resolve_strategy_path(const std::string& path_or_name);
-
-// The directory of the shipped parameter files.
+// The strategy library: FORAGE_PARAMS, or the shipped params/ directory.
 std::string params_directory();
+
+// One strategy given as a file, a name in the library (sim/strategy_library.hpp)
+// or a directory holding exactly one strategy file; `option` names the
+// argument in errors.
+sim::FoundStrategy find_strategy_option(const std::string& spec, const std::string& option = "strategy");
+// Every strategy a file, name or directory stands for.
+std::vector<sim::FoundStrategy> find_strategies_option(const std::string& spec, const std::string& option = "strategy");
 
 }  // namespace forage::tools
 

@@ -66,11 +66,9 @@ void check_output_directory(const std::string& out, bool force) {
 
 int run_compare(const CompareOptions& options) {
   // Everything is read and checked before any trial runs or anything is written.
-  std::vector<std::string> algorithm_names, distribution_names;
-  for (const auto& info : evaluators::comparison_algorithms()) algorithm_names.push_back(info.name);
-  const auto chosen_algorithms = options.algorithms.empty()
-                                     ? algorithm_names
-                                     : evaluators::parse_name_list(options.algorithms, algorithm_names, "--algorithms");
+  const auto found = sim::find_strategy_list(
+      options.algorithms.empty() ? evaluators::kDefaultComparisonAlgorithms : options.algorithms, params_directory(),
+      "--algorithms");
   const auto chosen_distributions =
       options.distributions.empty()
           ? sim::distribution_names()
@@ -84,15 +82,11 @@ int run_compare(const CompareOptions& options) {
   plan.runs = options.runs;
   plan.seed = options.seed;
   for (const auto& name : chosen_distributions) plan.distributions.push_back(sim::parse_distribution(name, "--distributions"));
-  for (const auto& name : chosen_algorithms) {
-    const auto& info = *std::find_if(evaluators::comparison_algorithms().begin(), evaluators::comparison_algorithms().end(),
-                                     [&](const auto& known) { return name == known.name; });
-    const auto path = resolve_strategy_path(info.strategy_stem);
-    auto file = sim::load_strategy(path);
-    if (std::string(sim::algorithm_name(file.strategy)) != info.algorithm)
-      throw InputError(fmt::format("{}: {} must be an '{}' strategy file, not '{}'", path, name, info.algorithm,
-                                   sim::algorithm_name(file.strategy)));
-    plan.algorithms.push_back({name, path, std::move(file.strategy)});
+  std::vector<std::string> chosen_algorithms;
+  for (const auto& strategy : found) {
+    plan.algorithms.push_back(
+        {strategy.file.name, strategy.path, strategy.file.strategy, strategy.files, strategy.hashes});
+    chosen_algorithms.push_back(strategy.path);
   }
   check_output_directory(options.out, options.force);
 
@@ -138,8 +132,9 @@ void add_compare_command(CLI::App& app, Action& action) {
                       "Comma-separated distributions (default: uniform,clustered,powerlaw,jumble,mystery)")
       ->type_name("LIST");
   command->add_option("--algorithms", options->algorithms,
-                      "Comma-separated algorithms (default: ADMA,CPFA_u,CPFA_c,CPFA_p,CPFA_j,CPFA_m,DDSA), read from "
-                      "the shipped params/ files")
+                      "Comma-separated strategies, each a name in the strategy library, a strategy file or a directory "
+                      "(every strategy file in it), mixed freely; labelled by each file's name: (default: "
+                      "ADMA,CPFA_u,CPFA_c,CPFA_p,CPFA_j,CPFA_m,DDSA)")
       ->type_name("LIST");
   command->add_option("--runs,-n", options->runs, "Runs per algorithm per distribution")
       ->capture_default_str()

@@ -42,14 +42,17 @@ int run_evolve(const EvolveOptions& options) {
   config.ga = options.ga_file.empty() ? ga::load_default_ga_settings(&overrides)
                                       : ga::load_ga_settings_file(options.ga_file, &overrides);
   config.scenario = load_scenario_options(options.scenario, overrides);
+  evaluators::take_rescore_settings(overrides, config);
   std::vector<std::string> known = ga::ga_setting_keys();
+  known.push_back("rescore_trials");
+  known.push_back("rescore_finalists");
   for (const auto& key : sim::scenario_keys()) known.push_back(key);
   overrides.reject_unused(known);
   if (options.seed) config.ga.seed = *options.seed;
 
   auto run = evaluators::EvolutionRun::prepare_evolve(request);
   if (!run.fresh())
-    fmt::print("Resuming {} at generation {} of {}\n", options.out, run.state().generation,
+    fmt::print("Resuming {} after generation {} of {}\n", options.out, run.state().generation,
                run.state().settings.generations);
   return report_run(run.execute());
 }

@@ -8,14 +8,16 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "core/build_info.hpp"
 #include "core/input_error.hpp"
 #include "evaluators/mpi_backend.hpp"
 #include "tools/commands.hpp"
 
 static int run_command(int argc, char** argv) {
+  forage::set_command_line(argc, argv);
   CLI::App app{"forage: evolve and compare robot-swarm foraging strategies (CPFA, ADMA, DDSA)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "forage 0.1.0");
+  app.set_version_flag("--version", fmt::format("forage {} (commit {})", forage::forage_version(), forage::forage_commit()));
   forage::tools::Action action;
   forage::tools::add_evaluate_command(app, action);
   forage::tools::add_render_command(app, action);

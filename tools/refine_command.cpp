@@ -29,8 +29,9 @@ struct RefineOptions {
 
 int run_refine(const RefineOptions& options) {
   // Everything is read and checked before any trial runs or any file is written.
-  const std::string path = resolve_strategy_path(options.strategy);
-  const auto file = sim::load_strategy(path);
+  const auto found = find_strategy_option(options.strategy);
+  const std::string& path = found.path;
+  const auto& file = found.file;
   if (!std::holds_alternative<sim::CpfaParameters>(file.strategy))
     throw InputError(fmt::format("{}: refine needs a CPFA strategy file, this one is {}", path,
                                  sim::algorithm_name(file.strategy)));
@@ -109,9 +110,13 @@ void add_refine_command(CLI::App& app, Action& action) {
   command->add_option("--budget", settings.budget, "Objective evaluations (each = --trials simulations)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  command->add_option("--algorithm", settings.algorithm, "bobyqa (NLopt LN_BOBYQA) or sbplx (LN_SBPLX)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"bobyqa", "sbplx"}));
+  // Spelled as evolve's --optimizer (nlopt:NAME), one way in every command.
+  command
+      ->add_option_function<std::string>(
+          "--optimizer",
+          [&settings](const std::string& optimizer) { settings.algorithm = optimizer == "nlopt:LN_SBPLX" ? "sbplx" : "bobyqa"; },
+          "NLopt local optimizer: nlopt:LN_BOBYQA (default) or nlopt:LN_SBPLX")
+      ->check(CLI::IsMember({"nlopt:LN_BOBYQA", "nlopt:LN_SBPLX"}));
   command->add_option("--trials,-n", settings.trials, "Fixed trial seeds the objective averages over")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));

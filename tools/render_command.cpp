@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "core/input_error.hpp"
+#include "evaluators/strategy_evaluation.hpp"
 #include "sim/arena_picture.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"
@@ -17,22 +18,27 @@ struct RenderOptions {
   double at = 600.0;
   std::string out;
   std::uint64_t seed = 1;
+  int trial = 0;
   int trail_seconds = 60;
   int pixels = 1000;
 };
 
 int run_render(const RenderOptions& options) {
-  const auto [file, distribution, scenario] =
+  const auto [found, distribution, scenario] =
       load_strategy_run_inputs(options.strategy, options.distribution, options.scenario);
   if (options.at > scenario.duration)
     throw InputError(fmt::format("--at {}: must be within the scenario's duration of {} s", options.at, scenario.duration));
   check_output_path(options.out, "--out");
+  const auto& file = found.file;
 
-  sim::World world(scenario, file.strategy, distribution, options.seed);
+  // --seed S --trial T draws exactly trial T of `forage evaluate --seed S`.
+  const std::uint64_t trial_seed = evaluators::trial_seeds(options.seed, options.trial + 1).back();
+  sim::World world(scenario, file.strategy, distribution, trial_seed);
   world.record_trails(options.trail_seconds);
   world.run_until(std::llround(options.at * scenario.ticks_per_second));
-  const std::string title = fmt::format("{} on {} (placed: {}), seed {}", file.name, options.distribution,
-                                        sim::basic_distribution_name(world.current_distribution()), options.seed);
+  const std::string title =
+      fmt::format("{} on {} (placed: {}), seed {} trial {}", file.name, options.distribution,
+                  sim::basic_distribution_name(world.current_distribution()), options.seed, options.trial);
   sim::write_arena_picture(world, options.out, {options.pixels, title});
   fmt::print("wrote {} (t = {:.0f} s, {} delivered)\n", options.out, world.time(), world.resources_delivered());
   return 0;
@@ -42,13 +48,16 @@ int run_render(const RenderOptions& options) {
 
 void add_render_command(CLI::App& app, Action& action) {
   auto options = std::make_shared<RenderOptions>();
-  auto* command = app.add_subcommand("render", "Draw the arena at a simulated time to a PNG");
+  auto* command = app.add_subcommand("render", "Draw the arena at a simulated time (trial T of evaluate --seed S) to a PNG or SVG");
   command->add_option("strategy", options->strategy, "Strategy file or shipped name (CPFA_u, adma, ddsa, ...)")->required();
   add_distribution_option(*command, options->distribution);
   add_scenario_options(*command, options->scenario);
   command->add_option("--at", options->at, "Simulated time in seconds")->capture_default_str()->check(CLI::NonNegativeNumber);
-  command->add_option("--out,-o", options->out, "PNG file to write")->required();
-  add_seed_option(*command, options->seed);
+  command->add_option("--out,-o", options->out, "Picture to write: SVG when it ends in .svg, else PNG")->required();
+  command->add_option("--seed", options->seed, "Base random seed, as forage evaluate's")->capture_default_str();
+  command->add_option("--trial", options->trial, "Which trial of forage evaluate --seed S to draw (0: the first)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
   command->add_option("--trail", options->trail_seconds, "Seconds of trail drawn behind each robot")
       ->capture_default_str()
       ->check(CLI::Range(0, 3600));

@@ -27,7 +27,7 @@ int run_resume(const ResumeOptions& options) {
   request.threads = options.threads;
   request.force = options.force;
   auto run = evaluators::EvolutionRun::prepare_resume(request);
-  fmt::print("Resuming {} at generation {} of {}\n", options.directory, run.state().generation,
+  fmt::print("Resuming {} after generation {} of {}\n", options.directory, run.state().generation,
              run.state().settings.generations);
   return report_run(run.execute());
 }

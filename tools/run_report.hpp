@@ -1,6 +1,7 @@
 #pragma once
 // What `forage evolve` and `forage resume` print when a run stops (shared by
 // the two commands; header-only because tools/ builds only *_command.cpp).
+#include <algorithm>
 #include <cstdio>
 
 #include <fmt/format.h>
@@ -23,15 +24,31 @@ inline int report_run(const evaluators::RunOutcome& outcome) {
     fmt::print("Stopped after {} generations: {}\n", state.generation, ga::describe(outcome.stop_reason));
   }
   if (state.best_generation >= 0) {
-    fmt::print("Best genome (generation {}, fitness {:.2f} resources delivered):\n", state.best_generation,
-               state.best_fitness);
+    // Generations are numbered from 1 in every message and file.
+    Eigen::VectorXd genome = state.best_genome;
+    if (outcome.rescoring && !outcome.rescoring->candidates.empty()) {
+      const auto& rescoring = *outcome.rescoring;
+      const auto& chosen = rescoring.candidates[rescoring.chosen];
+      const auto& top = *std::max_element(
+          rescoring.candidates.begin(), rescoring.candidates.end(),
+          [](const auto& a, const auto& b) { return a.evolution_fitness < b.evolution_fitness; });
+      fmt::print("Best score during evolution: {:.2f} (generation {}), {}\n", top.evolution_fitness, top.generation,
+                 evaluators::describe_rescored(top.rescored));
+      fmt::print("Chosen on fresh seeds ({} candidates x {} trials): {}, {:.2f} during evolution, {}:\n",
+                 rescoring.candidates.size(), rescoring.trials, chosen.source, chosen.evolution_fitness,
+                 evaluators::describe_rescored(chosen.rescored));
+      genome = chosen.genome;
+    } else {
+      fmt::print("Best genome so far (generation {}, fitness {:.2f} resources delivered; not yet re-scored):\n",
+                 state.best_generation + 1, state.best_fitness);
+    }
     const auto& info = sim::cpfa_parameter_info();
-    for (std::size_t g = 0; g < info.size() && static_cast<Eigen::Index>(g) < state.best_genome.size(); ++g)
-      fmt::print("  {:<10} {:<36} {}\n", info[g].symbol, info[g].key,
-                 state.best_genome(static_cast<Eigen::Index>(g)));
+    for (std::size_t g = 0; g < info.size() && static_cast<Eigen::Index>(g) < genome.size(); ++g)
+      fmt::print("  {:<10} {:<36} {}\n", info[g].symbol, info[g].key, genome(static_cast<Eigen::Index>(g)));
     fmt::print("Strategy file: {}  (try: forage evaluate {} --distribution ...)\n", outcome.paths.best,
                outcome.paths.best);
     fmt::print("History:       {}\n", outcome.paths.history);
+    if (outcome.rescoring) fmt::print("Re-scored:     {}\n", outcome.paths.rescored);
     fmt::print("Fitness plot:  {}\n", outcome.paths.fitness_png);
   }
   return outcome.interrupted ? 130 : 0;

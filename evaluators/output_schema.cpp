@@ -1,0 +1,158 @@
+#include "evaluators/output_schema.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/build_info.hpp"
+
+namespace forage::evaluators {
+
+namespace {
+
+// scenario_to_yaml's "key: value" lines as (key, value) pairs.
+std::vector<std::pair<std::string, std::string>> scenario_entries(const sim::Scenario& scenario) {
+  std::vector<std::pair<std::string, std::string>> entries;
+  const std::string text = sim::scenario_to_yaml(scenario);
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string line = text.substr(start, end - start);
+    const std::size_t colon = line.find(": ");
+    if (colon != std::string::npos && line[0] != '#') {
+      std::string value = line.substr(colon + 2);
+      const std::size_t comment = value.find("  #");
+      if (comment != std::string::npos) value.erase(comment);
+      entries.emplace_back(line.substr(0, colon), value);
+    }
+    start = end + 1;
+  }
+  return entries;
+}
+
+// A CSV cell: quoted when it holds a comma, a quote or a line break.
+std::string cell(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+}  // namespace
+
+StrategyRecord record_of(const sim::FoundStrategy& found) {
+  return {found.file.name, sim::algorithm_name(found.file.strategy), found.files, found.hashes};
+}
+
+std::string provenance_comment(const OutputProvenance& provenance) {
+  std::string text = fmt::format("# forage {} commit {}\n", forage_version(), forage_commit());
+  if (!provenance.command.empty()) text += "# command: " + provenance.command + "\n";
+  std::string overrides;
+  for (const auto& [key, value] : provenance.overrides) overrides += fmt::format("; --set {}={}", key, value);
+  text += fmt::format("# scenario ({}{}):", provenance.scenario_source, overrides);
+  for (const auto& [key, value] : scenario_entries(provenance.scenario)) text += fmt::format(" {}={}", key, value);
+  text += "\n";
+  if (!provenance.seeds.empty()) text += "# seeds: " + provenance.seeds + "\n";
+  for (const auto& strategy : provenance.strategies) {
+    text += fmt::format("# strategy {} ({}):", strategy.name, strategy.algorithm);
+    for (std::size_t i = 0; i < strategy.files.size(); ++i)
+      text += fmt::format(" {} {}", strategy.files[i], i < strategy.hashes.size() ? strategy.hashes[i] : "");
+    text += "\n";
+  }
+  return text;
+}
+
+nlohmann::json provenance_json(const OutputProvenance& provenance) {
+  nlohmann::json json;
+  json["forage_version"] = forage_version();
+  json["forage_commit"] = forage_commit();
+  json["command"] = provenance.command;
+  json["scenario_source"] = provenance.scenario_source;
+  json["overrides"] = nlohmann::json::object();
+  for (const auto& [key, value] : provenance.overrides) json["overrides"][key] = value;
+  json["scenario"] = nlohmann::json::object();
+  for (const auto& [key, value] : scenario_entries(provenance.scenario)) {
+    // Numbers stay numbers (every scenario value is one).
+    try {
+      std::size_t used = 0;
+      const double number = std::stod(value, &used);
+      if (used == value.size() && value.find_first_not_of("-0123456789") == std::string::npos)
+        json["scenario"][key] = std::stoll(value);
+      else if (used == value.size())
+        json["scenario"][key] = number;
+      else
+        json["scenario"][key] = value;
+    } catch (const std::exception&) {
+      json["scenario"][key] = value;
+    }
+  }
+  json["seeds"] = provenance.seeds;
+  json["strategies"] = nlohmann::json::array();
+  for (const auto& strategy : provenance.strategies) {
+    nlohmann::json files = nlohmann::json::array();
+    for (std::size_t i = 0; i < strategy.files.size(); ++i)
+      files.push_back({{"path", strategy.files[i]}, {"hash", i < strategy.hashes.size() ? strategy.hashes[i] : ""}});
+    json["strategies"].push_back({{"name", strategy.name}, {"algorithm", strategy.algorithm}, {"files", files}});
+  }
+  return json;
+}
+
+const std::vector<std::string>& run_columns() {
+  static const std::vector<std::string> columns = {
+      "distribution",          "strategy",
+      "trial",                 "seed",
+      "delivered",             "deliveries_per_minute",
+      "collisions",            "pheromones_laid",
+      "site_fidelity_returns", "distance_driven",
+      "uniform_strategy_choices", "clustered_strategy_choices",
+      "initially_isolated_resources", "initial_resources",
+      "placed_distribution"};
+  return columns;
+}
+
+std::string run_csv_header() {
+  std::string header;
+  for (const auto& column : run_columns()) header += (header.empty() ? "" : ",") + column;
+  return header + "\n";
+}
+
+std::string run_csv_row(const std::string& distribution, const std::string& strategy, int trial, std::uint64_t seed,
+                        const sim::RunResult& r) {
+  return fmt::format("{},{},{},{},{},{:.4f},{},{},{},{:.3f},{},{},{},{},{}\n", cell(distribution), cell(strategy),
+                     trial, seed, r.resources_delivered, r.deliveries_per_minute, r.collisions, r.pheromones_laid,
+                     r.site_fidelity_returns, r.distance_driven, r.uniform_strategy_choices,
+                     r.clustered_strategy_choices, r.initially_isolated_resources, r.initial_resources,
+                     r.placed_distribution);
+}
+
+nlohmann::json run_json(const std::string& distribution, const std::string& strategy, int trial, std::uint64_t seed,
+                        const sim::RunResult& r) {
+  return {{"distribution", distribution},
+          {"strategy", strategy},
+          {"trial", trial},
+          {"seed", seed},
+          {"delivered", r.resources_delivered},
+          {"deliveries_per_minute", r.deliveries_per_minute},
+          {"collisions", r.collisions},
+          {"pheromones_laid", r.pheromones_laid},
+          {"site_fidelity_returns", r.site_fidelity_returns},
+          {"distance_driven", r.distance_driven},
+          {"uniform_strategy_choices", r.uniform_strategy_choices},
+          {"clustered_strategy_choices", r.clustered_strategy_choices},
+          {"initially_isolated_resources", r.initially_isolated_resources},
+          {"initial_resources", r.initial_resources},
+          {"placed_distribution", r.placed_distribution},
+          {"delivered_by_minute", r.delivered_by_minute}};
+}
+
+std::string minute_csv_header() { return "distribution,strategy,trial,minute,delivered\n"; }
+
+std::string minute_csv_rows(const std::string& distribution, const std::string& strategy, int trial,
+                            const sim::RunResult& result) {
+  std::string rows;
+  for (std::size_t m = 0; m < result.delivered_by_minute.size(); ++m)
+    rows += fmt::format("{},{},{},{},{}\n", cell(distribution), cell(strategy), trial, m + 1,
+                        result.delivered_by_minute[m]);
+  return rows;
+}
+
+}  // namespace forage::evaluators

@@ -1,0 +1,150 @@
+#include "sim/strategy_library.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "core/atomic_file.hpp"
+#include "core/input_error.hpp"
+
+namespace forage::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+std::string trim(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string::npos) return {};
+  return text.substr(first, text.find_last_not_of(" \t") - first + 1);
+}
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string text;
+  for (const auto& word : words) text += (text.empty() ? "" : ", ") + word;
+  return text;
+}
+
+bool is_yaml(const fs::path& path) { return path.extension() == ".yaml" || path.extension() == ".yml"; }
+
+// Whether a YAML file is meant as a strategy file (has an `algorithm:` or a
+// CPFA parameter key) rather than a scenario or GA settings file.
+bool looks_like_strategy(const fs::path& path) {
+  const std::string text = read_whole_file(path.string());
+  return text.find("\nalgorithm:") != std::string::npos || text.rfind("algorithm:", 0) == 0 ||
+         text.find("probability_of_switching_to_search:") != std::string::npos;
+}
+
+FoundStrategy load_found(const std::string& path) {
+  FoundStrategy found;
+  found.path = path;
+  found.file = load_strategy(path);
+  found.files.push_back(path);
+  if (const auto* adma = std::get_if<AdmaSettings>(&found.file.strategy)) {
+    found.files.push_back(adma->uniform_strategy_file);
+    found.files.push_back(adma->clustered_strategy_file);
+  }
+  for (const auto& file : found.files) found.hashes.push_back(content_hash(read_whole_file(file)));
+  return found;
+}
+
+std::vector<fs::path> yaml_files(const std::string& directory) {
+  std::vector<fs::path> files;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(directory, error))
+    if (entry.is_regular_file() && is_yaml(entry.path())) files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string find_by_name(const std::string& name, const std::string& library, const std::string& option) {
+  std::vector<fs::path> files;
+  for (const auto& file : yaml_files(library))
+    if (looks_like_strategy(file)) files.push_back(file);
+  for (const auto& file : files)
+    if (file.stem().string() == name) return file.string();
+  std::vector<std::string> matches;
+  for (const auto& file : files)
+    if (lower(file.stem().string()) == lower(name)) matches.push_back(file.string());
+  if (matches.size() == 1) return matches.front();
+  if (matches.size() > 1)
+    throw InputError(fmt::format("{} {}: the name matches {} in the strategy library {} (ignoring case); give the "
+                                 "file instead",
+                                 option, name, joined(matches), library));
+  const auto names = library_names(library);
+  const std::string suggestion = closest_match(name, names.data(), names.size());
+  throw InputError(fmt::format("{} {}: no such file, directory or strategy name{}; the strategy library {} holds {}",
+                               option, name, suggestion.empty() ? "" : " (did you mean " + suggestion + "?)", library,
+                               names.empty() ? "no strategy files" : joined(names)));
+}
+
+}  // namespace
+
+std::vector<std::string> library_names(const std::string& library) {
+  std::vector<std::string> names;
+  for (const auto& file : yaml_files(library))
+    if (looks_like_strategy(file)) names.push_back(file.stem().string());
+  return names;
+}
+
+std::vector<FoundStrategy> find_strategies(const std::string& spec, const std::string& library,
+                                           const std::string& option) {
+  std::error_code error;
+  if (fs::is_directory(spec, error)) {
+    std::vector<FoundStrategy> found;
+    for (const auto& file : yaml_files(spec))
+      if (looks_like_strategy(file)) found.push_back(load_found(file.string()));
+    if (found.empty())
+      throw InputError(fmt::format("{} {}: the directory holds no strategy files (*.yaml with an 'algorithm:' key)",
+                                   option, spec));
+    return found;
+  }
+  if (fs::exists(spec, error)) return {load_found(spec)};
+  if (spec.find('/') != std::string::npos || is_yaml(spec))
+    throw InputError(fmt::format("{} {}: no such file or directory", option, spec));
+  return {load_found(find_by_name(spec, library, option))};
+}
+
+FoundStrategy find_strategy(const std::string& spec, const std::string& library, const std::string& option) {
+  auto found = find_strategies(spec, library, option);
+  if (found.size() != 1)
+    throw InputError(fmt::format("{} {}: the directory holds {} strategy files; this command takes one (give a file "
+                                 "or a name)",
+                                 option, spec, found.size()));
+  return std::move(found.front());
+}
+
+std::vector<FoundStrategy> find_strategy_list(const std::string& list, const std::string& library,
+                                              const std::string& option) {
+  std::vector<FoundStrategy> all;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = list.find(',', start);
+    const std::string item = trim(list.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (item.empty())
+      throw InputError(fmt::format("{} \"{}\": an empty item; give a comma-separated list of strategy names, files "
+                                   "or directories",
+                                   option, list));
+    for (auto& found : find_strategies(item, library, option)) {
+      const auto same = std::find_if(all.begin(), all.end(),
+                                     [&](const FoundStrategy& known) { return known.file.name == found.file.name; });
+      if (same != all.end())
+        throw InputError(fmt::format("{}: two strategies are named {} ({} and {}); every strategy compared needs its "
+                                     "own name: change one file's 'name:'",
+                                     option, found.file.name, same->path, found.path));
+      all.push_back(std::move(found));
+    }
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return all;
+}
+
+}  // namespace forage::sim

@@ -1,0 +1,48 @@
+#pragma once
+// Finding strategies the way every command does: a strategy is given as a
+// file, as a directory (every strategy file in it), or as a name looked up in
+// the strategy library (params/ unless FORAGE_PARAMS says otherwise).
+//
+// Names match the library's file names without `.yaml`, ignoring case
+// (`adma`, `ADMA` and `Adma` all find adma.yaml); an exact spelling wins over
+// a case-insensitive one. A file or directory that exists is taken as such
+// before any name lookup, so `./CPFA_u.yaml` and `runs/x/best.yaml` mean
+// those files. A strategy is labelled by its file's `name:`.
+#include <string>
+#include <vector>
+
+#include "sim/strategy.hpp"
+
+namespace forage::sim {
+
+// One strategy file as found: where it is, what it holds, and the content
+// hash of every file it was read from (an ADMA file and its two CPFA files).
+struct FoundStrategy {
+  std::string path;
+  StrategyFile file;
+  std::vector<std::string> files;   // path of every file read, the strategy's own first
+  std::vector<std::string> hashes;  // content_hash of each, same order
+};
+
+// The strategy files `spec` stands for: one for a file or a name, every
+// `*.yaml` strategy file (sorted by file name) for a directory. InputError
+// naming `option` for a name that matches nothing (with a "did you mean"),
+// a name that matches two files, or a directory without strategy files.
+std::vector<FoundStrategy> find_strategies(const std::string& spec, const std::string& library,
+                                           const std::string& option);
+
+// Exactly one strategy: a directory holding more than one is an InputError
+// that says the command takes one strategy.
+FoundStrategy find_strategy(const std::string& spec, const std::string& library, const std::string& option);
+
+// Every strategy of a comma-separated list of specs, in order. Two
+// strategies with the same label (`name:`) are an InputError naming both
+// files; so is an empty item.
+std::vector<FoundStrategy> find_strategy_list(const std::string& list, const std::string& library,
+                                              const std::string& option);
+
+// The strategy files in `library` that a name can find (file names without
+// `.yaml`, sorted).
+std::vector<std::string> library_names(const std::string& library);
+
+}  // namespace forage::sim
