@@ -262,10 +262,17 @@ TEST(GaCheckpoint, HistoryCsvHasTheDocumentedColumns) {
   std::size_t lines = 0;
   for (const char c : csv) lines += c == '\n' ? 1 : 0;
   EXPECT_EQ(lines, 4u);
-  // Row 0 begins with the generation and its exact best fitness.
+  // The first row is generation 1 (numbered from 1 in every file) with its exact best fitness.
   const std::string row0 = csv.substr(header.size(), csv.find('\n', header.size()) - header.size());
-  EXPECT_EQ(row0.substr(0, row0.find(',', 2)), fmt::format("0,{}", state.history[0].best));
+  EXPECT_EQ(row0.substr(0, row0.find(',', 2)), fmt::format("1,{}", state.history[0].best));
   EXPECT_EQ(std::stod(row0.substr(2)), state.history[0].best);
+  // Extra columns go between the fixed ones and the genes; a missing cell is empty.
+  const std::string with_extra = history_csv(state.history, state.gene_names, {{"rescored_mean", {"12.5"}}});
+  EXPECT_NE(with_extra.find("wall_seconds,rescored_mean,x0"), std::string::npos);
+  const auto second_row = with_extra.find('\n', with_extra.find('\n') + 1) + 1;
+  const std::string row1 = with_extra.substr(second_row, with_extra.find('\n', second_row) - second_row);
+  EXPECT_EQ(row1.rfind("2,", 0), 0u);
+  EXPECT_NE(row1.find(",,"), std::string::npos) << row1;  // generation 2 has no rescored_mean
 }
 
 }  // namespace

@@ -126,13 +126,14 @@ TEST_F(OutputsCli, ExportThenCompareWithFilesDirectoriesAndNamesMixed) {
   const auto summary = nlohmann::json::parse(read_whole_file((root_ / "cmp/summary.json").string()));
   std::vector<std::string> labels;
   for (const auto& entry : summary["distributions"][0]["algorithms"]) labels.push_back(entry["algorithm"]);
-  EXPECT_EQ(labels, (std::vector<std::string>{"ADMA_CPFA_mine", "CPFA_mine", "CPFA_u", "CPFA_p_copy"}));
+  // A directory's files in file-name order (CPFA_mine.yaml before adma_mine.yaml), then the others as listed.
+  EXPECT_EQ(labels, (std::vector<std::string>{"CPFA_mine", "ADMA_CPFA_mine", "CPFA_u", "CPFA_p_copy"}));
   EXPECT_EQ(summary["reference"], "ADMA_CPFA_mine");  // the first ADMA strategy when none is labelled ADMA
   // Every strategy's files are recorded with their content hashes.
   const auto& strategies = summary["provenance"]["strategies"];
   ASSERT_EQ(strategies.size(), 4u);
-  EXPECT_EQ(strategies[0]["files"].size(), 3u);  // the ADMA file and its two CPFA files
-  EXPECT_EQ(strategies[1]["files"][0]["hash"],
+  EXPECT_EQ(strategies[1]["files"].size(), 3u);  // the ADMA file and its two CPFA files
+  EXPECT_EQ(strategies[0]["files"][0]["hash"],
             content_hash(read_whole_file((root_ / "library/CPFA_mine.yaml").string())));
 }
 
@@ -234,7 +235,9 @@ TEST_F(OutputsCli, OutputsAreWrittenIntoLinksAndPipesNeverReplacingThem) {
   EXPECT_EQ(header_of(read_whole_file((root_ / "target.csv").string())), evaluators::run_csv_header());
   // A named pipe is written into, not renamed over.
   ASSERT_EQ(::mkfifo((root_ / "pipe").c_str(), 0600), 0);
-  outcome = forage("evaluate CPFA_u -d uniform --trials 1 --csv pipe" + kSmall + " & cat pipe > from_pipe.csv; wait");
+  // (`cd root && forage ... &` runs in a background subshell, so cat gets full paths.)
+  outcome = forage("evaluate CPFA_u -d uniform --trials 1 --csv pipe" + kSmall + " & cat " + (root_ / "pipe").string() +
+                   " > " + (root_ / "from_pipe.csv").string() + "; wait");
   EXPECT_TRUE(fs::is_fifo(root_ / "pipe"));
   EXPECT_EQ(header_of(read_whole_file((root_ / "from_pipe.csv").string())), evaluators::run_csv_header());
   // /dev/stdout stays a device and the rows arrive on standard output.
