@@ -22,8 +22,9 @@ struct ArgosXmlOptions {
 };
 
 int run_argos_xml(ArgosXmlOptions options) {
-  const auto [file, distribution, scenario] =
+  const auto [found, distribution, scenario] =
       load_strategy_run_inputs(options.strategy, options.distribution, options.scenario);
+  const auto& file = found.file;
   if (!options.out.empty()) check_output_path(options.out, "--out");
   options.experiment.generated_by =
       fmt::format("Made by forage 0.1.0 (forage argos-xml {} -d {}); see docs/fidelity.md", options.strategy,

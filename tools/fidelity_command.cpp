@@ -44,7 +44,7 @@ std::vector<evaluators::FidelityInput> fidelity_inputs(const std::string& csv,
   std::vector<evaluators::FidelityInput> inputs;
   for (const auto& cell : cells) {
     const auto where = fmt::format("{}: cell '{}'", csv, cell.cell);
-    auto strategy = sim::load_strategy(resolve_strategy_path(cell.algorithm));
+    auto strategy = find_strategy_option(cell.algorithm, where).file;
     const auto distribution = sim::parse_distribution(cell.distribution, where);
     inputs.push_back({cell, std::move(strategy), distribution});
   }
