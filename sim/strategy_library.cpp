@@ -106,9 +106,9 @@ std::vector<FoundStrategy> find_strategies(const std::string& spec, const std::s
                                    option, spec));
     return found;
   }
-  if (fs::exists(spec, error)) return {load_found(spec)};
-  if (spec.find('/') != std::string::npos || is_yaml(spec))
-    throw InputError(fmt::format("{} {}: no such file or directory", option, spec));
+  // An existing file, or something that can only be a path: the strategy
+  // loader reads it (and says what is wrong with a missing one).
+  if (fs::exists(spec, error) || spec.find('/') != std::string::npos || is_yaml(spec)) return {load_found(spec)};
   return {load_found(find_by_name(spec, library, option))};
 }
 

@@ -1,6 +1,7 @@
 // Scenario and strategy files, and bad input: each error names the file, the
 // line and what was expected, exits with status 2 and writes nothing.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
 
@@ -119,7 +120,7 @@ TEST_F(BadInput, GoodRunWritesOneCsvRowPerTrial) {
   std::ifstream file(csv());
   std::string line;
   int lines = 0;
-  while (std::getline(file, line)) ++lines;
+  while (std::getline(file, line)) lines += line.rfind('#', 0) != 0;  // '#' lines: provenance
   EXPECT_EQ(lines, 4);  // header + 3 trials
 }
 
@@ -165,8 +166,11 @@ TEST(Threads, CommandLineCsvIsTheSameAtOneAndTwoThreads) {
   const auto one = run_forage("evaluate CPFA_p -d powerlaw --trials 4 --set duration=300 --threads 1 --json");
   const auto two = run_forage("evaluate CPFA_p -d powerlaw --trials 4 --set duration=300 --threads 2 --json");
   ASSERT_EQ(one.status, 0) << one.output;
-  EXPECT_EQ(one.output, two.output);
-  EXPECT_NE(one.output.find("\"delivered\":["), std::string::npos);
+  // Everything but the provenance (whose command line names --threads) is identical.
+  const auto a = nlohmann::json::parse(one.output), b = nlohmann::json::parse(two.output);
+  EXPECT_EQ(a.at("evaluations"), b.at("evaluations"));
+  EXPECT_EQ(a.at("evaluations").at(0).at("runs").size(), 4u);
+  EXPECT_NE(a.at("provenance").at("command"), b.at("provenance").at("command"));
 }
 
 }  // namespace
