@@ -58,7 +58,7 @@ py::array_t<double> initial_genomes(py::ssize_t count, std::uint64_t seed) {
 }
 
 sim::StrategyFile load_strategy(const std::string& path_or_name) {
-  return sim::load_strategy(tools::resolve_strategy_path(path_or_name));
+  return tools::find_strategy_option(path_or_name).file;  // names matched as on the command line
 }
 
 sim::StrategyFile cpfa_strategy(const py::array_t<double, py::array::c_style | py::array::forcecast>& genome,
