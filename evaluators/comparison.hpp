@@ -1,5 +1,5 @@
 #pragma once
-// The comparison protocol (SPEC section 8): every algorithm run on every
+// The comparison protocol (docs/model.md section 8): every algorithm run on every
 // distribution, run by run on the same placements, then summarised and
 // tested against ADMA.
 //
@@ -133,7 +133,7 @@ struct ComparisonStatistics {
 ComparisonStatistics compare_statistics(const ComparisonPlan& plan, const ComparisonResults& results,
                                         double alpha = 0.05);
 
-// SPEC section 8: for ADMA, the share of CPFA_u among all its recorded
+// docs/model.md section 8: for ADMA, the share of CPFA_u among all its recorded
 // decisions (both decision points, pooled over the runs) beside the share of
 // initially isolated resources (no other resource within the survey radius at
 // the start, pooled over the same runs' placements). Both Wilson intervals

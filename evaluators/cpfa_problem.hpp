@@ -1,5 +1,5 @@
 #pragma once
-// The CPFA as a GA problem: genome = the 7 CPFA parameters (SPEC section 4, in
+// The CPFA as a GA problem: genome = the 7 CPFA parameters (docs/model.md section 4, in
 // the order of sim::cpfa_parameter_info()), fitness = mean resources delivered
 // over the generation's trial seeds on one scenario and distribution.
 #include <cstdint>
@@ -14,7 +14,7 @@
 
 namespace forage::evaluators {
 
-// The genome spec of SPEC section 4: bounds from cpfa_parameter_info(); the
+// The genome spec of docs/model.md section 4: bounds from cpfa_parameter_info(); the
 // initial draw is U(low, high) for every gene except lambda_id ~ Exp(rate 5)
 // and lambda_pd ~ Exp(rate 10) (reflected into [0, 20]).
 const ga::GenomeSpec& cpfa_genome_spec();

@@ -129,7 +129,7 @@ ga::StopReason run_nlopt_baseline(const std::string& algorithm, ga::Problem& pro
         return static_cast<BaselineRun*>(data)->objective(x);
       },
       &run);
-  // The start point (used by CRS2 and ISRES as one member): the SPEC initial draw.
+  // The start point (used by CRS2 and ISRES as one member): the initial draw of docs/model.md section 4.
   Eigen::VectorXd start(spec.size());
   spec.draw(state.random, start);
   std::vector<double> x(start.data(), start.data() + genes);

@@ -1,5 +1,5 @@
 #pragma once
-// The GA's settings (SPEC section 7), read from a YAML file such as
+// The GA's settings (docs/model.md section 7), read from a YAML file such as
 // params/ga.yaml with `--set key=value` overrides. Defaults live in one place:
 // the member initialisers below, which params/ga.yaml must match (a test
 // checks it).

@@ -1,4 +1,4 @@
-# The published optimised CPFA set evolved for the clustered distribution (SPEC section 9).
+# The published optimised CPFA set evolved for the clustered distribution (docs/model.md section 9).
 name: CPFA_c
 algorithm: cpfa
 evolved_for: clustered

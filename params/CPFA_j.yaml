@@ -1,4 +1,4 @@
-# The published optimised CPFA set evolved for the jumble distribution (SPEC section 9).
+# The published optimised CPFA set evolved for the jumble distribution (docs/model.md section 9).
 name: CPFA_j
 algorithm: cpfa
 evolved_for: jumble

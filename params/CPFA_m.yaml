@@ -1,4 +1,4 @@
-# The published optimised CPFA set evolved for the mystery distribution (SPEC section 9).
+# The published optimised CPFA set evolved for the mystery distribution (docs/model.md section 9).
 name: CPFA_m
 algorithm: cpfa
 evolved_for: mystery

@@ -1,4 +1,4 @@
-# The published optimised CPFA set evolved for the powerlaw distribution (SPEC section 9).
+# The published optimised CPFA set evolved for the powerlaw distribution (docs/model.md section 9).
 name: CPFA_p
 algorithm: cpfa
 evolved_for: powerlaw

@@ -1,4 +1,4 @@
-# The published optimised CPFA set evolved for the uniform distribution (SPEC section 9).
+# The published optimised CPFA set evolved for the uniform distribution (docs/model.md section 9).
 name: CPFA_u
 algorithm: cpfa
 evolved_for: uniform

@@ -1,4 +1,4 @@
-# Genetic algorithm settings (SPEC section 7). Every key is optional: a missing
+# Genetic algorithm settings (docs/model.md section 7). Every key is optional: a missing
 # key takes the default shown here, and `--set key=value` overrides any of them
 # (for example --set population=20 --set generations=10 --set trials=4).
 # This file is also built into forage as its defaults; a test keeps the two

@@ -7,6 +7,7 @@ add_library(forage_sim STATIC
   pheromone_board.cpp
   robot_index.cpp
   cpfa_controller.cpp
+  navigation.cpp
   ddsa_controller.cpp
   world.cpp
   trial.cpp

@@ -6,8 +6,24 @@
 namespace forage::sim {
 
 namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr double kFourPi = 4.0 * std::numbers::pi;
+constexpr double kPi = std::numbers::pi;
+constexpr double kFourPi = 4.0 * kPi;
+// CPFA-ARGoS's survey heads for absolute headings k x 3.14 / 2, k = 0..4.
+constexpr double kSurveyQuarterTurn = 3.14 / 2;
+constexpr int kSurveyHeadings = 5;
+
+Activity activity_of_state(int state) {
+  constexpr Activity kActivities[] = {Activity::departing, Activity::searching, Activity::surveying,
+                                      Activity::returning};
+  return kActivities[state];
+}
+
+double signed_normalize(double angle) {
+  if (angle >= -kPi && angle < kPi) return angle;
+  angle = std::fmod(angle + kPi, 2 * kPi);
+  if (angle < 0) angle += 2 * kPi;
+  return angle - kPi;
+}
 }  // namespace
 
 double informed_search_sigma(double omega, double rate_of_informed_search_decay, int step) {
@@ -20,133 +36,133 @@ double response_probability(double stimulus, double threshold) {
   return denominator > 0 ? s2 / denominator : 0.0;
 }
 
-CpfaController::CpfaController(const CpfaParameters& parameters, int robots, double departure_check)
+CpfaController::CpfaController(const CpfaParameters& parameters, int robots, const CpfaSettings& settings)
     : uniform_(parameters),
       clustered_(parameters),
       adaptive_(false),
-      departure_check_(departure_check),
+      settings_(settings),
+      navigation_(settings.navigation),
       robots_(static_cast<std::size_t>(robots)) {}
 
-CpfaController::CpfaController(const AdmaSettings& settings, int robots, double departure_check)
-    : uniform_(settings.uniform_strategy),
-      clustered_(settings.clustered_strategy),
+CpfaController::CpfaController(const AdmaSettings& adma, int robots, const CpfaSettings& settings)
+    : uniform_(adma.uniform_strategy),
+      clustered_(adma.clustered_strategy),
       adaptive_(true),
-      departure_check_(departure_check),
-      pickup_threshold_(settings.pickup_threshold),
-      nest_threshold_(settings.nest_threshold),
+      pickup_threshold_(adma.pickup_threshold),
+      nest_threshold_(adma.nest_threshold),
+      settings_(settings),
+      navigation_(settings.navigation),
       robots_(static_cast<std::size_t>(robots)) {}
 
 const CpfaParameters& CpfaController::parameters(const Robot& robot) const {
   return robot.strategy == StrategyChoice::clustered ? clustered_ : uniform_;
 }
 
-void CpfaController::handle(int index, RobotIo& io) {
+void CpfaController::step(int index, RobotIo& io) {
   Robot& robot = robots_[static_cast<std::size_t>(index)];
   switch (robot.state) {
-    case State::start:
-      depart_uninformed(robot, io);
-      break;
-    case State::departing_uninformed:
-      if (io.motion_done()) {
-        begin_search(robot, io, false);
-      } else if (io.timer_fired()) {
-        if (io.random().bernoulli(parameters(robot).probability_of_switching_to_search))
-          begin_search(robot, io, false);
-        else
-          io.set_timer(departure_check_);
-      }
-      break;
-    case State::departing_informed:
-      if (io.motion_done()) begin_search(robot, io, true);
-      break;
+    case State::departing: depart(robot, io); break;
     case State::searching:
-      if (io.resource_in_reach()) {
-        pick_up(robot, io);
-      } else if (io.motion_done()) {
-        if (io.random().bernoulli(parameters(robot).probability_of_returning_to_nest)) {
-          robot.has_site = false;  // gives up and forgets its site
-          return_to_nest(robot, io);
-        } else {
-          take_search_step(robot, io);
-        }
-      }
+      if (io.tick() % settings_.decision_ticks == 0) search(robot, io);
       break;
-    case State::surveying:
-      if (io.motion_done()) return_to_nest(robot, io);
-      break;
-    case State::returning:
-      if (io.motion_done()) decide_at_nest(robot, io);
-      break;
+    case State::surveying: survey(robot, io); break;
+    case State::returning: go_home(robot, io); break;
+  }
+  io.show(activity_of_state(static_cast<int>(robot.state)));
+  navigation_.step(robot.navigator, io);
+}
+
+// Every robot starts here with the nest centre as its target, so it first
+// drives there and only then picks a wall to head for (CPFA-ARGoS's start).
+void CpfaController::depart(Robot& robot, RobotIo& io) {
+  const bool decision_tick = io.tick() % settings_.decision_ticks == 0;
+  if (!robot.informed && !decision_tick) return;
+  const double distance = navigation_.distance_to_target(robot.navigator, io);
+  const double tolerance = settings_.navigation.arrival_tolerance;
+  if (decision_tick && !robot.informed) {
+    const bool heading_for_nest = robot.navigator.target_x == 0.0 && robot.navigator.target_y == 0.0;
+    if (!heading_for_nest && io.random().uniform() < parameters(robot).probability_of_switching_to_search) {
+      navigation_.stop(robot.navigator);
+      robot.state = State::searching;
+      robot.search_steps = 0;
+      set_search_target(robot, io, io.random().normal(0.0, parameters(robot).uninformed_search_variation));
+    } else if (distance < tolerance) {
+      set_random_wall_target(robot, io);
+    }
+  }
+  if (robot.informed && distance < tolerance) {
+    robot.state = State::searching;
+    robot.search_steps = 0;
   }
 }
 
-void CpfaController::depart_uninformed(Robot& robot, RobotIo& io) {
-  // A wall drawn uniformly, then a uniform point on it.
-  const double half = io.arena_half_size();
-  const double along = io.random().uniform(-half, half);
-  double x = 0.0, y = 0.0;
-  switch (io.random().below(4)) {
-    case 0: x = half, y = along; break;
-    case 1: x = -half, y = along; break;
-    case 2: x = along, y = half; break;
-    default: x = along, y = -half; break;
+void CpfaController::search(Robot& robot, RobotIo& io) {
+  if (!io.carrying()) {
+    const int others = io.pick_up();
+    if (others >= 0) pick_up(robot, io, others);
   }
-  robot.state = State::departing_uninformed;
-  io.set_searching(false);
-  io.travel_to(x, y, 0.0);
-  io.set_timer(departure_check_);
-}
-
-void CpfaController::depart_informed(Robot& robot, RobotIo& io, double x, double y) {
-  robot.state = State::departing_informed;
-  io.set_searching(false);
-  io.travel_to(x, y, 0.0);
-}
-
-void CpfaController::begin_search(Robot& robot, RobotIo& io, bool informed) {
-  robot.state = State::searching;
-  robot.informed = informed;
-  robot.search_steps = 0;
-  io.set_timer(-1.0);
-  io.set_searching(true);
-  take_search_step(robot, io);
-}
-
-void CpfaController::take_search_step(Robot& robot, RobotIo& io) {
+  if (io.carrying()) return;
+  // CPFA-ARGoS compares the squared distance with the arrival tolerance here:
+  // an uninformed search step ends within sqrt(0.05) = 0.22 m of its target.
+  const double dx = io.x() - robot.navigator.target_x;
+  const double dy = io.y() - robot.navigator.target_y;
+  if (dx * dx + dy * dy >= settings_.navigation.arrival_tolerance) return;
   const CpfaParameters& p = parameters(robot);
-  const double sigma = robot.informed ? informed_search_sigma(p.uninformed_search_variation,
-                                                              p.rate_of_informed_search_decay, robot.search_steps)
-                                      : p.uninformed_search_variation;
-  ++robot.search_steps;
-  io.search_step(io.heading() + io.random().normal(0.0, sigma));
+  if (io.random().uniform() < p.probability_of_returning_to_nest) {
+    robot.remembers_site = false;  // gives up and forgets its site
+    navigation_.set_target(robot.navigator, io, 0.0, 0.0);
+    robot.state = State::returning;
+    return;
+  }
+  if (!robot.informed) {
+    set_search_target(robot, io, io.random().normal(0.0, p.uninformed_search_variation));
+  } else if (navigation_.at_target(robot.navigator, io)) {
+    const double sigma =
+        informed_search_sigma(p.uninformed_search_variation, p.rate_of_informed_search_decay, robot.search_steps++);
+    set_search_target(robot, io, io.random().normal(0.0, sigma));
+  }
 }
 
-void CpfaController::return_to_nest(Robot& robot, RobotIo& io) {
-  robot.state = State::returning;
-  io.set_searching(false);
-  io.travel_to_nest();
-}
-
-void CpfaController::pick_up(Robot& robot, RobotIo& io) {
-  const int others = io.pick_up();
-  if (others < 0) return;  // another robot took it this tick
+void CpfaController::pick_up(Robot& robot, RobotIo& io, int others) {
   if (adaptive_) {
     // Decision point 1: resources left near the pickup suggest a cluster.
     const bool clustered = io.random().uniform() < response_probability(others, pickup_threshold_);
     robot.strategy = clustered ? StrategyChoice::clustered : StrategyChoice::uniform;
     io.record_decision(DecisionPoint::pickup, others, robot.strategy);
   }
-  robot.has_site = true;
+  robot.state = State::surveying;
+  robot.sensed = others + 1;
   robot.site_x = io.x();
   robot.site_y = io.y();
-  robot.sensed = others + 1;
-  robot.state = State::surveying;
-  io.set_searching(false);
-  io.turn_in_place(kTwoPi);
+  robot.remembers_site = true;
+  navigation_.set_target(robot.navigator, io, 0.0, 0.0);
+}
+
+// The survey turns the robot to five absolute headings in turn, each target a
+// search step away along it; a heading counts once the robot faces it.
+void CpfaController::survey(Robot& robot, RobotIo& io) {
+  if (robot.survey_turns >= kSurveyHeadings) {
+    robot.survey_turns = 0;
+    robot.state = State::returning;
+    navigation_.set_target(robot.navigator, io, 0.0, 0.0);
+    return;
+  }
+  const double heading = signed_normalize(robot.survey_turns * kSurveyQuarterTurn);
+  const double step = settings_.navigation.search_step;
+  navigation_.set_target(robot.navigator, io, io.x() + step * std::cos(heading), io.y() + step * std::sin(heading));
+  if (std::abs(signed_normalize(io.heading() - heading)) < settings_.navigation.heading_tolerance)
+    ++robot.survey_turns;
+}
+
+void CpfaController::go_home(Robot& robot, RobotIo& io) {
+  if (!io.at_nest()) {
+    navigation_.set_target(robot.navigator, io, 0.0, 0.0);
+    return;
+  }
+  decide_at_nest(robot, io);
 }
 
 void CpfaController::decide_at_nest(Robot& robot, RobotIo& io) {
-  const bool delivered = io.carrying() && io.deliver();
   const PheromoneBoard& board = io.nest_pheromones();
   if (adaptive_ && robot.strategy == StrategyChoice::uniform) {
     // Decision point 2: many active trails suggest clustered resources.
@@ -158,21 +174,53 @@ void CpfaController::decide_at_nest(Robot& robot, RobotIo& io) {
     io.record_decision(DecisionPoint::nest, board.active(), robot.strategy);  // CPFA_c keeps CPFA_c
   }
   const CpfaParameters& p = parameters(robot);
-  if (delivered && robot.has_site &&
-      io.random().uniform() < poisson_cdf(robot.sensed, p.rate_of_laying_pheromone))
-    io.lay_pheromone(robot.site_x, robot.site_y, p.rate_of_pheromone_decay);
-  if (delivered && robot.has_site && io.random().uniform() < poisson_cdf(robot.sensed, p.rate_of_site_fidelity)) {
+  const double lay_probability = poisson_cdf(robot.sensed, p.rate_of_laying_pheromone);
+  const double return_probability = poisson_cdf(robot.sensed, p.rate_of_site_fidelity);
+  const double lay_draw = io.random().uniform();
+  const double return_draw = io.random().uniform();
+  if (io.carrying() && io.deliver() && robot.remembers_site && lay_draw < lay_probability) {
+    // Laid with the time in whole seconds, as CPFA-ARGoS stamps it.
+    const double laid_time = static_cast<double>(io.tick() / io.ticks_per_second());
+    io.lay_pheromone(robot.site_x, robot.site_y, laid_time, p.rate_of_pheromone_decay);
+  }
+  robot.state = State::departing;
+  if (robot.remembers_site && return_draw < return_probability) {
     io.record_site_fidelity_return();
-    depart_informed(robot, io, robot.site_x, robot.site_y);
+    robot.informed = true;
+    navigation_.set_target(robot.navigator, io, robot.site_x, robot.site_y);
     return;
   }
-  const int trail = board.pick(io.time(), io.random());
+  const int trail = board.pick(io.tick() / static_cast<double>(io.ticks_per_second()), io.random());
   if (trail >= 0) {
     const Pheromone& pheromone = board.pheromones()[static_cast<std::size_t>(trail)];
-    depart_informed(robot, io, pheromone.x, pheromone.y);
+    robot.informed = true;
+    navigation_.set_target(robot.navigator, io, pheromone.x, pheromone.y);
     return;
   }
-  depart_uninformed(robot, io);
+  robot.informed = false;
+  set_random_wall_target(robot, io);
+}
+
+void CpfaController::set_search_target(Robot& robot, RobotIo& io, double turn) {
+  const double heading = io.heading() + turn;
+  const double step = settings_.navigation.search_step;
+  navigation_.set_target(robot.navigator, io, io.x() + step * std::cos(heading), io.y() + step * std::sin(heading));
+}
+
+// A wall drawn uniformly, then a uniform point on it, inside the target limit.
+void CpfaController::set_random_wall_target(Robot& robot, RobotIo& io) {
+  const double limit = settings_.navigation.target_limit;
+  const double wall = io.random().uniform();
+  const double along = io.random().uniform(-limit, limit);
+  double x = along, y = limit;  // north
+  if (wall >= 0.75) {
+    x = -limit, y = along;  // west
+  } else if (wall >= 0.5) {
+    x = limit, y = along;  // east
+  } else if (wall >= 0.25) {
+    y = -limit;  // south
+  }
+  navigation_.set_target(robot.navigator, io, x, y);
 }
 
 }  // namespace forage::sim

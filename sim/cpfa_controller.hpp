@@ -1,11 +1,17 @@
 #pragma once
-// The CPFA state machine (SPEC section 4), and ADMA (SPEC section 6), which is
-// the same machine switching between two parameter sets by response
-// thresholds. A plain CPFA swarm is an ADMA with one strategy and no switching.
+// The CPFA state machine as CPFA-ARGoS runs it (docs/model.md, "CPFA"), and
+// ADMA, which is the same machine switching between two parameter sets by
+// response thresholds. A plain CPFA swarm is an ADMA with one strategy and no
+// switching.
+//
+// Stepped every tick for every robot: departing and returning are checked
+// every tick, searching once per decision period (half a second), as in
+// CPFA-ARGoS; then the robot's navigation moves it towards its target.
 #include <cstdint>
 #include <vector>
 
 #include "sim/controller.hpp"
+#include "sim/navigation.hpp"
 #include "sim/strategy.hpp"
 
 namespace forage::sim {
@@ -16,43 +22,52 @@ double informed_search_sigma(double omega, double rate_of_informed_search_decay,
 // Response threshold: P = s^2 / (s^2 + theta^2) (0 when s = theta = 0).
 double response_probability(double stimulus, double threshold);
 
-class CpfaController : public Controller {
+struct CpfaSettings {
+  NavigationSettings navigation;
+  int decision_ticks = 8;       // ticks between searching decisions and p_s draws
+  double survey_radius = 0.283;  // resources counted around a pickup
+};
+
+class CpfaController {
  public:
-  // `departure_check`: seconds between p_s draws while travelling uninformed.
-  CpfaController(const CpfaParameters& parameters, int robots, double departure_check);  // CPFA
-  CpfaController(const AdmaSettings& settings, int robots, double departure_check);      // ADMA
-  void handle(int robot, RobotIo& io) override;
+  CpfaController(const CpfaParameters& parameters, int robots, const CpfaSettings& settings);  // CPFA
+  CpfaController(const AdmaSettings& adma, int robots, const CpfaSettings& settings);          // ADMA
+  void step(int robot, RobotIo& io);
 
   StrategyChoice strategy_of(int robot) const { return robots_[static_cast<std::size_t>(robot)].strategy; }
 
  private:
-  enum class State : std::uint8_t { start, departing_uninformed, departing_informed, searching, surveying, returning };
+  enum class State : std::uint8_t { departing, searching, surveying, returning };
   struct Robot {
-    State state = State::start;
+    Navigator navigator;
+    State state = State::departing;
     StrategyChoice strategy = StrategyChoice::uniform;
-    bool informed = false;     // the current search is informed
-    int search_steps = 0;      // steps since the informed search began
-    bool has_site = false;
+    bool informed = false;         // heading for, or searching around, a remembered site or a pheromone
+    bool remembers_site = false;   // found a resource since it last gave up (CPFA-ARGoS's updateFidelity)
+    int search_steps = 0;          // informed search steps taken
+    int survey_turns = 0;          // headings of the survey reached so far
+    int sensed = 0;                // k = n + 1 at the last pickup
     double site_x = 0.0;
     double site_y = 0.0;
-    int sensed = 0;            // k = n + 1 at the last pickup
   };
 
   const CpfaParameters& parameters(const Robot& robot) const;
-  void depart_uninformed(Robot& robot, RobotIo& io);
-  void depart_informed(Robot& robot, RobotIo& io, double x, double y);
-  void begin_search(Robot& robot, RobotIo& io, bool informed);
-  void take_search_step(Robot& robot, RobotIo& io);
-  void return_to_nest(Robot& robot, RobotIo& io);
-  void pick_up(Robot& robot, RobotIo& io);
+  void depart(Robot& robot, RobotIo& io);
+  void search(Robot& robot, RobotIo& io);
+  void survey(Robot& robot, RobotIo& io);
+  void go_home(Robot& robot, RobotIo& io);
+  void pick_up(Robot& robot, RobotIo& io, int others);
   void decide_at_nest(Robot& robot, RobotIo& io);
+  void set_search_target(Robot& robot, RobotIo& io, double turn);
+  void set_random_wall_target(Robot& robot, RobotIo& io);
 
   CpfaParameters uniform_;
   CpfaParameters clustered_;
   bool adaptive_;  // ADMA: switch strategies at the decision points
-  double departure_check_;
   double pickup_threshold_ = 1.0;
   double nest_threshold_ = 1.0;
+  CpfaSettings settings_;
+  Navigation navigation_;
   std::vector<Robot> robots_;
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// The swarm's virtual pheromones (SPEC section 4, step 4). Robots lay and read
+// The swarm's virtual pheromones (docs/model.md section 4, step 4). Robots lay and read
 // them only at the nest, so the board models what the nest broadcasts. Each
 // pheromone keeps the decay rate of the robot that laid it.
 #include <cstdint>

@@ -97,12 +97,9 @@ void place_resources(ResourceField& field, int count, BasicDistribution distribu
     case BasicDistribution::clustered: piles = cluster_sizes(count, scenario.clusters); break;
     case BasicDistribution::powerlaw: piles = powerlaw_pile_sizes(count); break;
   }
-  // Piles (clusters, power-law piles, power-law singles) keep an empty grid
-  // point between them, so they never merge into a bigger pile; uniform
-  // resources only keep the minimum spacing.
-  const double clearance = distribution == BasicDistribution::uniform
-                               ? scenario.resource_spacing
-                               : std::max(scenario.resource_spacing, 2 * scenario.pile_grid) * (1.0 - 1e-9);
+  // Every resource keeps the minimum spacing from every other, including
+  // those of other piles, so piles may touch (CPFA-ARGoS's rule).
+  const double clearance = scenario.resource_spacing * (1.0 - 1e-9);
   std::vector<double> dx, dy;
   for (const int size : piles)
     if (size > 0) place_pile(field, size, region, scenario.pile_grid, clearance, random, dx, dy);

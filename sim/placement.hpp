@@ -1,5 +1,5 @@
 #pragma once
-// Experiment logic: placing resources by a distribution (SPEC section 3).
+// Experiment logic: placing resources by a distribution (docs/model.md section 3).
 // Controllers never see this; the world calls it at the start and, for
 // jumble, at every re-placement.
 #include <vector>

@@ -67,17 +67,16 @@ const RealField kRealFields[] = {
     {"jumble_period", &Scenario::jumble_period, 1.0, kInfinity},
     {"start_spacing", &Scenario::start_spacing, 0.0, 100.0},
     {"robot_radius", &Scenario::robot_radius, 0.001, 10.0},
+    {"wheel_base", &Scenario::wheel_base, 0.001, 10.0},
     {"forward_speed", &Scenario::forward_speed, 0.001, 100.0},
-    {"turn_rate", &Scenario::turn_rate, 0.001, 1000.0},
+    {"rotation_speed", &Scenario::rotation_speed, 0.001, 100.0},
     {"search_step", &Scenario::search_step, 0.001, 100.0},
     {"obstacle_range", &Scenario::obstacle_range, 0.0, 10.0},
-    {"avoidance_step", &Scenario::avoidance_step, 0.001, 100.0},
-    {"stuck_time", &Scenario::stuck_time, 0.1, 1.0e6},
-    {"retreat_distance", &Scenario::retreat_distance, 0.0, 100.0},
+    {"arrival_tolerance", &Scenario::arrival_tolerance, 0.0001, 10.0},
+    {"heading_tolerance", &Scenario::heading_tolerance, 0.0001, 3.14159},
     {"pickup_range", &Scenario::pickup_range, 0.001, 10.0},
     {"survey_radius", &Scenario::survey_radius, 0.0, 10.0},
-    {"departure_check", &Scenario::departure_check, 0.001, 1000.0},
-    {"searcher_gap", &Scenario::searcher_gap, 0.001, 100.0},
+    {"decision_period", &Scenario::decision_period, 0.001, 1000.0},
 };
 
 std::vector<std::string> make_keys() {
@@ -99,10 +98,6 @@ void check_consistency(const Scenario& scenario, const std::string& source) {
   if (grid_half_width >= scenario.half_size() || grid_half_depth >= scenario.half_size())
     throw InputError(fmt::format("{}: the start grid ({:.2f} m x {:.2f} m) does not fit in arena_size = {} m", source,
                                  2 * grid_half_width, 2 * grid_half_depth, scenario.arena_size));
-  if (scenario.searcher_gap > 2 * scenario.pickup_range)
-    throw InputError(fmt::format("{}: searcher_gap = {} m must be at most twice pickup_range = {} m, or DDSA's spirals "
-                                 "leave unswept ground between passes",
-                                 source, scenario.searcher_gap, scenario.pickup_range));
   if (scenario.start_spacing < 2 * scenario.robot_radius)
     throw InputError(fmt::format("{}: start_spacing = {} m would overlap robots of robot_radius = {} m", source,
                                  scenario.start_spacing, scenario.robot_radius));

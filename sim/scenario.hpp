@@ -1,7 +1,7 @@
 #pragma once
-// The scenario: every setting of the simulated world (SPEC section 1 and 2).
+// The scenario: every setting of the simulated world and its robots.
 //
-// Defaults are the reference setting; `params/scenario.yaml` ships the same
+// Defaults are the reference setting (docs/model.md); `params/scenario.yaml` ships the same
 // values (a test checks they agree) and every item can be overridden with
 // `--set key=value`. Units: metres, seconds, radians.
 #include <cstdint>
@@ -33,26 +33,25 @@ struct Scenario {
   double resource_radius = 0.05;
   double resource_spacing = 0.10;       // minimum distance between two resources
   double nest_clearance = 0.30;         // no resource this close to the nest centre
-  double resource_wall_margin = 0.10;   // modelling choice: resources stay this far inside the walls, so a robot can reach them
+  double resource_wall_margin = 0.185;  // resources stay this far inside the arena's edge (CPFA-ARGoS: robot radius + 2 resource radii)
   double pile_grid = 0.15;              // spacing of resources in clusters and power-law piles
   double jumble_period = 1200.0;        // seconds between jumble re-placements
 
-  // Robots (foot-bot).
+  // Robots (foot-bot) and their controllers' motion settings (CPFA-ARGoS's XML).
   int start_columns = 6;
   int start_rows = 4;
   double start_spacing = 0.30;
   double robot_radius = 0.085;
-  double forward_speed = 0.16;    // m/s
-  double turn_rate = 1.143;       // rad/s, turning in place
-  double search_step = 0.08;      // m
-  double obstacle_range = 0.10;   // robots and walls are sensed this far from the body
-  double avoidance_step = 0.08;   // m driven forward once the way is clear, before heading for the goal again
-  double stuck_time = 3.0;        // s blocked before a robot backs away from its nearest neighbour
-  double retreat_distance = 0.3;  // m backed away (then a random wait of up to stuck_time)
-  double pickup_range = 0.13;     // centre-to-resource distance for a pickup
-  double survey_radius = 0.283;   // resources counted around a pickup
-  double departure_check = 0.5;   // s between p_s draws while travelling uninformed
-  double searcher_gap = 0.16;     // DDSA: distance between neighbouring spiral passes
+  double wheel_base = 0.14;         // m between the wheels
+  double forward_speed = 0.16;      // m/s, wheel speed driving straight
+  double rotation_speed = 0.08;     // m/s, wheel speed (opposite signs) turning in place
+  double search_step = 0.08;        // m
+  double obstacle_range = 0.10;     // proximity rays reach this far beyond the body
+  double arrival_tolerance = 0.05;  // m: a target is reached closer than this
+  double heading_tolerance = 0.10;  // rad: a robot drives straight when its heading is off by less
+  double pickup_range = 0.13;       // centre-to-resource distance for a pickup
+  double survey_radius = 0.283;     // resources counted around a pickup
+  double decision_period = 0.5;     // s between searching decisions, p_s draws and pheromone updates
 
   double half_size() const { return arena_size / 2.0; }
   std::int64_t total_ticks() const;

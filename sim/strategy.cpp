@@ -111,7 +111,14 @@ StrategyFile load_strategy(const std::string& path) {
     settings.nest_threshold = reader.real("nest_threshold", 0.0, 1.0e6, settings.nest_threshold);
     file.strategy = settings;
   } else {
-    file.strategy = DdsaSettings{};
+    DdsaSettings settings;
+    settings.searcher_gap = reader.real("searcher_gap", 0.001, 100.0, settings.searcher_gap);
+    settings.circuits = static_cast<int>(reader.whole("circuits", 1, 100000, settings.circuits));
+    settings.ticks_per_second =
+        static_cast<int>(reader.whole("ticks_per_second", 1, 1000, settings.ticks_per_second));
+    settings.arrival_tolerance = reader.real("arrival_tolerance", 0.0001, 10.0, settings.arrival_tolerance);
+    settings.heading_tolerance = reader.real("heading_tolerance", 0.0001, 3.14159, settings.heading_tolerance);
+    file.strategy = settings;
   }
   reader.reject_unknown_keys();
   return file;
@@ -119,7 +126,7 @@ StrategyFile load_strategy(const std::string& path) {
 
 std::string cpfa_strategy_to_yaml(const std::string& name, const std::string& evolved_for,
                                   const CpfaParameters& parameters, const std::optional<Provenance>& provenance) {
-  std::string text = fmt::format("# CPFA strategy: the 7 parameters of SPEC section 4 (omega in radians).\n");
+  std::string text = fmt::format("# CPFA strategy: the 7 parameters of docs/model.md, \"CPFA\" (omega in radians).\n");
   text += fmt::format("name: {}\nalgorithm: cpfa\n", name);
   if (!evolved_for.empty()) text += fmt::format("evolved_for: {}\n", evolved_for);
   const auto& info = cpfa_parameter_info();

@@ -11,10 +11,10 @@
 
 namespace forage::sim {
 
-// The 7 CPFA parameters (SPEC section 4).
+// The 7 CPFA parameters (docs/model.md, "CPFA").
 struct CpfaParameters {
-  double probability_of_switching_to_search = 1.0;  // p_s, per 0.5 s while travelling uninformed
-  double probability_of_returning_to_nest = 0.0;    // p_r, per search step
+  double probability_of_switching_to_search = 1.0;  // p_s, per decision period while travelling uninformed
+  double probability_of_returning_to_nest = 0.0;    // p_r, per search target reached
   double uninformed_search_variation = 0.0;         // omega, radians
   double rate_of_informed_search_decay = 0.0;       // lambda_id, per search step
   double rate_of_site_fidelity = 0.0;               // lambda_sf
@@ -33,7 +33,7 @@ const std::vector<CpfaParameterInfo>& cpfa_parameter_info();
 std::vector<double> to_vector(const CpfaParameters& parameters);
 CpfaParameters cpfa_from_vector(const std::vector<double>& values);
 
-// ADMA (SPEC section 6).
+// ADMA (docs/model.md, "ADMA").
 struct AdmaSettings {
   CpfaParameters uniform_strategy;    // CPFA_u, every robot starts on it
   CpfaParameters clustered_strategy;  // CPFA_c
@@ -43,8 +43,14 @@ struct AdmaSettings {
   double nest_threshold = 1.0;    // theta_2, stimulus: active pheromone trails
 };
 
-// DDSA (SPEC section 5); the searcher gap is a scenario setting.
-struct DdsaSettings {};
+// DDSA, with the motion settings of DDSA-ARGoS's experiments (docs/model.md, "DDSA").
+struct DdsaSettings {
+  double searcher_gap = 0.18;       // m between neighbouring spiral passes
+  int circuits = 5;                 // spiral circuits before a robot stops
+  int ticks_per_second = 32;        // DDSA-ARGoS's clock: its 1 cm tolerance needs drive steps under 1 cm
+  double arrival_tolerance = 0.01;  // m
+  double heading_tolerance = 0.05;  // rad
+};
 
 using Strategy = std::variant<CpfaParameters, AdmaSettings, DdsaSettings>;
 

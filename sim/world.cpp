@@ -2,19 +2,27 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <numbers>
-#include <variant>
-
-#include "sim/cpfa_controller.hpp"
-#include "sim/ddsa_controller.hpp"
 
 namespace forage::sim {
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+// The foot-bot's proximity ring (ARGoS): 24 sensors on the body's rim, the
+// first at 7.5 degrees, each a ray of obstacle_range metres pointing outwards.
+constexpr int kProximitySensors = 24;
+constexpr double kFirstSensorAngle = kPi / 24;
+constexpr double kSensorSpacing = kPi / 12;
+
+// ARGoS's dynamics2d engine splits a tick into 10 sub-steps and takes up a new
+// wheel command after the first: a tick moves the robot one tenth by the
+// previous command and nine tenths by the new one (seen in ARGoS's own runs:
+// a turn from rest covers 0.9 of a tick's angle, and one tenth more follows
+// the tick it stops).
+constexpr double kCommandLag = 0.1;
 
 double wrap_angle(double angle) {
   if (angle >= -kPi && angle <= kPi) return angle;  // the common case, without fmod
@@ -32,24 +40,44 @@ std::uint64_t mix_hash(std::uint64_t hash, std::uint64_t value) {
   return hash;
 }
 
-std::unique_ptr<Controller> make_controller(const Strategy& strategy, const Scenario& scenario) {
-  if (const auto* cpfa = std::get_if<CpfaParameters>(&strategy))
-    return std::make_unique<CpfaController>(*cpfa, scenario.robots, scenario.departure_check);
-  if (const auto* adma = std::get_if<AdmaSettings>(&strategy))
-    return std::make_unique<CpfaController>(*adma, scenario.robots, scenario.departure_check);
-  return std::make_unique<DdsaController>(scenario.robots, scenario.searcher_gap);
+NavigationSettings navigation_settings(const Scenario& scenario) {
+  NavigationSettings settings;
+  settings.ticks_per_second = scenario.ticks_per_second;
+  settings.forward_speed = scenario.forward_speed;
+  settings.rotation_speed = scenario.rotation_speed;
+  settings.search_step = scenario.search_step;
+  settings.arrival_tolerance = scenario.arrival_tolerance;
+  settings.heading_tolerance = scenario.heading_tolerance;
+  settings.target_limit = scenario.half_size() - scenario.robot_radius;
+  return settings;
+}
+
+int decision_ticks(const Scenario& scenario) {
+  return std::max(1, static_cast<int>(std::lround(scenario.decision_period * scenario.ticks_per_second)));
+}
+
+std::variant<CpfaController, DdsaController> make_controller(const Strategy& strategy, const Scenario& scenario) {
+  CpfaSettings cpfa;
+  cpfa.navigation = navigation_settings(scenario);
+  cpfa.decision_ticks = decision_ticks(scenario);
+  cpfa.survey_radius = scenario.survey_radius;
+  if (const auto* parameters = std::get_if<CpfaParameters>(&strategy))
+    return CpfaController(*parameters, scenario.robots, cpfa);
+  if (const auto* adma = std::get_if<AdmaSettings>(&strategy)) return CpfaController(*adma, scenario.robots, cpfa);
+  const auto& ddsa = std::get<DdsaSettings>(strategy);
+  DdsaControllerSettings settings;
+  settings.navigation = navigation_settings(scenario);
+  settings.navigation.arrival_tolerance = ddsa.arrival_tolerance;
+  settings.navigation.heading_tolerance = ddsa.heading_tolerance;
+  settings.searcher_gap = ddsa.searcher_gap;
+  settings.circuits = ddsa.circuits;
+  return DdsaController(scenario.robots, settings);
 }
 
 // Random streams: placements have their own, so every strategy run with the
 // same seed sees the same resources; each robot has its own.
 constexpr std::uint64_t kPlacementStream = 1;
 constexpr std::uint64_t kRobotStreamBase = 1000;
-
-// Whole ticks a margin of `slack` metres lasts when it shrinks by `per_tick`
-// a tick (0 when there is no margin).
-std::uint16_t ticks_within(double slack, double per_tick) {
-  return static_cast<std::uint16_t>(std::clamp(std::floor(slack / per_tick), 0.0, 1000.0));
-}
 
 class Stopwatch {
  public:
@@ -68,152 +96,121 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
-}  // namespace
-
-// The sensors and actuators of one robot, for one controller call.
-class World::Io final : public RobotIo {
- public:
-  struct Events {
-    bool motion_done, resource_in_reach, timer_fired;
-  };
-  Io(World& world, int robot, Events events)
-      : world_(world), robot_(robot), index_(static_cast<std::size_t>(robot)), events_(events) {}
-
-  double x() const override { return world_.x_[index_]; }
-  double y() const override { return world_.y_[index_]; }
-  double heading() const override { return world_.heading_[index_]; }
-  double time() const override { return world_.time(); }
-  bool motion_done() const override { return events_.motion_done; }
-  bool resource_in_reach() const override { return events_.resource_in_reach; }
-  bool timer_fired() const override { return events_.timer_fired; }
-  bool carrying() const override { return world_.carrying_[index_] != 0; }
-  bool at_nest() const override {
-    const double r = world_.scenario_.nest_radius;
-    return x() * x() + y() * y() < r * r;
-  }
-  double arena_half_size() const override { return world_.scenario_.half_size(); }
-  Random& random() override { return world_.robot_random_[index_]; }
-  const PheromoneBoard& nest_pheromones() const override { return world_.pheromones_; }
-
-  void travel_to(double x, double y, double arrival_radius) override {
-    Motion& motion = world_.motion_[index_];
-    motion.kind = MotionKind::travel;
-    motion.goal_x = std::clamp(x, -world_.reachable_limit_, world_.reachable_limit_);
-    motion.goal_y = std::clamp(y, -world_.reachable_limit_, world_.reachable_limit_);
-    motion.arrival_radius = arrival_radius;
-    world_.motion_event_[index_] = 0;
-    world_.plan_travel(robot_);
-  }
-  void travel_to_nest() override { travel_to(0.0, 0.0, world_.scenario_.nest_radius * 0.999); }
-  void search_step(double heading) override {
-    Motion& motion = world_.motion_[index_];
-    motion.kind = MotionKind::search_step;
-    world_.motion_event_[index_] = 0;
-    world_.turn_then_drive(robot_, wrap_angle(heading));
-    motion.drive_left = world_.scenario_.search_step;
-  }
-  void turn_in_place(double angle) override {
-    Motion& motion = world_.motion_[index_];
-    motion.kind = MotionKind::turn;
-    world_.motion_event_[index_] = 0;
-    motion.target_heading = wrap_angle(world_.heading_[index_] + angle);
-    motion.turn_ticks_left = std::max(1, static_cast<int>(std::ceil(std::abs(angle) / world_.turn_per_tick_)));
-    motion.phase = MotionPhase::turning;
-  }
-  void stop() override {
-    world_.motion_[index_] = Motion{};
-    world_.motion_event_[index_] = 0;
-  }
-  void set_searching(bool searching) override {
-    if (searching && !world_.searching_[index_]) world_.resource_clear_ticks_[index_] = 0;  // moved since the last look
-    world_.searching_[index_] = searching ? 1 : 0;
-    if (searching) world_.request_reach_check(index_);
-  }
-  void set_timer(double seconds) override {
-    world_.timer_tick_[index_] =
-        seconds < 0 ? -1 : world_.tick_ + std::max<std::int64_t>(1, std::llround(seconds * world_.scenario_.ticks_per_second));
-    if (seconds >= 0) world_.earliest_timer_tick_ = std::min(world_.earliest_timer_tick_, world_.timer_tick_[index_]);
-  }
-
-  int pick_up() override {
-    if (!world_.searching_[index_] || world_.carrying_[index_]) return -1;
-    const int resource = world_.resources_.find_within(x(), y(), world_.scenario_.pickup_range);
-    if (resource < 0) return -1;
-    world_.resources_.remove(resource);
-    world_.carrying_[index_] = 1;
-    world_.searching_[index_] = 0;
-    return world_.resources_.count_within(x(), y(), world_.scenario_.survey_radius);
-  }
-  bool deliver() override {
-    if (!world_.carrying_[index_] || !at_nest()) return false;
-    world_.carrying_[index_] = 0;
-    ++world_.delivered_;
-    world_.delivery_hash_ = mix_hash(mix_hash(world_.delivery_hash_, static_cast<std::uint64_t>(world_.tick_)),
-                                     static_cast<std::uint64_t>(robot_));
-    return true;
-  }
-  void lay_pheromone(double x, double y, double decay_rate) override {
-    if (!at_nest()) return;
-    world_.pheromones_.lay(x, y, time(), decay_rate);
-    ++world_.pheromones_laid_;
-  }
-  void record_site_fidelity_return() override { ++world_.site_fidelity_returns_; }
-  void record_decision(DecisionPoint point, double stimulus, StrategyChoice choice) override {
-    ++(choice == StrategyChoice::uniform ? world_.uniform_choices_ : world_.clustered_choices_);
-    if (world_.record_decisions_) world_.decisions_.push_back({world_.tick_, robot_, point, stimulus, choice});
-  }
-
- private:
-  World& world_;
-  int robot_;
-  std::size_t index_;
-  Events events_;
-};
-
-World::World(const Scenario& scenario, const Strategy& strategy, Distribution distribution, std::uint64_t seed)
-    : scenario_(scenario),
-      controller_(make_controller(strategy, scenario)),
-      placement_random_(derive_seed(seed, kPlacementStream)) {
-  const auto robots = static_cast<std::size_t>(scenario.robots);
-  for (std::size_t i = 0; i < robots; ++i) robot_random_.emplace_back(derive_seed(seed, kRobotStreamBase + i));
-  for (auto* array : {&x_, &y_, &heading_, &direction_x_, &direction_y_}) array->assign(robots, 0.0);
-  motion_.assign(robots, Motion{});
-  for (auto* array : {&carrying_, &searching_, &check_reach_, &reach_event_}) array->assign(robots, 0);
-  motion_event_.assign(robots, 1);  // every controller is called once at the start
-  event_pending_.assign(robots, 1);
-  for (std::size_t i = 0; i < robots; ++i) pending_events_.push_back(i);
-  pending_events_.reserve(robots);
-  handling_.reserve(robots);
-  reach_checks_.reserve(robots);
-  timer_tick_.assign(robots, -1);
-
-  step_per_tick_ = scenario.forward_speed / scenario.ticks_per_second;
-  turn_per_tick_ = scenario.turn_rate / scenario.ticks_per_second;
-  turn_cosine_ = std::cos(turn_per_tick_);
-  turn_sine_ = std::sin(turn_per_tick_);
-  reachable_limit_ = scenario.half_size() - scenario.robot_radius - scenario.obstacle_range - 0.01;
-  stuck_ticks_ = std::max(1, static_cast<int>(std::lround(scenario.stuck_time * scenario.ticks_per_second)));
-  const double body = 2 * scenario.robot_radius;
-  interaction_reach_ = std::hypot(body + scenario.obstacle_range, body);
-  const double interaction = interaction_reach_ + 2 * step_per_tick_;
-  robot_index_.configure(scenario.robots, interaction * 1.05);
-  coarse_robot_index_.configure(scenario.robots, 3 * interaction * 1.05);
-  robot_clear_ticks_.assign(robots, 0);
-  wall_clear_ticks_.assign(robots, 0);
-  last_blocker_.assign(robots, -1);
-  resource_clear_ticks_.assign(robots, 0);
-  const double query = std::max({scenario.survey_radius, scenario.pickup_range, scenario.pile_grid,
-                                 scenario.resource_spacing});
-  resources_.configure(scenario.half_size(), query, scenario.resources);
-  resource_far_distance_ = query;
-  pheromones_.reserve(static_cast<std::size_t>(scenario.resources) + robots);
-  place_start_grid();
-  robot_index_.insert_all(x_.data(), y_.data(), scenario.robots);
-  coarse_robot_index_.insert_all(x_.data(), y_.data(), scenario.robots);
-  place_initial_resources(distribution);
+// Distance along a ray (origin, unit direction) to a disc, or infinity when
+// the ray misses it; 0 when the origin is inside.
+double ray_to_disc(double origin_x, double origin_y, double direction_x, double direction_y, double centre_x,
+                   double centre_y, double radius) {
+  const double wx = origin_x - centre_x, wy = origin_y - centre_y;
+  const double c = wx * wx + wy * wy - radius * radius;
+  if (c <= 0) return 0.0;
+  const double b = wx * direction_x + wy * direction_y;
+  if (b >= 0) return std::numeric_limits<double>::infinity();  // pointing away
+  const double discriminant = b * b - c;
+  if (discriminant < 0) return std::numeric_limits<double>::infinity();
+  return -b - std::sqrt(discriminant);
 }
 
-World::~World() = default;
+}  // namespace
+
+// ---- The robot's sensors and actuators -------------------------------------
+
+double RobotIo::x() const { return world_.x_[static_cast<std::size_t>(robot_)]; }
+double RobotIo::y() const { return world_.y_[static_cast<std::size_t>(robot_)]; }
+double RobotIo::heading() const { return world_.heading_[static_cast<std::size_t>(robot_)]; }
+std::int64_t RobotIo::tick() const { return world_.tick_; }
+int RobotIo::ticks_per_second() const { return world_.scenario_.ticks_per_second; }
+ProximityVector RobotIo::proximity() { return world_.sense_proximity(robot_); }
+bool RobotIo::carrying() const { return world_.carrying_[static_cast<std::size_t>(robot_)] != 0; }
+bool RobotIo::at_nest() const {
+  const double r = world_.scenario_.nest_radius;
+  return x() * x() + y() * y() < r * r;
+}
+double RobotIo::arena_half_size() const { return world_.scenario_.half_size(); }
+Random& RobotIo::random() { return world_.robot_random_[static_cast<std::size_t>(robot_)]; }
+const PheromoneBoard& RobotIo::nest_pheromones() const { return world_.pheromones_; }
+void RobotIo::set_wheels(Wheels wheels) { world_.wheels_[static_cast<std::size_t>(robot_)] = wheels; }
+void RobotIo::show(Activity activity) { world_.activity_[static_cast<std::size_t>(robot_)] = activity; }
+
+int RobotIo::pick_up() {
+  const auto i = static_cast<std::size_t>(robot_);
+  if (world_.carrying_[i]) return -1;
+  const int resource = world_.find_resource_in_reach(robot_);
+  if (resource < 0) return -1;
+  world_.resources_.remove(resource);
+  world_.carrying_[i] = 1;
+  return world_.resources_.count_within(x(), y(), world_.scenario_.survey_radius);
+}
+
+bool RobotIo::deliver() {
+  const auto i = static_cast<std::size_t>(robot_);
+  if (!world_.carrying_[i] || !at_nest()) return false;
+  world_.carrying_[i] = 0;
+  ++world_.delivered_;
+  world_.delivery_hash_ = mix_hash(mix_hash(world_.delivery_hash_, static_cast<std::uint64_t>(world_.tick_)),
+                                   static_cast<std::uint64_t>(robot_));
+  return true;
+}
+
+void RobotIo::lay_pheromone(double x, double y, double laid_time, double decay_rate) {
+  if (!at_nest()) return;
+  world_.pheromones_.lay(x, y, laid_time, decay_rate);
+  ++world_.pheromones_laid_;
+}
+
+void RobotIo::record_collision() { ++world_.collisions_; }
+void RobotIo::record_site_fidelity_return() { ++world_.site_fidelity_returns_; }
+void RobotIo::record_decision(DecisionPoint point, double stimulus, StrategyChoice choice) {
+  ++(choice == StrategyChoice::uniform ? world_.uniform_choices_ : world_.clustered_choices_);
+  if (world_.record_decisions_) world_.decisions_.push_back({world_.tick_, robot_, point, stimulus, choice});
+}
+
+// ---- The world ---------------------------------------------------------------
+
+Scenario effective_scenario(const Scenario& scenario, const Strategy& strategy) {
+  Scenario effective = scenario;
+  if (const auto* ddsa = std::get_if<DdsaSettings>(&strategy)) effective.ticks_per_second = ddsa->ticks_per_second;
+  return effective;
+}
+
+World::World(const Scenario& scenario, const Strategy& strategy, Distribution distribution, std::uint64_t seed)
+    : scenario_(effective_scenario(scenario, strategy)),
+      controller_(make_controller(strategy, scenario_)),
+      placement_random_(derive_seed(seed, kPlacementStream)) {
+  const auto robots = static_cast<std::size_t>(scenario_.robots);
+  for (std::size_t i = 0; i < robots; ++i) robot_random_.emplace_back(derive_seed(seed, kRobotStreamBase + i));
+  for (auto* array : {&x_, &y_, &heading_, &direction_y_}) array->assign(robots, 0.0);
+  direction_x_.assign(robots, 1.0);
+  direction_stale_.assign(robots, 0);
+  for (int k = 0; k < kProximitySensors; ++k) {
+    const double angle = kFirstSensorAngle + k * kSensorSpacing;
+    sensor_directions_[static_cast<std::size_t>(k)] = {std::cos(angle), std::sin(angle)};
+  }
+  wheels_.assign(robots, Wheels::stopped);
+  previous_wheels_.assign(robots, Wheels::stopped);
+  blocked_.reserve(robots);
+  activity_.assign(robots, Activity::departing);
+  carrying_.assign(robots, 0);
+  robot_clear_until_.assign(robots, -1);
+  resource_clear_until_.assign(robots, -1);
+
+  step_per_tick_ = scenario_.forward_speed / scenario_.ticks_per_second;
+  turn_per_tick_ = 2 * scenario_.rotation_speed / scenario_.wheel_base / scenario_.ticks_per_second;
+  body_limit_ = scenario_.half_size() - scenario_.robot_radius;
+  sensing_reach_ = 2 * scenario_.robot_radius + scenario_.obstacle_range;
+  decision_ticks_ = decision_ticks(scenario_);
+  const double neighbourhood = sensing_reach_ + 2 * step_per_tick_;
+  robot_index_.configure(scenario_.robots, neighbourhood * 1.05);
+  coarse_robot_index_.configure(scenario_.robots, 3 * neighbourhood * 1.05);
+  const double query = std::max({scenario_.survey_radius, scenario_.pickup_range, scenario_.pile_grid,
+                                 scenario_.resource_spacing});
+  resources_.configure(scenario_.half_size(), query, scenario_.resources);
+  resource_far_distance_ = query;
+  pheromones_.reserve(static_cast<std::size_t>(scenario_.resources) + robots);
+  place_start_grid();
+  robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
+  coarse_robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
+  place_initial_resources(distribution);
+}
 
 void World::place_start_grid() {
   const Scenario& s = scenario_;
@@ -222,7 +219,7 @@ void World::place_start_grid() {
     const int row = i / s.start_columns;
     x_[static_cast<std::size_t>(i)] = (column - (s.start_columns - 1) / 2.0) * s.start_spacing;
     y_[static_cast<std::size_t>(i)] = ((s.start_rows - 1) / 2.0 - row) * s.start_spacing;
-    set_heading(i, 0.0);  // all facing +x
+    heading_[static_cast<std::size_t>(i)] = 0.0;  // all facing +x (direction (1, 0))
   }
 }
 
@@ -246,29 +243,12 @@ void World::place_initial_resources(Distribution distribution) {
     next_redistribution_tick_ = std::llround(scenario_.jumble_period * scenario_.ticks_per_second);
 }
 
-void World::set_heading(int robot, double heading) {
-  const auto i = static_cast<std::size_t>(robot);
-  heading_[i] = heading;
-  direction_x_[i] = std::cos(heading);
-  direction_y_[i] = std::sin(heading);
+StrategyChoice World::robot_strategy(int robot) const {
+  if (const auto* cpfa = std::get_if<CpfaController>(&controller_)) return cpfa->strategy_of(robot);
+  return StrategyChoice::uniform;
 }
 
-void World::rotate_one_tick(int robot, double sign) {
-  // Rotating the direction vector by a fixed angle needs no trigonometry per
-  // tick (and no libm, whose last bits may differ between platforms).
-  const auto i = static_cast<std::size_t>(robot);
-  const double sine = sign * turn_sine_;
-  const double x = direction_x_[i], y = direction_y_[i];
-  direction_x_[i] = x * turn_cosine_ - y * sine;
-  direction_y_[i] = x * sine + y * turn_cosine_;
-  heading_[i] = wrap_angle(heading_[i] + sign * turn_per_tick_);
-}
-
-bool World::finished() const {
-  if (tick_ >= scenario_.total_ticks()) return true;
-  if (resources_.remaining() > 0) return false;
-  return std::none_of(carrying_.begin(), carrying_.end(), [](std::uint8_t c) { return c != 0; });
-}
+bool World::finished() const { return tick_ >= scenario_.total_ticks() || resources_.remaining() == 0; }
 
 void World::run_until(std::int64_t tick) {
   while (tick_ < tick && !finished()) step();
@@ -276,269 +256,81 @@ void World::run_until(std::int64_t tick) {
 
 void World::step() {
   Stopwatch stopwatch(profiling_);
-  sense();
-  stopwatch.lap(profile_.sense);
-  decide();
-  stopwatch.lap(profile_.decide);
-  move();
-  stopwatch.lap(profile_.move);
-  decay_pheromones();
-  stopwatch.lap(profile_.decay);
   ++tick_;
+  apply_physics();
+  stopwatch.lap(profile_.physics);
   run_loop_functions();
-  if (trail_seconds_ > 0 && tick_ % scenario_.ticks_per_second == 0) record_trail_sample();
   stopwatch.lap(profile_.loop);
+  run_controllers();
+  stopwatch.lap(profile_.control);
+  if (trail_seconds_ > 0 && tick_ % scenario_.ticks_per_second == 0) record_trail_sample();
 }
 
-void World::sense() {
-  for (const std::size_t i : reach_checks_) {
-    check_reach_[i] = 0;
-    if (!searching_[i] || carrying_[i]) continue;
-    // Each check follows at most one drive step, and resources do not move:
-    // a robot that was `slack` metres from the nearest one needs that many
-    // steps to reach it.
-    if (resource_clear_ticks_[i] > 0) {
-      --resource_clear_ticks_[i];
+double World::drive_per_tick(Wheels wheels) const {
+  if (wheels == Wheels::forward) return step_per_tick_;
+  if (wheels == Wheels::backward) return -step_per_tick_;
+  return 0.0;
+}
+
+double World::turn_per_tick(Wheels wheels) const {
+  if (wheels == Wheels::turn_left) return turn_per_tick_;
+  if (wheels == Wheels::turn_right) return -turn_per_tick_;
+  return 0.0;
+}
+
+void World::apply_physics() {
+  // Bodies move at once in ARGoS; here they move in index order, and a robot
+  // blocked by one that moves away later in the same tick tries once more.
+  blocked_.clear();
+  for (int robot = 0; robot < scenario_.robots; ++robot) {
+    const auto i = static_cast<std::size_t>(robot);
+    const Wheels now = wheels_[i], before = previous_wheels_[i];
+    previous_wheels_[i] = now;
+    if (now == before) {  // the common case: the same command as the last tick
+      if (now == Wheels::stopped) continue;
+      const double distance = drive_per_tick(now);
+      if (distance == 0.0)
+        rotate(robot, turn_per_tick(now));
+      else if (!drive(robot, distance))
+        blocked_.push_back({robot, distance});
       continue;
     }
-    double nearest = resource_far_distance_;
-    const int found = resources_.find_within(x_[i], y_[i], scenario_.pickup_range, &nearest);
-    if (found >= 0) {
-      reach_event_[i] = 1;
-      raise_event(i);
-    }
-    const double slack = std::min(nearest, resource_far_distance_) - scenario_.pickup_range - 1e-9;
-    if (proximity_shortcuts_)
-      resource_clear_ticks_[i] = ticks_within(slack, step_per_tick_);
+    const double distance = kCommandLag * drive_per_tick(before) + (1 - kCommandLag) * drive_per_tick(now);
+    if (distance != 0.0 && !drive(robot, distance)) blocked_.push_back({robot, distance});
+    const double angle = kCommandLag * turn_per_tick(before) + (1 - kCommandLag) * turn_per_tick(now);
+    if (angle != 0.0) rotate(robot, angle);
   }
-  reach_checks_.clear();
+  for (const auto& [robot, distance] : blocked_) drive(robot, distance);
 }
 
-void World::request_reach_check(std::size_t robot) {
-  if (check_reach_[robot]) return;
-  check_reach_[robot] = 1;
-  reach_checks_.push_back(robot);
-}
-
-void World::raise_event(std::size_t robot) {
-  if (event_pending_[robot]) return;
-  event_pending_[robot] = 1;
-  pending_events_.push_back(robot);
-}
-
-void World::signal_motion_done(std::size_t robot) {
-  motion_event_[robot] = 1;
-  raise_event(robot);
-}
-
-void World::collect_due_timers() {
-  if (tick_ < earliest_timer_tick_) return;
-  earliest_timer_tick_ = INT64_MAX;
-  for (std::size_t i = 0; i < timer_tick_.size(); ++i) {
-    if (timer_tick_[i] < 0) continue;
-    if (timer_tick_[i] <= tick_)
-      raise_event(i);
-    else
-      earliest_timer_tick_ = std::min(earliest_timer_tick_, timer_tick_[i]);
-  }
-}
-
-
-void World::decide() {
-  collect_due_timers();
-  // Robots are handled in index order whatever order their events came in.
-  std::sort(pending_events_.begin(), pending_events_.end());
-  handling_.swap(pending_events_);
-  pending_events_.clear();
-  for (const std::size_t i : handling_) {
-    event_pending_[i] = 0;
-    const bool timer = timer_tick_[i] >= 0 && tick_ >= timer_tick_[i];
-    if (timer) timer_tick_[i] = -1;  // one shot; the controller sets it again
-    const Io::Events events{motion_event_[i] != 0, reach_event_[i] != 0, timer};
-    // Cleared before the call: an event the call itself raises (a goal
-    // already reached) is handled next tick, not lost.
-    motion_event_[i] = 0;
-    reach_event_[i] = 0;
-    Io io(*this, static_cast<int>(i), events);
-    controller_->handle(static_cast<int>(i), io);
-  }
-  handling_.clear();
-}
-
-void World::move() {
-  for (int robot = 0; robot < scenario_.robots; ++robot) {
-    auto& clear = robot_clear_ticks_[static_cast<std::size_t>(robot)];
-    if (clear > 0) --clear;
-    advance_motion(robot);
-  }
-}
-
-void World::decay_pheromones() { pheromones_.remove_expired(time()); }
-
-void World::run_loop_functions() {
-  if (next_redistribution_tick_ < 0 || tick_ < next_redistribution_tick_) return;
-  // Jumble: re-place every uncollected resource (not the carried ones) by a
-  // freshly drawn basic distribution.
-  next_redistribution_tick_ += std::llround(scenario_.jumble_period * scenario_.ticks_per_second);
-  const int uncollected = resources_.remaining();
-  current_distribution_ = static_cast<BasicDistribution>(placement_random_.below(3));
-  resources_.clear();
-  place_resources(resources_, uncollected, current_distribution_, scenario_, placement_random_);
-  ++redistributions_;
-  for (std::size_t i = 0; i < x_.size(); ++i) request_reach_check(i);
-  std::fill(resource_clear_ticks_.begin(), resource_clear_ticks_.end(), 0);
-}
-
-void World::plan_travel(int robot) {
+void World::rotate(int robot, double angle) {
   const auto i = static_cast<std::size_t>(robot);
-  Motion& motion = motion_[i];
-  const double dx = motion.goal_x - x_[i];
-  const double dy = motion.goal_y - y_[i];
-  const double distance = std::sqrt(dx * dx + dy * dy);
-  motion.drive_left = distance - motion.arrival_radius;
-  if (motion.drive_left <= 0) {
-    motion.phase = MotionPhase::done;
-    signal_motion_done(i);
-    return;
-  }
-  turn_then_drive(robot, std::atan2(dy, dx));
+  heading_[i] = wrap_angle(heading_[i] + angle);
+  direction_stale_[i] = 1;  // recomputed when next needed: turns come in runs
 }
 
-void World::turn_then_drive(int robot, double heading) {
+void World::refresh_direction(std::size_t robot) {
+  if (!direction_stale_[robot]) return;
+  direction_x_[robot] = std::cos(heading_[robot]);
+  direction_y_[robot] = std::sin(heading_[robot]);
+  direction_stale_[robot] = 0;
+}
+
+bool World::drive(int robot, double distance) {
   const auto i = static_cast<std::size_t>(robot);
-  Motion& motion = motion_[i];
-  motion.target_heading = heading;
-  motion.turn_ticks_left = static_cast<int>(std::ceil(std::abs(wrap_angle(heading - heading_[i])) / turn_per_tick_));
-  motion.phase = MotionPhase::turning;
-  if (motion.turn_ticks_left == 0) {
-    set_heading(robot, heading);
-    motion.phase = MotionPhase::driving;
-  }
-}
-
-bool World::clear_of_robots(int robot, double x, double y) const {
-  if (robot_clear_ticks_[static_cast<std::size_t>(robot)] > 0) return true;
-  const double minimum = 2 * scenario_.robot_radius;
-  bool free = true;
-  robot_index_.visit_near(x, y, [&](int other) {
-    if (other == robot) return;
-    const double dx = x_[static_cast<std::size_t>(other)] - x;
-    const double dy = y_[static_cast<std::size_t>(other)] - y;
-    if (dx * dx + dy * dy < minimum * minimum) free = false;
-  });
-  return free;
-}
-
-ObstacleReading World::sense_obstacles(int robot) {
-  const auto i = static_cast<std::size_t>(robot);
-  const double x = x_[i], y = y_[i], ux = direction_x_[i], uy = direction_y_[i];
-  ObstacleReading reading;
-  if (robot_clear_ticks_[i] == 0) {
-    const double body = 2 * scenario_.robot_radius;
-    const double reach = body + scenario_.obstacle_range;
-    double nearest_along = reach;
-    double closest_squared = std::numeric_limits<double>::infinity();
-    // Another robot blocks if it lies in the corridor the body would sweep
-    // over the sensing range ahead.
-    const auto look = [&](int other) {
-      if (other == robot) return;
-      const double dx = x_[static_cast<std::size_t>(other)] - x;
-      const double dy = y_[static_cast<std::size_t>(other)] - y;
-      const double distance_squared = dx * dx + dy * dy;
-      if (distance_squared < closest_squared) {
-        closest_squared = distance_squared;
-        reading.neighbour_dx = dx;
-        reading.neighbour_dy = dy;
-      }
-      const double along = dx * ux + dy * uy;
-      if (along <= 0 || along >= nearest_along) return;
-      const double lateral = ux * dy - uy * dx;
-      if (std::abs(lateral) >= body) return;
-      nearest_along = along;
-      reading.blocked = true;
-      reading.blocker = other;
-      reading.turn_sign = lateral > 0 ? -1.0 : 1.0;  // obstacle on the left: turn right
-    };
-    robot_index_.visit_near(x, y, look);
-    reading.neighbour_seen = closest_squared <= reach * reach;
-    last_blocker_[i] = reading.blocker;
-    if (reading.blocked) return reading;
-    if (proximity_shortcuts_) remember_robot_clearance(robot, closest_squared);
-  }
-  const double wall = scenario_.half_size() - scenario_.robot_radius;
-  // Whatever its heading, a robot this far from every wall cannot sense one
-  // for this many drive steps.
-  const double wall_slack = wall - std::max(std::abs(x), std::abs(y)) - scenario_.obstacle_range - 1e-9;
-  wall_clear_ticks_[i] = ticks_within(wall_slack, step_per_tick_);
-  const double ahead_x = x + ux * scenario_.obstacle_range;
-  const double ahead_y = y + uy * scenario_.obstacle_range;
-  if (std::abs(ahead_x) > wall || std::abs(ahead_y) > wall) {
-    // Turn the short way round to run along the wall.
-    const double normal_x = std::abs(ahead_x) > wall ? (ahead_x > 0 ? 1.0 : -1.0) : 0.0;
-    const double normal_y = std::abs(ahead_y) > wall ? (ahead_y > 0 ? 1.0 : -1.0) : 0.0;
-    reading.turn_sign = (ux * normal_y - uy * normal_x) > 0 ? -1.0 : 1.0;
-    reading.blocked = true;
-  }
-  return reading;
-}
-
-bool World::still_blocked(int robot) const {
-  // A jammed robot turning in place is usually blocked by the same robot as a
-  // tick ago; if that one is still in the corridor the full look would say
-  // "blocked" too, so it is not needed.
-  const auto i = static_cast<std::size_t>(robot);
-  const int other = last_blocker_[i];
-  if (other < 0) return false;
-  const double dx = x_[static_cast<std::size_t>(other)] - x_[i];
-  const double dy = y_[static_cast<std::size_t>(other)] - y_[i];
-  const double along = dx * direction_x_[i] + dy * direction_y_[i];
-  const double lateral = direction_x_[i] * dy - direction_y_[i] * dx;
-  const double body = 2 * scenario_.robot_radius;
-  return along > 0 && along < body + scenario_.obstacle_range && std::abs(lateral) < body;
-}
-
-void World::remember_robot_clearance(int robot, double closest_squared) {
-  const auto i = static_cast<std::size_t>(robot);
-  const double x = x_[i], y = y_[i];
-  // The fine scan proved nothing within one fine cell; the coarse index (cells
-  // three times as wide) finds every robot within one coarse cell.
-  const double fine_bound = robot_index_.cell_size() - 2 * step_per_tick_;
-  if (closest_squared < fine_bound * fine_bound) {
-    robot_clear_ticks_[i] = 0;
-    return;
-  }
-  coarse_robot_index_.visit_near(x, y, [&](int other) {
-    if (other == robot) return;
-    const double dx = x_[static_cast<std::size_t>(other)] - x;
-    const double dy = y_[static_cast<std::size_t>(other)] - y;
-    closest_squared = std::min(closest_squared, dx * dx + dy * dy);
-  });
-  const double closest = std::min(std::sqrt(closest_squared), coarse_robot_index_.cell_size());
-  // Two robots close in by at most two drive steps a tick: until the gap can
-  // have shrunk to the interaction distance (the corridor's far corners),
-  // skip looking. Exact, not an approximation: nothing can be sensed or
-  // touched in that time.
-  const double slack = closest - interaction_reach_ - 1e-9;
-  robot_clear_ticks_[i] = ticks_within(slack, 2 * step_per_tick_);
-}
-
-bool World::drive(int robot, double distance, bool corridor_clear) {
-  const auto i = static_cast<std::size_t>(robot);
+  refresh_direction(i);
   const double x = x_[i] + direction_x_[i] * distance;
   const double y = y_[i] + direction_y_[i] * distance;
-  const double wall = scenario_.half_size() - scenario_.robot_radius;
-  if (std::abs(x) > wall || std::abs(y) > wall) return false;
-  // A clear corridor (body width, sensing range ahead) already proves that a
-  // step shorter than the range cannot touch another robot.
-  const bool proven = corridor_clear && distance <= scenario_.obstacle_range;
-  if (!proven && !clear_of_robots(robot, x, y)) return false;
-  place(robot, x, y, distance);
+  // A body that would leave the arena, or touch another robot head-on, does
+  // not move this tick (ARGoS's bodies push against each other with equal force).
+  if (std::abs(x) > body_limit_ || std::abs(y) > body_limit_) return true;
+  const bool alone = proximity_shortcuts_ && tick_ <= robot_clear_until_[i];
+  if (!alone) {
+    const int blocker = body_blocker(robot, x, y);
+    if (blocker >= 0) return slide(robot, distance, blocker);
+  }
+  place(robot, x, y, std::abs(distance));
   return true;
-}
-
-void World::move_forward(int robot, double distance) {
-  const auto i = static_cast<std::size_t>(robot);
-  place(robot, x_[i] + direction_x_[i] * distance, y_[i] + direction_y_[i] * distance, distance);
 }
 
 void World::place(int robot, double x, double y, double distance) {
@@ -548,116 +340,153 @@ void World::place(int robot, double x, double y, double distance) {
   robot_index_.update(robot, x, y);
   coarse_robot_index_.update(robot, x, y);
   distance_driven_ += distance;
-  if (wall_clear_ticks_[i] > 0) --wall_clear_ticks_[i];  // every step uses up the wall margin
-  if (searching_[i]) request_reach_check(i);
 }
 
-void World::start_retreat(int robot, const ObstacleReading& reading) {
+// Against another body a drive keeps only its part along the contact, and
+// only when the contact is oblique enough for the bodies to slip past each
+// other (friction coefficient 0.7 between foot-bots, as in ARGoS's
+// dynamics2d); head-on, the two bodies push with equal force and neither moves.
+bool World::slide(int robot, double distance, int blocker) {
+  constexpr double kFriction = 0.7;
+  const auto i = static_cast<std::size_t>(robot), j = static_cast<std::size_t>(blocker);
+  const double dx = direction_x_[i] * distance, dy = direction_y_[i] * distance;
+  double nx = x_[j] - x_[i], ny = y_[j] - y_[i];
+  const double length = std::hypot(nx, ny);
+  if (length == 0) return false;
+  nx /= length, ny /= length;
+  const double normal = dx * nx + dy * ny;
+  const double tx = dx - normal * nx, ty = dy - normal * ny;
+  const double tangential = std::hypot(tx, ty);
+  if (normal <= 0 || tangential <= kFriction * normal) return false;
+  const double x = x_[i] + tx, y = y_[i] + ty;
+  if (std::abs(x) > body_limit_ || std::abs(y) > body_limit_) return false;
+  if (body_blocker(robot, x, y) >= 0) return false;
+  place(robot, x, y, tangential);
+  return true;
+}
+
+int World::body_blocker(int robot, double x, double y) const {
+  const double minimum = 2 * scenario_.robot_radius;
+  int blocker = -1;
+  double closest = minimum * minimum;
+  robot_index_.visit_near(x, y, [&](int other) {
+    if (other == robot) return;
+    const double dx = x_[static_cast<std::size_t>(other)] - x;
+    const double dy = y_[static_cast<std::size_t>(other)] - y;
+    const double distance_squared = dx * dx + dy * dy;
+    if (distance_squared < closest) {
+      closest = distance_squared;
+      blocker = other;
+    }
+  });
+  return blocker;
+}
+
+ProximityVector World::sense_proximity(int robot) {
   const auto i = static_cast<std::size_t>(robot);
-  Motion& motion = motion_[i];
-  // Back away from the nearest robot; pinned by a wall only, turn round.
-  const double heading = reading.neighbour_seen ? std::atan2(-reading.neighbour_dy, -reading.neighbour_dx)
-                                                : wrap_angle(heading_[i] + kPi);
-  motion.target_heading = heading;
-  motion.turn_ticks_left = static_cast<int>(std::ceil(std::abs(wrap_angle(heading - heading_[i])) / turn_per_tick_));
-  motion.phase = MotionPhase::retreat_turning;
-  motion.blocked_ticks = 0;
-}
-
-void World::finish_manoeuvre(int robot) {
-  Motion& motion = motion_[static_cast<std::size_t>(robot)];
-  motion.blocked_ticks = 0;
-  if (motion.kind == MotionKind::travel) {
-    plan_travel(robot);  // heads for its goal again
-  } else {
-    motion.phase = MotionPhase::done;  // a search step ends with the manoeuvre
-    signal_motion_done(static_cast<std::size_t>(robot));
-  }
-}
-
-void World::advance_motion(int robot) {
-  const auto i = static_cast<std::size_t>(robot);
-  Motion& motion = motion_[i];
-  switch (motion.phase) {
-    case MotionPhase::done:
-      return;
-    case MotionPhase::turning:
-      if (--motion.turn_ticks_left > 0) return;
-      set_heading(robot, motion.target_heading);
-      if (motion.kind == MotionKind::turn) {
-        motion.phase = MotionPhase::done;
-        signal_motion_done(i);
-      } else {
-        motion.phase = MotionPhase::driving;
+  ProximityVector reading;
+  if (proximity_shortcuts_ && tick_ <= robot_clear_until_[i]) return reading;
+  refresh_direction(i);
+  const double x = x_[i], y = y_[i], ux0 = direction_x_[i], uy0 = direction_y_[i];
+  const double body = scenario_.robot_radius, range = scenario_.obstacle_range;
+  double closest_squared = std::numeric_limits<double>::infinity();
+  std::array<double, kProximitySensors> hit;
+  hit.fill(std::numeric_limits<double>::infinity());
+  bool seen = false;
+  robot_index_.visit_near(x, y, [&](int other) {
+    if (other == robot) return;
+    const double ox = x_[static_cast<std::size_t>(other)], oy = y_[static_cast<std::size_t>(other)];
+    const double distance_squared = (ox - x) * (ox - x) + (oy - y) * (oy - y);
+    closest_squared = std::min(closest_squared, distance_squared);
+    if (distance_squared >= sensing_reach_ * sensing_reach_) return;
+    for (int k = 0; k < kProximitySensors; ++k) {
+      const auto& sensor = sensor_directions_[static_cast<std::size_t>(k)];
+      const double ux = ux0 * sensor[0] - uy0 * sensor[1], uy = ux0 * sensor[1] + uy0 * sensor[0];
+      const double along = ray_to_disc(x + body * ux, y + body * uy, ux, uy, ox, oy, body);
+      if (along <= range && along < hit[static_cast<std::size_t>(k)]) {
+        hit[static_cast<std::size_t>(k)] = along;
+        seen = true;
       }
-      return;
-    case MotionPhase::driving: {
-      const double distance = std::min(step_per_tick_, motion.drive_left);
-      if (robot_clear_ticks_[i] > 0 && wall_clear_ticks_[i] > 0) {
-        move_forward(robot, distance);  // proven alone and away from the walls: nothing to sense
-      } else {
-        const ObstacleReading reading = sense_obstacles(robot);
-        if (reading.blocked || !drive(robot, distance, true)) {
-          ++collisions_;
-          motion.phase = MotionPhase::avoid_turning;
-          motion.avoid_turn_sign = reading.turn_sign;
-          return;
+    }
+  });
+  if (seen) {
+    for (int k = 0; k < kProximitySensors; ++k) {
+      const double along = hit[static_cast<std::size_t>(k)];
+      if (along > range) continue;
+      const double value = std::exp(-along);  // ARGoS's proximity reading
+      reading.x += value * sensor_directions_[static_cast<std::size_t>(k)][0];
+      reading.y += value * sensor_directions_[static_cast<std::size_t>(k)][1];
+    }
+    reading.x /= kProximitySensors;
+    reading.y /= kProximitySensors;
+    robot_clear_until_[i] = -1;
+    return reading;
+  }
+  if (proximity_shortcuts_) remember_robot_clearance(robot, closest_squared);
+  return reading;
+}
+
+void World::remember_robot_clearance(int robot, double closest_squared) {
+  const auto i = static_cast<std::size_t>(robot);
+  const double x = x_[i], y = y_[i];
+  // The fine scan proved nothing within one fine cell; the coarse index (cells
+  // three times as wide) finds every robot within one coarse cell.
+  const double fine_bound = robot_index_.cell_size();
+  if (closest_squared >= fine_bound * fine_bound) {
+    coarse_robot_index_.visit_near(x, y, [&](int other) {
+      if (other == robot) return;
+      const double dx = x_[static_cast<std::size_t>(other)] - x;
+      const double dy = y_[static_cast<std::size_t>(other)] - y;
+      closest_squared = std::min(closest_squared, dx * dx + dy * dy);
+    });
+  }
+  const double closest = std::min(std::sqrt(closest_squared), coarse_robot_index_.cell_size());
+  // Two robots close in by at most two drive steps a tick: until the gap can
+  // have shrunk to the sensing reach, the ring reads zero and no drive can
+  // touch anyone. Exact, not an approximation.
+  const double slack = closest - sensing_reach_ - 1e-9;
+  if (slack <= 0) return;
+  robot_clear_until_[i] = tick_ + static_cast<std::int64_t>(std::floor(slack / (2 * step_per_tick_)));
+}
+
+int World::find_resource_in_reach(int robot) {
+  const auto i = static_cast<std::size_t>(robot);
+  if (proximity_shortcuts_ && tick_ <= resource_clear_until_[i]) return -1;
+  double nearest = resource_far_distance_;
+  const int found = resources_.find_within(x_[i], y_[i], scenario_.pickup_range, &nearest);
+  if (found < 0 && proximity_shortcuts_) {
+    // Resources do not move and a robot drives at most one step a tick.
+    const double slack = std::min(nearest, resource_far_distance_) - scenario_.pickup_range - 1e-9;
+    if (slack > 0) resource_clear_until_[i] = tick_ + static_cast<std::int64_t>(std::floor(slack / step_per_tick_));
+  }
+  return found;
+}
+
+void World::run_loop_functions() {
+  // CPFA-ARGoS updates pheromone weights every half second and drops those
+  // that fell below the threshold.
+  if (tick_ % decision_ticks_ == 0) pheromones_.remove_expired(time());
+  if (next_redistribution_tick_ < 0 || tick_ < next_redistribution_tick_) return;
+  // Jumble: re-place every uncollected resource (not the carried ones) by a
+  // freshly drawn basic distribution.
+  next_redistribution_tick_ += std::llround(scenario_.jumble_period * scenario_.ticks_per_second);
+  const int uncollected = resources_.remaining();
+  current_distribution_ = static_cast<BasicDistribution>(placement_random_.below(3));
+  resources_.clear();
+  place_resources(resources_, uncollected, current_distribution_, scenario_, placement_random_);
+  ++redistributions_;
+  std::fill(resource_clear_until_.begin(), resource_clear_until_.end(), -1);
+}
+
+void World::run_controllers() {
+  std::visit(
+      [&](auto& controller) {
+        for (int robot = 0; robot < scenario_.robots; ++robot) {
+          RobotIo io(*this, robot);
+          controller.step(robot, io);
         }
-      }
-      motion.blocked_ticks = 0;
-      motion.drive_left -= distance;
-      if (motion.drive_left <= 1e-9) {
-        motion.phase = MotionPhase::done;
-        signal_motion_done(i);
-      }
-      return;
-    }
-    case MotionPhase::avoid_turning: {
-      rotate_one_tick(robot, motion.avoid_turn_sign);
-      if (proximity_shortcuts_ && still_blocked(robot)) {
-        if (++motion.blocked_ticks >= stuck_ticks_) start_retreat(robot, sense_obstacles(robot));
-        return;
-      }
-      const ObstacleReading reading = sense_obstacles(robot);
-      if (!reading.blocked) {
-        motion.phase = MotionPhase::avoid_driving;
-        motion.drive_left = scenario_.avoidance_step;
-      } else if (++motion.blocked_ticks >= stuck_ticks_) {
-        start_retreat(robot, reading);
-      }
-      return;
-    }
-    case MotionPhase::avoid_driving: {
-      const double distance = std::min(step_per_tick_, motion.drive_left);
-      const bool blocked = (proximity_shortcuts_ && still_blocked(robot)) || sense_obstacles(robot).blocked;
-      if (blocked || !drive(robot, distance, true)) {
-        motion.phase = MotionPhase::avoid_turning;  // same manoeuvre, keep turning the same way
-        ++motion.blocked_ticks;
-        return;
-      }
-      motion.drive_left -= distance;
-      if (motion.drive_left <= 1e-9) finish_manoeuvre(robot);
-      return;
-    }
-    case MotionPhase::retreat_turning:
-      if (motion.turn_ticks_left-- > 0) return;
-      set_heading(robot, motion.target_heading);
-      motion.phase = MotionPhase::retreat_driving;
-      motion.drive_left = scenario_.retreat_distance;
-      return;
-    case MotionPhase::retreat_driving: {
-      // Backing off ignores the sensing margin; only bodies and walls stop it.
-      const double distance = std::min(step_per_tick_, motion.drive_left);
-      if (distance > 0 && drive(robot, distance, false) && (motion.drive_left -= distance) > 1e-9) return;
-      motion.phase = MotionPhase::waiting;
-      motion.wait_ticks = static_cast<int>(robot_random_[i].below(static_cast<std::uint64_t>(stuck_ticks_) + 1));
-      return;
-    }
-    case MotionPhase::waiting:
-      if (motion.wait_ticks-- > 0) return;
-      finish_manoeuvre(robot);
-      return;
-  }
+      },
+      controller_);
 }
 
 RunResult World::result() const {

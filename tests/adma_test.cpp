@@ -1,4 +1,4 @@
-// ADMA (SPEC section 6): the response threshold P = s^2 / (s^2 + theta^2) at
+// ADMA (docs/model.md section 6): the response threshold P = s^2 / (s^2 + theta^2) at
 // both decision points, checked against the decisions a World records; n = 0
 // always gives CPFA_u; a robot on CPFA_c keeps it at decision point 2.
 #include <gtest/gtest.h>
@@ -72,7 +72,7 @@ int expect_shares_match(const std::map<int, Tally>& tallies, double threshold, c
 TEST(Adma, ResponseProbabilityIsTheThresholdFormula) {
   EXPECT_DOUBLE_EQ(response_probability(0, 1), 0.0);
   EXPECT_DOUBLE_EQ(response_probability(1, 1), 0.5);
-  EXPECT_DOUBLE_EQ(response_probability(3, 1), 0.9);  // SPEC: 3 remaining resources -> CPFA_c 90% of the time
+  EXPECT_DOUBLE_EQ(response_probability(3, 1), 0.9);  // docs/model.md: 3 remaining resources -> CPFA_c 90% of the time
   EXPECT_DOUBLE_EQ(response_probability(2, 3), 4.0 / 13.0);
   EXPECT_DOUBLE_EQ(response_probability(5, 0), 1.0);
   EXPECT_DOUBLE_EQ(response_probability(0, 0), 0.0);  // documented: 0 when s = theta = 0
@@ -80,7 +80,7 @@ TEST(Adma, ResponseProbabilityIsTheThresholdFormula) {
 
 TEST(Adma, ShippedSettingsAreTheSpecDefaults) {
   const auto adma = shipped_adma();
-  EXPECT_DOUBLE_EQ(adma.pickup_threshold, 1.0);  // SPEC: default theta_1 = 1
+  EXPECT_DOUBLE_EQ(adma.pickup_threshold, 1.0);  // docs/model.md: default theta_1 = 1
   EXPECT_DOUBLE_EQ(adma.uniform_strategy.uninformed_search_variation, 0.0395);   // CPFA_u
   EXPECT_DOUBLE_EQ(adma.clustered_strategy.uninformed_search_variation, 0.2401);  // CPFA_c
 }

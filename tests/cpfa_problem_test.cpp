@@ -1,4 +1,4 @@
-// The CPFA as a GA problem: the SPEC genome, scores independent of thread count
+// The CPFA as a GA problem: the genome of docs/model.md, scores independent of thread count
 // and batch position, and a GA that improves on the reduced scenario.
 #include <algorithm>
 #include <numbers>

@@ -1,4 +1,4 @@
-// DDSA (SPEC section 5): the leg formula, the interleaving of the N spirals
+// DDSA (docs/model.md section 5): the leg formula, the interleaving of the N spirals
 // (no retracing, neighbouring passes one gap apart, every point swept) and a
 // swarm that finds every static resource given time.
 #include <gtest/gtest.h>
@@ -72,7 +72,7 @@ void expect_interleaved(int robots, double gap, double limit) {
   SCOPED_TRACE(testing::Message() << robots << " robots, gap " << gap << ", limit " << limit);
   const auto segments = spiral_segments(robots, gap, limit);
 
-  // Every robot's first leg leaves the nest along x = 0 (the SPEC's circuit 0
+  // Every robot's first leg leaves the nest along x = 0 (the circuit 0
   // north leg of i gaps), so those share ground by construction; no other
   // pass of any robot retraces any other.
   for (std::size_t a = 0; a < segments.size(); ++a)
@@ -122,7 +122,8 @@ TEST(Ddsa, TogetherTheSpiralsSweepEveryPlaceAResourceCanBe) {
     s.robots = 4;
     return s;
   }();
-  const auto segments = spiral_segments(scenario.robots, scenario.searcher_gap, scenario.half_size());
+  const double gap = DdsaSettings{}.searcher_gap;
+  const auto segments = spiral_segments(scenario.robots, gap, scenario.half_size());
   const double reach = scenario.half_size() - scenario.resource_wall_margin;
   double worst = 0.0;
   for (double x = -reach; x <= reach + 1e-9; x += 0.025)
@@ -135,8 +136,8 @@ TEST(Ddsa, TogetherTheSpiralsSweepEveryPlaceAResourceCanBe) {
   // points are just outside a ring's corner, on the diagonal: t gaps out from
   // the inner corner (distance t sqrt 2) and 1 - t from the outer ring, worst
   // at t = 1 / (1 + sqrt 2), i.e. (2 - sqrt 2) gap = 0.586 gap.
-  EXPECT_GE(worst, scenario.searcher_gap / 2);
-  EXPECT_LE(worst, (2 - std::sqrt(2.0)) * scenario.searcher_gap + 1e-9);
+  EXPECT_GE(worst, gap / 2);
+  EXPECT_LE(worst, (2 - std::sqrt(2.0)) * gap + 1e-9);
   EXPECT_LT(worst, scenario.pickup_range);
 }
 
@@ -152,9 +153,11 @@ TEST(Ddsa, SwarmFindsEveryStaticResourceGivenTime) {
     SCOPED_TRACE(testing::Message() << "seed " << seed);
     World world(scenario, Strategy{DdsaSettings{}}, Distribution::uniform, seed);
     world.run_to_end();
+    // The run ends when the last resource is picked up (as ARGoS's does), so
+    // up to one per robot may still be on its way home.
     EXPECT_EQ(world.resources().remaining(), 0);
-    EXPECT_EQ(world.resources_delivered(), scenario.resources);
-    EXPECT_LT(world.tick(), scenario.total_ticks()) << "the swarm should finish well before the end";
+    EXPECT_GE(world.resources_delivered(), scenario.resources - scenario.robots);
+    EXPECT_LT(world.tick(), world.scenario().total_ticks()) << "the swarm should finish well before the end";
   }
 }
 
@@ -168,7 +171,8 @@ TEST(Ddsa, SwarmFindsEveryClusteredResourceToo) {
   scenario.duration = 3600.0;
   World world(scenario, Strategy{DdsaSettings{}}, Distribution::clustered, 11);
   world.run_to_end();
-  EXPECT_EQ(world.resources_delivered(), scenario.resources);
+  EXPECT_EQ(world.resources().remaining(), 0);
+  EXPECT_GE(world.resources_delivered(), scenario.resources - scenario.robots);
 }
 
 }  // namespace

@@ -34,7 +34,7 @@ std::string input_error_of(Load load) {
 }
 
 TEST(GaSettings, ShippedFileEqualsTheBuiltInDefaults) {
-  const GaSettings defaults;  // the member initialisers: SPEC section 7
+  const GaSettings defaults;  // the member initialisers: docs/model.md section 7
   EXPECT_EQ(defaults.population, 100);
   EXPECT_EQ(defaults.generations, 100);
   EXPECT_EQ(defaults.trials, 8);

@@ -1,4 +1,4 @@
-// Resource distributions (SPEC section 3): totals, spacing, power-law tiers,
+// Resource distributions (docs/model.md section 3): totals, spacing, power-law tiers,
 // jumble re-placement and mystery's single draw.
 #include <gtest/gtest.h>
 
@@ -90,7 +90,10 @@ TEST(PowerLaw, OtherTotalsStayExactByShrinkingTheLargestPile) {
 }
 
 TEST(PowerLaw, PlacedPilesAreTheTiers) {
-  const Scenario scenario = default_scenario();
+  // Piles may touch (as in CPFA-ARGoS); in a sparse arena they do not, so
+  // each one can be told apart.
+  Scenario scenario = default_scenario();
+  scenario.arena_size = 200;
   const auto piles = pile_sizes(present_resources(place(BasicDistribution::powerlaw, scenario, 7)), scenario.pile_grid);
   std::map<int, int> count;
   for (const int size : piles) ++count[size];
@@ -124,7 +127,9 @@ TEST(Jumble, RePlacesAt20And40MinutesAndConservesTheUncollectedCount) {
     const auto placed_before = present_resources(world.resources());
     world.step();
     EXPECT_EQ(world.redistributions(), expected) << "at " << expected * 20 << " minutes";
-    EXPECT_EQ(world.resources().remaining(), before) << "re-placement must conserve the uncollected count";
+    // The re-placement comes before the robots' step (ARGoS's order), which
+    // may already pick some of the new ones up.
+    EXPECT_EQ(world.resources().placed(), before) << "re-placement must conserve the uncollected count";
     EXPECT_NE(present_resources(world.resources()), placed_before) << "resources were not moved";
   }
   world.run_to_end();

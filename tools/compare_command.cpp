@@ -1,4 +1,4 @@
-// forage compare --out DIR: the published comparison (SPEC section 8) in one
+// forage compare --out DIR: the published comparison (docs/model.md section 8) in one
 // command: every algorithm on every distribution, statistics against ADMA,
 // box plots, ADMA's strategy share and a one-page report.
 #include <algorithm>

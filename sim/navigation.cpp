@@ -1,0 +1,157 @@
+#include "sim/navigation.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace forage::sim {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDegreesPerRadian = 180.0 / kPi;
+// Half-width of the cone ahead in which an obstacle makes the robot turn away.
+constexpr double kAvoidanceConeDegrees = 37.5;
+// CPFA-ARGoS's turn-time estimate: arc length = 0.105 m x angle in degrees.
+constexpr double kTurnArcPerDegree = 0.105;
+
+// ARGoS's SignedNormalize: [-pi, pi).
+double signed_normalize(double angle) {
+  if (angle >= -kPi && angle < kPi) return angle;
+  angle = std::fmod(angle + kPi, 2 * kPi);
+  if (angle < 0) angle += 2 * kPi;
+  return angle - kPi;
+}
+
+Wheels wheels_for(Move move) {
+  switch (move) {
+    case Move::left: return Wheels::turn_left;
+    case Move::right: return Wheels::turn_right;
+    case Move::forward: return Wheels::forward;
+    case Move::backward: return Wheels::backward;
+    case Move::stop: break;
+  }
+  return Wheels::stopped;
+}
+
+}  // namespace
+
+void Navigation::set_target(Navigator& navigator, RobotIo& io, double x, double y) const {
+  const double limit = settings_.target_limit;
+  if (x > limit || x < -limit || y > limit || y < -limit) {
+    x = io.x();
+    y = io.y();
+    turn_right(navigator, kAvoidanceConeDegrees);
+  }
+  navigator.target_x = x;
+  navigator.target_y = y;
+}
+
+void Navigation::stop(Navigator& navigator) const {
+  navigator.move = Move::stop;
+  navigator.ticks_left = 0;
+}
+
+double Navigation::distance_to_target(const Navigator& navigator, const RobotIo& io) const {
+  return std::hypot(navigator.target_x - io.x(), navigator.target_y - io.y());
+}
+
+bool Navigation::at_target(const Navigator& navigator, const RobotIo& io) const {
+  return distance_to_target(navigator, io) < settings_.arrival_tolerance;
+}
+
+void Navigation::step(Navigator& navigator, RobotIo& io) const {
+  avoid_collision(navigator, io);
+  if (navigator.move == Move::stop) {
+    io.set_wheels(Wheels::stopped);
+    plan_next_move(navigator, io);
+    return;
+  }
+  // The wheels are not touched on the tick a move runs out: they keep their
+  // speed one more tick, as CPFA-ARGoS's do.
+  if (navigator.ticks_left-- <= 0) {
+    stop(navigator);
+    return;
+  }
+  io.set_wheels(wheels_for(navigator.move));
+}
+
+bool Navigation::avoid_collision(Navigator& navigator, RobotIo& io) const {
+  const ProximityVector reading = io.proximity();
+  if (reading.x == 0.0 && reading.y == 0.0) return false;
+  const double angle = std::atan2(reading.y, reading.x) * kDegreesPerRadian;
+  if (angle < -kAvoidanceConeDegrees || angle > kAvoidanceConeDegrees) return false;
+  stop(navigator);
+  navigator.has_pending = true;
+  navigator.pending = Move::forward;
+  navigator.pending_size = settings_.search_step;
+  if (angle <= 0.0)
+    turn_left(navigator, kAvoidanceConeDegrees - angle);
+  else
+    turn_right(navigator, kAvoidanceConeDegrees + angle);
+  io.record_collision();
+  return true;
+}
+
+void Navigation::plan_next_move(Navigator& navigator, RobotIo& io) const {
+  if (navigator.has_pending) {
+    navigator.has_pending = false;
+    take_up(navigator, navigator.pending, navigator.pending_size);
+    return;
+  }
+  // Planned from rest; taken up on the next tick.
+  navigator.has_pending = true;
+  if (at_target(navigator, io)) {
+    navigator.pending = Move::stop;
+    navigator.pending_size = 0.0;
+    return;
+  }
+  const double dx = navigator.target_x - io.x();
+  const double dy = navigator.target_y - io.y();
+  const double error = signed_normalize(io.heading() - std::atan2(dy, dx));
+  if (error > settings_.heading_tolerance) {
+    navigator.pending = Move::right;
+    navigator.pending_size = error * kDegreesPerRadian;
+  } else if (error < -settings_.heading_tolerance) {
+    navigator.pending = Move::left;
+    navigator.pending_size = -error * kDegreesPerRadian;
+  } else {
+    navigator.pending = Move::forward;
+    navigator.pending_size = std::hypot(dx, dy);
+  }
+}
+
+void Navigation::take_up(Navigator& navigator, Move move, double size) const {
+  switch (move) {
+    case Move::stop: stop(navigator); break;
+    case Move::left: turn_left(navigator, size); break;
+    case Move::right: turn_right(navigator, size); break;
+    case Move::forward: drive(navigator, size); break;
+    case Move::backward: drive(navigator, -size); break;
+  }
+}
+
+int Navigation::turn_ticks(double degrees) const {
+  const double arc_cm = kTurnArcPerDegree * degrees;  // CPFA-ARGoS mixes units here: 0.105 x degrees
+  return static_cast<int>(std::ceil(settings_.ticks_per_second * arc_cm / (100.0 * settings_.rotation_speed)));
+}
+
+void Navigation::turn_left(Navigator& navigator, double degrees) const {
+  if (degrees == 0.0) return stop(navigator);
+  navigator.move = degrees > 0 ? Move::left : Move::right;
+  navigator.ticks_left = turn_ticks(std::abs(degrees));
+}
+
+void Navigation::turn_right(Navigator& navigator, double degrees) const {
+  if (degrees == 0.0) return stop(navigator);
+  navigator.move = degrees > 0 ? Move::right : Move::left;
+  navigator.ticks_left = turn_ticks(std::abs(degrees));
+}
+
+void Navigation::drive(Navigator& navigator, double metres) const {
+  if (metres == 0.0) return stop(navigator);
+  navigator.move = metres > 0 ? Move::forward : Move::backward;
+  navigator.ticks_left = static_cast<int>(
+      std::ceil(settings_.ticks_per_second * (100.0 * std::abs(metres)) / (100.0 * settings_.forward_speed)));
+}
+
+}  // namespace forage::sim

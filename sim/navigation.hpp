@@ -1,0 +1,80 @@
+#pragma once
+// How a CPFA-ARGoS robot gets to a target: the movement layer that
+// CPFA-ARGoS's and DDSA-ARGoS's controllers share (their BaseController),
+// re-implemented from its behaviour. It is controller code: it reads the
+// robot's positioning and proximity sensors and sets its wheels.
+//
+// A target is reached by a sequence of moves, each planned from rest: turn in
+// place towards the target when the heading is off by more than the heading
+// tolerance, otherwise drive the whole distance straight. A move lasts a
+// number of ticks computed up front and is not re-planned on the way, so
+// moves overshoot and undershoot as CPFA-ARGoS's do (docs/model.md,
+// "Motion"):
+//   - a drive of d metres lasts ceil(ticks_per_second * d / forward_speed) ticks;
+//   - a turn of a degrees lasts ceil(ticks_per_second * 0.105 * a /
+//     (100 * rotation_speed)) ticks (CPFA-ARGoS's arc-length estimate: 0.105 m
+//     times the angle in degrees), which turns about 0.86 a at the foot-bot's
+//     real turning rate;
+//   - when a move's ticks run out the wheels keep their speed one more tick,
+//     then stop for a tick while the next move is planned, and one more while
+//     it is taken up.
+// Every tick, before moving, the robot checks its proximity ring: when the
+// summed reading points within 37.5 degrees of straight ahead it turns away
+// (37.5 degrees plus the obstacle's angle) and then drives one search step.
+#include <cstdint>
+
+#include "sim/controller.hpp"
+
+namespace forage::sim {
+
+struct NavigationSettings {
+  int ticks_per_second = 16;
+  double forward_speed = 0.16;      // m/s, wheel speed driving straight
+  double rotation_speed = 0.08;     // m/s, wheel speed turning in place
+  double search_step = 0.08;        // m driven after an avoidance turn
+  double arrival_tolerance = 0.05;  // m: at the target when closer than this
+  double heading_tolerance = 0.1;   // rad: drive straight when the heading is off by less
+  double target_limit = 14.915;     // |x|, |y| a target may have (arena half size - robot radius)
+};
+
+enum class Move : std::uint8_t { stop, left, right, forward, backward };
+
+// One robot's movement state (plain data; the controller keeps one per robot).
+struct Navigator {
+  double target_x = 0.0;
+  double target_y = 0.0;
+  Move move = Move::stop;
+  int ticks_left = 0;
+  bool has_pending = false;  // CPFA-ARGoS's movement stack holds at most one move
+  Move pending = Move::stop;
+  double pending_size = 0.0;  // degrees for turns, metres for drives
+};
+
+class Navigation {
+ public:
+  explicit Navigation(const NavigationSettings& settings) : settings_(settings) {}
+  const NavigationSettings& settings() const { return settings_; }
+
+  // A target beyond the target limit is refused: the robot keeps its own
+  // position as the target and turns right 37.5 degrees (CPFA-ARGoS's rule).
+  void set_target(Navigator& navigator, RobotIo& io, double x, double y) const;
+  // Ends the current move (the wheels keep turning until the next step sets them).
+  void stop(Navigator& navigator) const;
+  double distance_to_target(const Navigator& navigator, const RobotIo& io) const;
+  bool at_target(const Navigator& navigator, const RobotIo& io) const;
+  // One tick: proximity check, then the current move (sets the wheels).
+  void step(Navigator& navigator, RobotIo& io) const;
+
+ private:
+  bool avoid_collision(Navigator& navigator, RobotIo& io) const;
+  void plan_next_move(Navigator& navigator, RobotIo& io) const;
+  void take_up(Navigator& navigator, Move move, double size) const;
+  void turn_left(Navigator& navigator, double degrees) const;
+  void turn_right(Navigator& navigator, double degrees) const;
+  void drive(Navigator& navigator, double metres) const;
+  int turn_ticks(double degrees) const;
+
+  NavigationSettings settings_;
+};
+
+}  // namespace forage::sim
