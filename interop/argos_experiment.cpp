@@ -16,7 +16,6 @@ namespace {
 
 // What the plugins hard-code, and the foot-bot's geometry.
 constexpr double kFootBotRadius = 0.085;
-constexpr double kFootBotHalfWheelBase = 0.07;  // the foot-bot's wheels are 0.14 m apart
 constexpr double kCpfaNestRadius = 0.25;
 constexpr double kDdsaResourceRadius = 0.05;
 constexpr int kDdsaClusters = 4;
@@ -98,12 +97,12 @@ void add_devices(pugi::xml_node controller) {
   set(sensors.append_child("footbot_motor_ground"), "implementation", "rot_z_only");
 }
 
-// Speeds in the plugins' units: cm/s forward, and the wheel speed (cm/s) that
-// turns the foot-bot in place at the scenario's turn rate.
+// Speeds in the plugins' units: cm/s forward, and the wheel speed (cm/s)
+// turning the foot-bot in place.
 void add_motion_settings(pugi::xml_node settings, const sim::Scenario& scenario) {
   set(settings, "SearchStepSize", number(scenario.search_step));
   set(settings, "RobotForwardSpeed", number(scenario.forward_speed * 100.0));
-  set(settings, "RobotRotationSpeed", number(scenario.turn_rate * kFootBotHalfWheelBase * 100.0));
+  set(settings, "RobotRotationSpeed", number(scenario.rotation_speed * 100.0));
   set(settings, "FoodDistanceTolerance", number(scenario.pickup_range));
   set(settings, "DestinationNoiseStdev", "0");
   set(settings, "PositionNoiseStdev", "0");
@@ -153,10 +152,10 @@ void add_cpfa(pugi::xml_node root, const sim::Scenario& scenario, const sim::Cpf
   set(controller, "library", library(options, "build/source/CPFA", "libCPFA_controller"));
   add_devices(controller);
   auto settings = controller.append_child("params").append_child("settings");
-  set(settings, "TargetDistanceTolerance", "0.05");
-  set(settings, "TargetAngleTolerance", "0.1");
-  set(settings, "NestDistanceTolerance", "0.05");
-  set(settings, "NestAngleTolerance", "0.1");
+  set(settings, "TargetDistanceTolerance", number(scenario.arrival_tolerance));
+  set(settings, "TargetAngleTolerance", number(scenario.heading_tolerance));
+  set(settings, "NestDistanceTolerance", number(scenario.arrival_tolerance));
+  set(settings, "NestAngleTolerance", number(scenario.heading_tolerance));
   add_motion_settings(settings, scenario);
 
   auto loop = root.append_child("loop_functions");

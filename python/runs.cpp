@@ -139,9 +139,10 @@ enum TraceState : std::uint8_t { travelling = 0, searching = 1, carrying = 2 };
 py::dict trace(const py::object& given, const std::string& distribution_name, std::uint64_t seed, double interval,
                const py::object& scenario_object) {
   const sim::Distribution distribution = sim::parse_distribution(distribution_name, "distribution");
-  const sim::Scenario scenario = scenario_or_default(scenario_object);
   const std::vector<sim::Strategy> strategies = strategies_from(given);
   if (strategies.size() != 1) throw py::value_error("trace: expected one strategy (or one genome)");
+  // The clock the run uses: DDSA brings its own.
+  const sim::Scenario scenario = sim::effective_scenario(scenario_or_default(scenario_object), strategies[0]);
   const auto every = static_cast<std::int64_t>(std::llround(interval * scenario.ticks_per_second));
   if (!(interval > 0) || every < 1)
     throw py::value_error(fmt::format("interval = {}: expected at least one tick ({} s)", interval,
@@ -167,7 +168,7 @@ py::dict trace(const py::object& given, const std::string& distribution_name, st
   {
     py::gil_scoped_release release;
     sample();
-    const std::int64_t end = scenario.total_ticks();
+    const std::int64_t end = world.scenario().total_ticks();  // DDSA brings its own clock
     while (world.tick() < end && !world.finished()) {
       world.run_until(std::min(end, world.tick() + every));
       sample();

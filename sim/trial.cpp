@@ -11,9 +11,11 @@ RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribu
                     std::uint64_t seed) {
   World world(scenario, strategy, distribution, seed);
   // Minute by minute (the same run as one run_to_end: run_until only stops
-  // between ticks), recording the cumulative deliveries.
-  const std::int64_t total = scenario.total_ticks();
-  const auto minute = std::max<std::int64_t>(1, std::llround(60.0 * scenario.ticks_per_second));
+  // between ticks), recording the cumulative deliveries. The world's clock,
+  // not the given scenario's: DDSA brings its own.
+  const Scenario& run = world.scenario();
+  const std::int64_t total = run.total_ticks();
+  const auto minute = std::max<std::int64_t>(1, std::llround(60.0 * run.ticks_per_second));
   std::vector<int> by_minute;
   by_minute.reserve(static_cast<std::size_t>((total + minute - 1) / minute));
   for (std::int64_t tick = minute;; tick += minute) {

@@ -81,8 +81,8 @@ TEST(ArgosExperiment, CpfaCarriesTheScenarioAndTheParameters) {
   const auto settings = controller.child("params").child("settings");
   EXPECT_DOUBLE_EQ(number(settings, "SearchStepSize"), 0.12);
   EXPECT_DOUBLE_EQ(number(settings, "RobotForwardSpeed"), 20.0) << "cm/s";
-  EXPECT_NEAR(number(settings, "RobotRotationSpeed"), scenario.turn_rate * 0.07 * 100, 1e-9)
-      << "the wheel speed (cm/s) that turns a foot-bot (wheels 0.14 m apart) at turn_rate";
+  EXPECT_NEAR(number(settings, "RobotRotationSpeed"), scenario.rotation_speed * 100, 1e-9)
+      << "the wheel speed turning in place, in cm/s";
   EXPECT_DOUBLE_EQ(number(settings, "FoodDistanceTolerance"), 0.15);
 
   const auto loop = xml.root.child("loop_functions");

@@ -130,12 +130,14 @@ std::vector<pid_t> ranks_with(const std::string& marker, int rank) {
   return found;
 }
 
-// history.csv without its wall-clock columns.
+// history.csv without its provenance comments (they name the command) and
+// its wall-clock columns.
 std::string history_without_timing(const fs::path& path) {
   std::istringstream in(read_text(path));
   std::string line, result;
   std::vector<bool> keep;
   while (std::getline(in, line)) {
+    if (line.starts_with("#")) continue;
     std::vector<std::string> cells;
     std::stringstream cells_in(line);
     for (std::string cell; std::getline(cells_in, cell, ',');) cells.push_back(cell);
@@ -179,7 +181,7 @@ TEST_F(MpiBackend, EvaluateMatchesOpenMpAtAnyRankAndThreadCount) {
   const std::string args = " evaluate CPFA_u -d uniform --trials 6 --set duration=120 --json";
   const auto reference = run(plain() + args, dir("a"));
   ASSERT_EQ(reference.exit_code, 0) << reference.err;
-  ASSERT_NE(reference.out.find("\"delivered\":["), std::string::npos) << reference.out;
+  ASSERT_NE(reference.out.find("\"runs\":["), std::string::npos) << reference.out;
   struct Case {
     int ranks;
     std::string env;

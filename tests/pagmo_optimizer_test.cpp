@@ -158,7 +158,7 @@ TEST(PagmoCli, CmaesEvolvesCheckpointsAndResumesExactlyAtAnyThreadCount) {
   Result result = forage("evolve -d clustered --out " + straight.string() + kSettings +
                          " --set generations=4 --threads 2 --optimizer pagmo:cmaes");
   ASSERT_EQ(result.status, 0) << result.output;
-  EXPECT_NE(result.output.find("Best genome"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("Chosen on fresh seeds"), std::string::npos) << result.output;
   const sim::StrategyFile best = sim::load_strategy((straight / "best.yaml").string());
   EXPECT_TRUE(std::holds_alternative<sim::CpfaParameters>(best.strategy));
   EXPECT_NE(read_whole_file((straight / "best.yaml").string()).find("optimizer pagmo:cmaes"), std::string::npos);

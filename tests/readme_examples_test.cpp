@@ -52,7 +52,7 @@ std::vector<std::string> readme_examples() {
 std::string reductions(const std::string& example) {
   const std::string command = example.substr(7, example.find(' ', 7) - 7);
   if (command == "evolve")
-    return " --set population=4 --set generations=2 --set trials=1 --set duration=60 --set rescore_trials=2 "
+    return " --set population=6 --set generations=2 --set trials=1 --set duration=60 --set rescore_trials=2 "  // CMA-ES needs 5
            "--set rescore_finalists=1";
   if (command == "compare")
     return std::string(example.find("--runs") == std::string::npos ? " --runs 2" : "") + " --set duration=60";

@@ -15,8 +15,9 @@ CSV_COLUMNS = ["delivered", "collisions", "pheromones_laid", "site_fidelity_retu
 
 
 def read_csv(path):
+    """The rows of a forage CSV, past its provenance comments."""
     with open(path, newline="") as file:
-        return list(csv.DictReader(file))
+        return list(csv.DictReader(line for line in file if not line.startswith("#")))
 
 
 def cli_trials(strategy, distribution, trials, seed, tmp_path, name="trials.csv", extra=()):
