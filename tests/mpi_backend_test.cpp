@@ -130,6 +130,14 @@ std::vector<pid_t> ranks_with(const std::string& marker, int rank) {
   return found;
 }
 
+// A JSON summary without its "command" field (it records --threads).
+std::string without_command(std::string json) {
+  const auto start = json.find("\"command\":\"");
+  if (start == std::string::npos) return json;
+  const auto end = json.find('"', start + 11);
+  return json.erase(start, end == std::string::npos ? std::string::npos : end + 1 - start);
+}
+
 // history.csv without its provenance comments (they name the command) and
 // its wall-clock columns.
 std::string history_without_timing(const fs::path& path) {
@@ -196,7 +204,7 @@ TEST_F(MpiBackend, EvaluateMatchesOpenMpAtAnyRankAndThreadCount) {
   for (const Case& c : cases) {
     const auto outcome = run(mpirun(c.ranks, c.env + " FORAGE_MPI_STATS=1") + args + c.extra, dir("b"));
     ASSERT_EQ(outcome.exit_code, 0) << c.ranks << " ranks " << c.env << "\n" << outcome.err;
-    EXPECT_EQ(outcome.out, reference.out) << c.ranks << " ranks " << c.env << c.extra;
+    EXPECT_EQ(without_command(outcome.out), without_command(reference.out)) << c.ranks << " ranks " << c.env << c.extra;
     EXPECT_NE(outcome.err.find("forage: MPI trials per rank: 0:"), std::string::npos) << outcome.err;
     if (!c.env.empty()) {
       EXPECT_NE(outcome.err.find(" 0:0 "), std::string::npos) << outcome.err;

@@ -173,7 +173,9 @@ def test_trace_is_the_same_trial_as_evaluate(small):
     assert trace["x"].shape == (samples, SMALL["robots"]) and trace["state"].shape == trace["x"].shape
     assert trace["time"][0] == 0 and np.all(np.diff(trace["time"]) > 0)
     assert np.all(np.diff(trace["delivered"]) >= 0)
-    assert set(np.unique(trace["state"])) <= {0, 1, 2} and 2 in trace["state"]
+    assert set(np.unique(trace["state"])) <= {0, 1, 2}
+    # A delivery means some robot was seen carrying (the swarm may deliver nothing in a short run).
+    assert trace["delivered"][-1] == 0 or 2 in trace["state"]
     half = SMALL["arena_size"] / 2
     assert np.all(np.abs(trace["x"]) < half) and np.all(np.abs(trace["y"]) < half)
     placed = trace["result"]["initial_resources"]
