@@ -18,12 +18,6 @@ Activity activity_of_state(int state) {
   return kActivities[state];
 }
 
-double signed_normalize(double angle) {
-  if (angle >= -kPi && angle < kPi) return angle;
-  angle = std::fmod(angle + kPi, 2 * kPi);
-  if (angle < 0) angle += 2 * kPi;
-  return angle - kPi;
-}
 }  // namespace
 
 double informed_search_sigma(double omega, double rate_of_informed_search_decay, int step) {

@@ -25,7 +25,6 @@ double response_probability(double stimulus, double threshold);
 struct CpfaSettings {
   NavigationSettings navigation;
   int decision_ticks = 8;       // ticks between searching decisions and p_s draws
-  double survey_radius = 0.283;  // resources counted around a pickup
 };
 
 class CpfaController {

@@ -14,14 +14,6 @@ constexpr double kAvoidanceConeDegrees = 37.5;
 // CPFA-ARGoS's turn-time estimate: arc length = 0.105 m x angle in degrees.
 constexpr double kTurnArcPerDegree = 0.105;
 
-// ARGoS's SignedNormalize: [-pi, pi).
-double signed_normalize(double angle) {
-  if (angle >= -kPi && angle < kPi) return angle;
-  angle = std::fmod(angle + kPi, 2 * kPi);
-  if (angle < 0) angle += 2 * kPi;
-  return angle - kPi;
-}
-
 Wheels wheels_for(Move move) {
   switch (move) {
     case Move::left: return Wheels::turn_left;
@@ -34,6 +26,13 @@ Wheels wheels_for(Move move) {
 }
 
 }  // namespace
+
+double signed_normalize(double angle) {
+  if (angle >= -kPi && angle < kPi) return angle;
+  angle = std::fmod(angle + kPi, 2 * kPi);
+  if (angle < 0) angle += 2 * kPi;
+  return angle - kPi;
+}
 
 void Navigation::set_target(Navigator& navigator, RobotIo& io, double x, double y) const {
   const double limit = settings_.target_limit;

@@ -27,6 +27,9 @@
 
 namespace forage::sim {
 
+// ARGoS's SignedNormalize: the angle in [-pi, pi).
+double signed_normalize(double angle);
+
 struct NavigationSettings {
   int ticks_per_second = 16;
   double forward_speed = 0.16;      // m/s, wheel speed driving straight

@@ -60,7 +60,6 @@ std::variant<CpfaController, DdsaController> make_controller(const Strategy& str
   CpfaSettings cpfa;
   cpfa.navigation = navigation_settings(scenario);
   cpfa.decision_ticks = decision_ticks(scenario);
-  cpfa.survey_radius = scenario.survey_radius;
   if (const auto* parameters = std::get_if<CpfaParameters>(&strategy))
     return CpfaController(*parameters, scenario.robots, cpfa);
   if (const auto* adma = std::get_if<AdmaSettings>(&strategy)) return CpfaController(*adma, scenario.robots, cpfa);
