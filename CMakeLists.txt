@@ -22,6 +22,10 @@ add_compile_options(-ffp-contract=off)
 if(FORAGE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen treats malloc as unaligned under ASan and frees with its own offset,
+  # but Debian's uninstrumented libpagmo allocates Eigen matrices with plain
+  # malloc; one convention for both (glibc and ASan both align to 16 bytes).
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -109,6 +109,32 @@ double ray_to_disc(double origin_x, double origin_y, double direction_x, double 
   return -b - std::sqrt(discriminant);
 }
 
+// The sensors of the ring whose rays can reach a disc of radius `body` at
+// (dx, dy) from the robot's centre (heading (ux, uy)): sensors first .. first
+// + count - 1, modulo 24. The rays are radial, so a ray misses when its angle
+// from the disc's bearing exceeds asin(body / distance); a milliradian of
+// margin keeps every ray that could graze it, so pruning the others changes
+// no reading. Bodies closer than touching are checked with every sensor.
+struct SensorWindow {
+  int first;
+  int count;
+};
+
+SensorWindow sensors_facing(double dx, double dy, double ux, double uy, double distance_squared, double body) {
+  constexpr SensorWindow kAllSensors{0, kProximitySensors};
+  constexpr double kMargin = 1e-3;
+  if (distance_squared < 4 * body * body) return kAllSensors;
+  const double bearing = std::atan2(-dx * uy + dy * ux, dx * ux + dy * uy);  // in the robot's frame
+  const double half_width = std::asin(body / std::sqrt(distance_squared)) + kMargin;
+  // Sensor k points at kFirstSensorAngle + k * kSensorSpacing.
+  const double low = (bearing - half_width - kFirstSensorAngle) / kSensorSpacing;
+  const double high = (bearing + half_width - kFirstSensorAngle) / kSensorSpacing;
+  const int first = static_cast<int>(std::ceil(low));
+  const int last = static_cast<int>(std::floor(high));
+  if (last < first) return {0, 0};
+  return {(first % kProximitySensors + kProximitySensors) % kProximitySensors, last - first + 1};
+}
+
 }  // namespace
 
 // ---- The robot's sensors and actuators -------------------------------------
@@ -398,7 +424,11 @@ ProximityVector World::sense_proximity(int robot) {
     const double distance_squared = (ox - x) * (ox - x) + (oy - y) * (oy - y);
     closest_squared = std::min(closest_squared, distance_squared);
     if (distance_squared >= sensing_reach_ * sensing_reach_) return;
-    for (int k = 0; k < kProximitySensors; ++k) {
+    const SensorWindow window = proximity_shortcuts_
+                                    ? sensors_facing(ox - x, oy - y, ux0, uy0, distance_squared, body)
+                                    : SensorWindow{0, kProximitySensors};
+    for (int n = 0; n < window.count; ++n) {
+      const int k = (window.first + n) % kProximitySensors;
       const auto& sensor = sensor_directions_[static_cast<std::size_t>(k)];
       const double ux = ux0 * sensor[0] - uy0 * sensor[1], uy = ux0 * sensor[1] + uy0 * sensor[0];
       const double along = ray_to_disc(x + body * ux, y + body * uy, ux, uy, ox, oy, body);

@@ -123,7 +123,10 @@ TEST(Determinism, SameSeedSameRunAndShortcutsChangeNothing) {
     World exact(scenario, strategy, Distribution::powerlaw, 77);
     exact.set_proximity_shortcuts(false);
     exact.run_to_end();
-    EXPECT_EQ(exact.result().delivery_hash, first.delivery_hash) << name << ": the proximity shortcuts are not exact";
+    const RunResult reference = exact.result();
+    EXPECT_EQ(reference.delivery_hash, first.delivery_hash) << name << ": the proximity shortcuts are not exact";
+    EXPECT_EQ(reference.collisions, first.collisions) << name << ": the proximity shortcuts changed a reading";
+    EXPECT_EQ(reference.distance_driven, first.distance_driven) << name;
     EXPECT_GT(first.resources_delivered, 0) << name;
   }
   EXPECT_NE(run_trial(scenario, shipped("CPFA_u"), Distribution::uniform, 1).delivery_hash,

@@ -13,7 +13,7 @@ set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
 argos_src="" cpfa_src="" ddsa_src=""
-work=/work/scratch/argos
+work="$HOME/argos-work"
 jobs=2
 usage() { sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do

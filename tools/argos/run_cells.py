@@ -161,7 +161,7 @@ def write_status(path, csv_path, cells, seeds, failures, finished):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--work", default="/work/scratch/argos", help="build.sh's work directory (default: %(default)s)")
+    parser.add_argument("--work", default=os.path.expanduser("~/argos-work"), help="build.sh's work directory (default: %(default)s)")
     parser.add_argument("--forage", required=True, help="the forage program (build/tools/forage)")
     parser.add_argument("--out", required=True, help="CSV to append to (created with its header)")
     parser.add_argument("--cells", default=",".join(DEFAULT_CELLS), help="comma-separated STRATEGY/DISTRIBUTION (default: the nine)")
