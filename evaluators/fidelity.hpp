@@ -1,7 +1,7 @@
 #pragma once
 // `forage fidelity`: forage against ARGoS, cell by cell. A cell is one
 // strategy on one distribution; ARGoS's scores come from the CSV that
-// tools/argos/run_cells.sh writes, forage's from its own trials on the same
+// tools/argos/run_cells.py writes, forage's from its own trials on the same
 // scenario. Per cell: both means, SDs, 95% CIs and sample sizes, the ratio
 // forage / ARGoS, Welch's p and whether forage is within +-10% of ARGoS
 // (docs/fidelity.md).

@@ -99,7 +99,7 @@ TEST(ArgosExperiment, CpfaCarriesTheScenarioAndTheParameters) {
   EXPECT_DOUBLE_EQ(number(cpfa, "RateOfSiteFidelity"), p.rate_of_site_fidelity);
   EXPECT_DOUBLE_EQ(number(cpfa, "RateOfLayingPheromone"), p.rate_of_laying_pheromone);
   EXPECT_DOUBLE_EQ(number(cpfa, "RateOfPheromoneDecay"), p.rate_of_pheromone_decay);
-  EXPECT_EQ(number(cpfa, "PrintFinalScore"), 1) << "run_cells.sh reads the printed score";
+  EXPECT_EQ(number(cpfa, "PrintFinalScore"), 1) << "run_cells.py reads the printed score";
 
   const auto world = loop.child("settings");
   EXPECT_EQ(number(world, "MaxSimTimeInSeconds"), 900);

@@ -1,4 +1,4 @@
-// forage fidelity: ARGoS's scores read from the run_cells.sh CSV, forage's
+// forage fidelity: ARGoS's scores read from the run_cells.py CSV, forage's
 // trials on the same scenario, the per-cell comparison and its three files.
 #include <gtest/gtest.h>
 
@@ -60,7 +60,7 @@ sim::StrategyFile shipped(const std::string& name) {
 }
 
 TEST_F(Fidelity, ReadsRunsAndGroupsCellsByDistributionThenAlgorithm) {
-  const auto path = write("argos.csv", std::string("# made by run_cells.sh\n") + kHeader +
+  const auto path = write("argos.csv", std::string("# made by run_cells.py\n") + kHeader +
                                            "ddsa/clustered,ddsa,clustered,1,374,70\n"
                                            "ddsa/uniform,ddsa,uniform,1,456,40.5\n"
                                            "CPFA_u/uniform,CPFA_u,uniform,1,500,30\n"

@@ -97,7 +97,7 @@ int run_fidelity(const FidelityOptions& options) {
 void add_fidelity_command(CLI::App& app, Action& action) {
   auto options = std::make_shared<FidelityOptions>();
   auto* command = app.add_subcommand(
-      "fidelity", "Compare forage with ARGoS cell by cell (ARGoS scores from tools/argos/run_cells.sh)");
+      "fidelity", "Compare forage with ARGoS cell by cell (ARGoS scores from tools/argos/run_cells.py)");
   command->add_option("--argos", options->argos_csv,
                       "ARGoS scores: CSV cell,algorithm,distribution,seed,resources_delivered,argos_seconds")
       ->required();

@@ -108,7 +108,7 @@ build_plugin() {
 build_plugin CPFA-ARGoS "$cpfa_src" "$here/patches/cpfa-argos.patch"
 build_plugin DDSA-ARGoS "$ddsa_src" "$here/patches/ddsa-argos.patch"
 
-# What run_cells.sh needs to know.
+# What run_cells.py needs to know.
 cat > "$work/env.sh" <<ENV
 # Written by tools/argos/build.sh: source before running argos3.
 export PATH="$prefix/bin:\$PATH"
