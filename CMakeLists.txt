@@ -41,6 +41,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # checkpoint checksums
 find_package(pugixml REQUIRED)  # ARGoS experiment files (interop/)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)  # render --video
 
 # The directories are the architecture: core (random numbers, input errors,
 # files) <- sim (robots) and ga (genomes) <- evaluators (joins them) <- tools.

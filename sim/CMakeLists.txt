@@ -17,3 +17,11 @@ target_link_libraries(forage_sim PUBLIC forage_core)
 # The arena picture needs cairo; the simulator itself does not.
 add_library(forage_sim_picture STATIC arena_picture.cpp)
 target_link_libraries(forage_sim_picture PUBLIC forage_sim PkgConfig::CAIRO)
+
+# Replay files (recorded runs for the browser viewer and videos).
+add_library(forage_replay STATIC replay.cpp)
+target_link_libraries(forage_replay PUBLIC forage_sim nlohmann_json::nlohmann_json fmt::fmt)
+
+# Videos: the picture's frames encoded with Debian's FFmpeg libraries.
+add_library(forage_sim_video STATIC arena_video.cpp)
+target_link_libraries(forage_sim_video PUBLIC forage_sim_picture PRIVATE PkgConfig::LIBAV)

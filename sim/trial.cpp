@@ -10,6 +10,10 @@ namespace forage::sim {
 RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribution distribution,
                     std::uint64_t seed) {
   World world(scenario, strategy, distribution, seed);
+  return finish_trial(world, {});
+}
+
+RunResult finish_trial(World& world, const std::function<void()>& after_each_tick) {
   // Minute by minute (the same run as one run_to_end: run_until only stops
   // between ticks), recording the cumulative deliveries. The world's clock,
   // not the given scenario's: DDSA brings its own.
@@ -19,7 +23,15 @@ RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribu
   std::vector<int> by_minute;
   by_minute.reserve(static_cast<std::size_t>((total + minute - 1) / minute));
   for (std::int64_t tick = minute;; tick += minute) {
-    world.run_until(std::min(tick, total));
+    const std::int64_t until = std::min(tick, total);
+    if (after_each_tick) {
+      while (world.tick() < until && !world.finished()) {
+        world.step();
+        after_each_tick();
+      }
+    } else {
+      world.run_until(until);
+    }
     by_minute.push_back(world.resources_delivered());
     if (tick >= total) break;
   }

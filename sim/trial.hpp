@@ -1,6 +1,7 @@
 #pragma once
 // One simulated run, start to end: the entry point for evaluators and tools.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "sim/scenario.hpp"
@@ -34,6 +35,11 @@ RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribu
                     std::uint64_t seed);
 
 class World;
+// Runs a world not yet stepped to its end exactly as run_trial does (the same
+// result, deliveries by minute included), calling `after_each_tick` after
+// every tick when given: a replay recorder reads the world there, and only reads.
+RunResult finish_trial(World& world, const std::function<void()>& after_each_tick);
+
 // The result of a world run to its end (by run_trial or step by step, as the
 // Python module's trace does): the same numbers either way.
 RunResult final_result(const World& world);

@@ -22,7 +22,7 @@ struct ArgosXmlOptions {
 };
 
 int run_argos_xml(ArgosXmlOptions options) {
-  const auto [found, distribution, scenario] =
+  const auto [found, distribution, scenario, overrides] =
       load_strategy_run_inputs(options.strategy, options.distribution, options.scenario);
   const auto& file = found.file;
   if (!options.out.empty()) check_output_path(options.out, "--out");

@@ -21,5 +21,7 @@ void add_refine_command(CLI::App& app, Action& action);
 void add_compare_command(CLI::App& app, Action& action);
 void add_argos_xml_command(CLI::App& app, Action& action);
 void add_fidelity_command(CLI::App& app, Action& action);
+void add_record_command(CLI::App& app, Action& action);
+void add_view_command(CLI::App& app, Action& action);
 
 }  // namespace forage::tools

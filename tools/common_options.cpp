@@ -40,7 +40,7 @@ StrategyRunInputs load_strategy_run_inputs(const std::string& strategy, const st
   Overrides overrides(scenario_options.settings);
   auto scenario = load_scenario_options(scenario_options, overrides);
   overrides.reject_unused(sim::scenario_keys());
-  return {std::move(file), parsed, scenario};
+  return {std::move(file), parsed, scenario, overrides.entries()};
 }
 
 std::string params_directory() {

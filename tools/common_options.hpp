@@ -2,6 +2,7 @@
 // Options shared by several subcommands, defined once.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -34,6 +35,7 @@ struct StrategyRunInputs {
   sim::FoundStrategy strategy;
   sim::Distribution distribution;
   sim::Scenario scenario;
+  std::vector<std::pair<std::string, std::string>> overrides;  // the --set key=value applied, in order (for provenance)
 };
 StrategyRunInputs load_strategy_run_inputs(const std::string& strategy, const std::string& distribution,
                                            const ScenarioOptions& scenario_options);

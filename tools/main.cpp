@@ -29,6 +29,8 @@ static int run_command(int argc, char** argv) {
   forage::tools::add_compare_command(app, action);
   forage::tools::add_argos_xml_command(app, action);
   forage::tools::add_fidelity_command(app, action);
+  forage::tools::add_record_command(app, action);
+  forage::tools::add_view_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

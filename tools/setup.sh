@@ -11,7 +11,13 @@ packages=(
   libopenmpi-dev openmpi-bin libpugixml-dev
   libpagmo-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-deap python3-matplotlib
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
 )
+# The browser viewer's tests (tools/run_tests.sh sets FORAGE_TEST_DEPS=1):
+# Debian's chromium, driven by playwright-core from tests/viewer/package-lock.json.
+if [[ ${FORAGE_TEST_DEPS:-0} == 1 ]]; then
+  packages+=(chromium nodejs npm)
+fi
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
@@ -20,8 +26,15 @@ if ((${#missing[@]})); then
   echo "forage setup: installing ${missing[*]}"
   sudo_prefix=""
   [[ $(id -u) -ne 0 ]] && sudo_prefix="sudo"
-  $sudo_prefix apt-get update -qq
+  $sudo_prefix apt-get -o DPkg::Lock::Timeout=600 update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_prefix apt-get -o DPkg::Lock::Timeout=600 install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+stamp=tests/viewer/node_modules/.forage-lock
+if [[ ${FORAGE_TEST_DEPS:-0} == 1 ]] && ! cmp -s tests/viewer/package-lock.json "$stamp"; then
+  echo "forage setup: installing the viewer test driver (npm ci in tests/viewer)"
+  (cd tests/viewer && npm ci --no-audit --no-fund --loglevel=error)
+  cp tests/viewer/package-lock.json "$stamp"
 fi
 
 build_dir=${FORAGE_BUILD_DIR:-build}
