@@ -125,7 +125,11 @@ void drive_browser(const std::string& record_arguments, bool adma, const std::st
   EXPECT_EQ(read_whole_file(still.string()).substr(1, 3), "PNG");
 }
 
+// The README's example run (forage record adma -d clustered --seed 3 ...).
 TEST(Viewer, DefaultAdmaRunInChromium) {
+  const std::string readme = read_whole_file(std::string(FORAGE_SOURCE_DIR) + "/README.md");
+  EXPECT_NE(readme.find("forage record adma -d clustered --seed 3 --out run.replay"), std::string::npos);
+  EXPECT_NE(readme.find("forage view run.replay --out run.html"), std::string::npos);
   drive_browser("adma -d clustered --seed 3", true, "default");
 }
 
