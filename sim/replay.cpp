@@ -166,8 +166,9 @@ class Recorder {
     return static_cast<std::size_t>(row) * static_cast<std::size_t>(cells_per_side_) + static_cast<std::size_t>(column);
   }
 
-  // The resource that vanished nearest the robot this step (the robot turns
-  // in place after a pickup, so it is still where it picked up).
+  // The resource that vanished nearest the robot this tick (pickups are in
+  // the control phase, after the physics moved it, so it is still where it
+  // picked up).
   int picked_resource(int robot) {
     const ResourceField& field = world_.resources();
     const double x = world_.robot_x(robot), y = world_.robot_y(robot), half = world_.scenario().half_size();

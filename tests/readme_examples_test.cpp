@@ -93,7 +93,9 @@ TEST_F(ReadmeExamples, EveryExampleRuns) {
   ASSERT_GE(examples.size(), 10u) << "the README's examples were not found";
   for (const auto& example : examples) {
     std::string output;
-    const bool threaded = example.rfind("forage render", 0) != 0;  // render draws one run on one thread
+    // render, record and view draw or record one run on one thread.
+    const std::string command = example.substr(7, example.find(' ', 7) - 7);
+    const bool threaded = command != "render" && command != "record" && command != "view";
     const std::string arguments = example.substr(7) + reductions(example) + (threaded ? " --threads 2" : "");
     EXPECT_EQ(run(arguments, output), 0) << example << "\n" << output;
   }
@@ -102,7 +104,8 @@ TEST_F(ReadmeExamples, EveryExampleRuns) {
 TEST_F(ReadmeExamples, EveryHelpRuns) {
   std::string output;
   ASSERT_EQ(run("--help", output), 0) << output;
-  for (const auto* command : {"evaluate", "render", "bench", "evolve", "resume", "export", "refine", "compare"}) {
+  for (const auto* command :
+       {"evaluate", "render", "record", "view", "bench", "evolve", "resume", "export", "refine", "compare"}) {
     EXPECT_EQ(run(std::string(command) + " --help", output), 0) << command << "\n" << output;
     // The example every --set help gives must work as written.
     if (output.find("--set robots=48 --set duration=600") != std::string::npos) {

@@ -138,22 +138,6 @@ TEST(Video, Mp4GifWebmDecodeWithTheirFrameCountAndSize) {
   }
 }
 
-// The README's example, as written there.
-TEST(Video, ReadmeExample) {
-  const fs::path dir = scratch();
-  const fs::path video = dir / "run.mp4";
-  fs::remove(video);
-  const auto out = forage("render adma -d clustered --seed 3 --video " + video.string() + " --from 600 --to 1200 --speed 60");
-  ASSERT_EQ(out.status, 0) << out.text;
-  const Decoded decoded = decode(video.string());
-  EXPECT_EQ(decoded.errors, 0);
-  EXPECT_EQ(decoded.frames, 600 * 30 / 60 + 1);  // 30 fps by default
-  EXPECT_EQ(decoded.width, size_for(1000, RobotColouring::strategy).width);
-  const std::string readme = read_whole_file(std::string(FORAGE_SOURCE_DIR) + "/README.md");
-  EXPECT_NE(readme.find("forage render adma -d clustered --seed 3 --video run.mp4 --from 600 --to 1200 --speed 60"),
-            std::string::npos) << "keep this test in step with the README";
-}
-
 // The first frame is the still at --from: same drawing code (the mp4 is lossy).
 TEST(Video, FramesAreTheStillsDrawing) {
   const fs::path dir = scratch();

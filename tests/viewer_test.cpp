@@ -133,9 +133,13 @@ TEST(Viewer, DefaultAdmaRunInChromium) {
   drive_browser("adma -d clustered --seed 3", true, "default");
 }
 
+// 1,000 robots over a 200 m arena. CPFA robots first drive to the nest centre
+// (docs/model.md), so from the default tight start grid they would only jam
+// there; started 4 m apart they cross the arena towards it, which gives the
+// page a spread-out swarm to draw and lone robots whose colour can be checked.
 TEST(Viewer, ThousandRobotsInChromium) {
   drive_browser("CPFA_u -d uniform --seed 2 --set robots=1000 --set start_columns=39 --set start_rows=26"
-                " --set arena_size=200 --set resources=20000 --set duration=300",
+                " --set start_spacing=4 --set arena_size=200 --set resources=20000 --set duration=300",
                 false, "thousand");
 }
 
