@@ -16,7 +16,9 @@ packages=(
 # The browser viewer's tests (tools/run_tests.sh sets FORAGE_TEST_DEPS=1):
 # Debian's chromium, driven by playwright-core from tests/viewer/package-lock.json.
 if [[ ${FORAGE_TEST_DEPS:-0} == 1 ]]; then
-  packages+=(chromium nodejs npm)
+  packages+=(chromium)
+  # A Node.js from elsewhere (nodesource's bundles npm) conflicts with Debian's npm package.
+  command -v npm > /dev/null || packages+=(nodejs npm)
 fi
 missing=()
 for package in "${packages[@]}"; do
