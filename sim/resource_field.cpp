@@ -5,12 +5,38 @@
 
 namespace forage::sim {
 
+std::int64_t ResourceField::cells_per_side(double half_size, double cell_size) {
+  return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(2.0 * half_size / cell_size)));
+}
+
+std::uint32_t ResourceField::bucket_count(double half_size, double cell_size, int capacity) {
+  const std::int64_t side = cells_per_side(half_size, cell_size);
+  if (side <= kDirectCells / side) return static_cast<std::uint32_t>(side * side);
+  // >= 4 buckets a resource: occupied cells are at most one a resource, so
+  // chains stay short (cells sharing a bucket cost one skipped entry each).
+  std::uint32_t buckets = 256;
+  while (buckets < 4u * static_cast<std::uint32_t>(std::max(capacity, 0)) && buckets < (1u << 31)) buckets *= 2;
+  return buckets;
+}
+
+std::int64_t ResourceField::bytes_for(double half_size, double cell_size, int capacity) {
+  const auto per_resource = static_cast<std::int64_t>(2 * sizeof(int) + sizeof(std::int64_t) + 2 * sizeof(double) +
+                                                      sizeof(std::uint8_t));
+  return static_cast<std::int64_t>(bucket_count(half_size, cell_size, capacity)) *
+             static_cast<std::int64_t>(sizeof(int)) +
+         per_resource * capacity;
+}
+
 void ResourceField::configure(double half_size, double cell_size, int capacity) {
   half_size_ = half_size;
   cell_size_ = cell_size;
-  cells_per_side_ = std::max(1, static_cast<int>(std::ceil(2.0 * half_size / cell_size)));
-  cell_head_.assign(static_cast<std::size_t>(cells_per_side_) * static_cast<std::size_t>(cells_per_side_), -1);
+  cells_per_side_ = cells_per_side(half_size, cell_size);
+  direct_ = cells_per_side_ <= kDirectCells / cells_per_side_;
+  const std::uint32_t buckets = bucket_count(half_size, cell_size, capacity);
+  mask_ = buckets - 1;  // used only when hashing (then a power of two)
+  bucket_head_.assign(buckets, -1);
   for (auto* array : {&next_, &previous_}) array->reserve(static_cast<std::size_t>(capacity));
+  cell_.reserve(static_cast<std::size_t>(capacity));
   x_.reserve(static_cast<std::size_t>(capacity));
   y_.reserve(static_cast<std::size_t>(capacity));
   present_.reserve(static_cast<std::size_t>(capacity));
@@ -18,32 +44,35 @@ void ResourceField::configure(double half_size, double cell_size, int capacity) 
 }
 
 void ResourceField::clear() {
-  std::fill(cell_head_.begin(), cell_head_.end(), -1);
+  std::fill(bucket_head_.begin(), bucket_head_.end(), -1);
   next_.clear();
   previous_.clear();
+  cell_.clear();
   x_.clear();
   y_.clear();
   present_.clear();
   remaining_ = 0;
 }
 
-int ResourceField::cell_of(double x, double y) const {
-  const int column = std::clamp(static_cast<int>((x + half_size_) / cell_size_), 0, cells_per_side_ - 1);
-  const int row = std::clamp(static_cast<int>((y + half_size_) / cell_size_), 0, cells_per_side_ - 1);
-  return row * cells_per_side_ + column;
+std::int64_t ResourceField::column_of(double coordinate) const {
+  return std::clamp(static_cast<std::int64_t>((coordinate + half_size_) / cell_size_), std::int64_t{0},
+                    cells_per_side_ - 1);
 }
 
 int ResourceField::add(double x, double y) {
   const int index = static_cast<int>(x_.size());
-  const int cell = cell_of(x, y);
-  const int head = cell_head_[static_cast<std::size_t>(cell)];
+  const std::int64_t column = column_of(x), row = column_of(y);
+  const std::int64_t key = cell_key(column, row);
+  const std::uint32_t bucket = bucket_of(column, row);
+  const int head = bucket_head_[bucket];
   x_.push_back(x);
   y_.push_back(y);
+  cell_.push_back(key);
   present_.push_back(1);
   next_.push_back(head);
   previous_.push_back(-1);
   if (head >= 0) previous_[static_cast<std::size_t>(head)] = index;
-  cell_head_[static_cast<std::size_t>(cell)] = index;
+  bucket_head_[bucket] = index;
   ++remaining_;
   return index;
 }
@@ -58,21 +87,22 @@ void ResourceField::remove(int index) {
   if (before >= 0)
     next_[static_cast<std::size_t>(before)] = after;
   else
-    cell_head_[static_cast<std::size_t>(cell_of(x_[i], y_[i]))] = after;
+    bucket_head_[bucket_of(cell_[i] % cells_per_side_, cell_[i] / cells_per_side_)] = after;
   if (after >= 0) previous_[static_cast<std::size_t>(after)] = before;
 }
 
 template <typename Visit>
 void ResourceField::visit_near(double x, double y, Visit&& visit) const {
-  const int column = std::clamp(static_cast<int>((x + half_size_) / cell_size_), 0, cells_per_side_ - 1);
-  const int row = std::clamp(static_cast<int>((y + half_size_) / cell_size_), 0, cells_per_side_ - 1);
-  const int row_end = std::min(row + 1, cells_per_side_ - 1);
-  const int column_end = std::min(column + 1, cells_per_side_ - 1);
-  for (int r = std::max(row - 1, 0); r <= row_end; ++r)
-    for (int c = std::max(column - 1, 0); c <= column_end; ++c)
-      for (int index = cell_head_[static_cast<std::size_t>(r * cells_per_side_ + c)]; index >= 0;
-           index = next_[static_cast<std::size_t>(index)])
-        visit(index);
+  const std::int64_t column = column_of(x);
+  const std::int64_t row = column_of(y);
+  const std::int64_t row_end = std::min(row + 1, cells_per_side_ - 1);
+  const std::int64_t column_end = std::min(column + 1, cells_per_side_ - 1);
+  for (std::int64_t r = std::max<std::int64_t>(row - 1, 0); r <= row_end; ++r)
+    for (std::int64_t c = std::max<std::int64_t>(column - 1, 0); c <= column_end; ++c) {
+      const std::int64_t key = cell_key(c, r);
+      for (int index = bucket_head_[bucket_of(c, r)]; index >= 0; index = next_[static_cast<std::size_t>(index)])
+        if (direct_ || cell_[static_cast<std::size_t>(index)] == key) visit(index);
+    }
 }
 
 int ResourceField::find_within(double x, double y, double radius, double* nearest) const {
