@@ -92,7 +92,10 @@ class Reader {
   void matrix(const char* what, Eigen::MatrixXd& values) {
     const std::uint64_t rows = u64(what);
     const std::uint64_t cols = u64(what);
-    if (rows != 0 && cols > left() / 8 / rows)
+    // Neither dimension may exceed the values left, even when the other is 0:
+    // 2^62 rows of nothing would take the loop below forever (found by fuzzing).
+    const std::uint64_t values_left = left() / 8;
+    if (rows > values_left || cols > values_left || (rows != 0 && cols > values_left / rows))
       fail(fmt::format("{} claims {} x {} values, more than the file holds", what, rows, cols));
     values.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
     for (Eigen::Index r = 0; r < values.rows(); ++r)

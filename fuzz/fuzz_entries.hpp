@@ -1,0 +1,93 @@
+#pragma once
+// What the fuzz targets feed their bytes to, shared by the libFuzzer targets
+// (fuzz/*_fuzzer.cpp, built with clang by tools/fuzz.sh) and by the ordinary
+// suite (tests/fuzz_regression_test.cpp), which replays every seed and every
+// input a fuzzer ever crashed on (fuzz/regressions/) in each build.
+//
+// A reader may refuse its input (forage::InputError: the user's error) and
+// must do nothing else: any other exception, a crash, a hang or a sanitizer
+// report is a bug.
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+
+#include "core/input_error.hpp"
+#include "core/yaml_reader.hpp"
+#include "ga/checkpoint.hpp"
+#include "ga/settings.hpp"
+#include "sim/scenario.hpp"
+#include "sim/strategy.hpp"
+
+namespace forage::fuzz {
+
+// The bytes as each YAML file a person gives forage: a scenario, a strategy
+// (from a file, so ADMA's references to other files, itself included, are
+// followed), GA settings, and --set overrides made of its lines.
+inline void yaml_inputs(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  static const std::filesystem::path directory = [] {
+    auto path = std::filesystem::temp_directory_path() / ("forage_fuzz_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(path);
+    return path;
+  }();
+  const std::string path = (directory / "input.yaml").string();
+  { std::ofstream(path, std::ios::binary | std::ios::trunc) << text; }
+  try {
+    sim::load_scenario(path, nullptr);
+  } catch (const InputError&) {
+  }
+  try {
+    sim::load_strategy(path);
+  } catch (const InputError&) {
+  }
+  try {
+    ga::load_ga_settings_text(text, "fuzz input");
+  } catch (const InputError&) {
+  }
+  try {
+    std::vector<std::string> assignments;
+    std::size_t start = 0;
+    while (start <= text.size()) {
+      const std::size_t end = std::min(text.find('\n', start), text.size());
+      assignments.push_back(text.substr(start, end - start));
+      start = end + 1;
+    }
+    Overrides overrides(assignments);
+    sim::default_scenario(&overrides);
+    overrides.reject_unused(sim::scenario_keys());
+  } catch (const InputError&) {
+  }
+}
+
+// The bytes as a checkpoint file, and (first byte odd) as a payload wrapped in
+// a correct header and checksum, so mutations reach the field parser instead
+// of stopping at the checksum.
+inline void checkpoint(const std::uint8_t* data, std::size_t size) {
+  std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  std::string framed;
+  if (size > 0 && (data[0] & 1)) {
+    const auto le = [&](std::uint64_t value, int count) {
+      for (int i = 0; i < count; ++i) framed.push_back(static_cast<char>((value >> (8 * i)) & 0xff));
+    };
+    framed.append(ga::checkpoint_magic);
+    le(ga::checkpoint_format_version, 4);
+    le(size - 1, 8);
+    framed.append(bytes.substr(1));
+    le(ga::checkpoint_checksum(framed), 8);
+    bytes = framed;
+  }
+  try {
+    const ga::GaState state = ga::parse_state(bytes, "fuzz input");
+    // What was accepted must survive a round trip unchanged.
+    if (ga::serialise_state(state) != ga::serialise_state(ga::parse_state(ga::serialise_state(state), "again")))
+      __builtin_trap();
+  } catch (const InputError&) {
+  }
+}
+
+}  // namespace forage::fuzz

@@ -1,0 +1,59 @@
+// Every seed of the fuzz corpus and every input a fuzzer ever found a bug with
+// (fuzz/regressions/TARGET/) goes through the fuzz targets' entry points in
+// the ordinary suite, so a fixed bug stays fixed in every build (and under the
+// sanitizers in CI).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/atomic_file.hpp"
+#include "fuzz/fuzz_entries.hpp"
+
+namespace forage {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> files_in(const fs::path& directory, const std::string& extension = "") {
+  std::vector<fs::path> files;
+  if (!fs::is_directory(directory)) return files;
+  for (const auto& entry : fs::directory_iterator(directory))
+    if (entry.is_regular_file() && (extension.empty() || entry.path().extension() == extension))
+      files.push_back(entry.path());
+  return files;
+}
+
+void replay(const std::vector<fs::path>& files, void (*entry)(const std::uint8_t*, std::size_t)) {
+  for (const auto& file : files) {
+    SCOPED_TRACE(file.string());
+    const std::string bytes = read_whole_file(file.string());
+    entry(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  }
+}
+
+TEST(FuzzRegressions, YamlReadersTakeEverySeedAndEveryKeptCrash) {
+  auto files = files_in(FORAGE_SOURCE_DIR "/params", ".yaml");
+  const auto kept = files_in(FORAGE_SOURCE_DIR "/fuzz/regressions/yaml_inputs");
+  files.insert(files.end(), kept.begin(), kept.end());
+  ASSERT_GE(files.size(), 9u);
+  replay(files, fuzz::yaml_inputs);
+}
+
+TEST(FuzzRegressions, CheckpointReaderTakesEverySeedAndEveryKeptCrash) {
+  auto files = files_in(FORAGE_SOURCE_DIR "/fuzz/corpus/checkpoint");
+  const auto kept = files_in(FORAGE_SOURCE_DIR "/fuzz/regressions/checkpoint");
+  files.insert(files.end(), kept.begin(), kept.end());
+  ASSERT_GE(files.size(), 2u);
+  replay(files, fuzz::checkpoint);
+}
+
+TEST(FuzzRegressions, TheCheckpointSeedIsARealCheckpoint) {
+  // The seed must reach the field parser, or the fuzzer explores only the checksum.
+  const std::string bytes = read_whole_file(FORAGE_SOURCE_DIR "/fuzz/corpus/checkpoint/run.bin");
+  EXPECT_GE(ga::parse_state(bytes, "seed").generation, 1);
+}
+
+}  // namespace
+}  // namespace forage
