@@ -12,6 +12,8 @@ add_library(forage_core STATIC
   atomic_file.cpp
   progress_bar.cpp
   command_line.cpp
+  interruption.cpp
+  run_lock.cpp
   ${FORAGE_BUILD_INFO}
 )
 add_dependencies(forage_core forage_build_info)

@@ -100,12 +100,44 @@ void write_file_atomically(const std::string& given_path, std::string_view conte
   }
 }
 
-std::string read_whole_file(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(fmt::format("{}: cannot open the file (does it exist?)", path));
-  std::stringstream contents;
-  contents << file.rdbuf();
-  return contents.str();
+std::string read_whole_file(const std::string& path, std::int64_t max_bytes) {
+  // Look before opening: open() itself blocks on a FIFO with no writer.
+  struct stat status {};
+  if (::stat(path.c_str(), &status) != 0)
+    throw InputError(fmt::format("{}: cannot open the file ({})", path,
+                                 errno == ENOENT ? "no such file" : std::strerror(errno)));
+  if (!S_ISREG(status.st_mode))
+    throw InputError(fmt::format("{}: not a regular file ({}); expected a file", path,
+                                 S_ISDIR(status.st_mode) ? "a directory" : "a device, FIFO or socket"));
+  const int descriptor = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (descriptor < 0) throw InputError(fmt::format("{}: cannot open the file ({})", path, std::strerror(errno)));
+  // Check again on what was opened (the path may have been swapped meanwhile).
+  if (::fstat(descriptor, &status) != 0 || !S_ISREG(status.st_mode)) {
+    ::close(descriptor);
+    throw InputError(fmt::format("{}: not a regular file; expected a file", path));
+  }
+  const auto too_large = [&] {
+    ::close(descriptor);
+    return InputError(fmt::format("{}: the file is larger than {} bytes, more than any forage input holds (wrong file?)",
+                                  path, max_bytes));
+  };
+  if (status.st_size > max_bytes) throw too_large();
+  std::string contents;
+  char buffer[65536];
+  while (true) {
+    const ssize_t count = ::read(descriptor, buffer, sizeof buffer);
+    if (count < 0) {
+      if (errno == EINTR) continue;
+      const std::string reason = std::strerror(errno);
+      ::close(descriptor);
+      throw InputError(fmt::format("{}: cannot read the file ({})", path, reason));
+    }
+    if (count == 0) break;
+    contents.append(buffer, static_cast<std::size_t>(count));
+    if (static_cast<std::int64_t>(contents.size()) > max_bytes) throw too_large();  // it grew while read
+  }
+  ::close(descriptor);
+  return contents;
 }
 
 }  // namespace forage

@@ -2,6 +2,7 @@
 // Writing result files so a crash or kill -9 never leaves a half-written one:
 // write a temporary file beside the target, fsync it, rename it over the
 // target, fsync the directory.
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -17,7 +18,16 @@ void write_file_atomically(const std::string& path, std::string_view contents);
 // strategy files an output was made from).
 std::string content_hash(std::string_view bytes);
 
-// The whole file as bytes; throws InputError when it cannot be read.
-std::string read_whole_file(const std::string& path);
+// The most any input file may hold unless a caller says otherwise: large enough
+// for the checkpoint of a population of millions, small enough that a wrong
+// path (a device, a disk image) is refused rather than read into memory.
+inline constexpr std::int64_t kMaxInputFileBytes = std::int64_t{4} << 30;
+// The most a YAML file a person edits may hold.
+inline constexpr std::int64_t kMaxYamlFileBytes = std::int64_t{1} << 20;
+
+// The whole file as bytes. Throws InputError when it does not exist, cannot be
+// read, is not a regular file (a directory, FIFO or device: never opened for
+// reading, so a FIFO cannot block) or holds more than `max_bytes`.
+std::string read_whole_file(const std::string& path, std::int64_t max_bytes = kMaxInputFileBytes);
 
 }  // namespace forage

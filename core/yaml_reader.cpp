@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
+#include "core/atomic_file.hpp"
 #include "core/input_error.hpp"
 
 namespace forage {
@@ -44,24 +43,37 @@ void Overrides::reject_unused(const std::vector<std::string>& known_keys) const 
 YamlReader::YamlReader(YAML::Node root, std::string source, Overrides* overrides)
     : root_(std::move(root)), source_(std::move(source)), overrides_(overrides) {}
 
-YamlReader YamlReader::load_text(const std::string& text, const std::string& source, Overrides* overrides) {
+YAML::Node parse_yaml_mapping(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& error) {
     throw_input_error(source, error.mark.line + 1, "malformed YAML: " + error.msg);
   }
-  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (root.IsNull()) return YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw_input_error(source, root.Mark().line + 1, "expected a mapping of key: value lines");
-  return YamlReader(root, source, overrides);
+  // yaml-cpp keeps every pair of a duplicated key and finds the first, so a
+  // second, different value would be silently ignored: refuse it instead.
+  std::map<std::string, int> first_line;
+  for (const auto& entry : root) {
+    const int line = entry.first.Mark().line + 1;
+    if (!entry.first.IsScalar())
+      throw_input_error(source, line, "a key must be a plain word (found a list or mapping as a key)");
+    const auto [found, inserted] = first_line.emplace(entry.first.Scalar(), line);
+    if (!inserted)
+      throw_input_error(source, line,
+                        fmt::format("duplicate key '{}' (also on line {}); give each key once", entry.first.Scalar(),
+                                    found->second));
+  }
+  return root;
+}
+
+YamlReader YamlReader::load_text(const std::string& text, const std::string& source, Overrides* overrides) {
+  return YamlReader(parse_yaml_mapping(text, source), source, overrides);
 }
 
 YamlReader YamlReader::load_file(const std::string& path, Overrides* overrides) {
-  std::ifstream file(path);
-  if (!file) throw InputError(fmt::format("{}: cannot open the file (does it exist?)", path));
-  std::stringstream text;
-  text << file.rdbuf();
-  return load_text(text.str(), path, overrides);
+  return load_text(read_whole_file(path, kMaxYamlFileBytes), path, overrides);
 }
 
 bool YamlReader::has(const std::string& key) const { return static_cast<bool>(root_[key]); }
@@ -103,6 +115,11 @@ double YamlReader::real(const std::string& key, double low, double high, double 
   if (error != std::errc() || last != end || !std::isfinite(number))
     throw InputError(fmt::format("{}: '{}' must be a number {}, got '{}'", value.where, key,
                                  range_text(low, high), value.text));
+  // A denormal is a typo or a probe, never a physical quantity; -0 is 0.
+  if (number != 0.0 && !std::isnormal(number))
+    throw InputError(fmt::format("{}: '{}' must be a number {}, got '{}' (too small to be meaningful)", value.where,
+                                 key, range_text(low, high), value.text));
+  if (number == 0.0) number = 0.0;
   if (number < low || number > high)
     throw InputError(fmt::format("{}: '{}' must be {}, got {}", value.where, key, range_text(low, high),
                                  value.text));
@@ -112,7 +129,7 @@ double YamlReader::real(const std::string& key, double low, double high, double 
 double YamlReader::real_required(const std::string& key, double low, double high) {
   if (!has(key) && !(overrides_ && std::any_of(overrides_->entries().begin(), overrides_->entries().end(),
                                                [&](const auto& entry) { return entry.first == key; })))
-    throw_input_error(source_, 0, fmt::format("missing '{}' (a number {})", key, range_text(low, high)));
+    fail_missing(fmt::format("missing '{}' (a number {})", key, range_text(low, high)));
   return real(key, low, high, 0.0);
 }
 
@@ -184,9 +201,24 @@ void YamlReader::reject_unknown_keys() const {
   }
 }
 
+int YamlReader::line_of(const std::string& key) const {
+  for (const auto& entry : root_)
+    if (entry.first.Scalar() == key) return entry.first.Mark().line + 1;
+  return 0;
+}
+
 void YamlReader::fail(const std::string& key, const std::string& what) const {
-  const YAML::Node node = root_[key];
-  throw_input_error(source_, node ? node.Mark().line + 1 : 0, what);
+  throw_input_error(source_, line_of(key), what);
+}
+
+void YamlReader::fail_missing(const std::string& what) const {
+  // The mapping's first key is the line a person looks at; an empty file has none.
+  int line = 0;
+  for (const auto& entry : root_) {
+    line = entry.first.Mark().line + 1;
+    break;
+  }
+  throw_input_error(source_, line, line > 0 ? what + " in the mapping that starts here" : what + " (the file is empty)");
 }
 
 }  // namespace forage

@@ -38,9 +38,16 @@ class Overrides {
   std::set<std::string> used_;
 };
 
+// Parses YAML text that must be one flat mapping of key: value lines (an empty
+// text is an empty mapping). Malformed YAML, a non-mapping, a key that is not a
+// plain word and a key given twice (naming both lines) are InputErrors naming
+// `source` and the line.
+YAML::Node parse_yaml_mapping(const std::string& text, const std::string& source);
+
 class YamlReader {
  public:
-  // Parses `path`; a missing file or malformed YAML is an InputError.
+  // Parses `path`; a missing file, anything but a regular file, a file larger
+  // than kMaxYamlFileBytes and malformed YAML are InputErrors.
   static YamlReader load_file(const std::string& path, Overrides* overrides = nullptr);
   // Parses YAML text (for files embedded in the binary and for tests).
   static YamlReader load_text(const std::string& text, const std::string& source,
@@ -66,6 +73,10 @@ class YamlReader {
   void reject_unknown_keys() const;
   // An error at `key`'s line in this file.
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  // An error for a required key that is absent: at the line the mapping starts.
+  [[noreturn]] void fail_missing(const std::string& what) const;
+  // The line of `key` in the file (1-based), or 0 when it is not there.
+  int line_of(const std::string& key) const;
 
  private:
   YamlReader(YAML::Node root, std::string source, Overrides* overrides);

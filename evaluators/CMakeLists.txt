@@ -10,6 +10,7 @@ add_library(forage_evaluators STATIC
   comparison.cpp
   comparison_report.cpp
   output_schema.cpp
+  comparison_state.cpp
   cpfa_problem.cpp
   evolution_run.cpp
   nlopt_baseline.cpp

@@ -104,26 +104,68 @@ std::vector<const ComparisonRun*> ComparisonResults::runs_of(std::size_t distrib
   return selected;
 }
 
-ComparisonResults run_comparison(const sim::Scenario& scenario, const ComparisonPlan& plan, TrialRunner& runner,
-                                 const std::function<void()>& on_trial_done) {
+ComparisonResults comparison_trials(const ComparisonPlan& plan) {
   if (plan.distributions.empty() || plan.algorithms.empty())
     throw std::invalid_argument("run_comparison: no distributions or no algorithms");
   if (plan.runs < 2) throw std::invalid_argument("run_comparison: at least 2 runs are needed for the statistics");
   ComparisonResults results;
-  std::vector<TrialTask> tasks;
   for (const auto distribution : plan.distributions) {
     const auto seeds = trial_seeds(distribution_seed(plan.seed, distribution), plan.runs);
     for (std::size_t algorithm = 0; algorithm < plan.algorithms.size(); ++algorithm)
-      for (int run = 0; run < plan.runs; ++run) {
-        const std::uint64_t seed = seeds[static_cast<std::size_t>(run)];
-        tasks.push_back({&plan.algorithms[algorithm].strategy, distribution, seed});
-        results.runs.push_back({distribution, algorithm, run, seed, {}});
-      }
+      for (int run = 0; run < plan.runs; ++run)
+        results.runs.push_back({distribution, algorithm, run, seeds[static_cast<std::size_t>(run)], {}});
   }
-  // One batch: every trial is independent, and results land at their index.
-  const auto outcomes = runner.run(scenario, tasks, on_trial_done);
-  if (outcomes.size() != tasks.size()) throw std::runtime_error("run_comparison: the trial runner lost results");
-  for (std::size_t i = 0; i < outcomes.size(); ++i) results.runs[i].result = outcomes[i];
+  return results;
+}
+
+std::size_t FinishedTrials::count() const {
+  return static_cast<std::size_t>(std::count_if(done.begin(), done.end(), [](char d) { return d != 0; }));
+}
+
+ComparisonResults run_comparison(const sim::Scenario& scenario, const ComparisonPlan& plan, TrialRunner& runner,
+                                 const std::function<void()>& on_trial_done, FinishedTrials* finished,
+                                 const std::function<void(const FinishedTrials&)>& save) {
+  ComparisonResults results = comparison_trials(plan);
+  const std::size_t total = results.runs.size();
+  FinishedTrials local;
+  FinishedTrials& so_far = finished ? *finished : local;
+  if (so_far.results.size() != total || so_far.done.size() != total) {
+    so_far.results.assign(total, {});
+    so_far.done.assign(total, 0);
+  }
+  std::vector<std::size_t> pending;
+  for (std::size_t i = 0; i < total; ++i)
+    if (!so_far.done[i]) pending.push_back(i);
+  // Slices of about a twentieth: few enough that the workers stay busy, many
+  // enough that a kill -9 loses little.
+  const std::size_t slice = std::max<std::size_t>(4 * static_cast<std::size_t>(std::max(1, runner.workers())),
+                                                  (total + 19) / 20);
+  for (std::size_t start = 0; start < pending.size(); start += slice) {
+    const std::size_t end = std::min(pending.size(), start + slice);
+    std::vector<TrialTask> tasks;
+    for (std::size_t k = start; k < end; ++k) {
+      const ComparisonRun& run = results.runs[pending[k]];
+      tasks.push_back({&plan.algorithms[run.algorithm].strategy, run.distribution, run.seed});
+    }
+    try {
+      const auto outcomes = runner.run(scenario, tasks, on_trial_done);
+      if (outcomes.size() != tasks.size()) throw std::runtime_error("run_comparison: the trial runner lost results");
+      for (std::size_t k = start; k < end; ++k) {
+        so_far.results[pending[k]] = outcomes[k - start];
+        so_far.done[pending[k]] = 1;
+      }
+    } catch (const TrialsInterrupted& interrupted) {
+      for (std::size_t k = start; k < end; ++k)
+        if (k - start < interrupted.done.size() && interrupted.done[k - start]) {
+          so_far.results[pending[k]] = interrupted.results[k - start];
+          so_far.done[pending[k]] = 1;
+        }
+      if (save) save(so_far);
+      throw;
+    }
+    if (save) save(so_far);
+  }
+  for (std::size_t i = 0; i < total; ++i) results.runs[i].result = so_far.results[i];
   return results;
 }
 

@@ -79,12 +79,28 @@ struct ComparisonResults {
                                             const ComparisonPlan& plan) const;
 };
 
-// Every (distribution, algorithm, run) trial as one batch on `runner`, so the
-// back-end can spread all of them over its workers; `on_trial_done` is called
-// once per finished trial, from any thread. Bit-identical at any thread count.
-// Throws std::invalid_argument for an empty plan or fewer than 2 runs.
+// Every (distribution, algorithm, run) of the plan in result order, with its
+// seed and an empty result. Throws std::invalid_argument for an empty plan or
+// fewer than 2 runs.
+ComparisonResults comparison_trials(const ComparisonPlan& plan);
+
+// The trials of a plan finished so far: done[i] != 0 when results[i] holds
+// trial i (index into comparison_trials(plan).runs).
+struct FinishedTrials {
+  std::vector<sim::RunResult> results;
+  std::vector<char> done;
+  std::size_t count() const;
+};
+
+// Every trial not yet in `finished` on `runner`, in a few large slices so the
+// back-end can spread them over its workers; `on_trial_done` is called once
+// per finished trial, from any thread. After each slice, and when a signal
+// abandons one (forage::Interrupted is then rethrown), `finished` holds every
+// trial done so far and `save` is called with it. Results are bit-identical
+// at any thread count and however the work was interrupted and resumed.
 ComparisonResults run_comparison(const sim::Scenario& scenario, const ComparisonPlan& plan, TrialRunner& runner,
-                                 const std::function<void()>& on_trial_done = {});
+                                 const std::function<void()>& on_trial_done = {}, FinishedTrials* finished = nullptr,
+                                 const std::function<void(const FinishedTrials&)>& save = {});
 
 // Resources delivered by one algorithm on one distribution and its tests
 // against the reference (none for the reference itself). Runs of a

@@ -3,8 +3,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <csignal>
-#include <cstring>
 #include <filesystem>
 #include <regex>
 
@@ -15,6 +13,8 @@
 #include "core/atomic_file.hpp"
 #include "core/build_info.hpp"
 #include "core/input_error.hpp"
+#include "core/interruption.hpp"
+#include "core/run_lock.hpp"
 #include "core/progress_bar.hpp"
 #include "core/random.hpp"
 #include "evaluators/backend.hpp"
@@ -90,13 +90,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
   // The flat key: value text becomes one Overrides set read by both the GA
   // and the scenario reader (exactly how --set reaches them), so the values
   // are checked by the same code as every other input.
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& error) {
-    throw_input_error(source, error.mark.line + 1, "malformed YAML: " + error.msg);
-  }
-  if (!root.IsMap()) throw_input_error(source, 0, "expected a mapping of key: value lines");
+  const YAML::Node root = parse_yaml_mapping(text, source);
   std::vector<std::string> assignments;
   for (const auto& entry : root) {
     if (!entry.second.IsScalar() || entry.second.Scalar().empty())
@@ -280,64 +274,16 @@ std::string describe_rescored(const analysis::Summary& rescored) {
                      rescored.ci95_low, rescored.ci95_high, rescored.count);
 }
 
-// ---------------------------------------------------------------------------
-// Interrupts: the handler only sets a flag (and, on a second signal, writes a
-// preformatted line and _exits); the run checks the flag between generations.
-
 namespace {
-
-volatile std::sig_atomic_t interrupt_count = 0;
-char second_signal_message[1024];
-std::size_t second_signal_length = 0;
-const char first_signal_message[] =
-    "\nforage: interrupted: finishing the generation in progress and saving it (press Ctrl-C again to abandon it)\n";
-
-extern "C" void on_interrupt(int) {
-  if (interrupt_count == 0) {
-    interrupt_count = 1;
-    [[maybe_unused]] auto ignored = ::write(STDERR_FILENO, first_signal_message, sizeof first_signal_message - 1);
-    return;
-  }
-  [[maybe_unused]] auto ignored = ::write(STDERR_FILENO, second_signal_message, second_signal_length);
-  ::_exit(130);
-}
-
-// Installs the handlers for one execute() and restores the previous ones.
-class InterruptHandlers {
- public:
-  explicit InterruptHandlers(const std::string& directory) {
-    interrupt_count = 0;
-    const std::string text = fmt::format(
-        "\nforage: abandoned the generation in progress; the last completed generation is saved. "
-        "Continue with: forage resume {}\n",
-        directory);
-    second_signal_length = std::min(text.size(), sizeof second_signal_message);
-    std::memcpy(second_signal_message, text.data(), second_signal_length);
-    struct sigaction action {};
-    action.sa_handler = on_interrupt;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = 0;  // no SA_RESTART needed: nothing blocks on a slow call
-    sigaction(SIGINT, &action, &previous_int_);
-    sigaction(SIGTERM, &action, &previous_term_);
-  }
-  ~InterruptHandlers() {
-    sigaction(SIGINT, &previous_int_, nullptr);
-    sigaction(SIGTERM, &previous_term_, nullptr);
-  }
-  InterruptHandlers(const InterruptHandlers&) = delete;
-  InterruptHandlers& operator=(const InterruptHandlers&) = delete;
-
- private:
-  struct sigaction previous_int_ {};
-  struct sigaction previous_term_ {};
-};
 
 bool directory_has_entries(const std::string& directory) {
   std::error_code error;
   if (!fs::exists(directory, error)) return false;
   if (!fs::is_directory(directory, error))
     throw InputError(fmt::format("--out {}: exists and is not a directory", directory));
-  return fs::directory_iterator(directory, error) != fs::directory_iterator();
+  for (const auto& entry : fs::directory_iterator(directory, error))
+    if (entry.path().filename() != kRunLockFile) return true;  // the lock alone is no run
+  return false;
 }
 
 std::string describe_changes(const std::vector<ga::ConfigChange>& changes) {
@@ -357,8 +303,6 @@ bool is_pagmo(const std::string& optimizer) { return optimizer.rfind("pagmo:", 0
 
 }  // namespace
 
-bool interrupt_requested() { return interrupt_count != 0; }
-
 // ---------------------------------------------------------------------------
 // Preparing a run (all checks, no writes)
 
@@ -371,8 +315,28 @@ EvolutionRun::EvolutionRun(RunPaths paths, RunConfig config, ga::GaState state, 
       fresh_(fresh),
       start_over_(start_over) {}
 
+// A checkpoint whose checksum is right can still hold genomes this problem
+// cannot run (written by another build, or crafted): refuse it at load, not
+// generations later.
+static void check_genomes(const ga::GaState& state, const std::string& source) {
+  if (state.generation == 0) return;
+  const ga::GenomeSpec& spec = cpfa_genome_spec();
+  if (state.gene_names != spec.names())
+    throw_input_error(source, 0, "the checkpoint's genes are not the 7 CPFA parameters (not a forage evolve run?)");
+  const auto refuse = [&](const std::string& which) {
+    throw_input_error(source, 0, fmt::format("{} has a gene outside its bounds (a damaged or foreign checkpoint)", which));
+  };
+  for (Eigen::Index row = 0; row < state.population.genomes.rows(); ++row)
+    if (!spec.contains(state.population.genomes.row(row).transpose()))
+      refuse(fmt::format("genome {} of the population", row));
+  if (!spec.contains(state.best_genome)) refuse("the best genome");
+  for (const auto& history_row : state.history)
+    if (!spec.contains(history_row.best_genome)) refuse(fmt::format("generation {}'s best genome", history_row.generation));
+}
+
 // The configuration a checkpoint was written with; NLopt runs cannot go on.
 static RunConfig resumable_config(const ga::GaState& state, const RunPaths& paths, const std::string& directory) {
+  check_genomes(state, paths.checkpoint);
   RunConfig saved = parse_run_config(ga::config_text(state), paths.checkpoint);
   if (is_nlopt(saved.optimizer))
     throw InputError(fmt::format("{}: the run used --optimizer {}, whose state NLopt cannot save: it cannot be "
@@ -447,7 +411,7 @@ EvolutionRun EvolutionRun::prepare_resume(const ResumeRequest& request) {
 
   // config.yaml is for people; if someone edited it, say what changed.
   if (fs::exists(paths.config)) {
-    const RunConfig edited = parse_run_config(read_whole_file(paths.config), paths.config);
+    const RunConfig edited = parse_run_config(read_whole_file(paths.config, kMaxYamlFileBytes), paths.config);
     const auto changes = ga::changed_config_keys(ga::config_text(run.state_), run_config_text(edited));
     if (!changes.empty()) {
       if (!request.force)
@@ -554,7 +518,8 @@ RunOutcome EvolutionRun::execute() {
   const std::int64_t remaining =
       static_cast<std::int64_t>(std::max(0, settings.generations - state_.generation)) * settings.population *
       settings.trials;
-  InterruptHandlers handlers(paths_.directory);
+  set_interrupt_hint(fmt::format("forage: the last completed generation is saved. Continue with: forage resume {}\n",
+                                 paths_.directory));
   ProgressBar progress(fmt::format("evolve {} on {}", config_.optimizer, sim::distribution_name(config_.distribution)),
                        remaining);
   problem.set_on_trial_done([&progress] { progress.advance(); });
@@ -567,16 +532,27 @@ RunOutcome EvolutionRun::execute() {
     return !interrupt_requested();
   };
 
-  if (config_.optimizer == "ga") {
-    ga::GeneticAlgorithm algorithm(state_);
-    outcome.stop_reason = algorithm.run(problem, after_generation);
-    outcome.state = algorithm.state();
-  } else if (is_pagmo(config_.optimizer)) {
-    outcome.state = state_;
-    outcome.stop_reason = run_pagmo_optimizer(config_.optimizer.substr(6), problem, outcome.state, after_generation);
-  } else {
-    outcome.state = state_;
-    outcome.stop_reason = run_nlopt_baseline(config_.optimizer.substr(6), problem, outcome.state, after_generation);
+  try {
+    if (config_.optimizer == "ga") {
+      ga::GeneticAlgorithm algorithm(state_);
+      outcome.stop_reason = algorithm.run(problem, after_generation);
+      outcome.state = algorithm.state();
+    } else if (is_pagmo(config_.optimizer)) {
+      outcome.state = state_;
+      outcome.stop_reason = run_pagmo_optimizer(config_.optimizer.substr(6), problem, outcome.state, after_generation);
+    } else {
+      outcome.state = state_;
+      outcome.stop_reason = run_nlopt_baseline(config_.optimizer.substr(6), problem, outcome.state, after_generation);
+    }
+  } catch (...) {
+    // A signal abandoned the generation in progress (NLopt rethrows it as its
+    // own forced_stop): the checkpoint on disk is the last complete one.
+    if (!interrupt_requested()) throw;
+    progress.finish();
+    outcome.state = ga::load_checkpoint(paths_.checkpoint);
+    outcome.stop_reason = ga::StopReason::requested;
+    outcome.interrupted = true;
+    return outcome;
   }
   progress.finish();
   outcome.interrupted = outcome.stop_reason == ga::StopReason::requested &&
@@ -622,6 +598,7 @@ ExportResult export_best(const std::string& directory, const std::string& name, 
   const ga::GaState state = ga::load_checkpoint(paths.checkpoint);
   if (state.generation == 0 || state.best_generation < 0)
     throw InputError(fmt::format("forage export {}: the run has not completed a generation yet", directory));
+  check_genomes(state, paths.checkpoint);
   const RunConfig config = parse_run_config(ga::config_text(state), paths.checkpoint);
   const auto parent = fs::path(to).parent_path();
   if (!parent.empty() && !fs::is_directory(parent))

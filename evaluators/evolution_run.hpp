@@ -148,9 +148,10 @@ class EvolutionRun {
   static EvolutionRun prepare_evolve(const EvolveRequest& request);
   static EvolutionRun prepare_resume(const ResumeRequest& request);
 
-  // Runs to the stop criterion or until SIGINT/SIGTERM (the first finishes the
-  // generation in progress and saves it; a second abandons it and exits 130 at
-  // once, the previous generation's checkpoint already on disk).
+  // Runs to the stop criterion or until SIGINT/SIGTERM (core/interruption.hpp:
+  // the first abandons the generation in progress within about a second and
+  // returns with the last completed generation saved; a second exits 130 at
+  // once, that checkpoint already on disk).
   RunOutcome execute();
 
   const RunConfig& config() const { return config_; }
@@ -194,7 +195,5 @@ ExportResult export_best(const std::string& directory, const std::string& name, 
 // holds no readable checkpoint).
 std::string exported_distribution(const std::string& directory);
 
-// Whether SIGINT/SIGTERM arrived since the handlers were installed (by execute()).
-bool interrupt_requested();
 
 }  // namespace forage::evaluators

@@ -691,6 +691,7 @@ std::vector<sim::RunResult> MpiTrialRunner::run(const sim::Scenario& scenario, c
     Poller poller;
     Message message;
     while (d.completed.load() < count) {
+      throw_if_interrupted();
       progress_sends(s_);
       bool activity = false;
       while (try_receive(s_, MPI_ANY_SOURCE, message)) {
@@ -722,6 +723,8 @@ std::vector<sim::RunResult> MpiTrialRunner::run(const sim::Scenario& scenario, c
   } catch (...) {
     d.cancel();
     local.reset();  // joins: its running trials finish first; they write into `d`
+    // A signal: hand back what is finished (remote ranks' unreported trials are lost).
+    if (interrupt_requested()) throw TrialsInterrupted(std::move(d.results), std::move(d.done));
     throw;
   }
   local.reset();

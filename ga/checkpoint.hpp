@@ -4,7 +4,7 @@
 //
 // Layout (all integers little-endian, doubles as their IEEE-754 bits):
 //   magic "FORAGEGA" (8 bytes) | format version (u32) | payload size (u64) |
-//   payload | FNV-1a 64 checksum of everything before it (u64).
+//   payload | XXH64 checksum (seed 0) of everything before it (u64).
 // The payload holds the GA settings as canonical text, the context, gene
 // names, counters, RNG state, population (genomes, fitness, trial scores),
 // trial seeds, history, best so far and an external optimiser's state. Loading checks the checksum first and

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "core/input_error.hpp"
 
 namespace forage::sim {
 
@@ -86,7 +89,77 @@ void place_pile(ResourceField& field, int size, const Region& region, double gri
       size, kAttemptsPerPile));
 }
 
+constexpr double kFillableShare = 0.45;
+
+// What the piles of `distribution` need: the largest pile's extent and the
+// area all piles cover with their clearance.
+struct PileNeeds {
+  double widest = 0.0;
+  double area = 0.0;
+};
+
+PileNeeds pile_needs(BasicDistribution distribution, const Scenario& scenario) {
+  PileNeeds needs;
+  if (distribution == BasicDistribution::uniform) {
+    const double disc = std::numbers::pi * scenario.resource_spacing * scenario.resource_spacing / 4;
+    needs.area = disc * scenario.resources;
+    return needs;
+  }
+  const auto sizes = distribution == BasicDistribution::clustered ? cluster_sizes(scenario.resources, scenario.clusters)
+                                                                  : powerlaw_pile_sizes(scenario.resources);
+  const double clearance = std::max(scenario.resource_spacing, 2 * scenario.pile_grid);
+  for (const int size : sizes) {
+    if (size <= 0) continue;
+    const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(size)) - 1e-9));
+    const int rows = (size + side - 1) / side;
+    const double width = (side - 1) * scenario.pile_grid, depth = (rows - 1) * scenario.pile_grid;
+    needs.widest = std::max({needs.widest, width, depth});
+    needs.area += (width + clearance) * (depth + clearance);
+  }
+  return needs;
+}
+
+void check_basic_feasible(const Scenario& scenario, BasicDistribution distribution, const char* asked) {
+  const double limit = scenario.half_size() - scenario.resource_wall_margin;
+  if (limit <= 0)
+    throw InputError(fmt::format("resource_wall_margin = {} m leaves no room for resources in arena_size = {} m",
+                                 scenario.resource_wall_margin, scenario.arena_size));
+  const double clear = std::min(scenario.nest_clearance, limit);
+  const double free_area = 4 * limit * limit - std::numbers::pi * clear * clear;
+  const PileNeeds needs = pile_needs(distribution, scenario);
+  const std::string which = std::string(asked) == basic_distribution_name(distribution)
+                                ? fmt::format("the {} distribution", asked)
+                                : fmt::format("the {} distribution (which may lay them out {})", asked,
+                                              basic_distribution_name(distribution));
+  if (needs.widest > 2 * limit)
+    throw InputError(fmt::format("resources = {} cannot be placed by {}: a pile is {:.1f} m wide, wider than the {:.1f} m "
+                                 "the arena leaves inside resource_wall_margin (raise clusters or arena_size, or lower "
+                                 "resources or pile_grid)",
+                                 scenario.resources, which, needs.widest, 2 * limit));
+  if (free_area <= 0 || needs.area > kFillableShare * free_area)
+    throw InputError(fmt::format(
+        "resources = {} cannot be placed by {} in arena_size = {} m: with resource_spacing = {} m and pile_grid = {} m "
+        "they need {:.0f}% of the free ground, more than the {:.0f}% random placement reaches (lower resources, or "
+        "raise arena_size)",
+        scenario.resources, which, scenario.arena_size, scenario.resource_spacing, scenario.pile_grid,
+        free_area > 0 ? 100 * needs.area / free_area : 100.0, 100 * kFillableShare));
+}
+
 }  // namespace
+
+void check_placement_feasible(const Scenario& scenario, Distribution distribution) {
+  const char* asked = distribution_name(distribution);
+  switch (distribution) {
+    case Distribution::uniform: check_basic_feasible(scenario, BasicDistribution::uniform, asked); return;
+    case Distribution::clustered: check_basic_feasible(scenario, BasicDistribution::clustered, asked); return;
+    case Distribution::powerlaw: check_basic_feasible(scenario, BasicDistribution::powerlaw, asked); return;
+    case Distribution::jumble:
+    case Distribution::mystery:
+      for (const auto basic : {BasicDistribution::uniform, BasicDistribution::clustered, BasicDistribution::powerlaw})
+        check_basic_feasible(scenario, basic, asked);
+      return;
+  }
+}
 
 void place_resources(ResourceField& field, int count, BasicDistribution distribution, const Scenario& scenario,
                      Random& random) {

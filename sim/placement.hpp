@@ -21,6 +21,15 @@ std::vector<int> powerlaw_pile_sizes(int total);
 // Sizes of `clusters` clusters holding `total` resources (equal, +-1).
 std::vector<int> cluster_sizes(int total, int clusters);
 
+// Throws InputError, naming the settings, when `distribution`'s resources
+// clearly cannot be laid out under the spacing rules (jumble and mystery: any
+// of the three basic ones), so a run is refused at once instead of failing
+// after thousands of placement attempts. Random placement fills at most about
+// 55% of a plane (the random sequential adsorption limit); the check allows
+// 45%, so what passes almost always places, and a pile larger than the arena
+// is refused outright.
+void check_placement_feasible(const Scenario& scenario, Distribution distribution);
+
 // Adds `count` resources laid out by `distribution`. Throws std::runtime_error
 // when the arena cannot hold them under the spacing rules.
 void place_resources(ResourceField& field, int count, BasicDistribution distribution, const Scenario& scenario,

@@ -48,18 +48,18 @@ struct WholeField {
 
 const WholeField kWholeFields[] = {
     {"ticks_per_second", &Scenario::ticks_per_second, 1, 1000},
-    {"resources", &Scenario::resources, 0, 10000000},
+    {"resources", &Scenario::resources, 1, 10000000},
     {"clusters", &Scenario::clusters, 1, 100000},
     {"robots", &Scenario::robots, 1, 100000},
     {"start_columns", &Scenario::start_columns, 1, 100000},
-    {"start_rows", &Scenario::start_rows, 0, 100000},
+    {"start_rows", &Scenario::start_rows, 1, 100000},
 };
 
 const RealField kRealFields[] = {
     {"duration", &Scenario::duration, 0.0, 1.0e7},
     {"arena_size", &Scenario::arena_size, 1.0, 100000.0},
     {"nest_radius", &Scenario::nest_radius, 0.01, 100.0},
-    {"resource_radius", &Scenario::resource_radius, 0.0, 10.0},
+    {"resource_radius", &Scenario::resource_radius, 0.001, 10.0},
     {"resource_spacing", &Scenario::resource_spacing, 0.001, 100.0},
     {"nest_clearance", &Scenario::nest_clearance, 0.0, 1000.0},
     {"resource_wall_margin", &Scenario::resource_wall_margin, 0.0, 100.0},
@@ -75,7 +75,7 @@ const RealField kRealFields[] = {
     {"arrival_tolerance", &Scenario::arrival_tolerance, 0.0001, 10.0},
     {"heading_tolerance", &Scenario::heading_tolerance, 0.0001, 3.14159},
     {"pickup_range", &Scenario::pickup_range, 0.001, 10.0},
-    {"survey_radius", &Scenario::survey_radius, 0.0, 10.0},
+    {"survey_radius", &Scenario::survey_radius, 0.001, 10.0},
     {"decision_period", &Scenario::decision_period, 0.001, 1000.0},
 };
 
@@ -88,7 +88,10 @@ std::vector<std::string> make_keys() {
 
 // Checks that need more than one setting.
 void check_consistency(const Scenario& scenario, const std::string& source) {
-  if (scenario.start_rows == 0 || scenario.start_columns * scenario.start_rows < scenario.robots)
+  if (scenario.total_ticks() < 1)
+    throw InputError(fmt::format("{}: duration = {} s is shorter than one tick (1 / ticks_per_second = {} s)", source,
+                                 scenario.duration, 1.0 / scenario.ticks_per_second));
+  if (scenario.start_columns * scenario.start_rows < scenario.robots)
     throw InputError(fmt::format("{}: the start grid start_columns x start_rows = {} x {} holds fewer than robots = {}; "
                                  "set start_columns and start_rows so that they hold it (or leave both out and the "
                                  "grid grows with robots)",

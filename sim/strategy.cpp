@@ -1,5 +1,6 @@
 #include "sim/strategy.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <numbers>
 
@@ -69,14 +70,76 @@ std::string resolve_beside(const std::string& adma_path, const std::string& name
   return beside.string();
 }
 
-CpfaParameters load_cpfa_set(YamlReader& reader, const std::string& key, std::string& resolved) {
+StrategyFile load_strategy_file(const std::string& path, std::vector<std::string>& chain);
+
+// The files being loaded, outermost first, as a person would follow them.
+std::string describe_chain(const std::vector<std::string>& chain, const std::string& last) {
+  std::string text;
+  for (const auto& file : chain) text += file + " -> ";
+  return text + last;
+}
+
+CpfaParameters load_cpfa_set(YamlReader& reader, const std::string& key, std::string& resolved,
+                             std::vector<std::string>& chain) {
   const std::string name = reader.text(key, "");
-  if (name.empty()) reader.fail(key, fmt::format("missing '{}' (the path of a CPFA strategy file)", key));
+  if (name.empty()) {
+    if (reader.line_of(key) > 0) reader.fail(key, fmt::format("'{}' is empty; expected the path of a CPFA strategy file", key));
+    reader.fail_missing(fmt::format("missing '{}' (the path of a CPFA strategy file)", key));
+  }
   resolved = resolve_beside(reader.source(), name);
-  const StrategyFile file = load_strategy(resolved);
+  std::error_code error;
+  if (!std::filesystem::exists(resolved, error))
+    reader.fail(key, fmt::format("'{}' = {}: no such file (looked for {} beside {})", key, name, resolved,
+                                 reader.source()));
+  const std::string identity = std::filesystem::weakly_canonical(resolved, error).string();
+  if (std::find(chain.begin(), chain.end(), identity) != chain.end())
+    reader.fail(key, fmt::format("'{}' = {}: the strategy files refer to each other in a cycle: {}", key, name,
+                                 describe_chain(chain, identity)));
+  StrategyFile file;
+  try {
+    file = load_strategy_file(resolved, chain);
+  } catch (const InputError& inner) {
+    throw InputError(fmt::format("{}\n  (in the file named by '{}' at {}:{})", inner.what(), key, reader.source(),
+                                 reader.line_of(key)));
+  }
   if (!std::holds_alternative<CpfaParameters>(file.strategy))
     reader.fail(key, fmt::format("'{}' = {} must name a CPFA strategy file", key, name));
   return std::get<CpfaParameters>(file.strategy);
+}
+
+StrategyFile load_strategy_file(const std::string& path, std::vector<std::string>& chain) {
+  std::error_code error;
+  chain.push_back(std::filesystem::weakly_canonical(path, error).string());
+  YamlReader reader = YamlReader::load_file(path);
+  StrategyFile file;
+  file.name = reader.text("name", std::filesystem::path(path).stem().string());
+  file.evolved_for = reader.text("evolved_for", "");
+  if (!file.evolved_for.empty()) parse_distribution(file.evolved_for, path + ": evolved_for");
+  const std::string algorithm = reader.choice("algorithm", {"cpfa", "adma", "ddsa"}, "cpfa");
+  if (algorithm == "cpfa") {
+    file.strategy = read_cpfa(reader);
+    file.provenance = read_provenance(reader);
+  } else if (algorithm == "adma") {
+    AdmaSettings settings;
+    settings.uniform_strategy = load_cpfa_set(reader, "uniform_strategy", settings.uniform_strategy_file, chain);
+    settings.clustered_strategy =
+        load_cpfa_set(reader, "clustered_strategy", settings.clustered_strategy_file, chain);
+    settings.pickup_threshold = reader.real("pickup_threshold", 0.0, 1.0e6, settings.pickup_threshold);
+    settings.nest_threshold = reader.real("nest_threshold", 0.0, 1.0e6, settings.nest_threshold);
+    file.strategy = settings;
+  } else {
+    DdsaSettings settings;
+    settings.searcher_gap = reader.real("searcher_gap", 0.001, 100.0, settings.searcher_gap);
+    settings.circuits = static_cast<int>(reader.whole("circuits", 1, 100000, settings.circuits));
+    settings.ticks_per_second =
+        static_cast<int>(reader.whole("ticks_per_second", 1, 1000, settings.ticks_per_second));
+    settings.arrival_tolerance = reader.real("arrival_tolerance", 0.0001, 10.0, settings.arrival_tolerance);
+    settings.heading_tolerance = reader.real("heading_tolerance", 0.0001, 3.14159, settings.heading_tolerance);
+    file.strategy = settings;
+  }
+  reader.reject_unknown_keys();
+  chain.pop_back();
+  return file;
 }
 
 }  // namespace
@@ -94,34 +157,8 @@ CpfaParameters cpfa_from_vector(const std::vector<double>& values) {
 }
 
 StrategyFile load_strategy(const std::string& path) {
-  YamlReader reader = YamlReader::load_file(path);
-  StrategyFile file;
-  file.name = reader.text("name", std::filesystem::path(path).stem().string());
-  file.evolved_for = reader.text("evolved_for", "");
-  if (!file.evolved_for.empty()) parse_distribution(file.evolved_for, path + ": evolved_for");
-  const std::string algorithm = reader.choice("algorithm", {"cpfa", "adma", "ddsa"}, "cpfa");
-  if (algorithm == "cpfa") {
-    file.strategy = read_cpfa(reader);
-    file.provenance = read_provenance(reader);
-  } else if (algorithm == "adma") {
-    AdmaSettings settings;
-    settings.uniform_strategy = load_cpfa_set(reader, "uniform_strategy", settings.uniform_strategy_file);
-    settings.clustered_strategy = load_cpfa_set(reader, "clustered_strategy", settings.clustered_strategy_file);
-    settings.pickup_threshold = reader.real("pickup_threshold", 0.0, 1.0e6, settings.pickup_threshold);
-    settings.nest_threshold = reader.real("nest_threshold", 0.0, 1.0e6, settings.nest_threshold);
-    file.strategy = settings;
-  } else {
-    DdsaSettings settings;
-    settings.searcher_gap = reader.real("searcher_gap", 0.001, 100.0, settings.searcher_gap);
-    settings.circuits = static_cast<int>(reader.whole("circuits", 1, 100000, settings.circuits));
-    settings.ticks_per_second =
-        static_cast<int>(reader.whole("ticks_per_second", 1, 1000, settings.ticks_per_second));
-    settings.arrival_tolerance = reader.real("arrival_tolerance", 0.0001, 10.0, settings.arrival_tolerance);
-    settings.heading_tolerance = reader.real("heading_tolerance", 0.0001, 3.14159, settings.heading_tolerance);
-    file.strategy = settings;
-  }
-  reader.reject_unknown_keys();
-  return file;
+  std::vector<std::string> chain;
+  return load_strategy_file(path, chain);
 }
 
 std::string cpfa_strategy_to_yaml(const std::string& name, const std::string& evolved_for,

@@ -36,24 +36,16 @@ bool is_yaml(const fs::path& path) { return path.extension() == ".yaml" || path.
 
 // Whether a YAML file is meant as a strategy file (has an `algorithm:` or a
 // CPFA parameter key) rather than a scenario or GA settings file.
+// A file larger than any YAML input may be is not one (and is not read).
 bool looks_like_strategy(const fs::path& path) {
-  const std::string text = read_whole_file(path.string());
+  std::error_code error;
+  const auto size = fs::file_size(path, error);
+  if (error || size > static_cast<std::uintmax_t>(kMaxYamlFileBytes)) return false;
+  const std::string text = read_whole_file(path.string(), kMaxYamlFileBytes);
   return text.find("\nalgorithm:") != std::string::npos || text.rfind("algorithm:", 0) == 0 ||
          text.find("probability_of_switching_to_search:") != std::string::npos;
 }
 
-FoundStrategy load_found(const std::string& path) {
-  FoundStrategy found;
-  found.path = path;
-  found.file = load_strategy(path);
-  found.files.push_back(path);
-  if (const auto* adma = std::get_if<AdmaSettings>(&found.file.strategy)) {
-    found.files.push_back(adma->uniform_strategy_file);
-    found.files.push_back(adma->clustered_strategy_file);
-  }
-  for (const auto& file : found.files) found.hashes.push_back(content_hash(read_whole_file(file)));
-  return found;
-}
 
 std::vector<fs::path> yaml_files(const std::string& directory) {
   std::vector<fs::path> files;
@@ -87,6 +79,19 @@ std::string find_by_name(const std::string& name, const std::string& library, co
 
 }  // namespace
 
+FoundStrategy load_found_strategy(const std::string& path) {
+  FoundStrategy found;
+  found.path = path;
+  found.file = load_strategy(path);
+  found.files.push_back(path);
+  if (const auto* adma = std::get_if<AdmaSettings>(&found.file.strategy)) {
+    found.files.push_back(adma->uniform_strategy_file);
+    found.files.push_back(adma->clustered_strategy_file);
+  }
+  for (const auto& file : found.files) found.hashes.push_back(content_hash(read_whole_file(file, kMaxYamlFileBytes)));
+  return found;
+}
+
 std::vector<std::string> library_names(const std::string& library) {
   std::vector<std::string> names;
   for (const auto& file : yaml_files(library))
@@ -100,7 +105,7 @@ std::vector<FoundStrategy> find_strategies(const std::string& spec, const std::s
   if (fs::is_directory(spec, error)) {
     std::vector<FoundStrategy> found;
     for (const auto& file : yaml_files(spec))
-      if (looks_like_strategy(file)) found.push_back(load_found(file.string()));
+      if (looks_like_strategy(file)) found.push_back(load_found_strategy(file.string()));
     if (found.empty())
       throw InputError(fmt::format("{} {}: the directory holds no strategy files (*.yaml with an 'algorithm:' key)",
                                    option, spec));
@@ -108,8 +113,9 @@ std::vector<FoundStrategy> find_strategies(const std::string& spec, const std::s
   }
   // An existing file, or something that can only be a path: the strategy
   // loader reads it (and says what is wrong with a missing one).
-  if (fs::exists(spec, error) || spec.find('/') != std::string::npos || is_yaml(spec)) return {load_found(spec)};
-  return {load_found(find_by_name(spec, library, option))};
+  if (fs::exists(spec, error) || spec.find('/') != std::string::npos || is_yaml(spec))
+    return {load_found_strategy(spec)};
+  return {load_found_strategy(find_by_name(spec, library, option))};
 }
 
 FoundStrategy find_strategy(const std::string& spec, const std::string& library, const std::string& option) {

@@ -24,6 +24,9 @@ struct FoundStrategy {
   std::vector<std::string> hashes;  // content_hash of each, same order
 };
 
+// One strategy file read and hashed: what find_strategies gives for a file.
+FoundStrategy load_found_strategy(const std::string& path);
+
 // The strategy files `spec` stands for: one for a file or a name, every
 // `*.yaml` strategy file (sorted by file name) for a directory. InputError
 // naming `option` for a name that matches nothing (with a "did you mean"),

@@ -1,25 +1,52 @@
 #include "sim/trial.hpp"
 
-#include "sim/world.hpp"
-
 #include <algorithm>
 #include <cmath>
 
+#include "core/interruption.hpp"
+#include "sim/resource_field.hpp"
+#include "sim/world.hpp"
+
 namespace forage::sim {
+
+std::int64_t trial_memory_bytes(const Scenario& scenario) {
+  const auto robots = static_cast<std::int64_t>(scenario.robots);
+  const auto resources = static_cast<std::int64_t>(scenario.resources);
+  // Per robot: state arrays, motion, random stream and controller state, with
+  // room to spare; two robot hashes of >= 16 buckets a robot, rounded up to a
+  // power of two (so up to 32), 4 bytes each.
+  constexpr std::int64_t kPerRobot = 1024;
+  constexpr std::int64_t kBase = 1 << 20;
+  const std::int64_t robot_index = 2 * 32 * 4 * std::max<std::int64_t>(robots, 16);
+  const std::int64_t pheromones = (resources + robots) * static_cast<std::int64_t>(sizeof(Pheromone));
+  // The resource field's cell size, as World sizes it: the largest query radius.
+  const double query = std::max({scenario.survey_radius, scenario.pickup_range, scenario.pile_grid,
+                                 scenario.resource_spacing});
+  return kBase + kPerRobot * robots + robot_index +
+         ResourceField::bytes_for(scenario.half_size(), query, scenario.resources) + pheromones;
+}
 
 RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribution distribution,
                     std::uint64_t seed) {
+  throw_if_interrupted();
   World world(scenario, strategy, distribution, seed);
   // Minute by minute (the same run as one run_to_end: run_until only stops
-  // between ticks), recording the cumulative deliveries. The world's clock,
-  // not the given scenario's: DDSA brings its own.
+  // between ticks), recording the cumulative deliveries, and within a minute in
+  // slices of 4 simulated seconds, so a SIGINT/SIGTERM abandons the trial
+  // within a fraction of a second of wall time; neither changes the result.
+  // The world's clock, not the given scenario's: DDSA brings its own.
   const Scenario& run = world.scenario();
   const std::int64_t total = run.total_ticks();
   const auto minute = std::max<std::int64_t>(1, std::llround(60.0 * run.ticks_per_second));
+  const auto slice = std::max<std::int64_t>(1, 4 * static_cast<std::int64_t>(run.ticks_per_second));
   std::vector<int> by_minute;
   by_minute.reserve(static_cast<std::size_t>((total + minute - 1) / minute));
   for (std::int64_t tick = minute;; tick += minute) {
-    world.run_until(std::min(tick, total));
+    const std::int64_t minute_end = std::min(tick, total);
+    while (world.tick() < minute_end && !world.finished()) {
+      throw_if_interrupted();
+      world.run_until(std::min(minute_end, world.tick() + slice));
+    }
     by_minute.push_back(world.resources_delivered());
     if (tick >= total) break;
   }

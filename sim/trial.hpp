@@ -29,7 +29,13 @@ struct RunResult {
 };
 
 // Placements depend on (scenario, distribution, seed) only, so two strategies
-// run with the same seed see the same resources.
+// run with the same seed see the same resources. Throws forage::Interrupted
+// (abandoning the run) soon after a SIGINT/SIGTERM (core/interruption.hpp).
+// The memory one trial of `scenario` holds at its peak (bytes, an upper
+// estimate: the world's arrays, both robot indexes, the resource field and the
+// pheromone board), known before anything is allocated.
+std::int64_t trial_memory_bytes(const Scenario& scenario);
+
 RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribution distribution,
                     std::uint64_t seed);
 

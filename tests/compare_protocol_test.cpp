@@ -1,4 +1,4 @@
-// The comparison protocol as a library (evaluators/comparison.hpp): one batch,
+// The comparison protocol as a library (evaluators/comparison.hpp): large slices,
 // paired seeds per run, statistics against ADMA, ADMA's strategy share, and
 // name-list parsing. No pictures are drawn here (see compare_command_test).
 #include <gtest/gtest.h>
@@ -40,25 +40,31 @@ ComparisonPlan plan_of(std::vector<sim::Distribution> distributions, std::vector
   return plan;
 }
 
-// Counts the batches a runner is given.
+// Counts the batches a runner is given and their sizes.
 class CountingRunner : public TrialRunner {
  public:
   std::vector<sim::RunResult> run(const sim::Scenario& scenario, const std::vector<TrialTask>& tasks,
                                   const std::function<void()>& on_task_done) override {
     ++batches;
+    sizes.push_back(tasks.size());
     return OpenMpTrialRunner(2).run(scenario, tasks, on_task_done);
   }
   int workers() const override { return 2; }
   int batches = 0;
+  std::vector<std::size_t> sizes;
 };
 
-TEST(CompareProtocol, EveryTrialGoesInOneBatchOnPairedSeeds) {
+TEST(CompareProtocol, TrialsGoInFewLargeSlicesOnPairedSeeds) {
   const auto plan = plan_of({sim::Distribution::uniform, sim::Distribution::powerlaw, sim::Distribution::mystery},
                             {"ADMA", "CPFA_u", "DDSA"}, 4);
   CountingRunner runner;
   std::atomic<int> done{0};
   const auto results = run_comparison(reduced(), plan, runner, [&] { ++done; });
-  EXPECT_EQ(runner.batches, 1);
+  // Slices of at least 4 x workers (the workers stay busy), saved between
+  // (what a signal or kill -9 can lose); every trial in exactly one.
+  ASSERT_EQ(runner.batches, 5);
+  for (std::size_t b = 0; b + 1 < runner.sizes.size(); ++b) EXPECT_EQ(runner.sizes[b], 8u);
+  EXPECT_EQ(runner.sizes.back(), 4u);
   ASSERT_EQ(results.runs.size(), 3u * 3u * 4u);
   EXPECT_EQ(done, 36);
   for (std::size_t d = 0; d < 3; ++d)

@@ -88,7 +88,7 @@ TEST_F(BadInput, MissingParameterIsNamed) {
 
 TEST_F(BadInput, NegativeCountFromTheCommandLine) {
   expect_refused(run_forage("evaluate CPFA_u -d uniform --set resources=-5 --csv " + csv()),
-                 "--set resources=-5: 'resources' must be a whole number in [0, 10000000], got -5");
+                 "--set resources=-5: 'resources' must be a whole number in [1, 10000000], got -5");
 }
 
 TEST_F(BadInput, NegativeCountInAFile) {

@@ -1,8 +1,11 @@
 #include "tools/common_options.hpp"
 
+#include <charconv>
 #include <filesystem>
 
 #include "core/input_error.hpp"
+#include "evaluators/backend.hpp"
+#include "sim/placement.hpp"
 
 namespace forage::tools {
 
@@ -12,8 +15,25 @@ void add_scenario_options(CLI::App& command, ScenarioOptions& options) {
       ->type_name("KEY=VALUE");
 }
 
+const CLI::Validator& seed_validator() {
+  // CLI11 would wrap -1 and clamp 2^64 to 2^64-1; a seed is checked as text.
+  static const CLI::Validator validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [last, error] = std::from_chars(text.data(), end, value);
+        if (text.empty() || error != std::errc() || last != end)
+          return "a seed must be a whole number in [0, 18446744073709551615], got '" + text + "'";
+        return {};
+      },
+      "SEED");
+  return validator;
+}
+
 void add_seed_option(CLI::App& command, std::uint64_t& seed) {
-  command.add_option("--seed", seed, "Base random seed (same seed, same result)")->capture_default_str();
+  command.add_option("--seed", seed, "Base random seed (same seed, same result)")
+      ->capture_default_str()
+      ->check(seed_validator());
 }
 
 void add_threads_option(CLI::App& command, int& threads) {
@@ -41,6 +61,12 @@ StrategyRunInputs load_strategy_run_inputs(const std::string& strategy, const st
   auto scenario = load_scenario_options(scenario_options, overrides);
   overrides.reject_unused(sim::scenario_keys());
   return {std::move(file), parsed, scenario};
+}
+
+void check_before_trials(const sim::Scenario& scenario, const std::vector<sim::Distribution>& distributions,
+                         int threads) {
+  for (const auto distribution : distributions) sim::check_placement_feasible(scenario, distribution);
+  evaluators::check_memory_budget(scenario, threads);
 }
 
 std::string params_directory() {

@@ -20,6 +20,8 @@ struct ScenarioOptions {
 
 void add_scenario_options(CLI::App& command, ScenarioOptions& options);
 void add_seed_option(CLI::App& command, std::uint64_t& seed);
+// Refuses a --seed that is not a whole number in [0, 2^64-1] (no wrapping, no clamping).
+const CLI::Validator& seed_validator();
 void add_threads_option(CLI::App& command, int& threads);
 void add_distribution_option(CLI::App& command, std::string& distribution, bool required = true);
 
@@ -37,6 +39,12 @@ struct StrategyRunInputs {
 };
 StrategyRunInputs load_strategy_run_inputs(const std::string& strategy, const std::string& distribution,
                                            const ScenarioOptions& scenario_options);
+
+// Feasibility and memory, before any trial allocates: resources that the
+// spacing rules cannot place on any of `distributions` (sim/placement.hpp),
+// and trials (one per thread) that would need more memory than the limit
+// (evaluators/backend.hpp). InputErrors with the figures.
+void check_before_trials(const sim::Scenario& scenario, const std::vector<sim::Distribution>& distributions, int threads);
 
 // The strategy library: FORAGE_PARAMS, or the shipped params/ directory.
 std::string params_directory();

@@ -8,11 +8,15 @@
 
 #include <fmt/format.h>
 
+#include "core/atomic_file.hpp"
 #include "core/input_error.hpp"
+#include "core/interruption.hpp"
+#include "core/run_lock.hpp"
 #include "core/progress_bar.hpp"
 #include "evaluators/backend.hpp"
 #include "evaluators/comparison.hpp"
 #include "evaluators/comparison_report.hpp"
+#include "evaluators/comparison_state.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"
 
@@ -29,6 +33,7 @@ struct CompareOptions {
   int threads = 0;
   ScenarioOptions scenario;
   bool force = false;
+  std::string resume;  // --resume DIR: finish an interrupted comparison
 };
 
 std::string joined(const std::vector<std::string>& names) {
@@ -44,6 +49,14 @@ std::string quoted(const std::string& word) {
   return text + "'";
 }
 
+// Whether `directory` holds anything but its lock file.
+bool has_entries(const std::filesystem::path& directory) {
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(directory, error))
+    if (entry.path().filename() != kRunLockFile) return true;
+  return false;
+}
+
 // Refuses an output directory that cannot be used, before any work is done.
 void check_output_directory(const std::string& out, bool force) {
   namespace fs = std::filesystem;
@@ -51,7 +64,10 @@ void check_output_directory(const std::string& out, bool force) {
   const fs::path path(out);
   if (fs::exists(path, error)) {
     if (!fs::is_directory(path, error)) throw InputError("--out " + out + ": exists and is not a directory");
-    if (!force && !fs::is_empty(path, error))
+    if (!force && fs::exists(path / evaluators::kComparisonPlanFile, error))
+      throw InputError("--out " + out + ": holds an unfinished comparison; finish it with forage compare --resume " +
+                       quoted(out) + " (or give --force to start over)");
+    if (!force && has_entries(path))
       throw InputError("--out " + out + ": the directory exists and is not empty (give --force to overwrite the "
                        "comparison files in it)");
     return;
@@ -64,8 +80,9 @@ void check_output_directory(const std::string& out, bool force) {
     throw InputError("--out " + out + ": cannot be created (" + ancestor.string() + " is not a directory)");
 }
 
-int run_compare(const CompareOptions& options) {
-  // Everything is read and checked before any trial runs or anything is written.
+// A new comparison from the command line: plan and record, every input checked.
+void plan_from_options(const CompareOptions& options, evaluators::ComparisonPlan& plan,
+                       evaluators::ComparisonRecord& record) {
   const auto found = sim::find_strategy_list(
       options.algorithms.empty() ? evaluators::kDefaultComparisonAlgorithms : options.algorithms, params_directory(),
       "--algorithms");
@@ -78,7 +95,6 @@ int run_compare(const CompareOptions& options) {
   const auto scenario = load_scenario_options(options.scenario, overrides);
   overrides.reject_unused(sim::scenario_keys());
 
-  evaluators::ComparisonPlan plan;
   plan.runs = options.runs;
   plan.seed = options.seed;
   for (const auto& name : chosen_distributions) plan.distributions.push_back(sim::parse_distribution(name, "--distributions"));
@@ -88,9 +104,6 @@ int run_compare(const CompareOptions& options) {
         {strategy.file.name, strategy.path, strategy.file.strategy, strategy.files, strategy.hashes});
     chosen_algorithms.push_back(strategy.path);
   }
-  check_output_directory(options.out, options.force);
-
-  evaluators::ComparisonRecord record;
   record.scenario_source = options.scenario.scenario_file;
   record.settings = overrides.entries();
   record.scenario = scenario;
@@ -99,24 +112,72 @@ int run_compare(const CompareOptions& options) {
                                plan.runs, plan.seed);
   if (!options.scenario.scenario_file.empty()) record.command += " --scenario " + quoted(options.scenario.scenario_file);
   for (const auto& setting : options.scenario.settings) record.command += " --set " + quoted(setting);
+}
 
-  std::filesystem::create_directories(options.out);
+int run_compare(const CompareOptions& options) {
+  namespace fs = std::filesystem;
+  // Everything is read and checked before any trial runs or anything is written.
+  evaluators::ComparisonPlan plan;
+  evaluators::ComparisonRecord record;
+  const bool resuming = !options.resume.empty();
+  const std::string out = resuming ? options.resume : options.out;
+  if (!resuming) {
+    if (out.empty()) throw InputError("--out DIR is required (or --resume DIR to finish an interrupted comparison)");
+    plan_from_options(options, plan, record);
+    check_output_directory(out, options.force);
+    check_before_trials(record.scenario, plan.distributions, options.threads);
+  } else if (!fs::is_directory(out)) {
+    throw InputError("--resume " + out + ": no such directory");
+  }
+  const RunLock lock(out, "forage compare " + std::string(resuming ? "--resume " : "--out ") + out, !resuming);
+  const fs::path plan_path = fs::path(out) / evaluators::kComparisonPlanFile;
+  const fs::path trials_path = fs::path(out) / evaluators::kFinishedTrialsFile;
+  evaluators::FinishedTrials finished;
+  if (resuming) {
+    if (!fs::exists(plan_path))
+      throw InputError("--resume " + out + ": no unfinished comparison in it (no " +
+                       std::string(evaluators::kComparisonPlanFile) + "; a finished one has its report.md)");
+    evaluators::parse_comparison_plan(read_whole_file(plan_path.string()), plan_path.string(), plan, record);
+    check_before_trials(record.scenario, plan.distributions, options.threads);
+    if (fs::exists(trials_path))
+      finished = evaluators::parse_finished_trials(read_whole_file(trials_path.string()), trials_path.string(), plan);
+  } else {
+    fs::remove(trials_path);  // --force over an unfinished comparison starts it over
+    write_file_atomically(plan_path.string(), evaluators::comparison_plan_json(plan, record));
+  }
+
   const auto runner = evaluators::make_trial_runner(options.threads);
   const auto trials = static_cast<std::int64_t>(plan.distributions.size() * plan.algorithms.size()) * plan.runs;
   const auto start = std::chrono::steady_clock::now();
   ProgressBar progress(fmt::format("compare ({} trials)", trials), trials);
-  const auto results = evaluators::run_comparison(scenario, plan, *runner, [&] { progress.advance(); });
+  for (std::size_t i = 0; i < finished.count(); ++i) progress.advance();
+  set_interrupt_hint("forage: the finished trials are saved. Continue with: forage compare --resume " + quoted(out) + "\n");
+  const auto save = [&](const evaluators::FinishedTrials& so_far) {
+    write_file_atomically(trials_path.string(), evaluators::finished_trials_csv(plan, so_far));
+  };
+  evaluators::ComparisonResults results;
+  try {
+    results = evaluators::run_comparison(record.scenario, plan, *runner, [&] { progress.advance(); }, &finished, save);
+  } catch (const Interrupted&) {
+    progress.finish();
+    fmt::print(stderr, "forage: interrupted; {} of {} trials are saved in {}.\nContinue with: forage compare --resume {}\n",
+               finished.count(), trials, trials_path.string(), quoted(out));
+    return 130;
+  }
   progress.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const auto statistics = evaluators::compare_statistics(plan, results);
   const auto share = evaluators::strategy_share(plan, results);
-  const auto written = evaluators::write_comparison_report(options.out, plan, results, statistics, share, record);
+  const auto written = evaluators::write_comparison_report(out, plan, results, statistics, share, record);
+  // Complete: what an uninterrupted comparison leaves, and nothing else.
+  fs::remove(trials_path);
+  fs::remove(plan_path);
 
   fmt::print("{}\n", evaluators::comparison_tables(plan, statistics, share));
   fmt::print("{} trials ({:.1f} simulated hours) in {:.1f} s on {} workers; wrote {} files, see {}\n", trials,
-             static_cast<double>(trials) * scenario.duration / 3600.0, seconds, runner->workers(), written.size(),
-             (std::filesystem::path(options.out) / "report.md").string());
+             static_cast<double>(trials) * record.scenario.duration / 3600.0, seconds, runner->workers(), written.size(),
+             (fs::path(out) / "report.md").string());
   return 0;
 }
 
@@ -126,8 +187,12 @@ void add_compare_command(CLI::App& app, Action& action) {
   auto options = std::make_shared<CompareOptions>();
   auto* command = app.add_subcommand(
       "compare", "Compare ADMA, the CPFA sets and DDSA on every distribution: statistics, box plots, report");
-  command->add_option("--out,-o", options->out, "Output directory (created; an existing non-empty one needs --force)")
-      ->required();
+  command->add_option("--out,-o", options->out,
+                                  "Output directory (created; an existing non-empty one needs --force)");
+  command
+      ->add_option("--resume", options->resume,
+                   "Finish the interrupted comparison in DIR (its plan is read from DIR; other options are refused)")
+      ->type_name("DIR");
   command->add_option("--distributions", options->distributions,
                       "Comma-separated distributions (default: uniform,clustered,powerlaw,jumble,mystery)")
       ->type_name("LIST");
@@ -143,6 +208,9 @@ void add_compare_command(CLI::App& app, Action& action) {
   add_threads_option(*command, options->threads);
   add_scenario_options(*command, options->scenario);
   command->add_flag("--force", options->force, "Write into an existing non-empty output directory");
+  // A resumed comparison is the one its directory planned: nothing else may change.
+  for (const char* name : {"--out", "--distributions", "--algorithms", "--runs", "--seed", "--scenario", "--set", "--force"})
+    command->get_option("--resume")->excludes(command->get_option(name));
   command->callback([options, &action] { action = [options] { return run_compare(*options); }; });
 }
 

@@ -120,6 +120,7 @@ int run_evaluate(const EvaluateOptions& options) {
   if (csv_to_stdout && options.json)
     throw InputError("--csv - and --json both write to standard output; give --csv a file, or leave out one");
   if (!options.csv.empty() && !csv_to_stdout) check_output_path(options.csv, "--csv");
+  check_before_trials(scenario, {distribution}, options.threads);
 
   const auto seeds = evaluators::trial_seeds(options.seed, options.trials);
   evaluators::OutputProvenance provenance;

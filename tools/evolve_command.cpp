@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "core/run_lock.hpp"
 #include "evaluators/evolution_run.hpp"
 #include "ga/settings.hpp"
 #include "tools/commands.hpp"
@@ -50,6 +51,9 @@ int run_evolve(const EvolveOptions& options) {
   overrides.reject_unused(known);
   if (options.seed) config.ga.seed = *options.seed;
 
+  check_before_trials(config.scenario, {config.distribution}, options.threads);
+  // Locked before the directory is looked at, so what prepare sees stays true.
+  const RunLock lock(options.out, "forage evolve --out " + options.out, true);
   auto run = evaluators::EvolutionRun::prepare_evolve(request);
   if (!run.fresh())
     fmt::print("Resuming {} after generation {} of {}\n", options.out, run.state().generation,
@@ -67,7 +71,8 @@ void add_evolve_command(CLI::App& app, Action& action) {
   command->add_option("--out,-o", options->out, "Run directory (created; refused if it is not empty)")->required();
   command->add_option("--ga", options->ga_file, "GA settings YAML file (default: the built-in params/ga.yaml)");
   add_scenario_options(*command, options->scenario);
-  command->add_option("--seed", options->seed, "GA random seed (overrides the GA file's seed; same seed, same run)");
+  command->add_option("--seed", options->seed, "GA random seed (overrides the GA file's seed; same seed, same run)")
+      ->check(seed_validator());
   add_threads_option(*command, options->threads);
   command->add_flag("--resume", options->resume, "Continue the run already in --out (if there is one)");
   command->add_flag("--force", options->force,

@@ -10,6 +10,7 @@
 
 #include "core/build_info.hpp"
 #include "core/input_error.hpp"
+#include "core/interruption.hpp"
 #include "evaluators/mpi_backend.hpp"
 #include "tools/commands.hpp"
 
@@ -35,12 +36,20 @@ static int run_command(int argc, char** argv) {
     const int code = app.exit(error);
     return code == 0 ? 0 : 2;
   }
+  forage::install_interrupt_handlers();
   try {
     return action ? action() : 2;
+  } catch (const forage::Interrupted&) {
+    fmt::print(stderr, "forage: interrupted; nothing of this command was saved\n");
+    return 130;
   } catch (const forage::InputError& error) {
     fmt::print(stderr, "forage: error: {}\n", error.what());
     return 2;
   } catch (const std::exception& error) {
+    if (forage::interrupt_requested()) {  // a library rethrew the abandonment as its own error
+      fmt::print(stderr, "forage: interrupted; nothing of this command was saved\n");
+      return 130;
+    }
     fmt::print(stderr, "forage: error: {}\n", error.what());
     return 1;
   }

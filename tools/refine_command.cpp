@@ -47,6 +47,7 @@ int run_refine(const RefineOptions& options) {
   }
   if (options.settings.algorithm != "bobyqa" && options.settings.algorithm != "sbplx")
     throw InputError(fmt::format("--algorithm {}: expected bobyqa or sbplx", options.settings.algorithm));
+  check_before_trials(scenario, {distribution}, options.threads);
 
   const auto runner = evaluators::make_trial_runner(options.threads);
   const auto& settings = options.settings;

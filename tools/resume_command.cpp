@@ -1,9 +1,12 @@
 // forage resume DIR: continue an evolve run from its checkpoint, exactly as if
 // it had never stopped.
+#include <filesystem>
 #include <optional>
 
 #include <fmt/format.h>
 
+#include "core/input_error.hpp"
+#include "core/run_lock.hpp"
 #include "evaluators/evolution_run.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"
@@ -26,7 +29,11 @@ int run_resume(const ResumeOptions& options) {
   request.generations = options.generations;
   request.threads = options.threads;
   request.force = options.force;
+  if (!std::filesystem::is_directory(options.directory))
+    throw InputError(fmt::format("forage resume {}: no such run directory", options.directory));
+  const RunLock lock(options.directory, "forage resume " + options.directory, false);
   auto run = evaluators::EvolutionRun::prepare_resume(request);
+  check_before_trials(run.config().scenario, {run.config().distribution}, options.threads);
   fmt::print("Resuming {} after generation {} of {}\n", options.directory, run.state().generation,
              run.state().settings.generations);
   return report_run(run.execute());

@@ -1,0 +1,73 @@
+#include "core/run_lock.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "core/input_error.hpp"
+
+namespace forage {
+
+namespace {
+
+std::string read_descriptor(int descriptor) {
+  std::string text;
+  char buffer[1024];
+  ::lseek(descriptor, 0, SEEK_SET);
+  for (ssize_t count; (count = ::read(descriptor, buffer, sizeof buffer)) > 0;) text.append(buffer, static_cast<std::size_t>(count));
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\0')) text.pop_back();
+  return text;
+}
+
+std::string host_name() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0) return "unknown host";
+  return name;
+}
+
+}  // namespace
+
+RunLock::RunLock(const std::string& directory, const std::string& command, bool create) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (create) fs::create_directories(directory, error);
+  if (!fs::is_directory(directory, error))
+    throw InputError(fmt::format("{}: {}", directory, fs::exists(directory, error) ? "exists and is not a directory"
+                                                                                   : "no such directory"));
+  const std::string path = (fs::path(directory) / kRunLockFile).string();
+  descriptor_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (descriptor_ < 0)
+    throw std::runtime_error(fmt::format("{}: cannot create the lock file: {}", path, std::strerror(errno)));
+  if (::flock(descriptor_, LOCK_EX | LOCK_NB) != 0) {
+    const int reason = errno;
+    const std::string holder = read_descriptor(descriptor_);
+    ::close(descriptor_);
+    descriptor_ = -1;
+    if (reason != EWOULDBLOCK)
+      throw std::runtime_error(fmt::format("{}: cannot lock: {}", path, std::strerror(reason)));
+    throw InputError(fmt::format("{}: in use by another forage process ({}); nothing was changed. Wait for it to "
+                                 "finish or stop it, or use another directory",
+                                 directory, holder.empty() ? "it has not said who it is yet" : holder));
+  }
+  taken_over_from_ = read_descriptor(descriptor_);
+  if (!taken_over_from_.empty())  // its holder died without releasing it (kill -9, a crash, a lost node)
+    fmt::print(stderr, "forage: note: took over the lock of {}, which is no longer running\n", taken_over_from_);
+  const std::string me = fmt::format("pid {} on host {} ({})\n", ::getpid(), host_name(), command);
+  if (::ftruncate(descriptor_, 0) != 0 || ::pwrite(descriptor_, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size()))
+    throw std::runtime_error(fmt::format("{}: cannot write the lock file: {}", path, std::strerror(errno)));
+}
+
+RunLock::~RunLock() {
+  if (descriptor_ < 0) return;
+  [[maybe_unused]] const int ignored = ::ftruncate(descriptor_, 0);  // released: it names nobody
+  ::close(descriptor_);  // drops the flock
+}
+
+}  // namespace forage

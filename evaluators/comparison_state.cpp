@@ -1,0 +1,204 @@
+#include "evaluators/comparison_state.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <filesystem>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "core/input_error.hpp"
+#include "sim/placement.hpp"
+#include "sim/strategy_library.hpp"
+
+namespace forage::evaluators {
+
+namespace {
+
+using Json = nlohmann::json;
+
+constexpr int kPlanFormat = 2;
+
+Json scenario_json(const sim::Scenario& scenario) {
+  // scenario_to_yaml's "key: value" lines, values as the exact text it wrote.
+  Json json = Json::object();
+  std::istringstream lines(sim::scenario_to_yaml(scenario));
+  for (std::string line; std::getline(lines, line);) {
+    const auto colon = line.find(": ");
+    if (colon != std::string::npos) json[line.substr(0, colon)] = line.substr(colon + 2);
+  }
+  return json;
+}
+
+// A planned algorithm, read again from its files, which must still hold
+// exactly what they held (their content hashes are in every output file).
+ComparisonAlgorithm read_again(const Json& entry, const std::string& source) {
+  const auto name = entry.at("name").get<std::string>();
+  const auto path = entry.at("file").get<std::string>();
+  const auto files = entry.at("files").get<std::vector<std::string>>();
+  const auto hashes = entry.at("hashes").get<std::vector<std::string>>();
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error))
+    throw InputError(fmt::format("{}: {} (the strategy file of {}) is gone; restore it, or start over with --force",
+                                 source, path, name));
+  const sim::FoundStrategy found = sim::load_found_strategy(path);
+  for (std::size_t i = 0; i < std::max(files.size(), found.files.size()); ++i) {
+    const bool same = i < files.size() && i < found.files.size() && files[i] == found.files[i] &&
+                      i < hashes.size() && hashes[i] == found.hashes[i];
+    if (!same)
+      throw InputError(fmt::format("{}: {} changed since the comparison started (the files of {} are read again on "
+                                   "resume and must hold what they held); restore it, or start over with --force",
+                                   source, i < found.files.size() ? found.files[i] : files[i], name));
+  }
+  if (found.file.name != name)
+    throw InputError(fmt::format("{}: {} now names its strategy '{}', not '{}'; restore it, or start over with --force",
+                                 source, path, found.file.name, name));
+  return {name, path, found.file.strategy, found.files, found.hashes};
+}
+
+}  // namespace
+
+std::string comparison_plan_json(const ComparisonPlan& plan, const ComparisonRecord& record) {
+  Json json;
+  json["format"] = "forage compare plan";
+  json["format_version"] = kPlanFormat;
+  json["runs"] = plan.runs;
+  json["seed"] = fmt::format("{}", plan.seed);
+  for (const auto distribution : plan.distributions) json["distributions"].push_back(sim::distribution_name(distribution));
+  for (const auto& algorithm : plan.algorithms)
+    json["algorithms"].push_back({{"name", algorithm.name},
+                                  {"file", algorithm.strategy_file},
+                                  {"files", algorithm.files},
+                                  {"hashes", algorithm.hashes}});
+  json["scenario"] = scenario_json(record.scenario);
+  json["scenario_source"] = record.scenario_source;
+  json["settings"] = Json::array();
+  for (const auto& [key, value] : record.settings) json["settings"].push_back({key, value});
+  json["command"] = record.command;
+  return json.dump(2) + "\n";
+}
+
+void parse_comparison_plan(const std::string& text, const std::string& source, ComparisonPlan& plan,
+                           ComparisonRecord& record) {
+  const auto refuse = [&](const std::string& what) -> void {
+    throw InputError(fmt::format("{}: {} (not the plan of an unfinished forage compare?)", source, what));
+  };
+  Json json;
+  try {
+    json = Json::parse(text);
+  } catch (const Json::exception& error) {
+    refuse(fmt::format("unreadable: {}", error.what()));
+  }
+  try {
+    if (json.at("format") != "forage compare plan" || json.at("format_version") != kPlanFormat)
+      refuse("another format or format version");
+    plan = {};
+    plan.runs = json.at("runs").get<int>();
+    const std::string seed = json.at("seed").get<std::string>();
+    const auto [last, error] = std::from_chars(seed.data(), seed.data() + seed.size(), plan.seed);
+    if (error != std::errc() || last != seed.data() + seed.size()) refuse("the seed is not a whole number");
+    if (plan.runs < 2) refuse("fewer than 2 runs");
+    for (const auto& name : json.at("distributions"))
+      plan.distributions.push_back(sim::parse_distribution(name.get<std::string>(), source + ": distributions"));
+    for (const auto& entry : json.at("algorithms")) {
+      plan.algorithms.push_back(read_again(entry, source));
+    }
+    if (plan.distributions.empty() || plan.algorithms.empty()) refuse("no distributions or no algorithms");
+    std::vector<std::string> assignments;
+    for (const auto& [key, value] : json.at("scenario").items()) assignments.push_back(key + "=" + value.get<std::string>());
+    Overrides overrides(assignments);
+    record = {};
+    record.scenario = sim::default_scenario(&overrides);
+    overrides.reject_unused(sim::scenario_keys());
+    record.scenario_source = json.at("scenario_source").get<std::string>();
+    for (const auto& pair : json.at("settings"))
+      record.settings.emplace_back(pair.at(0).get<std::string>(), pair.at(1).get<std::string>());
+    record.command = json.at("command").get<std::string>();
+  } catch (const Json::exception& error) {
+    refuse(fmt::format("a field is missing or of the wrong type: {}", error.what()));
+  }
+}
+
+namespace {
+
+constexpr const char* kTrialsHeader =
+    "index,seed,resources_delivered,deliveries_per_minute,collisions,pheromones_laid,site_fidelity_returns,"
+    "distance_driven,uniform_strategy_choices,clustered_strategy_choices,initially_isolated_resources,"
+    "initial_resources,placed_distribution,delivery_hash,delivered_by_minute";
+
+template <typename Number>
+bool parse_number(const std::string& text, Number& value) {
+  const auto [last, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return error == std::errc() && last == text.data() + text.size();
+}
+
+}  // namespace
+
+std::string finished_trials_csv(const ComparisonPlan& plan, const FinishedTrials& finished) {
+  const ComparisonResults trials = comparison_trials(plan);
+  std::string text = std::string(kTrialsHeader) + "\n";
+  for (std::size_t i = 0; i < finished.done.size(); ++i) {
+    if (!finished.done[i]) continue;
+    const sim::RunResult& r = finished.results[i];
+    // "{}" of a double is the shortest text that reads back to the same bits.
+    // The cumulative deliveries minute by minute, space-separated.
+    text += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", i, trials.runs[i].seed, r.resources_delivered,
+                        r.deliveries_per_minute, r.collisions, r.pheromones_laid, r.site_fidelity_returns,
+                        r.distance_driven, r.uniform_strategy_choices, r.clustered_strategy_choices,
+                        r.initially_isolated_resources, r.initial_resources, r.placed_distribution, r.delivery_hash,
+                        fmt::join(r.delivered_by_minute, " "));
+  }
+  return text;
+}
+
+FinishedTrials parse_finished_trials(const std::string& text, const std::string& source, const ComparisonPlan& plan) {
+  const ComparisonResults trials = comparison_trials(plan);
+  FinishedTrials finished;
+  finished.results.assign(trials.runs.size(), {});
+  finished.done.assign(trials.runs.size(), 0);
+  std::istringstream lines(text);
+  std::string line;
+  int number = 1;
+  if (!std::getline(lines, line) || line != kTrialsHeader)
+    throw_input_error(source, 1, "not a forage finished-trials file (unexpected header)");
+  while (std::getline(lines, line)) {
+    ++number;
+    std::vector<std::string> fields;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) fields.push_back(cell);
+    const auto bad = [&](const std::string& what) { throw_input_error(source, number, what); };
+    if (!line.empty() && line.back() == ',') fields.emplace_back();  // an empty last field (no minutes)
+    if (fields.size() != 15) bad("expected 15 fields");
+    std::size_t index = 0;
+    std::uint64_t seed = 0;
+    sim::RunResult r;
+    if (!parse_number(fields[0], index) || index >= trials.runs.size()) bad("the trial index is not a trial of the plan");
+    if (!parse_number(fields[1], seed) || seed != trials.runs[index].seed) bad("the seed is not the plan's seed for this trial");
+    if (finished.done[index]) bad("the trial is listed twice");
+    const bool numbers = parse_number(fields[2], r.resources_delivered) && parse_number(fields[3], r.deliveries_per_minute) &&
+                         parse_number(fields[4], r.collisions) && parse_number(fields[5], r.pheromones_laid) &&
+                         parse_number(fields[6], r.site_fidelity_returns) && parse_number(fields[7], r.distance_driven) &&
+                         parse_number(fields[8], r.uniform_strategy_choices) &&
+                         parse_number(fields[9], r.clustered_strategy_choices) &&
+                         parse_number(fields[10], r.initially_isolated_resources) &&
+                         parse_number(fields[11], r.initial_resources) && parse_number(fields[13], r.delivery_hash);
+    if (!numbers) bad("a field is not a number");
+    std::istringstream minutes(fields[14]);
+    for (std::string value; minutes >> value;) {
+      int delivered = 0;
+      if (!parse_number(value, delivered)) bad("delivered_by_minute must be whole numbers separated by spaces");
+      r.delivered_by_minute.push_back(delivered);
+    }
+    r.placed_distribution = nullptr;
+    for (const auto basic : {sim::BasicDistribution::uniform, sim::BasicDistribution::clustered, sim::BasicDistribution::powerlaw})
+      if (fields[12] == sim::basic_distribution_name(basic)) r.placed_distribution = sim::basic_distribution_name(basic);
+    if (!r.placed_distribution) bad("placed_distribution must be uniform, clustered or powerlaw");
+    finished.results[index] = r;
+    finished.done[index] = 1;
+  }
+  return finished;
+}
+
+}  // namespace forage::evaluators
