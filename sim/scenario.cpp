@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -91,6 +92,13 @@ void check_consistency(const Scenario& scenario, const std::string& source) {
   if (scenario.total_ticks() < 1)
     throw InputError(fmt::format("{}: duration = {} s is shorter than one tick (1 / ticks_per_second = {} s)", source,
                                  scenario.duration, 1.0 / scenario.ticks_per_second));
+  // Every other time span is measured in ticks too.
+  const double tick = 1.0 / scenario.ticks_per_second;
+  for (const auto& [key, seconds] : {std::pair{"decision_period", scenario.decision_period},
+                                     std::pair{"jumble_period", scenario.jumble_period}})
+    if (seconds < tick)
+      throw InputError(fmt::format("{}: {} = {} s is shorter than one tick (1 / ticks_per_second = {} s)", source, key,
+                                   seconds, tick));
   if (scenario.start_columns * scenario.start_rows < scenario.robots)
     throw InputError(fmt::format("{}: the start grid start_columns x start_rows = {} x {} holds fewer than robots = {}; "
                                  "set start_columns and start_rows so that they hold it (or leave both out and the "

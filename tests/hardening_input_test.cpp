@@ -178,6 +178,8 @@ TEST_F(Refusal, SettingsWithoutPhysicalMeaning) {
   expect_refused(evaluate("CPFA_u -d uniform --set duration=0.01"), "shorter than one tick (1 / ticks_per_second = 0.0625 s)");
   expect_refused(evaluate("CPFA_u -d uniform --set resources=0"), "'resources' must be a whole number in [1, 10000000], got 0");
   expect_refused(evaluate("CPFA_u -d uniform --set resource_radius=-0"), "'resource_radius' must be in [0.001, 10], got -0");
+  expect_refused(evaluate("CPFA_u -d uniform --set decision_period=0.01"),
+                 "decision_period = 0.01 s is shorter than one tick");
   expect_refused(evaluate("CPFA_u -d uniform --set start_rows=0"), "'start_rows' must be a whole number in [1, 100000]");
   const auto tiny = write("tiny.yaml", "duration: 1e-320\n");
   expect_refused(evaluate("CPFA_u -d uniform --scenario " + tiny), tiny + ":1: 'duration' must be a number");
@@ -222,10 +224,10 @@ TEST_F(Refusal, ResourcesThatCannotBePlacedAreRefusedAtOnce) {
   expect_refused(evaluate("CPFA_u -d uniform --set resources=100000"),
                  "resources = 100000 cannot be placed by the uniform distribution in arena_size = 30 m");
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10);
-  expect_refused(evaluate("CPFA_c -d clustered --set resources=50000 --set clusters=1"),
-                 "a pile is 33.4 m wide, wider than the 29.6 m the arena leaves");
+  expect_refused(evaluate("CPFA_c -d clustered --set resources=60000 --set clusters=1"),
+                 "a pile is 36.6 m wide, wider than the 29.6 m the arena leaves");
   // jumble and mystery may draw any basic distribution.
-  expect_refused(evaluate("CPFA_u -d mystery --set resources=50000 --set clusters=1"),
+  expect_refused(evaluate("CPFA_u -d mystery --set resources=30000 --set clusters=1"),
                  "by the mystery distribution (which may lay them out clustered)");
   // A start grid that does not fit.
   expect_refused(evaluate("CPFA_u -d uniform --set arena_size=1 --set robots=24"), "the start grid");

@@ -157,7 +157,7 @@ TEST(Signals, SecondSignalStopsAtOnce) {
   ASSERT_TRUE(wait_until([&] { return saved_generation(dir) == 0; }));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ::kill(pid, SIGINT);
-  ::kill(pid, SIGINT);
+  ::kill(pid, SIGTERM);  // a second SIGINT sent this fast could merge with the first
   const Ending ending = wait_or_kill(pid, 30);
   ASSERT_TRUE(ending.exited);
   EXPECT_EQ(ending.status, 130);
