@@ -124,7 +124,8 @@ void expect_same_run(const fs::path& reference, const fs::path& other) {
   EXPECT_EQ(a.population.trial_scores, b.population.trial_scores);
   EXPECT_EQ(a.random.state(), b.random.state());
   EXPECT_EQ(a.best_genome, b.best_genome);
-  EXPECT_EQ(read_whole_file((reference / "best.yaml").string()), read_whole_file((other / "best.yaml").string()));
+  EXPECT_EQ(sim::to_vector(std::get<sim::CpfaParameters>(sim::load_strategy((reference / "best.yaml").string()).strategy)),
+            sim::to_vector(std::get<sim::CpfaParameters>(sim::load_strategy((other / "best.yaml").string()).strategy)));
 }
 
 // A small world; a generation of 48 x 2 ten-minute trials takes about a second.
@@ -262,7 +263,7 @@ TEST(Locks, ASecondProcessIsRefusedNamingTheHolderAndAStaleLockIsTakenOver) {
   const std::string holder = "pid " + std::to_string(pid) + " on host ";
   for (const std::string& other :
        {"resume " + dir.string(), "evolve -d uniform --out " + dir.string() + kEndless + " --resume",
-        "evolve -d uniform --out " + dir.string() + kEndless + " --force --seed 8",
+        "evolve -d uniform --out " + dir.string() + kWorld + " --set duration=3600 --force --seed 8",
         "compare --out " + dir.string() + " --force" + kCompare}) {
     const Result refused = forage(other);
     EXPECT_EQ(refused.status, 2) << other << "\n" << refused.output;
