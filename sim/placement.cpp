@@ -89,34 +89,74 @@ void place_pile(ResourceField& field, int size, const Region& region, double gri
       size, kAttemptsPerPile));
 }
 
-constexpr double kFillableShare = 0.45;
+// How much of the free ground random placement can cover, measured with
+// place_resources itself (the largest count that placed for every one of 3-5
+// seeds, resource_spacing 0.1 m, pile_grid 0.15 m, docs/model.md section 3):
+// - uniform: resource discs of diameter resource_spacing covered 53% (5 m
+//   arena), 52% (10 m) and 51.7% (20 m) of it; random sequential placement
+//   of discs jams at 54.7% in the plane.
+// - piles, each a rectangle of its grid grown by resource_spacing: clustered
+//   79-94% (4 to 64 clusters, 5 to 30 m), powerlaw 140% (10 and 20 m).
+//   Power-law footprints overlap because a pile offset by half a grid cell
+//   from another keeps the spacing from all of it when pile_grid >= sqrt(2) x
+//   resource_spacing (0.106 m > 0.1 m), and the attempts find such offsets
+//   for the many small piles: they nest in the large ones. Equal clusters did
+//   not, and without that room no footprints can overlap.
+//   Where the largest pile is large for the arena the nest and the walls bind
+//   first (one or two clusters in 10 m: 25% and 47%; powerlaw in 3 and 5 m:
+//   38% and 72%), which only the width and nest checks below catch.
+// The limits sit above every measured success, so a refusal is a layout
+// random placement does not reach; a layout just under a limit may still
+// fail after the attempts (exit 1, naming the pile).
+constexpr double kUniformShare = 0.55;
+constexpr double kPileShare = 1.0;
+constexpr double kNestingPileShare = 1.5;
 
 // What the piles of `distribution` need: the largest pile's extent and the
 // area all piles cover with their clearance.
 struct PileNeeds {
   double widest = 0.0;
   double area = 0.0;
+  // The largest pile's width and the depth of its full rows (its last row may
+  // be short), for the nest check.
+  double largest_width = 0.0;
+  double largest_full_depth = 0.0;
+  int largest = 0;
 };
 
 PileNeeds pile_needs(BasicDistribution distribution, const Scenario& scenario) {
   PileNeeds needs;
+  const double spacing = scenario.resource_spacing;
   if (distribution == BasicDistribution::uniform) {
-    const double disc = std::numbers::pi * scenario.resource_spacing * scenario.resource_spacing / 4;
-    needs.area = disc * scenario.resources;
+    needs.area = std::numbers::pi * spacing * spacing / 4 * scenario.resources;
     return needs;
   }
   const auto sizes = distribution == BasicDistribution::clustered ? cluster_sizes(scenario.resources, scenario.clusters)
                                                                   : powerlaw_pile_sizes(scenario.resources);
-  const double clearance = std::max(scenario.resource_spacing, 2 * scenario.pile_grid);
   for (const int size : sizes) {
     if (size <= 0) continue;
     const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(size)) - 1e-9));
     const int rows = (size + side - 1) / side;
     const double width = (side - 1) * scenario.pile_grid, depth = (rows - 1) * scenario.pile_grid;
     needs.widest = std::max({needs.widest, width, depth});
-    needs.area += (width + clearance) * (depth + clearance);
+    needs.area += (width + spacing) * (depth + spacing);
+    if (size > needs.largest) {
+      needs.largest = size;
+      needs.largest_width = width;
+      needs.largest_full_depth = (size / side - 1) * scenario.pile_grid;
+    }
   }
   return needs;
+}
+
+double fillable_share(BasicDistribution distribution, const Scenario& scenario) {
+  switch (distribution) {
+    case BasicDistribution::uniform: return kUniformShare;
+    case BasicDistribution::clustered: return kPileShare;
+    case BasicDistribution::powerlaw: break;
+  }
+  const bool piles_nest = scenario.pile_grid >= std::sqrt(2.0) * scenario.resource_spacing;
+  return piles_nest ? kNestingPileShare : kPileShare;
 }
 
 void check_basic_feasible(const Scenario& scenario, BasicDistribution distribution, const char* asked) {
@@ -136,13 +176,24 @@ void check_basic_feasible(const Scenario& scenario, BasicDistribution distributi
                                  "the arena leaves inside resource_wall_margin (raise clusters or arena_size, or lower "
                                  "resources or pile_grid)",
                                  scenario.resources, which, needs.widest, 2 * limit));
-  if (free_area <= 0 || needs.area > kFillableShare * free_area)
+  // A pile more than half the placement area wide and deep covers the nest
+  // centre wherever it lies; unless a grid cell can hold the nest's clearance
+  // disc, one of its resources is then too close to the nest.
+  const bool nest_fits_in_a_cell = scenario.pile_grid / std::sqrt(2.0) >= scenario.nest_clearance;
+  if (!nest_fits_in_a_cell && needs.largest_width > limit && needs.largest_full_depth > limit)
+    throw InputError(fmt::format("resources = {} cannot be placed by {}: a pile of {} is {:.1f} m x {:.1f} m, so "
+                                 "wherever it lies inside resource_wall_margin it comes closer to the nest centre "
+                                 "than nest_clearance = {} m (raise clusters or arena_size, or lower resources)",
+                                 scenario.resources, which, needs.largest, needs.largest_width,
+                                 needs.largest_full_depth, scenario.nest_clearance));
+  const double share = fillable_share(distribution, scenario);
+  if (free_area <= 0 || needs.area > share * free_area)
     throw InputError(fmt::format(
         "resources = {} cannot be placed by {} in arena_size = {} m: with resource_spacing = {} m and pile_grid = {} m "
         "they need {:.0f}% of the free ground, more than the {:.0f}% random placement reaches (lower resources, or "
         "raise arena_size)",
         scenario.resources, which, scenario.arena_size, scenario.resource_spacing, scenario.pile_grid,
-        free_area > 0 ? 100 * needs.area / free_area : 100.0, 100 * kFillableShare));
+        free_area > 0 ? 100 * needs.area / free_area : 100.0, 100 * share));
 }
 
 }  // namespace

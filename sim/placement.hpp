@@ -22,12 +22,11 @@ std::vector<int> powerlaw_pile_sizes(int total);
 std::vector<int> cluster_sizes(int total, int clusters);
 
 // Throws InputError, naming the settings, when `distribution`'s resources
-// clearly cannot be laid out under the spacing rules (jumble and mystery: any
-// of the three basic ones), so a run is refused at once instead of failing
-// after thousands of placement attempts. Random placement fills at most about
-// 55% of a plane (the random sequential adsorption limit); the check allows
-// 45%, so what passes almost always places, and a pile larger than the arena
-// is refused outright.
+// cannot be laid out under the spacing rules (jumble and mystery: any of the
+// three basic ones), so a run is refused at once instead of failing after
+// thousands of placement attempts: a pile wider than the placement area, or
+// resources needing more of the free ground than random placement was
+// measured to reach (placement.cpp gives the figures).
 void check_placement_feasible(const Scenario& scenario, Distribution distribution);
 
 // Adds `count` resources laid out by `distribution`. Throws std::runtime_error

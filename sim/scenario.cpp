@@ -74,7 +74,7 @@ const RealField kRealFields[] = {
     {"search_step", &Scenario::search_step, 0.001, 100.0},
     {"obstacle_range", &Scenario::obstacle_range, 0.0, 10.0},
     {"arrival_tolerance", &Scenario::arrival_tolerance, 0.0001, 10.0},
-    {"heading_tolerance", &Scenario::heading_tolerance, 0.0001, 3.14159},
+    {"heading_tolerance", &Scenario::heading_tolerance, 0.0001, kMaxHeadingTolerance},
     {"pickup_range", &Scenario::pickup_range, 0.001, 10.0},
     {"survey_radius", &Scenario::survey_radius, 0.001, 10.0},
     {"decision_period", &Scenario::decision_period, 0.001, 1000.0},
@@ -112,6 +112,7 @@ void check_consistency(const Scenario& scenario, const std::string& source) {
   if (scenario.start_spacing < 2 * scenario.robot_radius)
     throw InputError(fmt::format("{}: start_spacing = {} m would overlap robots of robot_radius = {} m", source,
                                  scenario.start_spacing, scenario.robot_radius));
+  check_motion(scenario, scenario.ticks_per_second, scenario.arrival_tolerance, scenario.heading_tolerance, source);
 }
 
 // When neither start_columns nor start_rows is given, the start grid grows to
@@ -139,6 +140,32 @@ Scenario read_scenario(YamlReader& reader) {
 }
 
 }  // namespace
+
+void check_motion(const Scenario& scenario, int ticks_per_second, double arrival_tolerance, double heading_tolerance,
+                  const std::string& source) {
+  // A drive of d metres runs ceil(d / step) + 1 ticks (the wheels keep their
+  // speed one tick more), so it ends between one and two steps past its goal:
+  // with a tolerance of one step or less, a robot overshoots, turns round and
+  // overshoots again, and never comes to rest at its target.
+  const double step = scenario.forward_speed / ticks_per_second;
+  if (arrival_tolerance <= step)
+    throw InputError(fmt::format(
+        "{}: arrival_tolerance = {} m is not more than one drive step (forward_speed / ticks_per_second = {} / {} = "
+        "{:.4g} m); a drive ends one to two steps past its goal, so a robot would never come to rest at a target "
+        "(raise arrival_tolerance or ticks_per_second, or lower forward_speed)",
+        source, arrival_tolerance, scenario.forward_speed, ticks_per_second, step));
+  // A robot turns a whole number of ticks, each by `turn`: with the gap
+  // between the headings it can reach wider than the tolerance band, most
+  // bearings can never be faced and the robot turns back and forth in place.
+  const double turn = 2 * scenario.rotation_speed / scenario.wheel_base / ticks_per_second;
+  if (2 * heading_tolerance < turn)
+    throw InputError(fmt::format(
+        "{}: heading_tolerance = {} rad is less than half a tick's turn (2 x rotation_speed / wheel_base / "
+        "ticks_per_second = 2 x {} / {} / {} = {:.4g} rad); a robot turns in steps that jump over the tolerance "
+        "band, so it would turn in place instead of driving to its targets (raise heading_tolerance or "
+        "ticks_per_second, or lower rotation_speed)",
+        source, heading_tolerance, scenario.rotation_speed, scenario.wheel_base, ticks_per_second, turn));
+}
 
 const std::vector<std::string>& scenario_keys() {
   static const std::vector<std::string> keys = make_keys();

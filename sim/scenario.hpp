@@ -57,6 +57,21 @@ struct Scenario {
   std::int64_t total_ticks() const;
 };
 
+// Driving straight with the heading off by more than 60 degrees ends farther
+// from the target than it started (2 sin(a / 2) > 1), so a robot would never
+// arrive: heading tolerances stay below that.
+inline constexpr double kMaxHeadingTolerance = 1.0;  // rad
+
+// Throws InputError naming `source` when robots moving at the scenario's
+// speeds on a clock of `ticks_per_second` could never come to rest within
+// `arrival_tolerance` of a target (a drive overshoots by one to two steps of
+// forward_speed / ticks_per_second) or face most bearings within
+// `heading_tolerance` (they turn in steps of 2 x rotation_speed / wheel_base /
+// ticks_per_second). load_scenario checks the scenario's own tolerances;
+// DDSA brings its own clock and tolerances (sim::check_motion in world.hpp).
+void check_motion(const Scenario& scenario, int ticks_per_second, double arrival_tolerance, double heading_tolerance,
+                  const std::string& source);
+
 // The scenario in `path` with `overrides` applied; unknown keys and bad values
 // are InputErrors naming the file and line. An empty path is the default.
 Scenario load_scenario(const std::string& path, Overrides* overrides);

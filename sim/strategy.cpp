@@ -134,7 +134,7 @@ StrategyFile load_strategy_file(const std::string& path, std::vector<std::string
     settings.ticks_per_second =
         static_cast<int>(reader.whole("ticks_per_second", 1, 1000, settings.ticks_per_second));
     settings.arrival_tolerance = reader.real("arrival_tolerance", 0.0001, 10.0, settings.arrival_tolerance);
-    settings.heading_tolerance = reader.real("heading_tolerance", 0.0001, 3.14159, settings.heading_tolerance);
+    settings.heading_tolerance = reader.real("heading_tolerance", 0.0001, kMaxHeadingTolerance, settings.heading_tolerance);
     file.strategy = settings;
   }
   reader.reject_unknown_keys();

@@ -197,6 +197,12 @@ Scenario effective_scenario(const Scenario& scenario, const Strategy& strategy) 
   return effective;
 }
 
+void check_motion(const Scenario& scenario, const Strategy& strategy, const std::string& source) {
+  if (const auto* ddsa = std::get_if<DdsaSettings>(&strategy))
+    check_motion(scenario, ddsa->ticks_per_second, ddsa->arrival_tolerance, ddsa->heading_tolerance,
+                 source + " (DDSA's ticks_per_second and tolerances with the scenario's speeds)");
+}
+
 World::World(const Scenario& scenario, const Strategy& strategy, Distribution distribution, std::uint64_t seed)
     : scenario_(effective_scenario(scenario, strategy)),
       controller_(make_controller(strategy, scenario_)),

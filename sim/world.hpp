@@ -52,6 +52,11 @@ struct StepProfile {
 // (DDSA-ARGoS's experiments run at 32 ticks per second).
 Scenario effective_scenario(const Scenario& scenario, const Strategy& strategy);
 
+// sim::check_motion for a strategy that brings its own clock and tolerances
+// (DDSA); CPFA and ADMA move by the scenario's, checked when it was read.
+// InputError naming `source` (the strategy file).
+void check_motion(const Scenario& scenario, const Strategy& strategy, const std::string& source);
+
 class World {
  public:
   World(const Scenario& scenario, const Strategy& strategy, Distribution distribution, std::uint64_t seed);

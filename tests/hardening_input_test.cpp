@@ -187,6 +187,37 @@ TEST_F(Refusal, SettingsWithoutPhysicalMeaning) {
   expect_refused(evaluate("CPFA_u -d uniform --scenario " + denormal), denormal + ":1: 'resource_radius' must be a number");
 }
 
+TEST_F(Refusal, MotionSettingsNoRobotCouldFollow) {
+  // The default turns 2 x 0.08 / 0.14 / 16 = 0.0714 rad a tick and drives 0.16 / 16 = 0.01 m a tick.
+  expect_refused(evaluate("CPFA_u -d uniform --set heading_tolerance=0.02"),
+                 "heading_tolerance = 0.02 rad is less than half a tick's turn");
+  expect_refused(evaluate("CPFA_u -d uniform --set wheel_base=0.001"), "is less than half a tick's turn");
+  expect_refused(evaluate("CPFA_u -d uniform --set heading_tolerance=1.5"),
+                 "'heading_tolerance' must be in [0.0001, 1], got 1.5");
+  expect_refused(evaluate("CPFA_u -d uniform --set arrival_tolerance=0.01"),
+                 "arrival_tolerance = 0.01 m is not more than one drive step (forward_speed / ticks_per_second = "
+                 "0.16 / 16 = 0.01 m)");
+  expect_refused(evaluate("CPFA_u -d uniform --set forward_speed=1"), "is not more than one drive step");
+  expect_refused(evaluate("CPFA_u -d uniform --set rotation_speed=0"), "'rotation_speed' must be in [0.001, 100]");
+  // A faster clock makes the same tolerance reachable.
+  const auto faster = run_forage("evaluate CPFA_u -d uniform --trials 2 --set duration=5 --set arrival_tolerance=0.01 "
+                                 "--set ticks_per_second=32");
+  EXPECT_EQ(faster.status, 0) << faster.output;
+  // DDSA brings its clock and tolerances: at 16 ticks a second a step is its whole 1 cm tolerance.
+  const auto slow = write("slow_ddsa.yaml", "algorithm: ddsa\nticks_per_second: 16\n");
+  expect_refused(evaluate(slow + " -d uniform"),
+                 slow + " (DDSA's ticks_per_second and tolerances with the scenario's speeds): arrival_tolerance = "
+                        "0.01 m is not more than one drive step");
+  const auto out = (directory_ / "comparison").string();
+  const auto compared = run_forage("compare --out " + out + " --runs 2 --distributions uniform --algorithms CPFA_u," +
+                                   slow + " --set duration=5");
+  EXPECT_EQ(compared.status, 2) << compared.output;
+  EXPECT_NE(compared.output.find("is not more than one drive step"), std::string::npos) << compared.output;
+  EXPECT_FALSE(fs::exists(out)) << "a refused comparison must not create its directory";
+  const auto turning = write("turning_ddsa.yaml", "algorithm: ddsa\nheading_tolerance: 2\n");
+  expect_refused(evaluate(turning + " -d uniform"), turning + ":2: 'heading_tolerance' must be in [0.0001, 1]");
+}
+
 TEST_F(Refusal, SeedOutOfRange) {
   // Before: both were taken as 2^64 - 1.
   expect_refused(evaluate("CPFA_u -d uniform --seed 18446744073709551616"), "--seed");
@@ -231,6 +262,20 @@ TEST_F(Refusal, ResourcesThatCannotBePlacedAreRefusedAtOnce) {
                  "by the mystery distribution (which may lay them out clustered)");
   // A start grid that does not fit.
   expect_refused(evaluate("CPFA_u -d uniform --set arena_size=1 --set robots=24"), "the start grid");
+}
+
+TEST_F(Refusal, LayoutsRandomPlacementReachesAreNotRefused) {
+  // Near the largest counts measured to place for every seed in a 5 m arena
+  // (sim/placement.cpp): they run; a little beyond the limits, they are refused.
+  for (const char* layout : {"CPFA_u -d uniform --set resources=1380", "CPFA_c -d clustered --set resources=700",
+                             "CPFA_p -d powerlaw --set resources=830"}) {
+    const auto outcome = run_forage(std::string("evaluate ") + layout + " --set arena_size=5 --set duration=5 --trials 2");
+    EXPECT_EQ(outcome.status, 0) << layout << "\n" << outcome.output;
+  }
+  expect_refused(evaluate("CPFA_u -d uniform --set arena_size=5 --set resources=1600"),
+                 "more than the 55% random placement reaches");
+  expect_refused(evaluate("CPFA_p -d powerlaw --set arena_size=10 --set resources=8500"),
+                 "more than the 150% random placement reaches");
 }
 
 TEST_F(Refusal, MemoryBeyondTheLimitIsRefusedWithTheFigure) {

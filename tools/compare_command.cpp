@@ -17,6 +17,7 @@
 #include "evaluators/comparison.hpp"
 #include "evaluators/comparison_report.hpp"
 #include "evaluators/comparison_state.hpp"
+#include "sim/world.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"
 
@@ -114,6 +115,12 @@ void plan_from_options(const CompareOptions& options, evaluators::ComparisonPlan
   for (const auto& setting : options.scenario.settings) record.command += " --set " + quoted(setting);
 }
 
+// Placement, memory and every algorithm's motion settings, before any trial.
+void check_plan_before_trials(const sim::Scenario& scenario, const evaluators::ComparisonPlan& plan, int threads) {
+  check_before_trials(scenario, plan.distributions, threads);
+  for (const auto& algorithm : plan.algorithms) sim::check_motion(scenario, algorithm.strategy, algorithm.strategy_file);
+}
+
 int run_compare(const CompareOptions& options) {
   namespace fs = std::filesystem;
   // Everything is read and checked before any trial runs or anything is written.
@@ -125,7 +132,7 @@ int run_compare(const CompareOptions& options) {
     if (out.empty()) throw InputError("--out DIR is required (or --resume DIR to finish an interrupted comparison)");
     plan_from_options(options, plan, record);
     check_output_directory(out, options.force);
-    check_before_trials(record.scenario, plan.distributions, options.threads);
+    check_plan_before_trials(record.scenario, plan, options.threads);
   } else if (!fs::is_directory(out)) {
     throw InputError("--resume " + out + ": no such directory");
   }
@@ -138,7 +145,7 @@ int run_compare(const CompareOptions& options) {
       throw InputError("--resume " + out + ": no unfinished comparison in it (no " +
                        std::string(evaluators::kComparisonPlanFile) + "; a finished one has its report.md)");
     evaluators::parse_comparison_plan(read_whole_file(plan_path.string()), plan_path.string(), plan, record);
-    check_before_trials(record.scenario, plan.distributions, options.threads);
+    check_plan_before_trials(record.scenario, plan, options.threads);
     if (fs::exists(trials_path))
       finished = evaluators::parse_finished_trials(read_whole_file(trials_path.string()), trials_path.string(), plan);
   } else {

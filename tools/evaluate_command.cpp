@@ -14,6 +14,7 @@
 #include "evaluators/backend.hpp"
 #include "evaluators/output_schema.hpp"
 #include "evaluators/strategy_evaluation.hpp"
+#include "sim/world.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"
 
@@ -121,6 +122,7 @@ int run_evaluate(const EvaluateOptions& options) {
     throw InputError("--csv - and --json both write to standard output; give --csv a file, or leave out one");
   if (!options.csv.empty() && !csv_to_stdout) check_output_path(options.csv, "--csv");
   check_before_trials(scenario, {distribution}, options.threads);
+  for (const auto& strategy : found) sim::check_motion(scenario, strategy.file.strategy, strategy.path);
 
   const auto seeds = evaluators::trial_seeds(options.seed, options.trials);
   evaluators::OutputProvenance provenance;

@@ -31,6 +31,7 @@ int run_render(const RenderOptions& options) {
   check_output_path(options.out, "--out");
   const auto& file = found.file;
   check_before_trials(scenario, {distribution}, 1);
+  sim::check_motion(scenario, file.strategy, found.path);
 
   // --seed S --trial T draws exactly trial T of `forage evaluate --seed S`.
   const std::uint64_t trial_seed = evaluators::trial_seeds(options.seed, options.trial + 1).back();
