@@ -3,19 +3,35 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <csignal>
 #include <cstring>
+#include <string_view>
 
 namespace forage {
 
 namespace {
 
-volatile std::sig_atomic_t signals_received = 0;
+struct InterruptSignal {
+  int number;
+  std::string_view first_message;  // printed by the handler: a literal, no formatting
+};
+
+constexpr InterruptSignal kInterruptSignals[] = {
+    {SIGINT, "\nforage: SIGINT received: abandoning the trials in progress and saving what is complete "
+             "(a second signal stops at once)\n"},
+    {SIGTERM, "\nforage: SIGTERM received: abandoning the trials in progress and saving what is complete "
+              "(a second signal stops at once)\n"},
+};
+
+// Lock-free atomics are async-signal-safe; two signals handled at once on two
+// threads still count as a first and a second.
+std::atomic<int> signals_received{0};
+std::atomic<int> first_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
 char hint[2048];
-volatile std::size_t hint_length = 0;
-const char first_message[] =
-    "\nforage: interrupted: abandoning the trials in progress and saving what is complete "
-    "(a second signal stops at once)\n";
+std::atomic<std::size_t> hint_length{0};
 const char second_message[] = "\nforage: stopped at once on a second signal\n";
 
 void write_all(const char* text, std::size_t length) {
@@ -27,15 +43,16 @@ void write_all(const char* text, std::size_t length) {
   }
 }
 
-// Async-signal-safe: a flag, write(2) and _exit(2) only.
-extern "C" void on_signal(int) {
-  if (signals_received == 0) {
-    signals_received = 1;
-    write_all(first_message, sizeof first_message - 1);
+// Async-signal-safe: atomics, write(2) and _exit(2) only.
+extern "C" void on_signal(int number) {
+  if (signals_received.fetch_add(1) == 0) {
+    first_signal.store(number);
+    for (const auto& signal : kInterruptSignals)
+      if (signal.number == number) write_all(signal.first_message.data(), signal.first_message.size());
     return;
   }
   write_all(second_message, sizeof second_message - 1);
-  write_all(hint, hint_length);
+  write_all(hint, hint_length.load());
   ::_exit(130);
 }
 
@@ -46,23 +63,27 @@ void install_interrupt_handlers() {
   action.sa_handler = on_signal;
   sigemptyset(&action.sa_mask);
   action.sa_flags = SA_RESTART;  // reads and writes in progress carry on; the flag is polled
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  for (const auto& signal : kInterruptSignals) sigaction(signal.number, &action, nullptr);
 }
 
-bool interrupt_requested() { return signals_received != 0; }
+bool interrupt_requested() { return signals_received.load() != 0; }
+
+int interrupt_signal() { return first_signal.load(); }
 
 void throw_if_interrupted() {
-  if (signals_received != 0) throw Interrupted();
+  if (interrupt_requested()) throw Interrupted();
 }
 
 void set_interrupt_hint(const std::string& text) {
-  hint_length = 0;  // a signal meanwhile prints nothing rather than half a hint
+  hint_length.store(0);  // a signal meanwhile prints nothing rather than half a hint
   const std::size_t length = std::min(text.size(), sizeof hint);
   std::memcpy(hint, text.data(), length);
-  hint_length = length;
+  hint_length.store(length);
 }
 
-void clear_interrupt() { signals_received = 0; }
+void clear_interrupt() {
+  signals_received.store(0);
+  first_signal.store(0);
+}
 
 }  // namespace forage

@@ -1,12 +1,36 @@
 #pragma once
-// SIGINT and SIGTERM for every long command. The first signal asks the
-// process to stop soon: trials in progress notice within a simulated second
-// or so and are abandoned (throwing Interrupted), the command saves what is
-// complete, prints how to go on and exits 130. A second signal stops the
-// process at once (exit 130), printing the hint the command registered.
+// SIGINT and SIGTERM: the one place the process handles them (installed by
+// tools/main.cpp, once, before a command runs; nothing else may install a
+// handler for them).
 //
-// A scheduler (Slurm) sends SIGTERM and kills some 30 s later: the first
-// signal must therefore never wait for a whole generation or batch.
+// The contract, for every command:
+//   - The first SIGINT or SIGTERM sets a flag and prints one line naming the
+//     signal. Work in progress notices within about a second of wall time:
+//     sim::run_trial checks every 4 simulated seconds and throws Interrupted,
+//     the trial runners stop starting trials and throw TrialsInterrupted with
+//     the finished ones (evaluators/trial_runner.hpp), MPI rank 0 checks in its
+//     dispatch loop. The command then saves what is complete (evolve/resume:
+//     the last finished generation is already the checkpoint; compare: every
+//     finished trial, for `compare --resume`), prints how to continue and
+//     exits 130. Commands with nothing to keep say so and exit 130.
+//   - A second signal of either kind exits 130 at once (_exit), printing the
+//     hint the command registered with set_interrupt_hint. Every output is
+//     written atomically (core/atomic_file.hpp), so nothing is half-written;
+//     run-directory locks (core/run_lock.hpp) are flocks the kernel drops.
+//
+// Why SIGTERM abandons trials instead of finishing the generation: a
+// scheduler (Slurm at the time limit, on scancel or on preemption) sends
+// SIGTERM and SIGKILL some 30 s later (KillWait), and a generation can take
+// far longer. Abandoning keeps every finished generation and loses nothing
+// the checkpoint could hold.
+//
+// Under mpirun only rank 0 runs a command (tools/main.cpp); worker ranks keep
+// the default dispositions, so a SIGTERM that reaches them (Open MPI forwards
+// mpirun's to every rank) ends them, and rank 0 ends with mpirun.
+//
+// Adding a signal (for example Slurm's `--signal=USR1@S` warning): add it to
+// kInterruptSignals in interruption.cpp with its name; interrupt_signal() then
+// tells a command which one arrived first, should it want to act differently.
 #include <stdexcept>
 #include <string>
 
@@ -18,10 +42,12 @@ class Interrupted : public std::runtime_error {
   Interrupted() : std::runtime_error("interrupted by a signal") {}
 };
 
-// Installs the handlers (main, once, before any command runs).
+// Installs the handlers for SIGINT and SIGTERM (main, once, before any command runs).
 void install_interrupt_handlers();
-// Whether SIGINT/SIGTERM arrived since the handlers were installed.
+// Whether one of them arrived since the handlers were installed.
 bool interrupt_requested();
+// The first signal that arrived (SIGINT, SIGTERM), 0 when none did.
+int interrupt_signal();
 // Throws Interrupted when a signal arrived.
 void throw_if_interrupted();
 // What a second signal prints before exiting (for example the resume

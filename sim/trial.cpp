@@ -26,27 +26,31 @@ std::int64_t trial_memory_bytes(const Scenario& scenario) {
          ResourceField::bytes_for(scenario.half_size(), query, scenario.resources) + pheromones;
 }
 
+void run_interruptibly(World& world, std::int64_t tick) {
+  // Slices of 4 simulated seconds on the world's own clock: a fraction of a
+  // second of wall time even for large swarms, and slicing does not change
+  // the run (run_until only stops between ticks).
+  const auto slice = std::max<std::int64_t>(1, 4 * static_cast<std::int64_t>(world.scenario().ticks_per_second));
+  while (world.tick() < tick && !world.finished()) {
+    throw_if_interrupted();
+    world.run_until(std::min(tick, world.tick() + slice));
+  }
+}
+
 RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribution distribution,
                     std::uint64_t seed) {
   throw_if_interrupted();
   World world(scenario, strategy, distribution, seed);
   // Minute by minute (the same run as one run_to_end: run_until only stops
-  // between ticks), recording the cumulative deliveries, and within a minute in
-  // slices of 4 simulated seconds, so a SIGINT/SIGTERM abandons the trial
-  // within a fraction of a second of wall time; neither changes the result.
-  // The world's clock, not the given scenario's: DDSA brings its own.
+  // between ticks), recording the cumulative deliveries. The world's clock,
+  // not the given scenario's: DDSA brings its own.
   const Scenario& run = world.scenario();
   const std::int64_t total = run.total_ticks();
   const auto minute = std::max<std::int64_t>(1, std::llround(60.0 * run.ticks_per_second));
-  const auto slice = std::max<std::int64_t>(1, 4 * static_cast<std::int64_t>(run.ticks_per_second));
   std::vector<int> by_minute;
   by_minute.reserve(static_cast<std::size_t>((total + minute - 1) / minute));
   for (std::int64_t tick = minute;; tick += minute) {
-    const std::int64_t minute_end = std::min(tick, total);
-    while (world.tick() < minute_end && !world.finished()) {
-      throw_if_interrupted();
-      world.run_until(std::min(minute_end, world.tick() + slice));
-    }
+    run_interruptibly(world, std::min(tick, total));
     by_minute.push_back(world.resources_delivered());
     if (tick >= total) break;
   }

@@ -40,6 +40,10 @@ RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribu
                     std::uint64_t seed);
 
 class World;
+// Runs `world` to `tick` (or its end), checking for SIGINT/SIGTERM every 4
+// simulated seconds of its own clock: throws forage::Interrupted, leaving the
+// world between two ticks.
+void run_interruptibly(World& world, std::int64_t tick);
 // The result of a world run to its end (by run_trial or step by step, as the
 // Python module's trace does): the same numbers either way.
 RunResult final_result(const World& world);

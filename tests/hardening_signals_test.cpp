@@ -20,8 +20,11 @@
 
 #include "core/atomic_file.hpp"
 #include "core/input_error.hpp"
+#include "core/interruption.hpp"
 #include "ga/checkpoint.hpp"
+#include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
+#include "sim/trial.hpp"
 
 namespace forage {
 namespace {
@@ -193,6 +196,32 @@ TEST(Signals, SchedulerSigtermThenSigkillKeepsEveryFinishedGenerationAndResumesE
   const Result resumed = forage("resume " + dir.string());
   ASSERT_EQ(resumed.status, 0) << resumed.output;
   expect_same_run(straight, dir);
+}
+
+TEST(Signals, ATrialInProgressNoticesASignalOnItsOwnClock) {
+  // One trial of a 10^7 s scenario in a 200 m arena runs for minutes of wall
+  // time; the signal must end it within about a second, for CPFA on the
+  // scenario's clock and for DDSA on its own (32 ticks a second).
+  install_interrupt_handlers();
+  sim::Scenario scenario = sim::default_scenario();
+  scenario.duration = 1.0e7;
+  scenario.arena_size = 200;
+  const std::string params = FORAGE_SOURCE_DIR "/params/";
+  for (const char* name : {"CPFA_u.yaml", "ddsa.yaml"}) {
+    const sim::Strategy strategy = sim::load_strategy(params + name).strategy;
+    std::thread signaller([] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      ::kill(::getpid(), SIGTERM);
+    });
+    const auto start = Clock::now();
+    EXPECT_THROW(sim::run_trial(scenario, strategy, sim::Distribution::uniform, 3), Interrupted) << name;
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    signaller.join();
+    EXPECT_LT(seconds, 10) << name;
+    EXPECT_EQ(interrupt_signal(), SIGTERM) << name;
+    clear_interrupt();
+    EXPECT_FALSE(interrupt_requested());
+  }
 }
 
 // -------------------------------------------------------------- compare

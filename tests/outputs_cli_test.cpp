@@ -263,6 +263,14 @@ TEST_F(OutputsCli, RenderDrawsEvaluatesTrialAndWritesSvg) {
               std::string::npos)
         << outcome.out;
   }
+  // DDSA runs on its own clock (32 ticks a second); --at is simulated seconds all the same.
+  outcome = forage("evaluate ddsa -d uniform --trials 1 --seed 3 --json" + kSmall);
+  ASSERT_EQ(outcome.status, 0) << outcome.err;
+  const int ddsa_delivered = nlohmann::json::parse(outcome.out)["evaluations"][0]["runs"][0]["delivered"].get<int>();
+  outcome = forage("render ddsa -d uniform --at 120 --seed 3 --out ddsa.svg" + kSmall);
+  ASSERT_EQ(outcome.status, 0) << outcome.err;
+  EXPECT_NE(outcome.out.find("(t = 120 s, " + std::to_string(ddsa_delivered) + " delivered)"), std::string::npos)
+      << outcome.out;
   const auto svg = read_whole_file((root_ / "arena.svg").string());
   EXPECT_EQ(svg.rfind("<?xml", 0), 0u) << svg.substr(0, 40);
   EXPECT_NE(svg.find("<svg"), std::string::npos);

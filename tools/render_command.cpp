@@ -37,7 +37,8 @@ int run_render(const RenderOptions& options) {
   const std::uint64_t trial_seed = evaluators::trial_seeds(options.seed, options.trial + 1).back();
   sim::World world(scenario, file.strategy, distribution, trial_seed);
   world.record_trails(options.trail_seconds);
-  world.run_until(std::llround(options.at * scenario.ticks_per_second));
+  // The world's clock: DDSA runs at its own rate (sim/world.hpp).
+  sim::run_interruptibly(world, std::llround(options.at * world.scenario().ticks_per_second));
   const std::string title =
       fmt::format("{} on {} (placed: {}), seed {} trial {}", file.name, options.distribution,
                   sim::basic_distribution_name(world.current_distribution()), options.seed, options.trial);
