@@ -21,6 +21,14 @@ std::vector<int> powerlaw_pile_sizes(int total);
 // Sizes of `clusters` clusters holding `total` resources (equal, +-1).
 std::vector<int> cluster_sizes(int total, int clusters);
 
+// Throws InputError, naming the settings, when `distribution`'s resources
+// cannot be laid out under the spacing rules (jumble and mystery: any of the
+// three basic ones), so a run is refused at once instead of failing after
+// thousands of placement attempts: a pile wider than the placement area, or
+// resources needing more of the free ground than random placement was
+// measured to reach (placement.cpp gives the figures).
+void check_placement_feasible(const Scenario& scenario, Distribution distribution);
+
 // Adds `count` resources laid out by `distribution`. Throws std::runtime_error
 // when the arena cannot hold them under the spacing rules.
 void place_resources(ResourceField& field, int count, BasicDistribution distribution, const Scenario& scenario,

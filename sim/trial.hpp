@@ -30,7 +30,13 @@ struct RunResult {
 };
 
 // Placements depend on (scenario, distribution, seed) only, so two strategies
-// run with the same seed see the same resources.
+// run with the same seed see the same resources. Throws forage::Interrupted
+// (abandoning the run) soon after a SIGINT/SIGTERM (core/interruption.hpp).
+// The memory one trial of `scenario` holds at its peak (bytes, an upper
+// estimate: the world's arrays, both robot indexes, the resource field and the
+// pheromone board), known before anything is allocated.
+std::int64_t trial_memory_bytes(const Scenario& scenario);
+
 RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribution distribution,
                     std::uint64_t seed);
 
@@ -40,6 +46,10 @@ class World;
 // every tick when given: a replay recorder reads the world there, and only reads.
 RunResult finish_trial(World& world, const std::function<void()>& after_each_tick);
 
+// Runs `world` to `tick` (or its end), checking for SIGINT/SIGTERM every 4
+// simulated seconds of its own clock: throws forage::Interrupted, leaving the
+// world between two ticks.
+void run_interruptibly(World& world, std::int64_t tick);
 // The result of a world run to its end (by run_trial or step by step, as the
 // Python module's trace does): the same numbers either way.
 RunResult final_result(const World& world);

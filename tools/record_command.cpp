@@ -33,6 +33,8 @@ int run_record(const RecordOptions& options) {
       load_strategy_run_inputs(options.strategy, options.distribution, options.scenario);
   check_output_path(options.out, "--out");
   const auto& file = found.file;
+  check_before_trials(scenario, {distribution}, 1);
+  sim::check_motion(scenario, file.strategy, found.path);
   // Frames are counted in the run's own clock (DDSA's is 32 ticks per second).
   const int ticks_per_second = sim::effective_scenario(scenario, file.strategy).ticks_per_second;
   const double every_ticks = options.every * ticks_per_second;

@@ -52,6 +52,8 @@ int run_render(const RenderOptions& options) {
   if (options.out.empty() == options.video.empty())
     throw InputError("give one of --out FILE.png|FILE.svg (a still) or --video FILE.mp4|.webm|.gif");
   const auto& file = found.file;
+  check_before_trials(scenario, {distribution}, 1);
+  sim::check_motion(scenario, file.strategy, found.path);
   const sim::PictureOptions picture_base{options.pixels, "", colouring(options.colour, file.strategy)};
   if (!options.video.empty()) {
     check_video_options(options, scenario);
@@ -76,7 +78,7 @@ int run_render(const RenderOptions& options) {
     return 0;
   }
   // The world's clock, not the given scenario's: DDSA brings its own.
-  world.run_until(std::llround(options.at * world.scenario().ticks_per_second));
+  sim::run_interruptibly(world, std::llround(options.at * world.scenario().ticks_per_second));
   sim::write_arena_picture(world, options.out, picture);
   fmt::print("wrote {} (t = {:.0f} s, {} delivered)\n", options.out, world.time(), world.resources_delivered());
   return 0;
