@@ -20,6 +20,14 @@ ga::GenomeSpec make_cpfa_genome_spec() {
       gene.draw = ga::InitialDraw::exponential;
       gene.rate = 10.0;
     }
+    // Knees for the scaled encoding: where foragers forage, these genes are
+    // small. A robot that gives up with p_r = 0.05 per search step rarely finds
+    // anything (most of a uniform draw scores zero), and the published sets
+    // have p_r ~ 0, omega 0.02-0.24 of 4 pi, lambda_id 0.07-2.5 and lambda_pd
+    // 0.25-2 of 20. Logarithmic search coordinates give that region about half
+    // of each gene's search range instead of a few per cent.
+    if (symbol == "p_r") gene.knee = 1e-3;
+    if (symbol == "omega" || symbol == "lambda_id" || symbol == "lambda_pd") gene.knee = 0.01;
     genes.push_back(gene);
   }
   return ga::GenomeSpec(std::move(genes));

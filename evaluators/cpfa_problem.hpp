@@ -16,7 +16,8 @@ namespace forage::evaluators {
 
 // The genome spec of docs/model.md section 4: bounds from cpfa_parameter_info(); the
 // initial draw is U(low, high) for every gene except lambda_id ~ Exp(rate 5)
-// and lambda_pd ~ Exp(rate 10) (reflected into [0, 20]).
+// and lambda_pd ~ Exp(rate 10) (reflected into [0, 20]). For the GA's scaled
+// encoding p_r, omega, lambda_id and lambda_pd have knees (ga::GeneSpec).
 const ga::GenomeSpec& cpfa_genome_spec();
 
 // A genome (one value per gene, spec order) as CPFA parameters.

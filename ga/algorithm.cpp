@@ -1,5 +1,6 @@
 #include "ga/algorithm.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -38,27 +39,104 @@ std::string config_text(const GaState& state) {
 GeneticAlgorithm::GeneticAlgorithm(GaState state)
     : state_(std::move(state)), session_start_(std::chrono::steady_clock::now()) {}
 
+void draw_initial(const GenomeSpec& spec, Encoding encoding, Random& random, Eigen::Ref<Genome> genome) {
+  if (encoding == Encoding::natural) {
+    spec.draw(random, genome);
+    return;
+  }
+  for (Eigen::Index g = 0; g < spec.size(); ++g) genome(g) = spec.from_unit(g, random.uniform());
+}
+
+namespace {
+
+// The search space of the scaled encoding: the same genes on [0, 1].
+GenomeSpec unit_spec_of(const GenomeSpec& spec) {
+  std::vector<GeneSpec> genes;
+  for (const auto& gene : spec.genes()) genes.push_back({gene.name, 0.0, 1.0});
+  return GenomeSpec(std::move(genes));
+}
+
+constexpr double smallest_step = 1e-3, largest_step = 0.5;
+
+double step_size_of(const Population& population, Eigen::Index index, double fallback) {
+  return population.step_sizes.size() == population.size() ? population.step_sizes(index) : fallback;
+}
+
+}  // namespace
+
+void GeneticAlgorithm::make_child(const GenomeSpec& spec, const GenomeSpec& search_spec, Eigen::Index row) {
+  const GaSettings& settings = state_.settings;
+  const Population& parents = state_.population;
+  Random& random = state_.random;
+  const bool scaled = settings.encoding == Encoding::scaled;
+  const Eigen::Index a = tournament_select(parents.fitness, settings.tournament, random);
+  const Eigen::Index b = tournament_select(parents.fitness, settings.tournament, random);
+  for (Eigen::Index g = 0; g < spec.size(); ++g) {
+    parent_a_(g) = scaled ? spec.to_unit(g, parents.genomes(a, g)) : parents.genomes(a, g);
+    parent_b_(g) = scaled ? spec.to_unit(g, parents.genomes(b, g)) : parents.genomes(b, g);
+  }
+  const double step_a = step_size_of(parents, a, settings.mutation_sigma);
+  double step = step_a;
+  if (random.bernoulli(settings.crossover_rate)) {
+    crossover(settings.crossover_settings(), search_spec, parent_a_, parent_b_, child_, random);
+    step = std::sqrt(step_a * step_size_of(parents, b, settings.mutation_sigma));
+  } else {
+    child_ = parent_a_;
+  }
+  if (settings.mutation == Mutation::self_adaptive)
+    step = std::clamp(step * std::exp(random.normal(0.0, 1.0) / std::sqrt(static_cast<double>(spec.size()))),
+                      smallest_step, largest_step);
+  else
+    step = settings.mutation_sigma;
+  mutate_gaussian(search_spec, settings.mutation_rate, step, child_, random);
+  for (Eigen::Index g = 0; g < spec.size(); ++g)
+    next_genomes_(row, g) = scaled ? spec.from_unit(g, child_(g)) : child_(g);
+  next_step_sizes_(row) = step;
+}
+
 void GeneticAlgorithm::breed(const GenomeSpec& spec) {
   const GaSettings& settings = state_.settings;
   const Population& parents = state_.population;
   const Eigen::Index size = settings.population;
   next_genomes_.resize(size, spec.size());
+  next_step_sizes_.resize(size);
+  parent_a_.resize(spec.size());
+  parent_b_.resize(spec.size());
+  child_.resize(spec.size());
   fittest_first(parents.fitness, order_);
   const auto elites = std::min<Eigen::Index>(settings.elites, parents.size());
-  for (Eigen::Index i = 0; i < elites; ++i) next_genomes_.row(i) = parents.genomes.row(order_[static_cast<std::size_t>(i)]);
-  const CrossoverSettings crossover_settings = settings.crossover_settings();
-  Genome child(spec.size());
-  Random& random = state_.random;
-  for (Eigen::Index i = elites; i < size; ++i) {
-    const Eigen::Index a = tournament_select(parents.fitness, settings.tournament, random);
-    const Eigen::Index b = tournament_select(parents.fitness, settings.tournament, random);
-    if (random.bernoulli(settings.crossover_rate))
-      crossover(crossover_settings, spec, parents.genomes.row(a).transpose(), parents.genomes.row(b).transpose(), child,
-                random);
-    else
-      child = parents.genomes.row(a).transpose();
-    mutate_gaussian(spec, settings.mutation_rate, settings.mutation_sigma, child, random);
-    next_genomes_.row(i) = child.transpose();
+  carried_fitness_.resize(elites);
+  carried_counts_.resize(elites);
+  for (Eigen::Index i = 0; i < elites; ++i) {
+    const Eigen::Index parent = order_[static_cast<std::size_t>(i)];
+    next_genomes_.row(i) = parents.genomes.row(parent);
+    next_step_sizes_(i) = step_size_of(parents, parent, settings.mutation_sigma);
+    carried_fitness_(i) = parents.fitness(parent);
+    carried_counts_(i) = parents.trial_counts.size() == parents.size()
+                             ? parents.trial_counts(parent)
+                             : static_cast<double>(parents.trial_scores.cols());
+  }
+  const GenomeSpec search_spec = settings.encoding == Encoding::scaled ? unit_spec_of(spec) : spec;
+  const Eigen::Index children_end = size - immigrant_count(settings);
+  for (Eigen::Index i = elites; i < children_end; ++i) make_child(spec, search_spec, i);
+  for (Eigen::Index i = children_end; i < size; ++i) {
+    draw_initial(spec, settings.encoding, state_.random, child_);
+    next_genomes_.row(i) = child_.transpose();
+    next_step_sizes_(i) = settings.mutation_sigma;
+  }
+}
+
+// With elite_scores: accumulate, an elite's fitness becomes the mean of all
+// its trials: its earlier ones (carried) and this generation's.
+void GeneticAlgorithm::merge_elite_scores() {
+  Population& population = state_.population;
+  const auto trials = static_cast<double>(population.trial_scores.cols());
+  population.trial_counts.setConstant(population.size(), trials);
+  if (state_.settings.elite_scores != EliteScores::accumulate) return;
+  for (Eigen::Index i = 0; i < carried_counts_.size(); ++i) {
+    const double count = carried_counts_(i) + trials;
+    population.fitness(i) = (carried_fitness_(i) * carried_counts_(i) + population.fitness(i) * trials) / count;
+    population.trial_counts(i) = count;
   }
 }
 
@@ -70,28 +148,32 @@ void GeneticAlgorithm::step(Problem& problem) {
   if (names != state_.gene_names)
     throw ProblemError(fmt::format("{}: its genes do not match the run's genes (a different problem?)", problem.name()));
 
+  carried_fitness_.resize(0);
+  carried_counts_.resize(0);
   if (state_.generation == 0 || state_.population.size() == 0) {
     next_genomes_.resize(state_.settings.population, spec.size());
     Genome genome(spec.size());
     for (Eigen::Index i = 0; i < next_genomes_.rows(); ++i) {
-      spec.draw(state_.random, genome);
+      draw_initial(spec, state_.settings.encoding, state_.random, genome);
       next_genomes_.row(i) = genome.transpose();
     }
+    next_step_sizes_.setConstant(state_.settings.population, state_.settings.mutation_sigma);
   } else {
     breed(spec);
   }
   state_.population.genomes.swap(next_genomes_);
+  state_.population.step_sizes.swap(next_step_sizes_);
 
   state_.trial_seeds.resize(static_cast<std::size_t>(state_.settings.trials));
   for (auto& seed : state_.trial_seeds) seed = state_.random.next();
 
   evaluate_checked(problem, state_.population.genomes, state_.trial_seeds, state_.population.trial_scores);
   mean_fitness(state_.population.trial_scores, state_.population.fitness);
+  merge_elite_scores();
   state_.evaluations += state_.population.size() * static_cast<std::int64_t>(state_.trial_seeds.size());
 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  record(spec, seconds);
-  ++state_.generation;
+  record_generation(state_, spec, seconds);
 }
 
 HistoryRow population_statistics(const Population& population, const GenomeSpec& spec) {
@@ -126,47 +208,114 @@ HistoryRow population_statistics(const Population& population, const GenomeSpec&
   return row;
 }
 
-void GeneticAlgorithm::record(const GenomeSpec& spec, double step_seconds) {
-  const Population& population = state_.population;
+namespace {
+
+// The champion (elite_scores: accumulate): the fittest among the individuals
+// scored in more than one generation, or the fittest when there are none yet.
+Eigen::Index champion_of(const Population& population) {
+  const auto trials = static_cast<double>(population.trial_scores.cols());
+  Eigen::Index champion = -1;
+  for (Eigen::Index i = 0; i < population.size(); ++i)
+    if (population.trial_counts(i) > trials && (champion < 0 || population.fitness(i) > population.fitness(champion)))
+      champion = i;
+  if (champion >= 0) return champion;
+  champion = 0;
+  for (Eigen::Index i = 1; i < population.size(); ++i)
+    if (population.fitness(i) > population.fitness(champion)) champion = i;
+  return champion;
+}
+
+}  // namespace
+
+void record_generation(GaState& state, const GenomeSpec& spec, double step_seconds) {
+  const Population& population = state.population;
   const Eigen::Index size = population.size();
   HistoryRow row = population_statistics(population, spec);
-  row.generation = state_.generation;
+  row.generation = state.generation;
 
-  row.evaluations = state_.evaluations;
-  const double generation_evaluations = static_cast<double>(size) * static_cast<double>(state_.trial_seeds.size());
+  row.evaluations = state.evaluations;
+  const double generation_evaluations = static_cast<double>(size) * static_cast<double>(state.trial_seeds.size());
   row.evaluations_per_second = step_seconds > 0.0 ? generation_evaluations / step_seconds : 0.0;
-  state_.wall_seconds += step_seconds;
-  row.wall_seconds = state_.wall_seconds;
+  state.wall_seconds += step_seconds;
+  row.wall_seconds = state.wall_seconds;
 
-  if (state_.best_generation < 0 || row.best > state_.best_fitness) {
-    state_.best_fitness = row.best;
-    state_.best_genome = row.best_genome;
-    state_.best_generation = state_.generation;
+  const bool champion_rule =
+      state.settings.elite_scores == EliteScores::accumulate && population.trial_counts.size() == size;
+  if (champion_rule) {
+    const Eigen::Index champion = champion_of(population);
+    const Genome genome = population.genomes.row(champion).transpose();
+    if (state.best_generation < 0 || genome != state.best_genome) state.best_generation = state.generation;
+    state.best_genome = genome;
+    state.best_fitness = population.fitness(champion);
+  } else if (state.best_generation < 0 || row.best > state.best_fitness) {
+    state.best_fitness = row.best;
+    state.best_genome = row.best_genome;
+    state.best_generation = state.generation;
   }
-  state_.history.push_back(std::move(row));
+  state.history.push_back(std::move(row));
+  ++state.generation;
+}
+
+StopReason stop_reason_of(const GaState& state, double session_seconds) {
+  const GaSettings& settings = state.settings;
+  if (state.generation >= settings.generations) return StopReason::generations;
+  if (state.best_generation >= 0) {
+    if (settings.target_fitness && state.best_fitness >= *settings.target_fitness) return StopReason::target_fitness;
+    // Generations completed since the best was found (the best's own excluded).
+    if (settings.stall_generations > 0 && state.generation - 1 - state.best_generation >= settings.stall_generations)
+      return StopReason::stalled;
+  }
+  if (settings.wall_time_limit > 0.0 && session_seconds >= settings.wall_time_limit) return StopReason::wall_time;
+  return StopReason::none;
 }
 
 StopReason GeneticAlgorithm::stop_reason() const {
-  const GaSettings& settings = state_.settings;
-  if (state_.generation >= settings.generations) return StopReason::generations;
-  if (state_.best_generation >= 0) {
-    if (settings.target_fitness && state_.best_fitness >= *settings.target_fitness) return StopReason::target_fitness;
-    // Generations completed since the best was found (the best's own excluded).
-    if (settings.stall_generations > 0 &&
-        state_.generation - 1 - state_.best_generation >= settings.stall_generations)
-      return StopReason::stalled;
-  }
-  if (settings.wall_time_limit > 0.0) {
-    const double session =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start_).count();
-    if (session >= settings.wall_time_limit) return StopReason::wall_time;
-  }
-  return StopReason::none;
+  // Only the wall-time criterion reads the clock, and only when it is set.
+  const double session = state_.settings.wall_time_limit > 0.0
+                             ? std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start_).count()
+                             : 0.0;
+  return stop_reason_of(state_, session);
 }
 
 StopReason GeneticAlgorithm::run(Problem& problem, const std::function<bool(const GaState&)>& after_generation) {
   for (;;) {
     const StopReason reason = stop_reason();
+    if (reason != StopReason::none) return reason;
+    step(problem);
+    if (after_generation && !after_generation(state_)) return StopReason::requested;
+  }
+}
+
+RandomSearch::RandomSearch(GaState state)
+    : state_(std::move(state)), session_start_(std::chrono::steady_clock::now()) {}
+
+void RandomSearch::step(Problem& problem) {
+  const auto started = std::chrono::steady_clock::now();
+  const GenomeSpec& spec = problem.spec();
+  if (state_.generation == 0 && state_.gene_names.empty()) state_.gene_names = spec.names();
+  if (spec.names() != state_.gene_names)
+    throw ProblemError(fmt::format("{}: its genes do not match the run's genes (a different problem?)", problem.name()));
+  Population& population = state_.population;
+  population.genomes.resize(state_.settings.population, spec.size());
+  Genome genome(spec.size());
+  for (Eigen::Index i = 0; i < population.genomes.rows(); ++i) {
+    draw_initial(spec, state_.settings.encoding, state_.random, genome);
+    population.genomes.row(i) = genome.transpose();
+  }
+  population.step_sizes.resize(0);
+  population.trial_counts.resize(0);
+  state_.trial_seeds.resize(static_cast<std::size_t>(state_.settings.trials));
+  for (auto& seed : state_.trial_seeds) seed = state_.random.next();
+  evaluate_checked(problem, population.genomes, state_.trial_seeds, population.trial_scores);
+  mean_fitness(population.trial_scores, population.fitness);
+  state_.evaluations += population.size() * static_cast<std::int64_t>(state_.trial_seeds.size());
+  record_generation(state_, spec, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+}
+
+StopReason RandomSearch::run(Problem& problem, const std::function<bool(const GaState&)>& after_generation) {
+  for (;;) {
+    const double session = std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start_).count();
+    const StopReason reason = stop_reason_of(state_, session);
     if (reason != StopReason::none) return reason;
     step(problem);
     if (after_generation && !after_generation(state_)) return StopReason::requested;

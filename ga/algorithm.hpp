@@ -64,9 +64,14 @@ struct GaState {
   std::vector<std::uint64_t> trial_seeds;  // the seeds that population was evaluated on
   Random random;                        // the GA's stream: initial draw, seeds, selection, variation
   std::vector<HistoryRow> history;      // one row per completed generation
-  Genome best_genome;                   // best so far (highest generation fitness ever seen)
+  // The run's result. Normally the best so far: the highest generation
+  // fitness ever seen. With elite_scores: accumulate it is the champion: the
+  // fittest individual of the last generation among those scored in more
+  // than one generation (by the mean of all their trials), so a lucky single
+  // score never becomes the result; it can go down as evidence accumulates.
+  Genome best_genome;
   double best_fitness = 0.0;            // meaningful once generation > 0
-  int best_generation = -1;             // generation that found it; -1: none yet
+  int best_generation = -1;             // generation that found it (the champion: became it); -1: none yet
   std::int64_t evaluations = 0;         // cumulative
   double wall_seconds = 0.0;            // cumulative, all sessions
   // An external optimiser's own state (for example a pagmo algorithm and
@@ -77,6 +82,19 @@ struct GaState {
   // A fresh run: Random seeded from settings.seed, nothing evaluated.
   static GaState start(const GaSettings& settings, std::string context = {});
 };
+
+// Why a run in `state` should stop now (none = go on); `session_seconds` is
+// the wall time of this session, for the wall-time limit.
+StopReason stop_reason_of(const GaState& state, double session_seconds);
+
+// One initial genome: by each gene's InitialDraw (encoding natural) or
+// uniformly in the search coordinates (encoding scaled).
+void draw_initial(const GenomeSpec& spec, Encoding encoding, Random& random, Eigen::Ref<Genome> genome);
+
+// Appends the history row of the just-evaluated state.population (its
+// statistics, counters and times), updates the best-so-far record and counts
+// the generation. Shared by the GA and random search.
+void record_generation(GaState& state, const GenomeSpec& spec, double step_seconds);
 
 // The whole configuration of a run as "key: value" lines: the canonical GA
 // settings then the context. Two runs with equal config texts are the same
@@ -106,13 +124,33 @@ class GeneticAlgorithm {
 
  private:
   void breed(const GenomeSpec& spec);
-  void record(const GenomeSpec& spec, double step_seconds);
+  void make_child(const GenomeSpec& spec, const GenomeSpec& search_spec, Eigen::Index row);
+  void merge_elite_scores();
 
   GaState state_;
   std::chrono::steady_clock::time_point session_start_;
   // Scratch, reused between generations.
   Eigen::MatrixXd next_genomes_;
+  Eigen::VectorXd next_step_sizes_;
+  Eigen::VectorXd carried_fitness_, carried_counts_;  // the elites' accumulated scores, rows 0..elites-1
   std::vector<Eigen::Index> order_;
+  Genome parent_a_, parent_b_, child_;
+};
+
+// Random search: every generation draws `population` fresh genomes (the GA's
+// initial draw, so the same prior as the GA's encoding) and evaluates them on
+// fresh common trial seeds; the result is the best so far. The baseline the GA
+// must beat. Same state, history, checkpoint and stop criteria as the GA.
+class RandomSearch {
+ public:
+  explicit RandomSearch(GaState state);
+  const GaState& state() const { return state_; }
+  void step(Problem& problem);
+  StopReason run(Problem& problem, const std::function<bool(const GaState&)>& after_generation = {});
+
+ private:
+  GaState state_;
+  std::chrono::steady_clock::time_point session_start_;
 };
 
 }  // namespace forage::ga

@@ -138,6 +138,15 @@ void check_consistent(const GaState& state, Reader& reader) {
     reader.fail("fitness, trial scores and trial seeds do not match the population");
   if (!all_finite(population.genomes) || !all_finite(population.fitness) || !all_finite(population.trial_scores))
     reader.fail("a genome value or score is not a finite number");
+  for (const Eigen::VectorXd* per_individual : {&population.step_sizes, &population.trial_counts})
+    if (per_individual->size() != 0 && per_individual->size() != population.size())
+      reader.fail("step sizes or trial counts do not match the population");
+  if (!all_finite(population.step_sizes) || (population.step_sizes.size() > 0 && population.step_sizes.minCoeff() < 0.0))
+    reader.fail("a step size is negative or not a finite number");
+  if (!all_finite(population.trial_counts) ||
+      (population.trial_counts.size() > 0 &&
+       population.trial_counts.minCoeff() < static_cast<double>(population.trial_scores.cols())))
+    reader.fail("a trial count is below the trials of a generation");
   if (state.best_generation < 0 || state.best_generation >= state.generation || state.best_genome.size() != genes ||
       !std::isfinite(state.best_fitness))
     reader.fail("the best-so-far record is inconsistent");
@@ -161,6 +170,8 @@ std::string serialise_state(const GaState& state) {
   payload.matrix(state.population.genomes);
   payload.vector(state.population.fitness);
   payload.matrix(state.population.trial_scores);
+  payload.vector(state.population.step_sizes);
+  payload.vector(state.population.trial_counts);
   payload.u64(state.trial_seeds.size());
   for (const std::uint64_t seed : state.trial_seeds) payload.u64(seed);
   payload.u64(state.history.size());
@@ -212,8 +223,13 @@ GaState parse_state(std::string_view bytes, const std::string& source) {
   const std::uint64_t stored = read_le(bytes, bytes.size() - trailer_size, 8);
   if (stored != checkpoint_checksum(bytes.substr(0, bytes.size() - trailer_size)))
     refuse("corrupted checkpoint: checksum mismatch (the file was changed or damaged after it was written)");
-  if (version != checkpoint_format_version && version != 2)
-    refuse(fmt::format("checkpoint format version {}; this forage reads version {} (and 2)", version,
+  if (version < checkpoint_format_version)
+    refuse(fmt::format("checkpoint format version {}, written by an older forage; this forage reads version {} "
+                       "(version 4 stores the GA's per-individual step sizes and trial counts, which the old file lacks). "
+                       "Finish that run with the forage that started it, or start it again with forage evolve --force",
+                       version, checkpoint_format_version));
+  if (version != checkpoint_format_version)
+    refuse(fmt::format("checkpoint format version {}, written by a newer forage; this forage reads version {}", version,
                        checkpoint_format_version));
 
   Reader reader(bytes.substr(header_size, payload_size), source);
@@ -238,6 +254,8 @@ GaState parse_state(std::string_view bytes, const std::string& source) {
   reader.matrix("the genomes", state.population.genomes);
   reader.vector("the fitness", state.population.fitness);
   reader.matrix("the trial scores", state.population.trial_scores);
+  reader.vector("the step sizes", state.population.step_sizes);
+  reader.vector("the trial counts", state.population.trial_counts);
   state.trial_seeds.resize(reader.count("the trial seeds", 8));
   for (auto& seed : state.trial_seeds) seed = reader.u64("a trial seed");
   // A history row is at least 9 fields of 8 bytes.
@@ -265,7 +283,7 @@ GaState parse_state(std::string_view bytes, const std::string& source) {
   state.best_generation = static_cast<int>(best_generation);
   state.evaluations = reader.i64("the evaluation count");
   state.wall_seconds = reader.real("the wall time");
-  if (version >= 3) state.optimizer_state = reader.text("the optimizer state");
+  state.optimizer_state = reader.text("the optimizer state");
   if (!reader.done()) reader.fail("unexpected bytes after the last field");
   check_consistent(state, reader);
   return state;

@@ -6,8 +6,9 @@
 //   magic "FORAGEGA" (8 bytes) | format version (u32) | payload size (u64) |
 //   payload | FNV-1a 64 checksum of everything before it (u64).
 // The payload holds the GA settings as canonical text, the context, gene
-// names, counters, RNG state, population (genomes, fitness, trial scores),
-// trial seeds, history, best so far and an external optimiser's state. Loading checks the checksum first and
+// names, counters, RNG state, population (genomes, fitness, trial scores,
+// step sizes, trial counts), trial seeds, history, best so far and an external
+// optimiser's state. Loading checks the checksum first and
 // then every length against the bytes present, so garbage is refused with an
 // InputError and never read out of bounds.
 #include <cstdint>
@@ -20,9 +21,11 @@
 namespace forage::ga {
 
 // Version 2: the checksum is xxHash's XXH64 (version 1 used FNV-1a).
-// Version 3: the payload ends with an external optimiser's state (bytes);
-// version 2 files are still read (with no such state).
-inline constexpr std::uint32_t checkpoint_format_version = 3;
+// Version 3: the payload ends with an external optimiser's state (bytes).
+// Version 4: the population carries per-individual step sizes and trial counts
+// (self-adaptive mutation, accumulated elite scores). Older versions are
+// refused with a message saying so: their runs cannot continue exactly.
+inline constexpr std::uint32_t checkpoint_format_version = 4;
 inline constexpr std::string_view checkpoint_magic{"FORAGEGA", 8};
 
 // XXH64 (seed 0) of the bytes before the trailer, from Debian's libxxhash.

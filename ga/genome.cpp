@@ -1,5 +1,6 @@
 #include "ga/genome.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -24,6 +25,8 @@ GenomeSpec::GenomeSpec(std::vector<GeneSpec> genes) : genes_(std::move(genes)) {
           fmt::format("gene '{}': bounds must be finite with low < high, got [{}, {}]", gene.name, gene.low, gene.high));
     if (gene.draw == InitialDraw::exponential && !(gene.rate > 0.0 && std::isfinite(gene.rate)))
       throw std::invalid_argument(fmt::format("gene '{}': exponential rate must be > 0, got {}", gene.name, gene.rate));
+    if (!(gene.knee >= 0.0 && std::isfinite(gene.knee)))
+      throw std::invalid_argument(fmt::format("gene '{}': knee must be >= 0, got {}", gene.name, gene.knee));
     low_(i) = gene.low;
     high_(i) = gene.high;
     range_(i) = gene.high - gene.low;
@@ -56,6 +59,20 @@ void GenomeSpec::draw(Random& random, Eigen::Ref<Genome> genome) const {
         break;
     }
   }
+}
+
+double GenomeSpec::to_unit(Eigen::Index index, double value) const {
+  const double knee = gene(index).knee;
+  const double offset = value - low_(index);
+  const double unit = knee > 0.0 ? std::log1p(offset / knee) / std::log1p(range_(index) / knee) : offset / range_(index);
+  return std::clamp(unit, 0.0, 1.0);
+}
+
+double GenomeSpec::from_unit(Eigen::Index index, double unit) const {
+  const double knee = gene(index).knee;
+  const double offset =
+      knee > 0.0 ? knee * std::expm1(unit * std::log1p(range_(index) / knee)) : unit * range_(index);
+  return std::clamp(low_(index) + offset, low_(index), high_(index));
 }
 
 double reflect_into_bounds(double value, double low, double high) {

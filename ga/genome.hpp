@@ -26,6 +26,12 @@ struct GeneSpec {
   double high = 1.0;
   InitialDraw draw = InitialDraw::uniform;
   double rate = 1.0;  // of the exponential draw (mean 1 / rate above `low`); unused for uniform
+  // Where the GA searches this gene when its encoding is `scaled` (see
+  // GenomeSpec::to_unit): 0 = linearly over [low, high]; > 0 = logarithmically
+  // above low + knee, linearly below it, so values near `low` (where a gene's
+  // good values crowd, such as a small probability) get as much room as the
+  // rest of the range.
+  double knee = 0.0;
 };
 
 // The genes of a problem. Immutable once built; the constructor validates
@@ -49,6 +55,12 @@ class GenomeSpec {
   // One initial genome, each gene by its InitialDraw, genes drawn in order.
   void draw(Random& random, Eigen::Ref<Genome> genome) const;
 
+  // The search coordinate of gene `index`: u = log(1 + (x - low) / knee) /
+  // log(1 + range / knee) in [0, 1] (u = (x - low) / range when knee is 0),
+  // and its inverse. Monotone, low -> 0, high -> 1.
+  double to_unit(Eigen::Index index, double value) const;
+  double from_unit(Eigen::Index index, double unit) const;
+
  private:
   std::vector<GeneSpec> genes_;
   Eigen::VectorXd low_, high_, range_;
@@ -59,12 +71,19 @@ class GenomeSpec {
 double reflect_into_bounds(double value, double low, double high);
 
 // A population: one row per individual. `fitness` and `trial_scores` belong to
-// `genomes` (fitness(i) = mean of trial_scores.row(i)); both are empty until
-// the population has been evaluated.
+// `genomes` (fitness(i) = mean of trial_scores.row(i), or of every trial the
+// individual has had when elite scores accumulate); both are empty until the
+// population has been evaluated.
 struct Population {
   Eigen::MatrixXd genomes;       // individuals x genes
   Eigen::VectorXd fitness;       // individuals, maximised
-  Eigen::MatrixXd trial_scores;  // individuals x trials, every trial kept
+  Eigen::MatrixXd trial_scores;  // individuals x trials of the last evaluation
+  // Per individual, for the GA (empty for other optimisers): the mutation step
+  // size it carries (a fraction of the search range) and how many trials its
+  // fitness is the mean of (more than trial_scores.cols() for an elite whose
+  // scores accumulate).
+  Eigen::VectorXd step_sizes;
+  Eigen::VectorXd trial_counts;
 
   Eigen::Index size() const { return genomes.rows(); }
 };

@@ -13,8 +13,32 @@ const std::vector<std::string>& ga_setting_keys() {
   static const std::vector<std::string> keys{
       "population", "generations", "trials",    "tournament", "crossover",      "crossover_rate",
       "mutation_rate", "mutation_sigma", "elites", "blx_alpha",  "sbx_eta",        "target_fitness",
-      "stall_generations", "wall_time_limit", "seed"};
+      "stall_generations", "wall_time_limit", "seed", "encoding", "mutation", "elite_scores", "immigrants"};
   return keys;
+}
+
+namespace {
+
+template <typename Enum, std::size_t N>
+Enum read_choice(YamlReader& reader, const std::string& key, const std::array<std::string_view, N>& spellings,
+                 Enum fallback) {
+  const std::vector<std::string> names(spellings.begin(), spellings.end());
+  const std::string value =
+      reader.choice(key, names, std::string(spellings[static_cast<std::size_t>(fallback)]));
+  for (std::size_t i = 0; i < N; ++i)
+    if (spellings[i] == value) return static_cast<Enum>(i);
+  return fallback;
+}
+
+template <typename Enum, std::size_t N>
+std::string spelling(const std::array<std::string_view, N>& spellings, Enum value) {
+  return std::string(spellings[static_cast<std::size_t>(value)]);
+}
+
+}  // namespace
+
+int immigrant_count(const GaSettings& settings) {
+  return static_cast<int>(settings.immigrants * settings.population);
 }
 
 GaSettings read_ga_settings(YamlReader& reader) {
@@ -41,6 +65,13 @@ GaSettings read_ga_settings(YamlReader& reader) {
       static_cast<int>(reader.whole("stall_generations", 0, 100000000, defaults.stall_generations));
   settings.wall_time_limit = reader.real("wall_time_limit", 0.0, infinity, defaults.wall_time_limit);
   settings.seed = reader.seed("seed", defaults.seed);
+  settings.encoding = read_choice(reader, "encoding", encoding_names, defaults.encoding);
+  settings.mutation = read_choice(reader, "mutation", mutation_names, defaults.mutation);
+  settings.elite_scores = read_choice(reader, "elite_scores", elite_scores_names, defaults.elite_scores);
+  settings.immigrants = reader.real("immigrants", 0.0, 0.99, defaults.immigrants);
+  if (settings.elites + immigrant_count(settings) >= settings.population)
+    throw InputError(fmt::format("{}: elites ({}) and immigrants ({} of {}) leave no room for children",
+                                 reader.source(), settings.elites, settings.immigrants, settings.population));
   reader.reject_unknown_keys();
   return settings;
 }
@@ -77,6 +108,10 @@ std::vector<std::pair<std::string, std::string>> settings_entries(const GaSettin
       {"stall_generations", fmt::format("{}", settings.stall_generations)},
       {"wall_time_limit", fmt::format("{}", settings.wall_time_limit)},
       {"seed", fmt::format("{}", settings.seed)},
+      {"encoding", spelling(encoding_names, settings.encoding)},
+      {"mutation", spelling(mutation_names, settings.mutation)},
+      {"elite_scores", spelling(elite_scores_names, settings.elite_scores)},
+      {"immigrants", fmt::format("{}", settings.immigrants)},
   };
 }
 

@@ -3,7 +3,9 @@
 // params/ga.yaml with `--set key=value` overrides. Defaults live in one place:
 // the member initialisers below, which params/ga.yaml must match (a test
 // checks it).
+#include <array>
 #include <cstdint>
+#include <string_view>
 #include <optional>
 #include <string>
 #include <utility>
@@ -13,6 +15,25 @@
 #include "ga/operators.hpp"
 
 namespace forage::ga {
+
+// Where variation happens: `natural` works on the genes' own values and draws
+// the first generation by each gene's InitialDraw (the SPEC); `scaled` works on
+// the search coordinates of GenomeSpec::to_unit (logarithmic near a gene's low
+// bound when it has a knee) and draws the first generation uniformly in them.
+enum class Encoding { natural, scaled };
+inline constexpr std::array<std::string_view, 2> encoding_names{"natural", "scaled"};
+// `fixed`: every child mutates with mutation_sigma. `self_adaptive`: every
+// individual carries its own step size (starting at mutation_sigma); a child's
+// is the geometric mean of its parents' times exp(N(0, 1) / sqrt(genes)),
+// kept within [0.001, 0.5], and it mutates with it, so selection tunes it.
+enum class Mutation { fixed, self_adaptive };
+inline constexpr std::array<std::string_view, 2> mutation_names{"fixed", "self_adaptive"};
+// What an elite's fitness is after its re-evaluation: `replace` = the mean of
+// this generation's trials only; `accumulate` = the mean of every trial it
+// has had, so a contender that survives gets more trials and its estimate
+// firms up (and the run's best is its champion, see GaState::best_genome).
+enum class EliteScores { replace, accumulate };
+inline constexpr std::array<std::string_view, 2> elite_scores_names{"replace", "accumulate"};
 
 struct GaSettings {
   int population = 100;                 // individuals per generation
@@ -30,10 +51,17 @@ struct GaSettings {
   int stall_generations = 0;            // stop after this many generations without improvement; 0: off
   double wall_time_limit = 0.0;         // seconds of wall time per session (start or resume); 0: off
   std::uint64_t seed = 1;               // seeds the GA's random number generator
+  Encoding encoding = Encoding::natural;
+  Mutation mutation = Mutation::fixed;
+  EliteScores elite_scores = EliteScores::replace;
+  double immigrants = 0.0;              // share of every generation drawn afresh (diversity), in [0, 1)
 
   CrossoverSettings crossover_settings() const { return {crossover, blx_alpha, sbx_eta}; }
   bool operator==(const GaSettings&) const = default;
 };
+
+// Individuals of every generation after the first drawn afresh: floor(immigrants x population).
+int immigrant_count(const GaSettings& settings);
 
 // The keys of the GA settings file, in canonical order (for --set messages).
 const std::vector<std::string>& ga_setting_keys();

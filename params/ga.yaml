@@ -19,3 +19,7 @@ target_fitness: none     # stop once the best fitness reaches this number; none:
 stall_generations: 0     # stop after this many generations without a new best; 0: off
 wall_time_limit: 0       # seconds of wall time per session (a resume gets a fresh allowance); 0: off
 seed: 1                  # the GA's random seed (forage evolve --seed overrides it)
+encoding: natural        # natural (genes' own values, SPEC initial draw) | scaled (logarithmic near a gene's low bound where its knee says, uniform initial draw there)
+mutation: fixed          # fixed (mutation_sigma) | self_adaptive (each individual carries its step size, starting at mutation_sigma)
+elite_scores: replace    # replace (an elite's fitness is its latest generation's mean) | accumulate (the mean of all its trials; the run's best is the champion)
+immigrants: 0            # share of every generation drawn afresh, in [0, 0.99)

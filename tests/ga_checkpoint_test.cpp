@@ -44,6 +44,8 @@ void expect_same_state(const GaState& a, const GaState& b, bool with_wall_clock)
   EXPECT_EQ(a.population.genomes, b.population.genomes);
   EXPECT_EQ(a.population.fitness, b.population.fitness);
   EXPECT_EQ(a.population.trial_scores, b.population.trial_scores);
+  EXPECT_EQ(a.population.step_sizes, b.population.step_sizes);
+  EXPECT_EQ(a.population.trial_counts, b.population.trial_counts);
   EXPECT_EQ(a.trial_seeds, b.trial_seeds);
   EXPECT_EQ(a.random.state(), b.random.state());
   EXPECT_EQ(a.best_genome, b.best_genome);
@@ -193,11 +195,21 @@ TEST(GaCheckpoint, GarbageBehindAValidChecksumIsRefusedWithoutCrashing) {
 TEST(GaCheckpoint, WrongFormatVersionIsRefusedByName) {
   std::string bytes = serialise_state(evolved_state(1));
   bytes[8] = static_cast<char>(checkpoint_format_version + 1);  // version field (little-endian u32 after the magic)
-  const std::string message = refusal(reseal(bytes));
-  EXPECT_NE(message.find(fmt::format("run/checkpoint.bin: checkpoint format version {}; this forage reads version {}",
-                                     checkpoint_format_version + 1, checkpoint_format_version)),
+  const std::string newer = refusal(reseal(bytes));
+  EXPECT_NE(newer.find(fmt::format("run/checkpoint.bin: checkpoint format version {}, written by a newer forage; this "
+                                   "forage reads version {}",
+                                   checkpoint_format_version + 1, checkpoint_format_version)),
             std::string::npos)
-      << message;
+      << newer;
+  // An older file lacks the GA's per-individual state: refused, saying why and what to do.
+  bytes[8] = static_cast<char>(checkpoint_format_version - 1);
+  const std::string older = refusal(reseal(bytes));
+  EXPECT_NE(older.find(fmt::format("checkpoint format version {}, written by an older forage; this forage reads version {}",
+                                   checkpoint_format_version - 1, checkpoint_format_version)),
+            std::string::npos)
+      << older;
+  EXPECT_NE(older.find("step sizes and trial counts"), std::string::npos) << older;
+  EXPECT_NE(older.find("forage evolve --force"), std::string::npos) << older;
 }
 
 TEST(GaCheckpoint, ExternalOptimizerStateRoundTripsByteForByte) {
@@ -208,17 +220,17 @@ TEST(GaCheckpoint, ExternalOptimizerStateRoundTripsByteForByte) {
   EXPECT_EQ(serialise_state(loaded), serialise_state(state));
 }
 
-TEST(GaCheckpoint, FormatVersion2IsStillRead) {
-  // Version 2 is version 3 without the optimizer state (an empty one is its 8-byte length).
-  const GaState state = evolved_state(2);
-  std::string bytes = serialise_state(state);
-  bytes.erase(bytes.size() - 16, 8);
-  bytes[8] = 2;
-  const std::uint64_t payload = bytes.size() - 20 - 8;
-  for (int i = 0; i < 8; ++i) bytes[12 + static_cast<std::size_t>(i)] = static_cast<char>(payload >> (8 * i));
-  const GaState loaded = parse_state(reseal(bytes), "version2.bin");
-  expect_same_state(state, loaded, true);
-  EXPECT_TRUE(loaded.optimizer_state.empty());
+TEST(GaCheckpoint, EveryEarlierFormatVersionIsRefusedAsOlder) {
+  // Versions 1-3 lack the GA's step sizes and trial counts (version 3 is the
+  // external optimiser's state without them): none can continue exactly.
+  std::string bytes = serialise_state(evolved_state(2));
+  for (std::uint32_t version = 1; version < checkpoint_format_version; ++version) {
+    bytes[8] = static_cast<char>(version);
+    const std::string message = refusal(reseal(bytes));
+    EXPECT_NE(message.find(fmt::format("checkpoint format version {}, written by an older forage", version)),
+              std::string::npos)
+        << message;
+  }
 }
 
 TEST(GaCheckpoint, MissingFileIsAClearError) {
