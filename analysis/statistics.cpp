@@ -306,6 +306,76 @@ Difference paired_mean_difference(std::span<const double> a, std::span<const dou
   return result;
 }
 
+namespace {
+
+// P(U <= u) under the null for samples of sizes m and n without ties: the
+// number of arrangements with U = k obeys f(m, n, k) = f(m - 1, n, k - n) +
+// f(m, n - 1, k) (is the largest value from a or from b?); divided by C(m+n, m).
+double exact_u_lower_tail(std::size_t m, std::size_t n, double u) {
+  const std::size_t top = m * n;
+  // ways[j][k]: arrangements of i values from a and j from b with U = k, for the current i.
+  std::vector<std::vector<double>> ways(n + 1, std::vector<double>(top + 1, 0.0));
+  for (std::size_t j = 0; j <= n; ++j) ways[j][0] = 1.0;  // i = 0: U is 0
+  for (std::size_t i = 1; i <= m; ++i) {
+    std::vector<std::vector<double>> next(n + 1, std::vector<double>(top + 1, 0.0));
+    next[0][0] = 1.0;  // j = 0: U is 0
+    for (std::size_t j = 1; j <= n; ++j)
+      for (std::size_t k = 0; k <= i * j; ++k)
+        next[j][k] = (k >= j ? ways[j][k - j] : 0.0) + next[j - 1][k];
+    ways = std::move(next);
+  }
+  double below = 0.0, total = 0.0;
+  for (std::size_t k = 0; k <= top; ++k) {
+    total += ways[n][k];
+    if (static_cast<double>(k) <= u) below += ways[n][k];
+  }
+  return below / total;
+}
+
+}  // namespace
+
+MannWhitneyResult mann_whitney_u(std::span<const double> a, std::span<const double> b) {
+  if (a.empty() || b.empty())
+    throw std::invalid_argument(
+        fmt::format("Mann-Whitney U test needs at least one value in each sample (got {} and {})", a.size(), b.size()));
+  require_finite(a, "Mann-Whitney U test, first sample");
+  require_finite(b, "Mann-Whitney U test, second sample");
+  const double m = static_cast<double>(a.size()), n = static_cast<double>(b.size());
+  MannWhitneyResult result;
+  for (const double x : a)
+    for (const double y : b) result.u += x > y ? 1.0 : (x == y ? 0.5 : 0.0);
+  result.superiority = result.u / (m * n);
+
+  // Tie groups of the pooled sample, for the exactness rule and the variance.
+  std::vector<double> pooled(a.begin(), a.end());
+  pooled.insert(pooled.end(), b.begin(), b.end());
+  std::sort(pooled.begin(), pooled.end());
+  double tie_sum = 0.0;
+  for (std::size_t i = 0; i < pooled.size();) {
+    std::size_t j = i;
+    while (j < pooled.size() && pooled[j] == pooled[i]) ++j;
+    const double t = static_cast<double>(j - i);
+    tie_sum += t * t * t - t;
+    i = j;
+  }
+  const double total = m + n;
+  result.exact = tie_sum == 0.0 && pooled.size() < 50;
+  if (result.exact) {
+    const double lower = exact_u_lower_tail(a.size(), b.size(), result.u);
+    // P(U >= u) = P(U <= mn - u) by symmetry.
+    const double upper = exact_u_lower_tail(a.size(), b.size(), m * n - result.u);
+    result.p_two_tailed = std::min(1.0, 2.0 * std::min(lower, upper));
+    return result;
+  }
+  const double variance = m * n / 12.0 * ((total + 1.0) - tie_sum / (total * (total - 1.0)));
+  const double centred = result.u - m * n / 2.0;
+  if (!(variance > 0.0)) return result;  // every value tied: no evidence either way
+  const double corrected = centred - (centred > 0.0 ? 0.5 : centred < 0.0 ? -0.5 : 0.0);
+  result.z = corrected / std::sqrt(variance);
+  result.p_two_tailed = normal_p(result.z);
+  return result;
+}
+
 std::string format_p_value(double p) {
   if (std::isnan(p)) return "n/a";
   if (p < 1e-4) return "<0.0001";

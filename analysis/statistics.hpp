@@ -1,5 +1,5 @@
 #pragma once
-// Descriptive statistics, Welch's two-sample t-test and shares (proportions)
+// Descriptive statistics, Welch's two-sample t-test, the Mann-Whitney U test and shares (proportions)
 // for comparing foraging algorithms. Knows nothing of robots: it takes samples.
 //
 // Distribution functions (Student's t, normal) come from Boost.Math; nothing
@@ -121,6 +121,24 @@ struct Difference {
 };
 Difference paired_mean_difference(std::span<const double> a, std::span<const double> b, std::uint64_t seed,
                                   int replicates = 10000);
+
+// Mann-Whitney U test (Wilcoxon rank-sum) of two independent samples: does a
+// tend to be larger or smaller than b? No assumption of normality, which suits
+// optimisers' results (skewed, often many zeros). U counts the pairs (x in a,
+// y in b) with x > y, ties counted one half. With no ties and n_a + n_b < 50
+// the p value is exact (the null distribution of U by counting), two-tailed as
+// min(1, 2 min(P(U <= u), P(U >= u))); otherwise the normal approximation with
+// the tie-corrected variance and a continuity correction of 1/2 (as R's
+// wilcox.test(a, b, exact = NULL, correct = TRUE)).
+struct MannWhitneyResult {
+  double u = 0.0;              // U of a (R's W)
+  double superiority = 0.5;    // U / (n_a n_b): chance a random a beats a random b (ties half)
+  bool exact = true;           // which p value (see above)
+  double z = 0.0;              // the normal approximation's statistic (0 when exact)
+  double p_two_tailed = 1.0;   // 1 when every value is tied
+};
+// Throws std::invalid_argument for an empty sample or a non-finite value.
+MannWhitneyResult mann_whitney_u(std::span<const double> a, std::span<const double> b);
 
 // "<0.0001" below 1e-4, otherwise four decimals ("0.0123", "1.0000"); "n/a" for NaN.
 std::string format_p_value(double p);

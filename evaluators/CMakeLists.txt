@@ -17,6 +17,7 @@ add_library(forage_evaluators STATIC
   local_refinement.cpp
   ga_benchmark.cpp
   fidelity.cpp
+  optimizer_benchmark.cpp
 )
 target_link_libraries(forage_evaluators PUBLIC forage_sim forage_ga forage_core OpenMP::OpenMP_CXX)
 # The comparison protocol and its report (statistics, pictures, summary.json).

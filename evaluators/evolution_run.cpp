@@ -29,12 +29,19 @@ namespace forage::evaluators {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+bool is_nlopt(const std::string& optimizer) { return optimizer.rfind("nlopt:", 0) == 0; }
+bool is_pagmo(const std::string& optimizer) { return optimizer.rfind("pagmo:", 0) == 0; }
+
+}  // namespace
+
 // ---------------------------------------------------------------------------
 // Configuration text
 
 const std::vector<std::string>& optimizer_names() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> all{"ga", "nlopt:GN_ESCH", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES"};
+    std::vector<std::string> all{"ga", "random", "nlopt:GN_ESCH", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES"};
     for (const auto& algorithm : pagmo_algorithm_names()) all.push_back("pagmo:" + algorithm);
     return all;
   }();
@@ -63,6 +70,25 @@ void take_rescore_settings(Overrides& overrides, RunConfig& config) {
   };
   take("rescore_trials", 2, 100000, config.rescore_trials);
   take("rescore_finalists", 1, 100000, config.rescore_finalists);
+}
+
+ga::StopReason run_optimizer(const std::string& optimizer, ga::Problem& problem, ga::GaState& state,
+                             const std::function<bool(const ga::GaState&)>& after_generation) {
+  if (optimizer == "ga") {
+    ga::GeneticAlgorithm algorithm(std::move(state));
+    const ga::StopReason reason = algorithm.run(problem, after_generation);
+    state = algorithm.state();
+    return reason;
+  }
+  if (optimizer == "random") {
+    ga::RandomSearch search(std::move(state));
+    const ga::StopReason reason = search.run(problem, after_generation);
+    state = search.state();
+    return reason;
+  }
+  if (is_pagmo(optimizer)) return run_pagmo_optimizer(optimizer.substr(6), problem, state, after_generation);
+  if (is_nlopt(optimizer)) return run_nlopt_baseline(optimizer.substr(6), problem, state, after_generation);
+  throw std::invalid_argument("unknown optimizer " + optimizer);
 }
 
 std::string run_context(const RunConfig& config) {
@@ -352,9 +378,6 @@ std::string changed_key_list(const std::vector<ga::ConfigChange>& changes) {
   return text;
 }
 
-bool is_nlopt(const std::string& optimizer) { return optimizer.rfind("nlopt:", 0) == 0; }
-bool is_pagmo(const std::string& optimizer) { return optimizer.rfind("pagmo:", 0) == 0; }
-
 }  // namespace
 
 bool interrupt_requested() { return interrupt_count != 0; }
@@ -567,17 +590,8 @@ RunOutcome EvolutionRun::execute() {
     return !interrupt_requested();
   };
 
-  if (config_.optimizer == "ga") {
-    ga::GeneticAlgorithm algorithm(state_);
-    outcome.stop_reason = algorithm.run(problem, after_generation);
-    outcome.state = algorithm.state();
-  } else if (is_pagmo(config_.optimizer)) {
-    outcome.state = state_;
-    outcome.stop_reason = run_pagmo_optimizer(config_.optimizer.substr(6), problem, outcome.state, after_generation);
-  } else {
-    outcome.state = state_;
-    outcome.stop_reason = run_nlopt_baseline(config_.optimizer.substr(6), problem, outcome.state, after_generation);
-  }
+  outcome.state = state_;
+  outcome.stop_reason = run_optimizer(config_.optimizer, problem, outcome.state, after_generation);
   progress.finish();
   outcome.interrupted = outcome.stop_reason == ga::StopReason::requested &&
                         outcome.state.generation < outcome.state.settings.generations;

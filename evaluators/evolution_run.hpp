@@ -21,6 +21,7 @@
 // Every check (directory state, checkpoint readable, configuration unchanged)
 // happens in prepare_*(), before anything is written; execute() does the work.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,7 +43,7 @@ struct RunConfig {
   ga::GaSettings ga;
   sim::Scenario scenario;
   sim::Distribution distribution = sim::Distribution::uniform;
-  std::string optimizer = "ga";  // "ga" or "nlopt:GN_ESCH" | "nlopt:GN_CRS2_LM" | "nlopt:GN_ISRES"
+  std::string optimizer = "ga";  // "ga", "random" (search), "nlopt:NAME" or "pagmo:NAME" (see optimizer_names())
   // Re-scoring when the run stops: trials per candidate on fresh seeds (40
   // gives a 95% CI of about +-3% of the mean at a 10% coefficient of
   // variation), and how many of the final generation's best are candidates
@@ -58,6 +59,12 @@ void take_rescore_settings(Overrides& overrides, RunConfig& config);
 const std::vector<std::string>& optimizer_names();
 // Throws InputError (naming `where`) for an unknown optimizer.
 void check_optimizer(const std::string& optimizer, const std::string& where);
+
+// Runs `optimizer` ("ga", "random", "nlopt:NAME" or "pagmo:NAME") on `problem` from `state`
+// (a fresh or loaded one) until its stop criterion; `state` leaves holding the
+// result. `after_generation` as ga::GeneticAlgorithm::run.
+ga::StopReason run_optimizer(const std::string& optimizer, ga::Problem& problem, ga::GaState& state,
+                             const std::function<bool(const ga::GaState&)>& after_generation = {});
 
 // The GaState context: distribution, optimizer, then the scenario.
 std::string run_context(const RunConfig& config);

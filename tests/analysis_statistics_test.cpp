@@ -379,3 +379,48 @@ TEST(AnalysisBootstrap, PairedDifferenceResamplesPairs) {
   EXPECT_LT(d.ci95.low, -1.58);
   EXPECT_GT(d.ci95.high, -1.58);
 }
+
+// Mann-Whitney U. Exact reference p values: every split of the pooled values
+// enumerated in Python (itertools.combinations), P(U <= u) and P(U >= u)
+// counted. The tied case: R's normal approximation (tie-corrected variance,
+// continuity correction 1/2) evaluated in Python with math.erfc.
+TEST(AnalysisMannWhitney, ExactForSmallSamplesWithoutTies) {
+  const std::vector<double> low{1, 2, 3}, high{4, 5, 6};
+  const fa::MannWhitneyResult separated = fa::mann_whitney_u(low, high);
+  EXPECT_TRUE(separated.exact);
+  EXPECT_EQ(separated.u, 0.0);
+  EXPECT_EQ(separated.superiority, 0.0);
+  EXPECT_NEAR(separated.p_two_tailed, 0.1, 1e-12);  // 2 x 1 / C(6, 3), as R's wilcox.test
+  const fa::MannWhitneyResult reversed = fa::mann_whitney_u(high, low);
+  EXPECT_EQ(reversed.u, 9.0);
+  EXPECT_NEAR(reversed.p_two_tailed, 0.1, 1e-12);
+
+  const std::vector<double> a{1.1, 2.2, 3.3, 4.4, 7.5}, b{0.5, 1.5, 2.5, 5.0, 6.0, 8.0};
+  const fa::MannWhitneyResult mixed = fa::mann_whitney_u(a, b);
+  EXPECT_TRUE(mixed.exact);
+  EXPECT_EQ(mixed.u, 14.0);
+  EXPECT_NEAR(mixed.p_two_tailed, 0.9307359307359307, 1e-12);
+}
+
+TEST(AnalysisMannWhitney, NormalApproximationWithTies) {
+  const std::vector<double> a{0, 0, 0, 1, 2, 5}, b{0, 0, 3, 4, 5, 6, 7};
+  const fa::MannWhitneyResult result = fa::mann_whitney_u(a, b);
+  EXPECT_FALSE(result.exact);
+  EXPECT_EQ(result.u, 11.5);
+  EXPECT_NEAR(result.z, -1.3244882236398328, 1e-12);
+  EXPECT_NEAR(result.p_two_tailed, 0.18534095159102357, 1e-12);
+  // Swapping the samples mirrors U and keeps p.
+  const fa::MannWhitneyResult swapped = fa::mann_whitney_u(b, a);
+  EXPECT_EQ(swapped.u, 6.0 * 7.0 - 11.5);
+  EXPECT_NEAR(swapped.p_two_tailed, result.p_two_tailed, 1e-15);
+}
+
+TEST(AnalysisMannWhitney, AllTiedAndBadInput) {
+  const std::vector<double> zeros{0, 0, 0}, more_zeros{0, 0};
+  const fa::MannWhitneyResult tied = fa::mann_whitney_u(zeros, more_zeros);
+  EXPECT_EQ(tied.p_two_tailed, 1.0);
+  EXPECT_EQ(tied.superiority, 0.5);
+  const std::vector<double> empty, bad{1.0, std::numeric_limits<double>::quiet_NaN()};
+  EXPECT_THROW(fa::mann_whitney_u(empty, zeros), std::invalid_argument);
+  EXPECT_THROW(fa::mann_whitney_u(zeros, bad), std::invalid_argument);
+}

@@ -1,10 +1,17 @@
 // forage bench: the simulator benchmark (one core, medians).
+#include <algorithm>
+#include <filesystem>
+
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include "core/input_error.hpp"
 #include "core/progress_bar.hpp"
 #include "evaluators/ga_benchmark.hpp"
+#include "evaluators/optimizer_benchmark.hpp"
 #include "evaluators/simulation_benchmark.hpp"
+#include "ga/settings.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"
 
@@ -12,13 +19,117 @@ namespace forage::tools {
 
 namespace {
 
+// The optimisers `forage bench --optimizers` compares when no --optimizer is given.
+const std::vector<std::string>& default_benchmark_entries() {
+  static const std::vector<std::string> entries{
+      "ga", "ga-classic=ga:encoding=natural,mutation=fixed,elite_scores=replace,elites=1,immigrants=0",
+      "random", "nlopt:GN_ESCH", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES"};
+  return entries;
+}
+
 struct BenchOptions {
   bool json = false;
   bool quick = false;
   std::string strategy = "CPFA_u";
   bool ga = false;
   int ga_generations = 2;
+  bool optimizers = false;
+  std::string budget = "small";
+  std::vector<std::string> entries;
+  std::vector<std::string> distributions{"clustered", "uniform"};
+  int seeds = 10;
+  int rescore_trials = 40;
+  ScenarioOptions scenario;
+  int threads = 0;
+  std::string out;
 };
+
+// The optimiser benchmark's command as it can be typed again (for its report).
+std::string recorded_command(const BenchOptions& options) {
+  std::string line = fmt::format("forage bench --optimizers --budget {} --seeds {} --rescore-trials {} --distributions {}",
+                                 options.budget, options.seeds, options.rescore_trials,
+                                 fmt::join(options.distributions, ","));
+  for (const auto& entry : options.entries) line += " --optimizer " + entry;
+  if (!options.scenario.scenario_file.empty()) line += " --scenario " + options.scenario.scenario_file;
+  for (const auto& setting : options.scenario.settings) line += " --set " + setting;
+  return line;
+}
+
+// The optimiser benchmark: every optimiser at the same budget, bests re-scored on fresh seeds.
+int run_optimizer_bench(const BenchOptions& options, const std::string& command_line) {
+  evaluators::OptimizerBenchmarkSettings settings;
+  settings.budget = evaluators::budget_named(options.budget);
+  // The budget first, so that --set population=... (or duration=...) overrides it.
+  std::vector<std::string> assignments{fmt::format("population={}", settings.budget.population),
+                                       fmt::format("generations={}", settings.budget.generations),
+                                       fmt::format("trials={}", settings.budget.trials),
+                                       fmt::format("duration={}", settings.budget.duration)};
+  Overrides user(options.scenario.settings);
+  for (auto it = assignments.begin(); it != assignments.end();) {
+    const std::string key = it->substr(0, it->find('='));
+    const bool given = std::any_of(user.entries().begin(), user.entries().end(),
+                                   [&](const auto& entry) { return entry.first == key; });
+    it = given ? assignments.erase(it) : it + 1;
+  }
+  assignments.insert(assignments.end(), options.scenario.settings.begin(), options.scenario.settings.end());
+  Overrides overrides(assignments);
+  settings.ga = ga::load_default_ga_settings(&overrides);
+  ScenarioOptions scenario_options = options.scenario;
+  settings.scenario = load_scenario_options(scenario_options, overrides);
+  std::vector<std::string> known = ga::ga_setting_keys();
+  for (const auto& key : sim::scenario_keys()) known.push_back(key);
+  overrides.reject_unused(known);
+  settings.distributions.clear();
+  for (const auto& name : options.distributions) settings.distributions.push_back(sim::parse_distribution(name));
+  for (const auto& text : options.entries.empty() ? default_benchmark_entries() : options.entries)
+    settings.entries.push_back(evaluators::parse_optimizer_entry(text, "--optimizer"));
+  for (const std::string name : {"CPFA_c", "CPFA_u"})
+    settings.references.push_back({name, sim::load_strategy(resolve_strategy_path(name)).strategy});
+  settings.seeds = options.seeds;
+  settings.rescore_trials = options.rescore_trials;
+  settings.threads = options.threads;
+  if (!options.out.empty()) {
+    check_output_path(options.out, "--out");
+    std::error_code error;
+    if (std::filesystem::exists(options.out, error) && !std::filesystem::is_empty(options.out, error))
+      throw InputError(fmt::format("--out {}: exists and is not empty; nothing was run (choose another directory)",
+                                   options.out));
+  }
+
+  if (!options.json)
+    fmt::print("Optimiser benchmark, budget {}: population {} x {} generations x {} trials, {} s scenario, {} "
+               "seed(s), bests re-scored on {} fresh trials\n",
+               settings.budget.name, settings.ga.population, settings.ga.generations, settings.ga.trials,
+               settings.scenario.duration, settings.seeds, settings.rescore_trials);
+  const auto result = evaluators::run_optimizer_benchmark(settings, [&](const evaluators::OptimizerRun& run) {
+    if (!options.json)
+      fmt::print(stderr, "  {} on {}, seed {}: believed {:.1f}, re-scored {:.1f}\n", run.label,
+                 sim::distribution_name(run.distribution), run.seed, run.believed, run.rescored);
+  });
+  if (!options.out.empty()) evaluators::write_optimizer_benchmark(options.out, command_line, settings, result);
+  if (options.json) {
+    nlohmann::json json;
+    for (const auto& summary : result.summaries)
+      json["summaries"].push_back({{"optimizer", summary.label},
+                                   {"distribution", sim::distribution_name(summary.distribution)},
+                                   {"rescored_mean", summary.mean},
+                                   {"rescored_sd", summary.sd},
+                                   {"believed_mean", summary.believed_mean},
+                                   {"p_two_tailed", summary.against_reference.p_two_tailed},
+                                   {"superiority", summary.against_reference.superiority}});
+    for (const auto& score : result.references)
+      json["shipped"].push_back({{"strategy", score.name},
+                                 {"distribution", sim::distribution_name(score.distribution)},
+                                 {"mean", score.mean},
+                                 {"sd", score.sd}});
+    fmt::print("{}\n", json.dump(2));
+    return 0;
+  }
+  fmt::print("\n{}", evaluators::optimizer_table_markdown(settings, result));
+  if (!options.out.empty())
+    fmt::print("\nWritten: {0}/report.md, {0}/runs.csv, {0}/summary.json, {0}/best_so_far_*.png\n", options.out);
+  return 0;
+}
 
 // The GA benchmark: generations at 1 and 2 threads, GA overhead, and the
 // projected wall time of a paper-scale evolution.
@@ -56,7 +167,8 @@ int run_ga_bench(const BenchOptions& options) {
   return 0;
 }
 
-int run_bench(const BenchOptions& options) {
+int run_bench(const BenchOptions& options, const std::string& command_line) {
+  if (options.optimizers) return run_optimizer_bench(options, command_line);
   if (options.ga) return run_ga_bench(options);
   const auto file = find_strategy_option(options.strategy, "--strategy").file;
   const auto cases = evaluators::standard_bench_cases(file.strategy, options.quick);
@@ -113,7 +225,28 @@ void add_bench_command(CLI::App& app, Action& action) {
   command->add_option("--generations", options->ga_generations, "With --ga: generations measured per thread count")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
-  command->callback([options, &action] { action = [options] { return run_bench(*options); }; });
+  command->add_flag("--optimizers", options->optimizers,
+                    "Benchmark optimisers instead: the GA against its variants, random search and NLopt at one "
+                    "budget, each run's best re-scored on fresh seeds (see the README)");
+  command->add_option("--budget", options->budget, "With --optimizers: small (20 x 15 x 4) or paper (100 x 30 x 8)")
+      ->capture_default_str();
+  command->add_option("--optimizer", options->entries,
+                      "With --optimizers (repeatable): NAME (ga, random, nlopt:GN_ESCH, ...) or "
+                      "LABEL=NAME:key=value,... for a GA variant; the first is the reference of the rank tests "
+                      "(default: ga, ga-classic, random and the NLopt methods)");
+  command->add_option("--distributions", options->distributions, "With --optimizers: distributions")
+      ->delimiter(',')
+      ->capture_default_str();
+  command->add_option("--seeds", options->seeds, "With --optimizers: runs per optimiser and distribution")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000));
+  command->add_option("--rescore-trials", options->rescore_trials, "With --optimizers: fresh trials per re-scoring")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  command->add_option("--out", options->out, "With --optimizers: write report.md, runs.csv, summary.json and plots here");
+  add_scenario_options(*command, options->scenario);
+  add_threads_option(*command, options->threads);
+  command->callback([options, &action] { action = [options] { return run_bench(*options, recorded_command(*options)); }; });
 }
 
 }  // namespace forage::tools

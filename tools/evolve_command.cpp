@@ -76,7 +76,7 @@ void add_evolve_command(CLI::App& app, Action& action) {
   for (const auto& name : evaluators::optimizer_names()) optimizers += (optimizers.empty() ? "" : ", ") + name;
   command
       ->add_option("--optimizer", options->optimizer,
-                   "forage's GA, or another optimiser at the same evaluation budget (NLopt baselines cannot be "
+                   "forage's GA, random search, or another optimiser at the same evaluation budget (NLopt baselines cannot be "
                    "resumed; pagmo runs can): " + optimizers)
       ->capture_default_str();
   command->callback([options, &action] { action = [options] { return run_evolve(*options); }; });

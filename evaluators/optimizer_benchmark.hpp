@@ -1,0 +1,121 @@
+#pragma once
+// The optimiser benchmark (`forage bench --optimizers`): does forage's GA win
+// at its own job? Every optimiser gets the same budget (population x
+// generations genomes, `trials` trials each, on the same scenario), is run
+// from `seeds` seeds per distribution, and the genome it would hand the user
+// (GaState::best_genome) is re-scored on `rescore_trials` fresh trial seeds,
+// the same seeds for every optimiser and run of a distribution (common random
+// numbers), drawn from a stream no optimiser draws from. The shipped
+// strategies are re-scored on the same seeds as a yardstick.
+//
+// Per (distribution, optimiser): mean and SD of the re-scored bests, the mean
+// of what the optimisers believed (their own best fitness), and a two-sided
+// Mann-Whitney U test of the re-scored bests against the reference optimiser
+// (the first entry: forage's default GA). The best-so-far curves (running
+// maximum of the generation best against genome-trial evaluations) are
+// summarised by median and quartiles over seeds on the grid of generations.
+//
+// Each run is a pure function of (entry, distribution, seed, scenario,
+// budget): results are bit-identical at any thread count.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "analysis/statistics.hpp"
+#include "ga/settings.hpp"
+#include "sim/scenario.hpp"
+#include "sim/strategy.hpp"
+
+namespace forage::evaluators {
+
+struct OptimizerEntry {
+  std::string label;                  // how the table names it ("ga", "ga+sbx", "random", "nlopt:GN_ESCH")
+  std::string optimizer;              // what runs it: ga | random | nlopt:NAME
+  std::vector<std::string> settings;  // GA settings of this entry, key=value, over the benchmark's
+};
+
+// Parses "LABEL=OPTIMIZER" or "LABEL=OPTIMIZER:key=value,key=value" (for
+// example "ga-sbx=ga:crossover=sbx,sbx_eta=5"), or a bare optimizer name
+// ("random", "nlopt:GN_ESCH") that is its own label. Throws InputError naming
+// `where` for an empty label or an unknown optimizer.
+OptimizerEntry parse_optimizer_entry(const std::string& text, const std::string& where);
+
+struct Budget {
+  std::string name;  // "small" | "paper"
+  int population = 20;
+  int generations = 15;
+  int trials = 4;
+  double duration = 900;  // simulated seconds of the shortened scenario
+};
+// "small": 20 x 15 x 4 on 900 s (the measurement); "paper": 100 x 30 x 8 on 900 s.
+Budget budget_named(const std::string& name);
+
+struct ReferenceStrategy {
+  std::string name;  // CPFA_c, ...
+  sim::Strategy strategy;
+};
+
+struct OptimizerBenchmarkSettings {
+  Budget budget;
+  sim::Scenario scenario;  // duration already set from the budget (or overridden)
+  ga::GaSettings ga;       // the base GA settings (budget applied); each entry's settings go over them
+  std::vector<sim::Distribution> distributions{sim::Distribution::clustered, sim::Distribution::uniform};
+  int seeds = 10;          // runs per optimiser and distribution, GA seeds 1..seeds
+  int rescore_trials = 40;
+  std::vector<OptimizerEntry> entries;  // entries.front() is the reference of the rank tests
+  std::vector<ReferenceStrategy> references;
+  int threads = 0;
+};
+
+struct OptimizerRun {
+  std::string label;
+  sim::Distribution distribution = sim::Distribution::uniform;
+  std::uint64_t seed = 0;
+  double believed = 0.0;   // the optimiser's own fitness of its result
+  double rescored = 0.0;   // its result's mean over the fresh trials
+  std::int64_t evaluations = 0;
+  std::vector<double> genome;
+  std::vector<double> curve;  // best so far after each generation (NaN after an early stop: carried)
+};
+
+struct OptimizerSummary {
+  std::string label;
+  sim::Distribution distribution = sim::Distribution::uniform;
+  double mean = 0.0, sd = 0.0;  // of the re-scored bests
+  double believed_mean = 0.0;
+  analysis::MannWhitneyResult against_reference;  // U of this entry's re-scored bests vs the reference's
+  std::vector<double> curve_median, curve_q1, curve_q3;
+};
+
+struct ReferenceScore {
+  std::string name;
+  sim::Distribution distribution = sim::Distribution::uniform;
+  double mean = 0.0, sd = 0.0;  // over the re-scoring trials
+};
+
+struct OptimizerBenchmarkResult {
+  std::vector<double> evaluations;  // the curves' x: genome-trial evaluations after each generation
+  std::vector<OptimizerRun> runs;
+  std::vector<OptimizerSummary> summaries;  // distribution-major, entries in order
+  std::vector<ReferenceScore> references;
+};
+
+// The rescoring seeds of a distribution (the same for every optimiser and run).
+std::vector<std::uint64_t> benchmark_rescore_seeds(sim::Distribution distribution, int count);
+
+// Runs everything (expensive: see the README for the cost). `on_run` is called
+// after each run, for progress. Throws InputError for a bad entry setting.
+OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkSettings& settings,
+                                                 const std::function<void(const OptimizerRun&)>& on_run = {});
+
+// The results table as Markdown: one row per optimiser, a column pair per distribution.
+std::string optimizer_table_markdown(const OptimizerBenchmarkSettings& settings,
+                                     const OptimizerBenchmarkResult& result);
+
+// Writes DIR/runs.csv, DIR/summary.json, DIR/report.md and
+// DIR/best_so_far_<distribution>.png; `command` is recorded in them.
+void write_optimizer_benchmark(const std::string& directory, const std::string& command,
+                               const OptimizerBenchmarkSettings& settings, const OptimizerBenchmarkResult& result);
+
+}  // namespace forage::evaluators

@@ -1,0 +1,148 @@
+// The optimiser benchmark: entries parse, every run's best is re-scored on the
+// common fresh seeds, summaries and curves are what they say, results do not
+// depend on the thread count, and the CLI writes its report (tiny budgets:
+// these test the machinery, not the optimisers).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "core/atomic_file.hpp"
+#include "core/input_error.hpp"
+#include "evaluators/backend.hpp"
+#include "evaluators/cpfa_problem.hpp"
+#include "evaluators/optimizer_benchmark.hpp"
+
+namespace forage::evaluators {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(OptimizerBenchmark, EntriesParse) {
+  const OptimizerEntry bare = parse_optimizer_entry("random", "--optimizer");
+  EXPECT_EQ(bare.label, "random");
+  EXPECT_EQ(bare.optimizer, "random");
+  EXPECT_TRUE(bare.settings.empty());
+  const OptimizerEntry nlopt = parse_optimizer_entry("nlopt:GN_ESCH", "--optimizer");
+  EXPECT_EQ(nlopt.label, "nlopt:GN_ESCH");
+  EXPECT_EQ(nlopt.optimizer, "nlopt:GN_ESCH");
+  const OptimizerEntry variant = parse_optimizer_entry("ga-sbx=ga:crossover=sbx,sbx_eta=5", "--optimizer");
+  EXPECT_EQ(variant.label, "ga-sbx");
+  EXPECT_EQ(variant.optimizer, "ga");
+  EXPECT_EQ(variant.settings, (std::vector<std::string>{"crossover=sbx", "sbx_eta=5"}));
+  const OptimizerEntry labelled = parse_optimizer_entry("esch30=nlopt:GN_ESCH:population=30", "--optimizer");
+  EXPECT_EQ(labelled.optimizer, "nlopt:GN_ESCH");
+  EXPECT_EQ(labelled.settings, (std::vector<std::string>{"population=30"}));
+  EXPECT_THROW(parse_optimizer_entry("hillclimb", "--optimizer"), InputError);
+  EXPECT_THROW(parse_optimizer_entry("=ga", "--optimizer"), InputError);
+  EXPECT_THROW(parse_optimizer_entry("ga:crossover", "--optimizer"), InputError);
+}
+
+OptimizerBenchmarkSettings tiny_settings(int threads) {
+  OptimizerBenchmarkSettings settings;
+  settings.budget = budget_named("small");
+  settings.scenario = sim::default_scenario();
+  settings.scenario.duration = 60;
+  settings.ga.population = 4;
+  settings.ga.generations = 2;
+  settings.ga.trials = 1;
+  settings.ga.elites = 1;
+  settings.distributions = {sim::Distribution::uniform};
+  settings.seeds = 2;
+  settings.rescore_trials = 3;
+  for (const std::string text : {"ga", "random", "nlopt:GN_ESCH"})
+    settings.entries.push_back(parse_optimizer_entry(text, "test"));
+  settings.references.push_back({"CPFA_u", sim::load_strategy(std::string(FORAGE_SOURCE_DIR) + "/params/CPFA_u.yaml").strategy});
+  settings.threads = threads;
+  return settings;
+}
+
+TEST(OptimizerBenchmark, EveryRunReScoredOnTheCommonSeedsAtAnyThreadCount) {
+  const OptimizerBenchmarkSettings settings = tiny_settings(1);
+  const OptimizerBenchmarkResult one = run_optimizer_benchmark(settings);
+  const OptimizerBenchmarkResult two = run_optimizer_benchmark(tiny_settings(2));
+  ASSERT_EQ(one.runs.size(), 6u);
+  ASSERT_EQ(two.runs.size(), 6u);
+  EXPECT_EQ(one.evaluations, (std::vector<double>{4, 8}));
+  for (std::size_t i = 0; i < one.runs.size(); ++i) {
+    EXPECT_EQ(one.runs[i].label, two.runs[i].label);
+    EXPECT_EQ(one.runs[i].genome, two.runs[i].genome) << i;
+    EXPECT_EQ(one.runs[i].rescored, two.runs[i].rescored) << i;
+    EXPECT_EQ(one.runs[i].believed, two.runs[i].believed) << i;
+    EXPECT_EQ(one.runs[i].evaluations, 8);
+    ASSERT_EQ(one.runs[i].curve.size(), 2u);
+    EXPECT_LE(one.runs[i].curve[0], one.runs[i].curve[1]);  // best so far never falls
+  }
+  // The re-scored value is the genome's mean over the published re-scoring seeds.
+  const auto runner = make_trial_runner(1);
+  CpfaProblem problem(settings.scenario, sim::Distribution::uniform, *runner);
+  const OptimizerRun& run = one.runs[3];
+  Eigen::MatrixXd genome = Eigen::Map<const Eigen::RowVectorXd>(run.genome.data(), 7);
+  Eigen::MatrixXd scores;
+  ga::evaluate_checked(problem, genome, benchmark_rescore_seeds(sim::Distribution::uniform, 3), scores);
+  EXPECT_DOUBLE_EQ(run.rescored, scores.mean());
+
+  ASSERT_EQ(one.summaries.size(), 3u);
+  for (const auto& summary : one.summaries) {
+    EXPECT_GE(summary.against_reference.p_two_tailed, 0.0);
+    EXPECT_LE(summary.against_reference.p_two_tailed, 1.0);
+    EXPECT_EQ(summary.curve_median.size(), 2u);
+    EXPECT_LE(summary.curve_q1[1], summary.curve_median[1]);
+    EXPECT_LE(summary.curve_median[1], summary.curve_q3[1]);
+  }
+  // The reference against itself: no difference.
+  EXPECT_EQ(one.summaries[0].against_reference.superiority, 0.5);
+  ASSERT_EQ(one.references.size(), 1u);
+  EXPECT_EQ(one.references[0].name, "CPFA_u");
+  // The table names every optimiser and the shipped strategy.
+  const std::string table = optimizer_table_markdown(settings, one);
+  for (const std::string name : {"| ga |", "| random |", "| nlopt:GN_ESCH |", "CPFA_u on uniform"})
+    EXPECT_NE(table.find(name), std::string::npos) << name << "\n" << table;
+}
+
+TEST(OptimizerBenchmark, ABadEntrySettingIsRefusedBeforeAnyRun) {
+  OptimizerBenchmarkSettings settings = tiny_settings(1);
+  settings.entries.push_back(parse_optimizer_entry("odd=ga:no_such_key=1", "test"));
+  EXPECT_THROW(run_optimizer_benchmark(settings), InputError);
+}
+
+int forage_status(const std::string& arguments, const fs::path& log) {
+  const std::string command = std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
+  const int raw = std::system(command.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+TEST(OptimizerBenchmark, CommandWritesItsReportAndRefusesBadInput) {
+  const fs::path base = fs::temp_directory_path() / ("forage_optimizer_bench_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const fs::path out = base / "bench";
+  const std::string tiny =
+      " --seeds 2 --rescore-trials 2 --distributions uniform --set duration=30 --set population=4 "
+      "--set generations=2 --set trials=1 --threads 2";
+  const int status = forage_status("bench --optimizers --optimizer ga --optimizer random" + tiny + " --out " + out.string(),
+                                   base / "log");
+  const std::string output = read_whole_file((base / "log").string());
+  ASSERT_EQ(status, 0) << output;
+  for (const std::string name : {"report.md", "runs.csv", "summary.json", "best_so_far_uniform.png"})
+    EXPECT_TRUE(fs::exists(out / name)) << name;
+  const std::string report = read_whole_file((out / "report.md").string());
+  EXPECT_NE(report.find("| random |"), std::string::npos) << report;
+  EXPECT_NE(report.find("forage bench --optimizers"), std::string::npos) << report;
+  EXPECT_NE(output.find("Mann-Whitney"), std::string::npos) << output;
+
+  const fs::path refused = base / "refused";
+  EXPECT_EQ(forage_status("bench --optimizers --optimizer hillclimb" + tiny + " --out " + refused.string(), base / "log2"),
+            2);
+  EXPECT_NE(read_whole_file((base / "log2").string()).find("unknown optimizer 'hillclimb'"), std::string::npos);
+  EXPECT_FALSE(fs::exists(refused));
+  EXPECT_EQ(forage_status("bench --optimizers --budget huge" + tiny, base / "log3"), 2);
+  fs::remove_all(base);
+}
+
+}  // namespace
+}  // namespace forage::evaluators
