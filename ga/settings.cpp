@@ -37,6 +37,38 @@ std::string spelling(const std::array<std::string_view, N>& spellings, Enum valu
 
 }  // namespace
 
+GaSettings::GaSettings()
+    : population(100),
+      generations(100),
+      trials(8),
+      tournament(2),
+      crossover(Crossover::uniform),
+      crossover_rate(1.0),
+      mutation_rate(0.3),
+      mutation_sigma(0.1),
+      elites(4),
+      blx_alpha(0.5),
+      sbx_eta(15.0),
+      target_fitness(std::nullopt),
+      stall_generations(0),
+      wall_time_limit(0.0),
+      seed(1),
+      encoding(Encoding::scaled),
+      mutation(Mutation::self_adaptive),
+      elite_scores(EliteScores::accumulate),
+      immigrants(0.1) {}
+
+GaSettings GaSettings::classic(GaSettings settings) {
+  settings.encoding = Encoding::natural;
+  settings.mutation = Mutation::fixed;
+  settings.mutation_rate = 0.1;
+  settings.mutation_sigma = 0.05;
+  settings.elites = 1;
+  settings.elite_scores = EliteScores::replace;
+  settings.immigrants = 0.0;
+  return settings;
+}
+
 int immigrant_count(const GaSettings& settings) {
   return static_cast<int>(settings.immigrants * settings.population);
 }

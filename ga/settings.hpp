@@ -1,8 +1,7 @@
 #pragma once
 // The GA's settings (docs/model.md section 7), read from a YAML file such as
 // params/ga.yaml with `--set key=value` overrides. Defaults live in one place:
-// the member initialisers below, which params/ga.yaml must match (a test
-// checks it).
+// GaSettings' constructor, which params/ga.yaml must match (a test checks it).
 #include <array>
 #include <cstdint>
 #include <string_view>
@@ -35,26 +34,35 @@ inline constexpr std::array<std::string_view, 2> mutation_names{"fixed", "self_a
 enum class EliteScores { replace, accumulate };
 inline constexpr std::array<std::string_view, 2> elite_scores_names{"replace", "accumulate"};
 
+// The defaults are set in one place, the constructor (ga/settings.cpp, out of
+// line so that tuning them rebuilds one file); params/ga.yaml must match them
+// (a test checks it). They follow from `forage bench --optimizers` (README).
 struct GaSettings {
-  int population = 100;                 // individuals per generation
-  int generations = 100;                // generations to run (the count stop criterion)
-  int trials = 8;                       // trial seeds per generation; fitness = mean over them
-  int tournament = 2;                   // tournament size k
-  Crossover crossover = Crossover::uniform;
-  double crossover_rate = 1.0;          // probability a child is a crossover (else a copy of parent a)
-  double mutation_rate = 0.1;           // per-gene probability of a Gaussian mutation
-  double mutation_sigma = 0.05;         // mutation SD as a fraction of the gene's range
-  int elites = 1;                       // fittest individuals carried unchanged (and re-evaluated)
-  double blx_alpha = 0.5;               // BLX-alpha extension (crossover: blx_alpha)
-  double sbx_eta = 15.0;                // SBX distribution index (crossover: sbx)
+  GaSettings();
+  int population;                       // individuals per generation
+  int generations;                      // generations to run (the count stop criterion)
+  int trials;                           // trial seeds per generation; fitness = mean over them
+  int tournament;                       // tournament size k
+  Crossover crossover;
+  double crossover_rate;                // probability a child is a crossover (else a copy of parent a)
+  double mutation_rate;                 // per-gene probability of a Gaussian mutation
+  double mutation_sigma;                // mutation SD as a fraction of the gene's (search) range; the start when self-adaptive
+  int elites;                           // fittest individuals carried unchanged (and re-evaluated)
+  double blx_alpha;                     // BLX-alpha extension (crossover: blx_alpha)
+  double sbx_eta;                       // SBX distribution index (crossover: sbx)
   std::optional<double> target_fitness; // stop once the best-so-far fitness reaches it; none: off
-  int stall_generations = 0;            // stop after this many generations without improvement; 0: off
-  double wall_time_limit = 0.0;         // seconds of wall time per session (start or resume); 0: off
-  std::uint64_t seed = 1;               // seeds the GA's random number generator
-  Encoding encoding = Encoding::natural;
-  Mutation mutation = Mutation::fixed;
-  EliteScores elite_scores = EliteScores::replace;
-  double immigrants = 0.0;              // share of every generation drawn afresh (diversity), in [0, 1)
+  int stall_generations;                // stop after this many generations without improvement; 0: off
+  double wall_time_limit;               // seconds of wall time per session (start or resume); 0: off
+  std::uint64_t seed;                   // seeds the GA's random number generator
+  Encoding encoding;
+  Mutation mutation;
+  EliteScores elite_scores;
+  double immigrants;                    // share of every generation drawn afresh (diversity), in [0, 1)
+
+  // The GA of SPEC section 7 as first shipped (natural encoding, fixed
+  // mutation 0.1 / 0.05, one elite whose score is replaced, no immigrants),
+  // the other settings as given: the benchmark's "ga-classic".
+  static GaSettings classic(GaSettings settings);
 
   CrossoverSettings crossover_settings() const { return {crossover, blx_alpha, sbx_eta}; }
   bool operator==(const GaSettings&) const = default;

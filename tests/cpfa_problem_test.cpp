@@ -110,7 +110,7 @@ TEST(CpfaProblem, ScoreDependsOnlyOnGenomeAndSeed) {
 TEST(CpfaProblem, GaImprovesFitnessOverTenGenerations) {
   const auto runner = make_trial_runner(2);
   CpfaProblem problem(reduced_scenario(), sim::Distribution::uniform, *runner);
-  ga::GaSettings settings;
+  ga::GaSettings settings = ga::GaSettings::classic({});  // the GA these observations were made with
   settings.population = 12;
   settings.generations = 10;
   settings.trials = 3;

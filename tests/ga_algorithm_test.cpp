@@ -35,7 +35,9 @@ GaSettings small_settings(int population, int generations, std::uint64_t seed) {
   settings.generations = generations;
   settings.trials = 1;  // deterministic problems: one trial is enough
   settings.seed = seed;
-  return settings;
+  // The classic GA these budgets were measured with; the search options have
+  // their own tests (ga_variants_test.cpp).
+  return GaSettings::classic(settings);
 }
 
 // Budget: population 100 x 150 generations x 1 trial = 15,000 evaluations,

@@ -34,15 +34,26 @@ std::string input_error_of(Load load) {
 }
 
 TEST(GaSettings, ShippedFileEqualsTheBuiltInDefaults) {
-  const GaSettings defaults;  // the member initialisers: docs/model.md section 7
+  const GaSettings defaults;  // the constructor's defaults: docs/model.md section 7
   EXPECT_EQ(defaults.population, 100);
   EXPECT_EQ(defaults.generations, 100);
   EXPECT_EQ(defaults.trials, 8);
   EXPECT_EQ(defaults.tournament, 2);
   EXPECT_EQ(defaults.crossover, Crossover::uniform);
-  EXPECT_EQ(defaults.mutation_rate, 0.1);
-  EXPECT_EQ(defaults.mutation_sigma, 0.05);
-  EXPECT_EQ(defaults.elites, 1);
+  EXPECT_EQ(defaults.mutation_rate, 0.3);
+  EXPECT_EQ(defaults.mutation_sigma, 0.1);
+  EXPECT_EQ(defaults.elites, 4);
+  EXPECT_EQ(defaults.encoding, Encoding::scaled);
+  EXPECT_EQ(defaults.mutation, Mutation::self_adaptive);
+  EXPECT_EQ(defaults.elite_scores, EliteScores::accumulate);
+  EXPECT_EQ(defaults.immigrants, 0.1);
+  // The classic GA of SPEC section 7, as first shipped.
+  const GaSettings classic = GaSettings::classic(defaults);
+  EXPECT_EQ(classic.encoding, Encoding::natural);
+  EXPECT_EQ(classic.mutation_rate, 0.1);
+  EXPECT_EQ(classic.mutation_sigma, 0.05);
+  EXPECT_EQ(classic.elites, 1);
+  EXPECT_EQ(classic.population, defaults.population);
   EXPECT_FALSE(defaults.target_fitness.has_value());
 
   const GaSettings from_file = load_ga_settings_file(ga_yaml);

@@ -20,8 +20,9 @@ using evaluators::NoisyProblem;
 using evaluators::SphereProblem;
 using evaluators::TestProblemSettings;
 
+// The classic GA; each test switches on the option it checks.
 GaSettings settings_of(int population, int generations, int trials, std::uint64_t seed) {
-  GaSettings settings;
+  GaSettings settings = GaSettings::classic({});
   settings.population = population;
   settings.generations = generations;
   settings.trials = trials;

@@ -122,7 +122,7 @@ TEST(OptimizerBenchmark, CommandWritesItsReportAndRefusesBadInput) {
   fs::create_directories(base);
   const fs::path out = base / "bench";
   const std::string tiny =
-      " --seeds 2 --rescore-trials 2 --distributions uniform --set duration=30 --set population=4 "
+      " --seeds 2 --rescore-trials 2 --distributions uniform --set duration=30 --set population=6 "
       "--set generations=2 --set trials=1 --threads 2";
   const int status = forage_status("bench --optimizers --optimizer ga --optimizer random" + tiny + " --out " + out.string(),
                                    base / "log");

@@ -21,9 +21,13 @@ namespace {
 
 // The optimisers `forage bench --optimizers` compares when no --optimizer is given.
 const std::vector<std::string>& default_benchmark_entries() {
+  // ga: params/ga.yaml as shipped; ga-classic: the GA first shipped (SPEC section 7);
+  // random: random search with the GA's initial draw (scaled), random-natural with the SPEC's.
   static const std::vector<std::string> entries{
-      "ga", "ga-classic=ga:encoding=natural,mutation=fixed,elite_scores=replace,elites=1,immigrants=0",
-      "random", "nlopt:GN_ESCH", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES"};
+      "ga",
+      "ga-classic=ga:encoding=natural,mutation=fixed,mutation_rate=0.1,mutation_sigma=0.05,elites=1,"
+      "elite_scores=replace,immigrants=0",
+      "random", "random-natural=random:encoding=natural", "nlopt:GN_ESCH", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES"};
   return entries;
 }
 
@@ -233,7 +237,7 @@ void add_bench_command(CLI::App& app, Action& action) {
   command->add_option("--optimizer", options->entries,
                       "With --optimizers (repeatable): NAME (ga, random, nlopt:GN_ESCH, ...) or "
                       "LABEL=NAME:key=value,... for a GA variant; the first is the reference of the rank tests "
-                      "(default: ga, ga-classic, random and the NLopt methods)");
+                      "(default: ga, ga-classic, random, random-natural and the NLopt methods)");
   command->add_option("--distributions", options->distributions, "With --optimizers: distributions")
       ->delimiter(',')
       ->capture_default_str();
