@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "core/atomic_file.hpp"
@@ -253,9 +254,10 @@ TEST(EvolveCli, ChangedConfigIsRefusedNamingTheKey) {
 
   // evolve --resume with a different --set.
   result = forage("evolve -d uniform --out " + dir.string() + kSettings +
-                  " --set generations=6 --set mutation_rate=0.3 --resume");
+                  " --set generations=6 --set mutation_rate=0.45 --resume");
   EXPECT_EQ(result.status, 2) << result.output;
-  EXPECT_NE(result.output.find("mutation_rate: 0.1 -> 0.3"), std::string::npos) << result.output;
+  const std::string changed = fmt::format("mutation_rate: {} -> 0.45", ga::GaSettings().mutation_rate);
+  EXPECT_NE(result.output.find(changed), std::string::npos) << result.output;
   EXPECT_EQ(files_snapshot(dir), before);
 
   // --force accepts the edit and carries on.
