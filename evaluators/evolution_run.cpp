@@ -55,6 +55,12 @@ void check_optimizer(const std::string& optimizer, const std::string& where) {
                                fmt::join(names, ", ")));
 }
 
+void check_optimizer_population(const std::string& optimizer, int population, const std::string& where) {
+  check_optimizer(optimizer, where);
+  if (is_pagmo(optimizer))
+    check_pagmo_algorithm(optimizer.substr(6), population, static_cast<int>(cpfa_genome_spec().size()), where);
+}
+
 void take_rescore_settings(Overrides& overrides, RunConfig& config) {
   const auto take = [&](const char* key, int low, int high, int& value) {
     const std::string* text = overrides.take(key);
@@ -407,10 +413,7 @@ static RunConfig resumable_config(const ga::GaState& state, const RunPaths& path
 EvolutionRun EvolutionRun::prepare_evolve(const EvolveRequest& request) {
   RunPaths paths(request.directory);
   const RunConfig& config = request.config;
-  check_optimizer(config.optimizer, "--optimizer");
-  if (is_pagmo(config.optimizer))
-    check_pagmo_algorithm(config.optimizer.substr(6), config.ga.population,
-                          static_cast<int>(cpfa_genome_spec().size()), "--optimizer");
+  check_optimizer_population(config.optimizer, config.ga.population, "--optimizer");
   ga::GaState fresh_state = ga::GaState::start(config.ga, run_context(config));
   if (!directory_has_entries(request.directory))
     return EvolutionRun(paths, config, std::move(fresh_state), request.threads, true, false);

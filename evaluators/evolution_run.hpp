@@ -59,6 +59,9 @@ void take_rescore_settings(Overrides& overrides, RunConfig& config);
 const std::vector<std::string>& optimizer_names();
 // Throws InputError (naming `where`) for an unknown optimizer.
 void check_optimizer(const std::string& optimizer, const std::string& where);
+// check_optimizer(), then, for pagmo:NAME, that pagmo can run a population of
+// `population` CPFA genomes (its own limits: CMA-ES needs 5, SADE 7, ...).
+void check_optimizer_population(const std::string& optimizer, int population, const std::string& where);
 
 // Runs `optimizer` ("ga", "random", "nlopt:NAME" or "pagmo:NAME") on `problem` from `state`
 // (a fresh or loaded one) until its stop criterion; `state` leaves holding the

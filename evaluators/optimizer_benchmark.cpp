@@ -11,6 +11,7 @@
 
 #include "analysis/plots.hpp"
 #include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
 #include "core/input_error.hpp"
 #include "core/random.hpp"
 #include "evaluators/backend.hpp"
@@ -32,12 +33,9 @@ OptimizerEntry parse_optimizer_entry(const std::string& text, const std::string&
     rest = text.substr(equals + 1);
     if (entry.label.empty()) throw InputError(fmt::format("{} '{}': the label before '=' is empty", where, text));
   }
-  // The optimizer is "ga", "random", or "nlopt:NAME"; settings follow a ':' after it.
-  std::size_t settings_at = std::string::npos;
-  if (rest.rfind("nlopt:", 0) == 0)
-    settings_at = rest.find(':', 6);
-  else
-    settings_at = rest.find(':');
+  // The optimizer is "ga", "random", "nlopt:NAME" or "pagmo:NAME"; settings follow a ':' after it.
+  const bool prefixed = rest.rfind("nlopt:", 0) == 0 || rest.rfind("pagmo:", 0) == 0;
+  const std::size_t settings_at = rest.find(':', prefixed ? 6 : 0);
   entry.optimizer = rest.substr(0, settings_at);
   check_optimizer(entry.optimizer, where);
   if (settings_at != std::string::npos) {
@@ -63,9 +61,14 @@ Budget budget_named(const std::string& name) {
   throw InputError(fmt::format("--budget '{}': expected small or paper", name));
 }
 
+namespace {
+// The re-scoring stream's seed ("rescore1" in ASCII), plus the distribution's index.
+constexpr std::uint64_t kRescoreStreamBase = 0x7265'7363'6f72'6531ULL;
+}  // namespace
+
 std::vector<std::uint64_t> benchmark_rescore_seeds(sim::Distribution distribution, int count) {
   // A stream of its own: no optimiser seeds its Random with this constant.
-  Random random(0x7265'7363'6f72'6531ULL + static_cast<std::uint64_t>(distribution));
+  Random random(kRescoreStreamBase + static_cast<std::uint64_t>(distribution));
   std::vector<std::uint64_t> seeds(static_cast<std::size_t>(count));
   for (auto& seed : seeds) seed = random.next();
   return seeds;
@@ -111,12 +114,31 @@ void summarise_curves(const std::vector<const OptimizerRun*>& runs, std::size_t 
   }
 }
 
+// The head of report.md: command, forage version and commit, seeds, scenario, shipped strategies' files.
+std::string report_head(const OutputProvenance& provenance) {
+  std::string text = fmt::format("- command: `{}`\n- forage {}, commit {}\n- seeds: {}\n- scenario ({}):",
+                                 provenance.command, forage_version(), forage_commit(), provenance.seeds,
+                                 provenance.scenario_source);
+  for (const auto& [key, value] : provenance.overrides) text += fmt::format(" --set {}={}", key, value);
+  text += "\n";
+  for (const auto& strategy : provenance.strategies) {
+    text += fmt::format("- strategy {} ({}):", strategy.name, strategy.algorithm);
+    for (std::size_t i = 0; i < strategy.files.size(); ++i)
+      text += fmt::format(" {} {}", strategy.files[i], i < strategy.hashes.size() ? strategy.hashes[i] : "");
+    text += "\n";
+  }
+  return text + "\n```yaml\n" + sim::scenario_to_yaml(provenance.scenario) + "```\n";
+}
+
 }  // namespace
 
 OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkSettings& settings,
                                                  const std::function<void(const OptimizerRun&)>& on_run) {
   if (settings.entries.empty()) throw InputError("--optimizer: no optimiser to benchmark");
-  for (const auto& entry : settings.entries) entry_settings(settings, entry, 1);  // bad settings before any run
+  // Bad settings, and populations pagmo cannot run, are refused before any run.
+  for (const auto& entry : settings.entries)
+    check_optimizer_population(entry.optimizer, entry_settings(settings, entry, 1).population,
+                               "--optimizer " + entry.label);
 
   OptimizerBenchmarkResult result;
   const std::int64_t per_generation = static_cast<std::int64_t>(settings.ga.population) * settings.ga.trials;
@@ -234,12 +256,28 @@ std::string optimizer_table_markdown(const OptimizerBenchmarkSettings& settings,
   return text;
 }
 
+OutputProvenance optimizer_benchmark_provenance(const std::string& command, const OptimizerBenchmarkSettings& settings) {
+  OutputProvenance provenance;
+  provenance.command = command;
+  provenance.scenario_source = settings.scenario_source;
+  provenance.overrides = settings.overrides;
+  provenance.scenario = settings.scenario;
+  provenance.seeds = fmt::format(
+      "run s (1..{}) of every optimiser uses GA seed s; the re-scoring trials of distribution D (the same for every "
+      "optimiser, run and shipped strategy) are the first {} numbers of xoshiro256** seeded {:#x} + the index of D in "
+      "uniform, clustered, powerlaw, jumble, mystery",
+      settings.seeds, settings.rescore_trials, kRescoreStreamBase);
+  for (const auto& reference : settings.references) provenance.strategies.push_back(reference.record);
+  return provenance;
+}
+
 void write_optimizer_benchmark(const std::string& directory, const std::string& command,
                                const OptimizerBenchmarkSettings& settings, const OptimizerBenchmarkResult& result) {
   fs::create_directories(directory);
   const fs::path dir(directory);
+  const OutputProvenance provenance = optimizer_benchmark_provenance(command, settings);
   // runs.csv: one row per run.
-  std::string csv = "distribution,optimizer,seed,believed,rescored,evaluations";
+  std::string csv = provenance_comment(provenance) + "distribution,optimizer,seed,believed,rescored,evaluations";
   for (const auto& gene : cpfa_genome_spec().genes()) csv += "," + gene.name;
   csv += "\n";
   for (const auto& run : result.runs) {
@@ -251,6 +289,7 @@ void write_optimizer_benchmark(const std::string& directory, const std::string& 
   write_file_atomically((dir / "runs.csv").string(), csv);
 
   nlohmann::json json;
+  json["provenance"] = provenance_json(provenance);
   json["command"] = command;
   json["budget"] = {{"name", settings.budget.name},
                     {"population", settings.ga.population},
@@ -281,7 +320,7 @@ void write_optimizer_benchmark(const std::string& directory, const std::string& 
   write_file_atomically((dir / "summary.json").string(), json.dump(2) + "\n");
 
   write_file_atomically((dir / "report.md").string(),
-                        fmt::format("# Optimiser benchmark\n\nCommand: `{}`\n\n{}", command,
+                        fmt::format("# Optimiser benchmark\n\n{}\n{}", report_head(provenance),
                                     optimizer_table_markdown(settings, result)));
 
   for (const auto distribution : settings.distributions) {

@@ -20,9 +20,11 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/statistics.hpp"
+#include "evaluators/output_schema.hpp"
 #include "ga/settings.hpp"
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
@@ -30,14 +32,15 @@
 namespace forage::evaluators {
 
 struct OptimizerEntry {
-  std::string label;                  // how the table names it ("ga", "ga+sbx", "random", "nlopt:GN_ESCH")
-  std::string optimizer;              // what runs it: ga | random | nlopt:NAME
+  std::string label;                  // how the table names it ("ga", "ga+sbx", "random", "pagmo:cmaes")
+  std::string optimizer;              // what runs it: ga | random | nlopt:NAME | pagmo:NAME
   std::vector<std::string> settings;  // GA settings of this entry, key=value, over the benchmark's
 };
 
 // Parses "LABEL=OPTIMIZER" or "LABEL=OPTIMIZER:key=value,key=value" (for
-// example "ga-sbx=ga:crossover=sbx,sbx_eta=5"), or a bare optimizer name
-// ("random", "nlopt:GN_ESCH") that is its own label. Throws InputError naming
+// example "ga-sbx=ga:crossover=sbx,sbx_eta=5" or
+// "cmaes-natural=pagmo:cmaes:encoding=natural"), or a bare optimizer name
+// ("random", "nlopt:GN_ESCH", "pagmo:cmaes") that is its own label. Throws InputError naming
 // `where` for an empty label or an unknown optimizer.
 OptimizerEntry parse_optimizer_entry(const std::string& text, const std::string& where);
 
@@ -54,6 +57,7 @@ Budget budget_named(const std::string& name);
 struct ReferenceStrategy {
   std::string name;  // CPFA_c, ...
   sim::Strategy strategy;
+  StrategyRecord record = {};  // its files and their hashes, for the provenance
 };
 
 struct OptimizerBenchmarkSettings {
@@ -66,6 +70,10 @@ struct OptimizerBenchmarkSettings {
   std::vector<OptimizerEntry> entries;  // entries.front() is the reference of the rank tests
   std::vector<ReferenceStrategy> references;
   int threads = 0;
+  // For the provenance of the files written: where the scenario came from and
+  // the --set overrides (GA and scenario keys), in order.
+  std::string scenario_source = "built-in default";
+  std::vector<std::pair<std::string, std::string>> overrides;
 };
 
 struct OptimizerRun {
@@ -113,8 +121,13 @@ OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkSetting
 std::string optimizer_table_markdown(const OptimizerBenchmarkSettings& settings,
                                      const OptimizerBenchmarkResult& result);
 
+// The provenance of the benchmark's files (docs/outputs.md): `command`,
+// forage's version and commit, the scenario, how the seeds were made and the
+// shipped strategies' files.
+OutputProvenance optimizer_benchmark_provenance(const std::string& command, const OptimizerBenchmarkSettings& settings);
+
 // Writes DIR/runs.csv, DIR/summary.json, DIR/report.md and
-// DIR/best_so_far_<distribution>.png; `command` is recorded in them.
+// DIR/best_so_far_<distribution>.png, each with the provenance above.
 void write_optimizer_benchmark(const std::string& directory, const std::string& command,
                                const OptimizerBenchmarkSettings& settings, const OptimizerBenchmarkResult& result);
 

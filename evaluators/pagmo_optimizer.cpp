@@ -30,6 +30,9 @@ namespace forage::evaluators {
 // them. Not part of pagmo's state (it is rebuilt after a resume).
 struct PagmoBatchContext {
   ga::Problem* problem = nullptr;
+  // The coordinates pagmo searches: the genes' own values (natural), or
+  // GenomeSpec::to_unit's [0, 1] (scaled), as the GA's encoding setting says.
+  bool scaled = false;
   std::vector<std::uint64_t> seeds;
   std::map<std::vector<double>, Eigen::VectorXd> scores;  // genome (exact bits) -> its trial scores
   std::int64_t genomes_evaluated = 0;                      // in the current generation
@@ -43,9 +46,16 @@ struct PagmoBatchContext {
     genomes_evaluated = 0;
   }
 
-  // Mean trial score of each of the `count` genomes in `flat` (genome after
-  // genome), scored as one batch; genomes are clamped into the bounds first
+  // Gene `gene`'s value at pagmo's coordinate, clamped into the bounds first
   // (pagmo's algorithms may step a rounding error outside them).
+  double gene_value(Eigen::Index gene, double coordinate) const {
+    const ga::GenomeSpec& spec = problem->spec();
+    if (scaled) return spec.from_unit(gene, std::clamp(coordinate, 0.0, 1.0));
+    return std::clamp(coordinate, spec.low()(gene), spec.high()(gene));
+  }
+
+  // Mean trial score of each of the `count` genomes in `flat` (genome after
+  // genome, in pagmo's coordinates), scored as one batch.
   std::vector<double> mean_scores(const std::vector<double>& flat, std::size_t count) {
     const ga::GenomeSpec& spec = problem->spec();
     const auto genes = static_cast<std::size_t>(spec.size());
@@ -53,7 +63,7 @@ struct PagmoBatchContext {
     for (std::size_t i = 0; i < count; ++i)
       for (std::size_t g = 0; g < genes; ++g) {
         const auto gene = static_cast<Eigen::Index>(g);
-        genomes(static_cast<Eigen::Index>(i), gene) = std::clamp(flat[i * genes + g], spec.low()(gene), spec.high()(gene));
+        genomes(static_cast<Eigen::Index>(i), gene) = gene_value(gene, flat[i * genes + g]);
       }
     ga::evaluate_checked(*problem, genomes, seeds, trial_scores);
     Eigen::VectorXd fitness;
@@ -194,8 +204,7 @@ void record_population(const pagmo::population& population, const PagmoBatchCont
     const auto& genome = population.get_x()[static_cast<std::size_t>(i)];
     const double fitness = -population.get_f()[static_cast<std::size_t>(i)][0];
     for (Eigen::Index g = 0; g < genes; ++g)
-      forage_population.genomes(i, g) = std::clamp(genome[static_cast<std::size_t>(g)],
-                                                   context.problem->spec().low()(g), context.problem->spec().high()(g));
+      forage_population.genomes(i, g) = context.gene_value(g, genome[static_cast<std::size_t>(g)]);
     forage_population.fitness(i) = fitness;
     const auto found = context.scores.find(genome);
     if (found != context.scores.end())
@@ -271,24 +280,30 @@ ga::StopReason run_pagmo_optimizer(const std::string& name, ga::Problem& problem
   if (state.gene_names.empty()) state.gene_names = spec.names();
   PagmoBatchContext context;
   context.problem = &problem;
+  context.scaled = settings.encoding == ga::Encoding::scaled;
   const std::int64_t budget = static_cast<std::int64_t>(settings.population) * settings.generations * settings.trials;
 
   pagmo::algorithm algorithm;
   pagmo::population population;
   if (state.generation == 0) {
-    // Generation 0: the genome spec's initial draw, scored as one batch (the GA's generation 0).
+    // Generation 0: the GA's initial draw (in the encoding's coordinates), scored as one batch (the GA's generation 0).
     const auto start = std::chrono::steady_clock::now();
     algorithm = make_algorithm(name, pagmo_seed(derive_seed(settings.seed, 1)));
     PagmoProblem udp;
     udp.context = &context;
-    udp.low.assign(spec.low().data(), spec.low().data() + spec.size());
-    udp.high.assign(spec.high().data(), spec.high().data() + spec.size());
+    if (context.scaled) {
+      udp.low.assign(static_cast<std::size_t>(spec.size()), 0.0);
+      udp.high.assign(static_cast<std::size_t>(spec.size()), 1.0);
+    } else {
+      udp.low.assign(spec.low().data(), spec.low().data() + spec.size());
+      udp.high.assign(spec.high().data(), spec.high().data() + spec.size());
+    }
     population = pagmo::population(pagmo::problem(udp), 0u, pagmo_seed(derive_seed(settings.seed, 2)));
     const auto size = static_cast<std::size_t>(settings.population);
     std::vector<double> genomes(size * static_cast<std::size_t>(spec.size()));
     Eigen::VectorXd genome(spec.size());
     for (std::size_t i = 0; i < size; ++i) {
-      spec.draw(state.random, genome);
+      ga::draw_initial_coordinates(spec, settings.encoding, state.random, genome);
       std::copy(genome.data(), genome.data() + genome.size(), genomes.begin() + static_cast<std::ptrdiff_t>(i * genome.size()));
     }
     context.start_generation(state.random, settings.trials);  // after the draw, as the GA: the same generation 0

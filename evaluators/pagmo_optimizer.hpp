@@ -17,7 +17,10 @@
 // What is the same as a GA run of the same settings: the budget
 // (population x generations genome evaluations, re-scoring included; the run
 // stops after the generation that reaches it), the population size, the
-// trials per genome, generation 0 (the GA's initial draw and trial seeds,
+// trials per genome, the search coordinates (the GA's `encoding`: with
+// `scaled`, pagmo searches GenomeSpec::to_unit's [0, 1] coordinates, where
+// p_r, omega and the lambdas are logarithmic near zero; with `natural`, the
+// genes' own values), generation 0 (the GA's initial draw and trial seeds,
 // scored as one batch), the history columns, best.yaml, and checkpoint and
 // resume: after every generation the pagmo algorithm and population (random
 // engines and adaptive memories included) are saved with Boost.Serialization

@@ -39,12 +39,19 @@ std::string config_text(const GaState& state) {
 GeneticAlgorithm::GeneticAlgorithm(GaState state)
     : state_(std::move(state)), session_start_(std::chrono::steady_clock::now()) {}
 
-void draw_initial(const GenomeSpec& spec, Encoding encoding, Random& random, Eigen::Ref<Genome> genome) {
+void draw_initial_coordinates(const GenomeSpec& spec, Encoding encoding, Random& random,
+                              Eigen::Ref<Genome> coordinates) {
   if (encoding == Encoding::natural) {
-    spec.draw(random, genome);
+    spec.draw(random, coordinates);
     return;
   }
-  for (Eigen::Index g = 0; g < spec.size(); ++g) genome(g) = spec.from_unit(g, random.uniform());
+  for (Eigen::Index g = 0; g < spec.size(); ++g) coordinates(g) = random.uniform();
+}
+
+void draw_initial(const GenomeSpec& spec, Encoding encoding, Random& random, Eigen::Ref<Genome> genome) {
+  draw_initial_coordinates(spec, encoding, random, genome);
+  if (encoding == Encoding::scaled)
+    for (Eigen::Index g = 0; g < spec.size(); ++g) genome(g) = spec.from_unit(g, genome(g));
 }
 
 namespace {

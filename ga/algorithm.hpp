@@ -90,6 +90,11 @@ StopReason stop_reason_of(const GaState& state, double session_seconds);
 // One initial genome: by each gene's InitialDraw (encoding natural) or
 // uniformly in the search coordinates (encoding scaled).
 void draw_initial(const GenomeSpec& spec, Encoding encoding, Random& random, Eigen::Ref<Genome> genome);
+// The same draw in the encoding's search coordinates (scaled: GenomeSpec::to_unit's
+// [0, 1]; natural: the genes' own values); draw_initial() is from_unit() of it,
+// so an optimiser searching those coordinates starts from the GA's genomes exactly.
+void draw_initial_coordinates(const GenomeSpec& spec, Encoding encoding, Random& random,
+                              Eigen::Ref<Genome> coordinates);
 
 // Appends the history row of the just-evaluated state.population (its
 // statistics, counters and times), updates the best-so-far record and counts

@@ -13,6 +13,8 @@
 #include "core/random.hpp"
 #include "evaluators/cpfa_problem.hpp"
 #include "evaluators/strategy_evaluation.hpp"
+#include "ga/algorithm.hpp"
+#include "ga/settings.hpp"
 #include "python/module.hpp"
 #include "tools/common_options.hpp"
 
@@ -30,8 +32,11 @@ py::dict genome_spec() {
     keys.append(sim::cpfa_parameter_info()[g].key);
     draws.append(spec.genes()[g].draw == ga::InitialDraw::uniform ? "uniform" : "exponential");
   }
-  py::array_t<double> rates(spec.size());
-  for (Eigen::Index g = 0; g < spec.size(); ++g) rates.mutable_at(g) = spec.gene(g).rate;
+  py::array_t<double> rates(spec.size()), knees(spec.size());
+  for (Eigen::Index g = 0; g < spec.size(); ++g) {
+    rates.mutable_at(g) = spec.gene(g).rate;
+    knees.mutable_at(g) = spec.gene(g).knee;
+  }
   py::dict result;
   result["names"] = names;
   result["keys"] = keys;
@@ -39,19 +44,29 @@ py::dict genome_spec() {
   result["high"] = py::array_t<double>(spec.size(), spec.high().data());
   result["draw"] = draws;
   result["rate"] = rates;
+  result["knee"] = knees;
   return result;
 }
 
-// `count` genomes drawn as the GA draws its first generation, from Random(seed).
-py::array_t<double> initial_genomes(py::ssize_t count, std::uint64_t seed) {
+// The GA's default encoding, as spelled in params/ga.yaml.
+std::string default_encoding() {
+  return std::string(ga::encoding_names[static_cast<std::size_t>(ga::GaSettings().encoding)]);
+}
+
+// `count` genomes drawn as the GA draws its first generation with `encoding`, from Random(seed).
+py::array_t<double> initial_genomes(py::ssize_t count, std::uint64_t seed, const std::string& encoding_name) {
   if (count < 0) throw py::value_error("count must be at least 0");
+  const auto found = std::find(ga::encoding_names.begin(), ga::encoding_names.end(), encoding_name);
+  if (found == ga::encoding_names.end())
+    throw py::value_error(fmt::format("encoding '{}': expected natural or scaled", encoding_name));
+  const auto encoding = static_cast<ga::Encoding>(found - ga::encoding_names.begin());
   const ga::GenomeSpec& spec = evaluators::cpfa_genome_spec();
   py::array_t<double> genomes({count, static_cast<py::ssize_t>(spec.size())});
   Random random(seed);
   Eigen::VectorXd genome(spec.size());
   auto view = genomes.mutable_unchecked<2>();
   for (py::ssize_t i = 0; i < count; ++i) {
-    spec.draw(random, genome);
+    ga::draw_initial(spec, encoding, random, genome);
     for (Eigen::Index g = 0; g < spec.size(); ++g) view(i, g) = genome(g);
   }
   return genomes;
@@ -179,10 +194,13 @@ const sim::Scenario& scenario_or_default(const py::object& scenario) {
 void bind_inputs(py::module_& module) {
   module.def("genome_spec", &genome_spec,
              "The CPFA genome: gene names (symbols), strategy-file keys, low and high bounds, initial draw and its "
-             "rate, in genome order.");
+             "rate, and the knee of the scaled encoding (0: linear), in genome order.");
   module.def("initial_genomes", &initial_genomes, py::arg("count"), py::arg("seed") = 1,
-             "count x 7 genomes drawn as forage's GA draws its first generation (uniform within bounds; lambda_id "
-             "and lambda_pd exponential), from the given seed.");
+             py::arg("encoding") = default_encoding(),
+             "count x 7 genomes drawn as forage's GA draws its first generation, from the given seed: encoding "
+             "'scaled' (the GA's default) draws uniformly on the logarithmic-near-zero scale of p_r, omega, "
+             "lambda_id and lambda_pd (uniform elsewhere); 'natural' is the SPEC's draw (uniform within bounds; "
+             "lambda_id and lambda_pd exponential).");
   module.def("distributions", &sim::distribution_names, "The resource distribution names.");
   module.def(
       "trial_seeds",

@@ -37,6 +37,15 @@ TEST(OptimizerBenchmark, EntriesParse) {
   const OptimizerEntry labelled = parse_optimizer_entry("esch30=nlopt:GN_ESCH:population=30", "--optimizer");
   EXPECT_EQ(labelled.optimizer, "nlopt:GN_ESCH");
   EXPECT_EQ(labelled.settings, (std::vector<std::string>{"population=30"}));
+  const OptimizerEntry pagmo = parse_optimizer_entry("pagmo:cmaes", "--optimizer");
+  EXPECT_EQ(pagmo.label, "pagmo:cmaes");
+  EXPECT_EQ(pagmo.optimizer, "pagmo:cmaes");
+  EXPECT_TRUE(pagmo.settings.empty());
+  const OptimizerEntry pagmo_variant = parse_optimizer_entry("cmaes-natural=pagmo:cmaes:encoding=natural", "--optimizer");
+  EXPECT_EQ(pagmo_variant.label, "cmaes-natural");
+  EXPECT_EQ(pagmo_variant.optimizer, "pagmo:cmaes");
+  EXPECT_EQ(pagmo_variant.settings, (std::vector<std::string>{"encoding=natural"}));
+  EXPECT_THROW(parse_optimizer_entry("pagmo:nsga9", "--optimizer"), InputError);
   EXPECT_THROW(parse_optimizer_entry("hillclimb", "--optimizer"), InputError);
   EXPECT_THROW(parse_optimizer_entry("=ga", "--optimizer"), InputError);
   EXPECT_THROW(parse_optimizer_entry("ga:crossover", "--optimizer"), InputError);
@@ -47,14 +56,14 @@ OptimizerBenchmarkSettings tiny_settings(int threads) {
   settings.budget = budget_named("small");
   settings.scenario = sim::default_scenario();
   settings.scenario.duration = 60;
-  settings.ga.population = 4;
+  settings.ga.population = 6;  // CMA-ES needs 5
   settings.ga.generations = 2;
   settings.ga.trials = 1;
   settings.ga.elites = 1;
   settings.distributions = {sim::Distribution::uniform};
   settings.seeds = 2;
   settings.rescore_trials = 3;
-  for (const std::string text : {"ga", "random", "nlopt:GN_ESCH"})
+  for (const std::string text : {"ga", "random", "nlopt:GN_ESCH", "pagmo:cmaes"})
     settings.entries.push_back(parse_optimizer_entry(text, "test"));
   settings.references.push_back({"CPFA_u", sim::load_strategy(std::string(FORAGE_SOURCE_DIR) + "/params/CPFA_u.yaml").strategy});
   settings.threads = threads;
@@ -65,15 +74,15 @@ TEST(OptimizerBenchmark, EveryRunReScoredOnTheCommonSeedsAtAnyThreadCount) {
   const OptimizerBenchmarkSettings settings = tiny_settings(1);
   const OptimizerBenchmarkResult one = run_optimizer_benchmark(settings);
   const OptimizerBenchmarkResult two = run_optimizer_benchmark(tiny_settings(2));
-  ASSERT_EQ(one.runs.size(), 6u);
-  ASSERT_EQ(two.runs.size(), 6u);
-  EXPECT_EQ(one.evaluations, (std::vector<double>{4, 8}));
+  ASSERT_EQ(one.runs.size(), 8u);
+  ASSERT_EQ(two.runs.size(), 8u);
+  EXPECT_EQ(one.evaluations, (std::vector<double>{6, 12}));
   for (std::size_t i = 0; i < one.runs.size(); ++i) {
     EXPECT_EQ(one.runs[i].label, two.runs[i].label);
     EXPECT_EQ(one.runs[i].genome, two.runs[i].genome) << i;
     EXPECT_EQ(one.runs[i].rescored, two.runs[i].rescored) << i;
     EXPECT_EQ(one.runs[i].believed, two.runs[i].believed) << i;
-    EXPECT_EQ(one.runs[i].evaluations, 8);
+    EXPECT_EQ(one.runs[i].evaluations, 12) << one.runs[i].label;
     ASSERT_EQ(one.runs[i].curve.size(), 2u);
     EXPECT_LE(one.runs[i].curve[0], one.runs[i].curve[1]);  // best so far never falls
   }
@@ -86,7 +95,7 @@ TEST(OptimizerBenchmark, EveryRunReScoredOnTheCommonSeedsAtAnyThreadCount) {
   ga::evaluate_checked(problem, genome, benchmark_rescore_seeds(sim::Distribution::uniform, 3), scores);
   EXPECT_DOUBLE_EQ(run.rescored, scores.mean());
 
-  ASSERT_EQ(one.summaries.size(), 3u);
+  ASSERT_EQ(one.summaries.size(), 4u);
   for (const auto& summary : one.summaries) {
     EXPECT_GE(summary.against_reference.p_two_tailed, 0.0);
     EXPECT_LE(summary.against_reference.p_two_tailed, 1.0);
@@ -100,7 +109,7 @@ TEST(OptimizerBenchmark, EveryRunReScoredOnTheCommonSeedsAtAnyThreadCount) {
   EXPECT_EQ(one.references[0].name, "CPFA_u");
   // The table names every optimiser and the shipped strategy.
   const std::string table = optimizer_table_markdown(settings, one);
-  for (const std::string name : {"| ga |", "| random |", "| nlopt:GN_ESCH |", "CPFA_u on uniform"})
+  for (const std::string name : {"| ga |", "| random |", "| nlopt:GN_ESCH |", "| pagmo:cmaes |", "CPFA_u on uniform"})
     EXPECT_NE(table.find(name), std::string::npos) << name << "\n" << table;
 }
 
@@ -108,6 +117,16 @@ TEST(OptimizerBenchmark, ABadEntrySettingIsRefusedBeforeAnyRun) {
   OptimizerBenchmarkSettings settings = tiny_settings(1);
   settings.entries.push_back(parse_optimizer_entry("odd=ga:no_such_key=1", "test"));
   EXPECT_THROW(run_optimizer_benchmark(settings), InputError);
+  // A population pagmo's algorithm cannot run, named with the entry's label.
+  settings = tiny_settings(1);
+  settings.entries.push_back(parse_optimizer_entry("small-cmaes=pagmo:cmaes:population=4", "test"));
+  try {
+    run_optimizer_benchmark(settings, [](const OptimizerRun&) { FAIL() << "a run started"; });
+    FAIL() << "accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("small-cmaes pagmo:cmaes with population = 4"), std::string::npos)
+        << error.what();
+  }
 }
 
 int forage_status(const std::string& arguments, const fs::path& log) {
@@ -124,16 +143,28 @@ TEST(OptimizerBenchmark, CommandWritesItsReportAndRefusesBadInput) {
   const std::string tiny =
       " --seeds 2 --rescore-trials 2 --distributions uniform --set duration=30 --set population=6 "
       "--set generations=2 --set trials=1 --threads 2";
-  const int status = forage_status("bench --optimizers --optimizer ga --optimizer random" + tiny + " --out " + out.string(),
-                                   base / "log");
+  const int status = forage_status(
+      "bench --optimizers --optimizer ga --optimizer random --optimizer pagmo:cmaes" + tiny + " --out " + out.string(),
+      base / "log");
   const std::string output = read_whole_file((base / "log").string());
   ASSERT_EQ(status, 0) << output;
   for (const std::string name : {"report.md", "runs.csv", "summary.json", "best_so_far_uniform.png"})
     EXPECT_TRUE(fs::exists(out / name)) << name;
   const std::string report = read_whole_file((out / "report.md").string());
   EXPECT_NE(report.find("| random |"), std::string::npos) << report;
+  EXPECT_NE(report.find("| pagmo:cmaes |"), std::string::npos) << report;
   EXPECT_NE(report.find("forage bench --optimizers"), std::string::npos) << report;
   EXPECT_NE(output.find("Mann-Whitney"), std::string::npos) << output;
+  // Provenance in every file (docs/outputs.md): version and commit, command, scenario overrides, strategy hashes.
+  EXPECT_NE(report.find("commit "), std::string::npos) << report;
+  EXPECT_NE(report.find("--set duration=30"), std::string::npos) << report;
+  EXPECT_NE(report.find("CPFA_u.yaml xxh64:"), std::string::npos) << report;
+  const std::string runs = read_whole_file((out / "runs.csv").string());
+  EXPECT_EQ(runs.rfind("# forage ", 0), 0u) << runs;
+  EXPECT_NE(runs.find("# command: "), std::string::npos) << runs;
+  EXPECT_NE(runs.find("\ndistribution,optimizer,seed,"), std::string::npos) << runs;
+  const std::string summary = read_whole_file((out / "summary.json").string());
+  EXPECT_NE(summary.find("\"forage_commit\""), std::string::npos) << summary;
 
   const fs::path refused = base / "refused";
   EXPECT_EQ(forage_status("bench --optimizers --optimizer hillclimb" + tiny + " --out " + refused.string(), base / "log2"),

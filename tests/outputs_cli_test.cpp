@@ -88,8 +88,9 @@ std::vector<std::string> data_lines(const std::string& csv) {
 std::string header_of(const std::string& csv) { return data_lines(csv).at(0) + "\n"; }
 
 TEST_F(OutputsCli, ExportThenCompareWithFilesDirectoriesAndNamesMixed) {
-  auto outcome = forage("evolve -d clustered --out run --set population=4 --set generations=2 --set trials=2 "
-                        "--set rescore_trials=3 --set rescore_finalists=2 --threads 2" + kSmall);
+  // (elites=1: the default 4 elites leave no room for children in a population of 4.)
+  auto outcome = forage("evolve -d clustered --out run --set population=4 --set elites=1 --set generations=2 "
+                        "--set trials=2 --set rescore_trials=3 --set rescore_finalists=2 --threads 2" + kSmall);
   ASSERT_EQ(outcome.status, 0) << outcome.err;
   // The re-scored choice is reported beside the score it had during evolution.
   EXPECT_NE(outcome.out.find("Chosen on fresh seeds"), std::string::npos) << outcome.out;

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <bit>
+#include <span>
 #include <filesystem>
 #include <string>
 
@@ -15,7 +16,9 @@
 #include "core/input_error.hpp"
 #include "evaluators/pagmo_optimizer.hpp"
 #include "evaluators/test_problems.hpp"
+#include "ga/algorithm.hpp"
 #include "ga/checkpoint.hpp"
+#include "ga/genome.hpp"
 #include "ga/history.hpp"
 #include "sim/strategy.hpp"
 
@@ -92,22 +95,87 @@ TEST(PagmoOptimizer, KeepsTheBudgetAndScoresEveryGenomeOfAGenerationOnTheSameSee
 TEST(PagmoOptimizer, EveryAlgorithmResumesFromItsCheckpointBitForBit) {
   evaluators::RastriginProblem rastrigin;
   evaluators::NoisyProblem noisy(rastrigin, 0.5);
-  for (const auto& name : pagmo_algorithm_names()) {
-    ga::GaState straight = ga::GaState::start(settings(8));
-    run_pagmo_optimizer(name, noisy, straight, {});
+  for (const ga::Encoding encoding : {ga::Encoding::natural, ga::Encoding::scaled})
+    for (const auto& name : pagmo_algorithm_names()) {
+      const std::string what = name + (encoding == ga::Encoding::scaled ? " (scaled)" : " (natural)");
+      ga::GaSettings run_settings = settings(8);
+      run_settings.encoding = encoding;
+      ga::GaState straight = ga::GaState::start(run_settings);
+      run_pagmo_optimizer(name, noisy, straight, {});
 
-    ga::GaState first = ga::GaState::start(settings(8));
-    std::string saved;
-    run_pagmo_optimizer(name, noisy, first, [&](const ga::GaState& state) {
-      saved = ga::serialise_state(state);
-      return state.generation < 3;
-    });
-    ga::GaState resumed = ga::parse_state(saved, "checkpoint");
-    ASSERT_EQ(resumed.generation, 3) << name;
-    EXPECT_FALSE(resumed.optimizer_state.empty()) << name;
-    run_pagmo_optimizer(name, noisy, resumed, {});
-    expect_same_run(straight, resumed, name);
+      ga::GaState first = ga::GaState::start(run_settings);
+      std::string saved;
+      run_pagmo_optimizer(name, noisy, first, [&](const ga::GaState& state) {
+        saved = ga::serialise_state(state);
+        return state.generation < 3;
+      });
+      ga::GaState resumed = ga::parse_state(saved, "checkpoint");
+      ASSERT_EQ(resumed.generation, 3) << what;
+      EXPECT_FALSE(resumed.optimizer_state.empty()) << what;
+      run_pagmo_optimizer(name, noisy, resumed, {});
+      expect_same_run(straight, resumed, what);
+    }
+}
+
+// Seven genes on [0, 1] whose scaled coordinates are logarithmic near 0 (as
+// the CPFA's p_r): fitness = -sum (x - 0.02)^2, best near the low bound.
+class KneedProblem : public ga::Problem {
+ public:
+  KneedProblem() : spec_(genes()) {}
+  const ga::GenomeSpec& spec() const override { return spec_; }
+  void evaluate(const Eigen::MatrixXd& genomes, std::span<const std::uint64_t> trial_seeds,
+                Eigen::MatrixXd& trial_scores) override {
+    trial_scores.resize(genomes.rows(), static_cast<Eigen::Index>(trial_seeds.size()));
+    for (Eigen::Index i = 0; i < genomes.rows(); ++i)
+      trial_scores.row(i).setConstant(-(genomes.row(i).array() - 0.02).square().sum());
   }
+  std::string name() const override { return "kneed"; }
+
+ private:
+  static std::vector<ga::GeneSpec> genes() {
+    std::vector<ga::GeneSpec> genes;
+    for (int g = 0; g < 7; ++g) {
+      ga::GeneSpec gene{"x" + std::to_string(g), 0.0, 1.0};
+      gene.knee = 1e-3;
+      genes.push_back(gene);
+    }
+    return genes;
+  }
+  ga::GenomeSpec spec_;
+};
+
+TEST(PagmoOptimizer, SearchesInTheGasEncodingFromTheGasFirstGeneration) {
+  KneedProblem problem;
+  Eigen::MatrixXd first_genomes[2];
+  for (const ga::Encoding encoding : {ga::Encoding::natural, ga::Encoding::scaled}) {
+    ga::GaSettings one_generation = settings(1);
+    one_generation.encoding = encoding;
+    ga::GaState pagmo_state = ga::GaState::start(one_generation);
+    run_pagmo_optimizer("cmaes", problem, pagmo_state, {});
+    ga::GeneticAlgorithm algorithm(ga::GaState::start(one_generation));
+    algorithm.run(problem);
+    const ga::GaState& ga_state = algorithm.state();
+    ASSERT_EQ(pagmo_state.generation, 1);
+    ASSERT_EQ(ga_state.generation, 1);
+    EXPECT_EQ(pagmo_state.population.genomes, ga_state.population.genomes);
+    EXPECT_EQ(pagmo_state.trial_seeds, ga_state.trial_seeds);
+    EXPECT_EQ(pagmo_state.population.fitness, ga_state.population.fitness);
+    first_genomes[encoding == ga::Encoding::scaled ? 1 : 0] = pagmo_state.population.genomes;
+
+    // Later generations stay in the bounds in either coordinates.
+    ga::GaState longer = ga::GaState::start([&] {
+      ga::GaSettings more = settings(10);
+      more.encoding = encoding;
+      return more;
+    }());
+    run_pagmo_optimizer("cmaes", problem, longer, {});
+    EXPECT_GE(longer.population.genomes.minCoeff(), 0.0);
+    EXPECT_LE(longer.population.genomes.maxCoeff(), 1.0);
+  }
+  // The scaled draw puts far more genes near the low bound than the natural one.
+  const auto near_low = [](const Eigen::MatrixXd& genomes) { return (genomes.array() < 0.01).count(); };
+  EXPECT_GT(near_low(first_genomes[1]), near_low(first_genomes[0]) + 5)
+      << first_genomes[0] << "\n\n" << first_genomes[1];
 }
 
 TEST(PagmoOptimizer, PopulationsPagmoCannotRunAreRefusedUpFront) {
@@ -186,7 +254,9 @@ TEST(PagmoCli, CmaesEvolvesCheckpointsAndResumesExactlyAtAnyThreadCount) {
 
 TEST(PagmoCli, BadPagmoSettingsAreRefusedBeforeAnythingIsWritten) {
   const fs::path dir = scratch("refused");
-  Result result = forage("evolve -d uniform --out " + dir.string() + kSettings + " --set population=4 --optimizer pagmo:sade");
+  // (elites=1: the default 4 elites need a population of 5 before pagmo is asked.)
+  Result result = forage("evolve -d uniform --out " + dir.string() + kSettings +
+                         " --set population=4 --set elites=1 --optimizer pagmo:sade");
   EXPECT_EQ(result.status, 2) << result.output;
   EXPECT_NE(result.output.find("population = 4"), std::string::npos) << result.output;
   EXPECT_FALSE(fs::exists(dir));

@@ -57,6 +57,14 @@ std::string reductions(const std::string& example) {
   if (command == "compare")
     return std::string(example.find("--runs") == std::string::npos ? " --runs 2" : "") + " --set duration=60";
   if (command == "refine") return " --set duration=60";
+  if (command == "bench" && example.find("--optimizers") != std::string::npos) {
+    // A tiny budget (SADE needs 7 genomes), and fewer seeds, trials and distributions where the example leaves them.
+    const auto unless_given = [&](const std::string& option, const std::string& value) {
+      return example.find(option + " ") == std::string::npos ? " " + option + " " + value : std::string();
+    };
+    return " --set population=8 --set generations=2 --set trials=1 --set duration=30" + unless_given("--seeds", "2") +
+           unless_given("--rescore-trials", "2") + unless_given("--distributions", "uniform");
+  }
   return "";
 }
 

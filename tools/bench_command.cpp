@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include "core/build_info.hpp"
 #include "core/input_error.hpp"
 #include "core/progress_bar.hpp"
 #include "evaluators/ga_benchmark.hpp"
@@ -22,12 +23,21 @@ namespace {
 // The optimisers `forage bench --optimizers` compares when no --optimizer is given.
 const std::vector<std::string>& default_benchmark_entries() {
   // ga: params/ga.yaml as shipped; ga-classic: the GA first shipped (SPEC section 7);
-  // random: random search with the GA's initial draw (scaled), random-natural with the SPEC's.
+  // random: random search with the GA's initial draw (scaled), random-natural with the SPEC's;
+  // pagmo's CMA-ES in both encodings, SADE and PSO in the GA's (scaled); NLopt in the genes' own values.
   static const std::vector<std::string> entries{
       "ga",
       "ga-classic=ga:encoding=natural,mutation=fixed,mutation_rate=0.1,mutation_sigma=0.05,elites=1,"
       "elite_scores=replace,immigrants=0",
-      "random", "random-natural=random:encoding=natural", "nlopt:GN_ESCH", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES"};
+      "random",
+      "random-natural=random:encoding=natural",
+      "pagmo:cmaes",
+      "cmaes-natural=pagmo:cmaes:encoding=natural",
+      "pagmo:sade",
+      "pagmo:pso_gen",
+      "nlopt:GN_ESCH",
+      "nlopt:GN_CRS2_LM",
+      "nlopt:GN_ISRES"};
   return entries;
 }
 
@@ -47,17 +57,6 @@ struct BenchOptions {
   int threads = 0;
   std::string out;
 };
-
-// The optimiser benchmark's command as it can be typed again (for its report).
-std::string recorded_command(const BenchOptions& options) {
-  std::string line = fmt::format("forage bench --optimizers --budget {} --seeds {} --rescore-trials {} --distributions {}",
-                                 options.budget, options.seeds, options.rescore_trials,
-                                 fmt::join(options.distributions, ","));
-  for (const auto& entry : options.entries) line += " --optimizer " + entry;
-  if (!options.scenario.scenario_file.empty()) line += " --scenario " + options.scenario.scenario_file;
-  for (const auto& setting : options.scenario.settings) line += " --set " + setting;
-  return line;
-}
 
 // The optimiser benchmark: every optimiser at the same budget, bests re-scored on fresh seeds.
 int run_optimizer_bench(const BenchOptions& options, const std::string& command_line) {
@@ -87,8 +86,12 @@ int run_optimizer_bench(const BenchOptions& options, const std::string& command_
   for (const auto& name : options.distributions) settings.distributions.push_back(sim::parse_distribution(name));
   for (const auto& text : options.entries.empty() ? default_benchmark_entries() : options.entries)
     settings.entries.push_back(evaluators::parse_optimizer_entry(text, "--optimizer"));
-  for (const std::string name : {"CPFA_c", "CPFA_u"})
-    settings.references.push_back({name, sim::load_strategy(resolve_strategy_path(name)).strategy});
+  for (const std::string name : {"CPFA_c", "CPFA_u"}) {
+    const sim::FoundStrategy found = find_strategy_option(name, "the reference strategy");
+    settings.references.push_back({name, found.file.strategy, evaluators::record_of(found)});
+  }
+  settings.scenario_source = options.scenario.scenario_file.empty() ? "built-in default" : options.scenario.scenario_file;
+  settings.overrides = user.entries();
   settings.seeds = options.seeds;
   settings.rescore_trials = options.rescore_trials;
   settings.threads = options.threads;
@@ -230,14 +233,15 @@ void add_bench_command(CLI::App& app, Action& action) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   command->add_flag("--optimizers", options->optimizers,
-                    "Benchmark optimisers instead: the GA against its variants, random search and NLopt at one "
-                    "budget, each run's best re-scored on fresh seeds (see the README)");
+                    "Benchmark optimisers instead: the GA against its variants, random search, pagmo and NLopt "
+                    "at one budget, each run's best re-scored on fresh seeds (see the README)");
   command->add_option("--budget", options->budget, "With --optimizers: small (20 x 15 x 4) or paper (100 x 30 x 8)")
       ->capture_default_str();
   command->add_option("--optimizer", options->entries,
-                      "With --optimizers (repeatable): NAME (ga, random, nlopt:GN_ESCH, ...) or "
-                      "LABEL=NAME:key=value,... for a GA variant; the first is the reference of the rank tests "
-                      "(default: ga, ga-classic, random, random-natural and the NLopt methods)");
+                      "With --optimizers (repeatable): NAME (ga, random, nlopt:GN_ESCH, pagmo:cmaes, ...) or "
+                      "LABEL=NAME:key=value,... for a variant (GA settings, encoding included); the first is the "
+                      "reference of the rank tests (default: ga, ga-classic, random, random-natural, pagmo:cmaes, "
+                      "cmaes-natural, pagmo:sade, pagmo:pso_gen and the NLopt methods)");
   command->add_option("--distributions", options->distributions, "With --optimizers: distributions")
       ->delimiter(',')
       ->capture_default_str();
@@ -250,7 +254,7 @@ void add_bench_command(CLI::App& app, Action& action) {
   command->add_option("--out", options->out, "With --optimizers: write report.md, runs.csv, summary.json and plots here");
   add_scenario_options(*command, options->scenario);
   add_threads_option(*command, options->threads);
-  command->callback([options, &action] { action = [options] { return run_bench(*options, recorded_command(*options)); }; });
+  command->callback([options, &action] { action = [options] { return run_bench(*options, command_line()); }; });
 }
 
 }  // namespace forage::tools

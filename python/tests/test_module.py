@@ -55,6 +55,17 @@ def test_initial_genomes_are_the_ga_first_generation(tmp_path):
     assert np.all(genomes >= spec["low"]) and np.all(genomes <= spec["high"])
     assert np.array_equal(genomes, forage.initial_genomes(8, seed=21))
     assert not np.array_equal(genomes, forage.initial_genomes(8, seed=22))
+    # The default is the GA's default encoding (scaled); the SPEC's draw is another.
+    natural = forage.initial_genomes(8, seed=21, encoding="natural")
+    assert np.array_equal(genomes, forage.initial_genomes(8, seed=21, encoding="scaled"))
+    assert not np.array_equal(genomes, natural)
+    assert np.all(natural >= spec["low"]) and np.all(natural <= spec["high"])
+    p_r = spec["names"].index("p_r")
+    assert spec["knee"][p_r] > 0 and spec["knee"][0] == 0
+    assert np.sum(forage.initial_genomes(200, seed=3)[:, p_r] < 0.01) > 3 * np.sum(
+        forage.initial_genomes(200, seed=3, encoding="natural")[:, p_r] < 0.01)
+    with pytest.raises(ValueError, match="encoding 'log'"):
+        forage.initial_genomes(2, encoding="log")
     # The best genome of forage evolve's generation 0 (seed 21) is one of them, bit for bit.
     run_forage("evolve", "-d", "uniform", "--out", tmp_path / "run", "--seed", 21, "--set", "population=8",
                "--set", "generations=1", "--set", "trials=2", *small_settings_arguments())
