@@ -4,9 +4,10 @@
 # This file is also built into forage as its defaults; a test keeps the two
 # equal to the defaults in ga/settings.cpp. The search options (encoding,
 # mutation, elite_scores, immigrants) and the values of mutation_rate,
-# mutation_sigma and elites follow from `forage bench --optimizers` (README,
-# "Choosing an optimiser"); the GA first shipped (SPEC section 7) is
-# natural / fixed 0.1 and 0.05 / 1 elite / replace / no immigrants.
+# mutation_sigma and elites were chosen with `forage bench --optimizers` (README,
+# "Choosing an optimiser": together, not one by one, at small budgets); the GA
+# first shipped (SPEC section 7) is natural / fixed 0.1 and 0.05 / 1 elite /
+# replace / no immigrants.
 
 population: 100          # individuals per generation, >= 2
 generations: 100         # generations to run
