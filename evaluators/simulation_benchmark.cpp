@@ -54,16 +54,27 @@ std::vector<BenchCase> standard_bench_cases(const sim::Strategy& strategy, bool 
   large.arena_size = 300.0;
   cases.push_back({"1000 robots, 100000 resources, 300 m arena", large, strategy, sim::Distribution::uniform,
                    quick ? 1 : 3});
+  // The reference engine on the same runs (the same seeds), last.
+  for (const int fast_case : {0, 3}) {
+    BenchCase reference = cases[static_cast<std::size_t>(fast_case)];
+    reference.name += ", reference engine";
+    reference.engine = sim::Engine::reference;
+    reference.reference_for = fast_case;
+    cases.push_back(reference);
+  }
   return cases;
 }
 
 BenchFigure run_bench_case(const BenchCase& bench_case) {
   std::vector<double> seconds;
   double delivered = 0.0;
+  std::uint64_t first_hash = 0;
   for (int repeat = 0; repeat < bench_case.repeats; ++repeat) {
     const auto start = std::chrono::steady_clock::now();
     const sim::RunResult result = sim::run_trial(bench_case.scenario, bench_case.strategy, bench_case.distribution,
-                                                 derive_seed(2024, static_cast<std::uint64_t>(repeat)));
+                                                 derive_seed(2024, static_cast<std::uint64_t>(repeat)),
+                                                 bench_case.engine);
+    if (repeat == 0) first_hash = result.delivery_hash;
     seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     delivered += result.resources_delivered;
   }
@@ -82,6 +93,7 @@ BenchFigure run_bench_case(const BenchCase& bench_case) {
   figure.robot_ticks_per_second = robot_ticks / median;
   figure.nanoseconds_per_robot_tick = median * 1e9 / robot_ticks;
   figure.mean_delivered = delivered / bench_case.repeats;
+  figure.first_delivery_hash = first_hash;
   return figure;
 }
 

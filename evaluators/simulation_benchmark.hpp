@@ -8,6 +8,7 @@
 
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
+#include "sim/trial.hpp"
 
 namespace forage::evaluators {
 
@@ -17,6 +18,8 @@ struct BenchCase {
   sim::Strategy strategy;
   sim::Distribution distribution;
   int repeats;
+  sim::Engine engine = sim::Engine::fast;
+  int reference_for = -1;  // a reference-engine run: the index of the fast case it times
 };
 
 struct BenchFigure {
@@ -30,6 +33,7 @@ struct BenchFigure {
   double robot_ticks_per_second;
   double nanoseconds_per_robot_tick;
   double mean_delivered;
+  std::uint64_t first_delivery_hash;  // of the first repeat: a reference run and its fast case must agree
 };
 
 // A scenario grown from `base` to `robots` robots at the same robot and
@@ -38,7 +42,9 @@ sim::Scenario scaled_scenario(const sim::Scenario& base, int robots, double dura
 
 // The standard cases: default scenario; 128,000 resources on 300 m; 24, 240
 // and 960 robots at constant density; 1,000 robots and 100,000 resources on
-// 300 m. `quick` shortens them for smoke tests.
+// 300 m; then the default scenario and the 240-robot swarm again on the
+// reference engine, the yardstick of the fast engine's speed-up (the same
+// seeds, so the same runs). `quick` shortens them for smoke tests.
 std::vector<BenchCase> standard_bench_cases(const sim::Strategy& strategy, bool quick);
 
 BenchFigure run_bench_case(const BenchCase& bench_case);

@@ -38,9 +38,10 @@ void run_interruptibly(World& world, std::int64_t tick) {
 }
 
 RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribution distribution,
-                    std::uint64_t seed) {
+                    std::uint64_t seed, Engine engine) {
   throw_if_interrupted();
   World world(scenario, strategy, distribution, seed);
+  world.set_engine(engine);
   return finish_trial(world, {});
 }
 

@@ -37,8 +37,15 @@ struct RunResult {
 // pheromone board), known before anything is allocated.
 std::int64_t trial_memory_bytes(const Scenario& scenario);
 
+// How World::step computes a tick. Both engines give the same run bit for bit
+// (tests/sim_engine_test.cpp): `fast` (the default) reuses what it proved at
+// the last tick (each robot's neighbours, a conservative sensor window without
+// trigonometry); `reference` is the plain tick-by-tick engine it is tested
+// against, kept selectable for tests and `forage bench`.
+enum class Engine : std::uint8_t { fast, reference };
+
 RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribution distribution,
-                    std::uint64_t seed);
+                    std::uint64_t seed, Engine engine = Engine::fast);
 
 class World;
 // Runs a world not yet stepped to its end exactly as run_trial does (the same

@@ -1,6 +1,7 @@
 #include "sim/world.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -109,6 +110,18 @@ double ray_to_disc(double origin_x, double origin_y, double direction_x, double 
   return -b - std::sqrt(discriminant);
 }
 
+// atan2(y, x) within 0.002 rad, without a libm call (octant reduction and a
+// cubic for atan on [0, 1]): only used to choose which sensors to test.
+double rough_bearing(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double t = std::min(ax, ay) / std::max(ax, ay);
+  double angle = t * (kPi / 4) - t * (t - 1) * (0.2447 + 0.0663 * t);
+  if (ay > ax) angle = kPi / 2 - angle;
+  if (x < 0) angle = kPi - angle;
+  if (y < 0) angle = -angle;
+  return angle;
+}
+
 // The sensors of the ring whose rays can reach a disc of radius `body` at
 // (dx, dy) from the robot's centre (heading (ux, uy)): sensors first .. first
 // + count - 1, modulo 24. The rays are radial, so a ray misses when its angle
@@ -215,7 +228,12 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   for (int k = 0; k < kProximitySensors; ++k) {
     const double angle = kFirstSensorAngle + k * kSensorSpacing;
     sensor_directions_[static_cast<std::size_t>(k)] = {std::cos(angle), std::sin(angle)};
+    sensor_cos_[static_cast<std::size_t>(k)] = sensor_directions_[static_cast<std::size_t>(k)][0];
+    sensor_sin_[static_cast<std::size_t>(k)] = sensor_directions_[static_cast<std::size_t>(k)][1];
   }
+  neighbours_.assign(robots * kNeighbourCapacity, -1);
+  neighbour_count_.assign(robots, 0);
+  neighbours_tick_.assign(robots, -1);
   wheels_.assign(robots, Wheels::stopped);
   previous_wheels_.assign(robots, Wheels::stopped);
   blocked_.reserve(robots);
@@ -228,6 +246,10 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   turn_per_tick_ = 2 * scenario_.rotation_speed / scenario_.wheel_base / scenario_.ticks_per_second;
   body_limit_ = scenario_.half_size() - scenario_.robot_radius;
   sensing_reach_ = 2 * scenario_.robot_radius + scenario_.obstacle_range;
+  // A drive moves a body at most step_per_tick_ (a slide less), so a body the
+  // next physics phase can touch is within 2 radii + 2 steps at the last look;
+  // the margins dwarf rounding.
+  reuse_neighbours_ = 2 * scenario_.robot_radius + 2 * step_per_tick_ * (1 + 1e-6) + 1e-9 < sensing_reach_;
   decision_ticks_ = decision_ticks(scenario_);
   const double neighbourhood = sensing_reach_ + 2 * step_per_tick_;
   robot_index_.configure(scenario_.robots, neighbourhood * 1.05);
@@ -357,7 +379,7 @@ bool World::drive(int robot, double distance) {
   if (std::abs(x) > body_limit_ || std::abs(y) > body_limit_) return true;
   const bool alone = proximity_shortcuts_ && tick_ <= robot_clear_until_[i];
   if (!alone) {
-    const int blocker = body_blocker(robot, x, y);
+    const int blocker = blocker_at(robot, x, y);
     if (blocker >= 0) return slide(robot, distance, blocker);
   }
   place(robot, x, y, std::abs(distance));
@@ -391,7 +413,7 @@ bool World::slide(int robot, double distance, int blocker) {
   if (normal <= 0 || tangential <= kFriction * normal) return false;
   const double x = x_[i] + tx, y = y_[i] + ty;
   if (std::abs(x) > body_limit_ || std::abs(y) > body_limit_) return false;
-  if (body_blocker(robot, x, y) >= 0) return false;
+  if (blocker_at(robot, x, y) >= 0) return false;
   place(robot, x, y, tangential);
   return true;
 }
@@ -413,7 +435,143 @@ int World::body_blocker(int robot, double x, double y) const {
   return blocker;
 }
 
+int World::blocker_at(int robot, double x, double y) const {
+  return fast() ? body_blocker_from_neighbours(robot, x, y) : body_blocker(robot, x, y);
+}
+
+// body_blocker over the robot's neighbours from its last look instead of the
+// index's nine cells: the same robots within touching distance, so the same
+// nearest one, except when two are exactly as near (body_blocker keeps the
+// first it visits, in the index's order): then it asks body_blocker.
+int World::body_blocker_from_neighbours(int robot, double x, double y) const {
+  const auto i = static_cast<std::size_t>(robot);
+  if (!reuse_neighbours_ || neighbours_tick_[i] != tick_ - 1) return body_blocker(robot, x, y);
+  const double minimum = 2 * scenario_.robot_radius;
+  int blocker = -1;
+  bool tie = false;
+  double closest = minimum * minimum;
+  const int* neighbours = &neighbours_[i * kNeighbourCapacity];
+  for (int n = 0; n < neighbour_count_[i]; ++n) {
+    const int other = neighbours[n];
+    const double dx = x_[static_cast<std::size_t>(other)] - x;
+    const double dy = y_[static_cast<std::size_t>(other)] - y;
+    const double distance_squared = dx * dx + dy * dy;
+    if (distance_squared < closest) {
+      closest = distance_squared;
+      blocker = other;
+      tie = false;
+    } else if (distance_squared == closest && blocker >= 0) {
+      tie = true;
+    }
+  }
+  return tie ? body_blocker(robot, x, y) : blocker;
+}
+
 ProximityVector World::sense_proximity(int robot) {
+  return fast() ? sense_proximity_fast(robot) : sense_proximity_reference(robot);
+}
+
+// The sensors whose rays can hit a disc of the robot's own radius at (dx, dy)
+// (world frame) from the robot's centre, heading (ux, uy), as a bit mask: a
+// radial ray hits only if the disc's centre lies ahead of the rim by nearly a
+// radius (b < 0 in ray_to_disc) and within about a radius of the ray's line
+// (discriminant >= 0). The relative margins of 1e-6 dwarf the rounding of
+// either test (about 1e-16), so every sensor ray_to_disc would see hit is in
+// the mask: the reading is the full ring's, bit for bit. Nearly touching
+// bodies, where the rim may start inside the other disc, get every sensor.
+// Only the 7 sensors nearest the disc's rough bearing are tested: a disc at
+// least two radii away spans at most 30 degrees either side of its bearing,
+// so the hits lie within 2 sensors of the nearest one; 3 leaves 15 degrees
+// for the bearing's error (under 0.1 degree).
+std::uint32_t World::sensors_possibly_hit(double dx, double dy, double ux, double uy,
+                                          double distance_squared) const {
+  constexpr std::uint32_t kAll = (1u << kProximitySensors) - 1;
+  constexpr double kMargin = 1e-6;
+  constexpr int kWindow = 3;
+  const double body = scenario_.robot_radius;
+  if (!(distance_squared >= 4 * body * body * (1 + kMargin)) || distance_squared == 0) return kAll;
+  const double ahead = dx * ux + dy * uy, left = -dx * uy + dy * ux;  // robot frame
+  const double near = body * (1 - kMargin), wide = body * (1 + kMargin);
+  // Sensor k points at kFirstSensorAngle + k * kSensorSpacing; offset by a
+  // whole turn so that truncation rounds.
+  const double position = (rough_bearing(left, ahead) - kFirstSensorAngle) / kSensorSpacing;
+  const int nearest = static_cast<int>(position + (kProximitySensors + 0.5)) - kProximitySensors;
+  std::uint32_t mask = 0;
+  for (int n = -kWindow; n <= kWindow; ++n) {
+    const int k = (nearest + n + 2 * kProximitySensors) % kProximitySensors;
+    const double along = ahead * sensor_cos_[static_cast<std::size_t>(k)] + left * sensor_sin_[static_cast<std::size_t>(k)];
+    const double across = left * sensor_cos_[static_cast<std::size_t>(k)] - ahead * sensor_sin_[static_cast<std::size_t>(k)];
+    if (along >= near && std::abs(across) <= wide) mask |= 1u << k;
+  }
+  return mask;
+}
+
+// The reference's reading with the same arithmetic for every ray it casts;
+// the neighbours found are kept for the next physics phase.
+ProximityVector World::sense_proximity_fast(int robot) {
+  const auto i = static_cast<std::size_t>(robot);
+  neighbours_tick_[i] = -1;
+  ProximityVector reading;
+  if (tick_ <= robot_clear_until_[i]) return reading;
+  refresh_direction(i);
+  const double x = x_[i], y = y_[i], ux0 = direction_x_[i], uy0 = direction_y_[i];
+  const double body = scenario_.robot_radius, range = scenario_.obstacle_range;
+  const double reach_squared = sensing_reach_ * sensing_reach_;
+  double closest_squared = std::numeric_limits<double>::infinity();
+  int* neighbours = &neighbours_[i * kNeighbourCapacity];
+  int count = 0;
+  bool overflow = false;
+  robot_index_.visit_near(x, y, [&](int other) {
+    if (other == robot) return;
+    const double ox = x_[static_cast<std::size_t>(other)], oy = y_[static_cast<std::size_t>(other)];
+    const double distance_squared = (ox - x) * (ox - x) + (oy - y) * (oy - y);
+    closest_squared = std::min(closest_squared, distance_squared);
+    if (distance_squared >= reach_squared) return;
+    if (count < kNeighbourCapacity)
+      neighbours[count++] = other;
+    else
+      overflow = true;
+  });
+  if (overflow) return sense_proximity_reference(robot);
+  neighbour_count_[i] = count;
+  neighbours_tick_[i] = tick_;
+  // Each ray keeps its nearest hit: a minimum, the same in any order.
+  std::array<double, kProximitySensors> hit;
+  hit.fill(std::numeric_limits<double>::infinity());
+  bool seen = false;
+  for (int n = 0; n < count; ++n) {
+    const double ox = x_[static_cast<std::size_t>(neighbours[n])], oy = y_[static_cast<std::size_t>(neighbours[n])];
+    const double distance_squared = (ox - x) * (ox - x) + (oy - y) * (oy - y);
+    for (std::uint32_t mask = sensors_possibly_hit(ox - x, oy - y, ux0, uy0, distance_squared); mask != 0;
+         mask &= mask - 1) {
+      const int k = std::countr_zero(mask);
+      const auto& sensor = sensor_directions_[static_cast<std::size_t>(k)];
+      const double ux = ux0 * sensor[0] - uy0 * sensor[1], uy = ux0 * sensor[1] + uy0 * sensor[0];
+      const double along = ray_to_disc(x + body * ux, y + body * uy, ux, uy, ox, oy, body);
+      if (along <= range && along < hit[static_cast<std::size_t>(k)]) {
+        hit[static_cast<std::size_t>(k)] = along;
+        seen = true;
+      }
+    }
+  }
+  if (seen) {
+    for (int k = 0; k < kProximitySensors; ++k) {
+      const double along = hit[static_cast<std::size_t>(k)];
+      if (along > range) continue;
+      const double value = std::exp(-along);  // ARGoS's proximity reading
+      reading.x += value * sensor_directions_[static_cast<std::size_t>(k)][0];
+      reading.y += value * sensor_directions_[static_cast<std::size_t>(k)][1];
+    }
+    reading.x /= kProximitySensors;
+    reading.y /= kProximitySensors;
+    robot_clear_until_[i] = -1;
+    return reading;
+  }
+  remember_robot_clearance(robot, closest_squared);
+  return reading;
+}
+
+ProximityVector World::sense_proximity_reference(int robot) {
   const auto i = static_cast<std::size_t>(robot);
   ProximityVector reading;
   if (proximity_shortcuts_ && tick_ <= robot_clear_until_[i]) return reading;

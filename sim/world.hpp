@@ -91,8 +91,13 @@ class World {
   int resources_delivered() const { return delivered_; }
 
   // Skipping neighbour look-ups while nothing can be near is exact; tests turn
-  // it off to prove that results do not change.
+  // it off to prove that results do not change. Off, the fast engine runs as
+  // the reference does (its savings build on these shortcuts).
   void set_proximity_shortcuts(bool on) { proximity_shortcuts_ = on; }
+  // The fast engine (the default) or the reference it is tested against; may
+  // be switched between any two steps.
+  void set_engine(Engine engine) { engine_ = engine; }
+  Engine engine() const { return engine_; }
 
   // Options off by default (they cost time or memory).
   void enable_profiling(bool on) { profiling_ = on; }
@@ -121,7 +126,13 @@ class World {
   void place(int robot, double x, double y, double distance);
   void rotate(int robot, double angle);
   void refresh_direction(std::size_t robot);
+  bool fast() const { return engine_ == Engine::fast && proximity_shortcuts_; }
+  int blocker_at(int robot, double x, double y) const;  // body_blocker, by the engine's way
+  int body_blocker_from_neighbours(int robot, double x, double y) const;
   ProximityVector sense_proximity(int robot);
+  ProximityVector sense_proximity_reference(int robot);
+  ProximityVector sense_proximity_fast(int robot);
+  std::uint32_t sensors_possibly_hit(double dx, double dy, double ux, double uy, double distance_squared) const;
   void remember_robot_clearance(int robot, double closest_squared);
   int find_resource_in_reach(int robot);
   void record_trail_sample();
@@ -148,6 +159,16 @@ class World {
   // through which no resource can be within pickup range: exact bounds from
   // the last look, since bodies move at most one drive step a tick.
   std::vector<std::int64_t> robot_clear_until_, resource_clear_until_;
+  // Fast engine: the robots within sensing reach at each robot's last full
+  // look (kNeighbourCapacity slots a robot) and the tick of that look (-1:
+  // none, or more neighbours than slots). A body the next physics phase could
+  // touch is among them (reuse_neighbours_: bodies close in by at most two
+  // drive steps a tick, and that stays inside the sensing reach).
+  static constexpr int kNeighbourCapacity = 16;
+  std::vector<int> neighbours_;
+  std::vector<int> neighbour_count_;
+  std::vector<std::int64_t> neighbours_tick_;
+  bool reuse_neighbours_ = false;
 
   ResourceField resources_;
   PheromoneBoard pheromones_;
@@ -165,6 +186,7 @@ class World {
   double turn_per_tick_ = 0.0;      // radians turned in one tick
   double body_limit_ = 0.0;         // |x|, |y| a robot's centre may reach
   std::array<std::array<double, 2>, 24> sensor_directions_{};  // the proximity ring, robot frame
+  std::array<double, 24> sensor_cos_{}, sensor_sin_{};  // the same, as two arrays (vectorised scans)
   double sensing_reach_ = 0.0;      // centre distance below which the ring can see another robot
   int decision_ticks_ = 1;          // ticks per decision period
   double resource_far_distance_ = 0.0;  // lower bound on the distance of resources outside the 3 x 3 cells
@@ -182,6 +204,7 @@ class World {
   std::uint64_t delivery_hash_ = 0xcbf29ce484222325ULL;
 
   bool proximity_shortcuts_ = true;
+  Engine engine_ = Engine::fast;
   bool profiling_ = false;
   StepProfile profile_;
   bool record_decisions_ = false;

@@ -182,7 +182,7 @@ int run_bench(const BenchOptions& options, const std::string& command_line) {
   nlohmann::json json = nlohmann::json::array();
   std::vector<evaluators::BenchFigure> figures;
   if (!options.json)
-    fmt::print("{:<52} {:>10} {:>14} {:>16} {:>12}\n", "case (" + file.name + " on uniform, one core)", "median s",
+    fmt::print("{:<68} {:>10} {:>14} {:>16} {:>12}\n", "case (" + file.name + " on uniform, one core)", "median s",
                "s per sim hour", "robot-ticks/s", "ns/robot-tick");
   // Progress on stderr, per case (the table goes to stdout).
   ProgressBar progress(fmt::format("bench ({} cases)", cases.size()), static_cast<std::int64_t>(cases.size()));
@@ -201,21 +201,44 @@ int run_bench(const BenchOptions& options, const std::string& command_line) {
                       {"seconds_per_simulated_hour", figure.seconds_per_simulated_hour},
                       {"robot_ticks_per_second", figure.robot_ticks_per_second},
                       {"nanoseconds_per_robot_tick", figure.nanoseconds_per_robot_tick},
-                      {"mean_delivered", figure.mean_delivered}});
+                      {"mean_delivered", figure.mean_delivered},
+                      {"engine", bench_case.engine == sim::Engine::fast ? "fast" : "reference"}});
+      if (bench_case.reference_for >= 0) {
+        const auto& fast = figures[static_cast<std::size_t>(bench_case.reference_for)];
+        json.back()["speedup_of_fast_engine"] = figure.median_seconds / fast.median_seconds;
+      }
     } else {
-      fmt::print("{:<52} {:>10.4f} {:>14.4f} {:>16.3e} {:>12.1f}\n", figure.name, figure.median_seconds,
+      fmt::print("{:<68} {:>10.4f} {:>14.4f} {:>16.3e} {:>12.1f}\n", figure.name, figure.median_seconds,
                  figure.seconds_per_simulated_hour, figure.robot_ticks_per_second, figure.nanoseconds_per_robot_tick);
     }
   }
   progress.finish();
+  // A reference run and its fast case ran the same seeds: the same runs, or the engines disagree.
+  for (std::size_t n = 0; n < cases.size(); ++n) {
+    if (cases[n].reference_for < 0) continue;
+    const auto& fast = figures[static_cast<std::size_t>(cases[n].reference_for)];
+    if (fast.first_delivery_hash != figures[n].first_delivery_hash || fast.mean_delivered != figures[n].mean_delivered) {
+      fmt::print(stderr, "forage bench: the fast and the reference engine disagree on \"{}\" (delivery hash {:016x} "
+                 "against {:016x}): a bug in the fast engine\n", fast.name, fast.first_delivery_hash,
+                 figures[n].first_delivery_hash);
+      return 1;
+    }
+  }
   if (options.json) {
     fmt::print("{}\n", json.dump(2));
     return 0;
   }
   const double base = figures.front().nanoseconds_per_robot_tick;
   fmt::print("\nper-robot-tick cost relative to the default scenario:\n");
-  for (const auto& figure : figures)
-    fmt::print("  {:<52} {:.2f}x\n", figure.name, figure.nanoseconds_per_robot_tick / base);
+  for (std::size_t n = 0; n < figures.size(); ++n)
+    if (cases[n].reference_for < 0)
+      fmt::print("  {:<68} {:.2f}x\n", figures[n].name, figures[n].nanoseconds_per_robot_tick / base);
+  fmt::print("speed-up of the fast engine over the reference engine (same runs, same delivery hashes):\n");
+  for (std::size_t n = 0; n < figures.size(); ++n)
+    if (cases[n].reference_for >= 0) {
+      const auto& fast = figures[static_cast<std::size_t>(cases[n].reference_for)];
+      fmt::print("  {:<68} {:.2f}x\n", fast.name, figures[n].median_seconds / fast.median_seconds);
+    }
   fmt::print("real-time factor of the default scenario: {:.0f}x\n", 3600.0 / figures.front().seconds_per_simulated_hour);
   return 0;
 }

@@ -1,0 +1,141 @@
+// The fast engine against the reference engine (sim/trial.hpp, Engine): the
+// same run bit for bit, checked tick by tick (every robot's position, heading,
+// load and activity) and at the end (every counter, the delivery hash, the
+// deliveries by minute, every ADMA decision), for every shipped strategy, every
+// distribution, a cramped arena and a large swarm.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstring>
+#include <string>
+
+#include "evaluators/simulation_benchmark.hpp"
+#include "sim/world.hpp"
+
+namespace forage::sim {
+namespace {
+
+Strategy shipped(const std::string& name) {
+  return load_strategy(FORAGE_SOURCE_DIR "/params/" + name + ".yaml").strategy;
+}
+
+std::uint64_t bits(double value) { return std::bit_cast<std::uint64_t>(value); }
+
+// The first robot whose state differs between the worlds, or -1.
+int first_difference(const World& fast, const World& reference) {
+  for (int i = 0; i < fast.robot_count(); ++i) {
+    if (bits(fast.robot_x(i)) != bits(reference.robot_x(i)) || bits(fast.robot_y(i)) != bits(reference.robot_y(i)) ||
+        bits(fast.robot_heading(i)) != bits(reference.robot_heading(i)) ||
+        fast.robot_carrying(i) != reference.robot_carrying(i) ||
+        fast.robot_activity(i) != reference.robot_activity(i) ||
+        fast.robot_strategy(i) != reference.robot_strategy(i))
+      return i;
+  }
+  return -1;
+}
+
+// Runs both engines in lockstep; a failure names the first tick and robot that differ.
+void expect_same_run(const Scenario& scenario, const std::string& strategy_name, Distribution distribution,
+                     std::uint64_t seed) {
+  SCOPED_TRACE(strategy_name + " on " + distribution_name(distribution) + ", " + std::to_string(scenario.robots) +
+               " robots, seed " + std::to_string(seed));
+  const Strategy strategy = shipped(strategy_name);
+  World fast(scenario, strategy, distribution, seed);
+  World reference(scenario, strategy, distribution, seed);
+  ASSERT_EQ(fast.engine(), Engine::fast) << "the fast engine is the default";
+  reference.set_engine(Engine::reference);
+  fast.record_decisions(true);
+  reference.record_decisions(true);
+  while (!reference.finished()) {
+    reference.step();
+    fast.step();
+    const int robot = first_difference(fast, reference);
+    ASSERT_EQ(robot, -1) << "robot " << robot << " differs at tick " << reference.tick();
+    ASSERT_EQ(fast.resources_delivered(), reference.resources_delivered()) << "at tick " << reference.tick();
+    ASSERT_EQ(fast.pheromones().active(), reference.pheromones().active()) << "at tick " << reference.tick();
+    ASSERT_EQ(fast.resources().remaining(), reference.resources().remaining()) << "at tick " << reference.tick();
+  }
+  EXPECT_TRUE(fast.finished());
+  const RunResult a = final_result(fast), b = final_result(reference);
+  EXPECT_EQ(a.resources_delivered, b.resources_delivered);
+  EXPECT_EQ(bits(a.deliveries_per_minute), bits(b.deliveries_per_minute));
+  EXPECT_EQ(a.collisions, b.collisions);
+  EXPECT_EQ(a.pheromones_laid, b.pheromones_laid);
+  EXPECT_EQ(a.site_fidelity_returns, b.site_fidelity_returns);
+  EXPECT_EQ(bits(a.distance_driven), bits(b.distance_driven));
+  EXPECT_EQ(a.uniform_strategy_choices, b.uniform_strategy_choices);
+  EXPECT_EQ(a.clustered_strategy_choices, b.clustered_strategy_choices);
+  EXPECT_EQ(a.initially_isolated_resources, b.initially_isolated_resources);
+  EXPECT_EQ(a.initial_resources, b.initial_resources);
+  EXPECT_STREQ(a.placed_distribution, b.placed_distribution);
+  EXPECT_EQ(a.delivery_hash, b.delivery_hash);
+  EXPECT_EQ(fast.redistributions(), reference.redistributions());
+  ASSERT_EQ(fast.decisions().size(), reference.decisions().size());
+  for (std::size_t n = 0; n < fast.decisions().size(); ++n) {
+    const Decision &x = fast.decisions()[n], &y = reference.decisions()[n];
+    EXPECT_TRUE(x.tick == y.tick && x.robot == y.robot && x.point == y.point && bits(x.stimulus) == bits(y.stimulus) &&
+                x.choice == y.choice)
+        << "decision " << n;
+  }
+  // Not a vacuous comparison: the robots met each other and did their work.
+  EXPECT_GT(b.collisions, 0);
+  EXPECT_GT(b.resources_delivered, 0);
+}
+
+const Distribution kDistributions[] = {Distribution::uniform, Distribution::clustered, Distribution::powerlaw,
+                                       Distribution::jumble, Distribution::mystery};
+
+class EveryStrategy : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EveryStrategy, FastEngineEqualsReferenceOnEveryDistribution) {
+  Scenario scenario = default_scenario();
+  scenario.duration = 480;
+  scenario.jumble_period = 200;  // two re-placements in the run
+  for (const Distribution distribution : kDistributions) expect_same_run(scenario, GetParam(), distribution, 5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, EveryStrategy,
+                         ::testing::Values("CPFA_u", "CPFA_c", "CPFA_p", "CPFA_j", "CPFA_m", "adma", "ddsa"));
+
+// A crowd that never thins: 48 robots started nearly touching in a 3 m arena,
+// so slides, blocked drives, walls and exact ties between neighbours happen
+// all the time.
+TEST(FastEngine, EqualsReferenceInACrampedArena) {
+  Scenario scenario = default_scenario();
+  scenario.arena_size = 3.0;
+  scenario.resources = 60;
+  scenario.robots = 48;
+  scenario.start_columns = 8;
+  scenario.start_rows = 6;
+  scenario.start_spacing = 2 * scenario.robot_radius + 0.005;
+  scenario.duration = 240;
+  for (const char* name : {"CPFA_c", "adma", "ddsa"}) expect_same_run(scenario, name, Distribution::clustered, 9);
+}
+
+TEST(FastEngine, EqualsReferenceInALargeSwarm) {
+  const Scenario scenario = evaluators::scaled_scenario(default_scenario(), 240, 150);
+  expect_same_run(scenario, "CPFA_u", Distribution::uniform, 3);
+  expect_same_run(scenario, "adma", Distribution::powerlaw, 4);
+  expect_same_run(scenario, "ddsa", Distribution::jumble, 6);
+}
+
+// run_trial runs either engine; both equal the reference without its
+// proximity shortcuts (the plain full ring on every robot every tick).
+TEST(FastEngine, RunTrialRunsEitherEngineAndBothEqualTheUnprunedRing) {
+  Scenario scenario = default_scenario();
+  scenario.duration = 300;
+  const Strategy strategy = shipped("adma");
+  const RunResult fast = run_trial(scenario, strategy, Distribution::clustered, 8);
+  const RunResult reference = run_trial(scenario, strategy, Distribution::clustered, 8, Engine::reference);
+  EXPECT_EQ(fast.delivery_hash, reference.delivery_hash);
+  EXPECT_EQ(fast.delivered_by_minute, reference.delivered_by_minute);
+  EXPECT_EQ(bits(fast.distance_driven), bits(reference.distance_driven));
+  World exact(scenario, strategy, Distribution::clustered, 8);
+  exact.set_proximity_shortcuts(false);
+  exact.run_to_end();
+  EXPECT_EQ(exact.result().delivery_hash, fast.delivery_hash);
+  EXPECT_EQ(exact.result().collisions, fast.collisions);
+}
+
+}  // namespace
+}  // namespace forage::sim
