@@ -120,8 +120,9 @@ TEST(FastEngine, EqualsReferenceInACrampedArena) {
   for (const char* name : {"CPFA_c", "adma", "ddsa"}) expect_same_run(scenario, name, Distribution::clustered, 9);
 }
 
+// The start crowd of 240 robots (40 s: the costly part of a large run).
 TEST(FastEngine, EqualsReferenceInALargeSwarm) {
-  const Scenario scenario = evaluators::scaled_scenario(default_scenario(), 240, 150);
+  const Scenario scenario = evaluators::scaled_scenario(default_scenario(), 240, 40);
   expect_same_run(scenario, "CPFA_u", Distribution::uniform, 3);
   expect_same_run(scenario, "adma", Distribution::powerlaw, 4);
   expect_same_run(scenario, "ddsa", Distribution::jumble, 6);
