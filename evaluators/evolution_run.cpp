@@ -281,32 +281,63 @@ std::string describe_rescored(const analysis::Summary& rescored) {
 }
 
 // ---------------------------------------------------------------------------
-// Interrupts: the handler only sets a flag (and, on a second signal, writes a
+// Interrupts: the handler only sets a flag (and, on a second Ctrl-C, writes a
 // preformatted line and _exits); the run checks the flag between generations.
+//
+// SIGINT is a person at the terminal: the first finishes the generation in
+// progress, a second abandons it. SIGTERM, SIGUSR1 and SIGUSR2 come from a
+// scheduler (Slurm sends SIGTERM at the time limit, on scancel and on requeue,
+// then SIGKILL KillWait seconds later; --signal=USR1@S warns S seconds before
+// the limit): each finishes the generation in progress, and a repeat does not
+// abandon it, since the time until the SIGKILL is best spent finishing it.
 
 namespace {
 
 volatile std::sig_atomic_t interrupt_count = 0;
+volatile std::sig_atomic_t sigint_count = 0;
 char second_signal_message[1024];
 std::size_t second_signal_length = 0;
-const char first_signal_message[] =
+const char sigint_message[] =
     "\nforage: interrupted: finishing the generation in progress and saving it (press Ctrl-C again to abandon it)\n";
+const char sigterm_message[] = "\nforage: SIGTERM received: finishing the generation in progress and saving it\n";
+const char sigusr1_message[] =
+    "\nforage: SIGUSR1 received (a warning such as Slurm's --signal): finishing the generation in progress and "
+    "saving it\n";
+const char sigusr2_message[] =
+    "\nforage: SIGUSR2 received (a warning such as Slurm's --signal): finishing the generation in progress and "
+    "saving it\n";
 
-extern "C" void on_interrupt(int) {
-  if (interrupt_count == 0) {
-    interrupt_count = 1;
-    [[maybe_unused]] auto ignored = ::write(STDERR_FILENO, first_signal_message, sizeof first_signal_message - 1);
-    return;
-  }
-  [[maybe_unused]] auto ignored = ::write(STDERR_FILENO, second_signal_message, second_signal_length);
-  ::_exit(130);
+template <std::size_t N>
+void write_message(const char (&text)[N]) {
+  [[maybe_unused]] auto ignored = ::write(STDERR_FILENO, text, N - 1);
 }
+
+extern "C" void on_interrupt(int signal_number) {
+  if (signal_number == SIGINT) {
+    if (sigint_count != 0) {
+      [[maybe_unused]] auto ignored = ::write(STDERR_FILENO, second_signal_message, second_signal_length);
+      ::_exit(130);
+    }
+    sigint_count = 1;
+  }
+  if (interrupt_count != 0) return;  // already finishing the generation
+  interrupt_count = 1;
+  switch (signal_number) {
+    case SIGINT: write_message(sigint_message); break;
+    case SIGTERM: write_message(sigterm_message); break;
+    case SIGUSR1: write_message(sigusr1_message); break;
+    default: write_message(sigusr2_message); break;
+  }
+}
+
+constexpr int kInterruptSignals[] = {SIGINT, SIGTERM, SIGUSR1, SIGUSR2};
 
 // Installs the handlers for one execute() and restores the previous ones.
 class InterruptHandlers {
  public:
   explicit InterruptHandlers(const std::string& directory) {
     interrupt_count = 0;
+    sigint_count = 0;
     const std::string text = fmt::format(
         "\nforage: abandoned the generation in progress; the last completed generation is saved. "
         "Continue with: forage resume {}\n",
@@ -316,20 +347,19 @@ class InterruptHandlers {
     struct sigaction action {};
     action.sa_handler = on_interrupt;
     sigemptyset(&action.sa_mask);
-    action.sa_flags = 0;  // no SA_RESTART needed: nothing blocks on a slow call
-    sigaction(SIGINT, &action, &previous_int_);
-    sigaction(SIGTERM, &action, &previous_term_);
+    for (const int signal_number : kInterruptSignals) sigaddset(&action.sa_mask, signal_number);
+    action.sa_flags = SA_RESTART;  // the MPI and OpenMP threads need not see EINTR
+    for (std::size_t i = 0; i < std::size(kInterruptSignals); ++i)
+      sigaction(kInterruptSignals[i], &action, &previous_[i]);
   }
   ~InterruptHandlers() {
-    sigaction(SIGINT, &previous_int_, nullptr);
-    sigaction(SIGTERM, &previous_term_, nullptr);
+    for (std::size_t i = 0; i < std::size(kInterruptSignals); ++i) sigaction(kInterruptSignals[i], &previous_[i], nullptr);
   }
   InterruptHandlers(const InterruptHandlers&) = delete;
   InterruptHandlers& operator=(const InterruptHandlers&) = delete;
 
  private:
-  struct sigaction previous_int_ {};
-  struct sigaction previous_term_ {};
+  struct sigaction previous_[std::size(kInterruptSignals)] {};
 };
 
 bool directory_has_entries(const std::string& directory) {

@@ -133,7 +133,7 @@ struct ResumeRequest {
 struct RunOutcome {
   RunPaths paths{""};
   ga::StopReason stop_reason = ga::StopReason::none;
-  bool interrupted = false;   // SIGINT/SIGTERM: the last completed generation is saved
+  bool interrupted = false;   // SIGINT/SIGTERM/SIGUSR1/SIGUSR2: the last completed generation is saved
   int generations_run = 0;    // in this session
   ga::GaState state;          // the final state
   std::optional<Rescoring> rescoring;  // when the run stopped (not when interrupted)
@@ -148,9 +148,11 @@ class EvolutionRun {
   static EvolutionRun prepare_evolve(const EvolveRequest& request);
   static EvolutionRun prepare_resume(const ResumeRequest& request);
 
-  // Runs to the stop criterion or until SIGINT/SIGTERM (the first finishes the
-  // generation in progress and saves it; a second abandons it and exits 130 at
-  // once, the previous generation's checkpoint already on disk).
+  // Runs to the stop criterion or until SIGINT, SIGTERM, SIGUSR1 or SIGUSR2:
+  // the first finishes the generation in progress and saves it; a second
+  // Ctrl-C (SIGINT) abandons it and exits 130 at once, the previous
+  // generation's checkpoint already on disk. A scheduler's repeated SIGTERM or
+  // warning signal does not abandon it (its SIGKILL follows anyway).
   RunOutcome execute();
 
   const RunConfig& config() const { return config_; }
@@ -194,7 +196,7 @@ ExportResult export_best(const std::string& directory, const std::string& name, 
 // holds no readable checkpoint).
 std::string exported_distribution(const std::string& directory);
 
-// Whether SIGINT/SIGTERM arrived since the handlers were installed (by execute()).
+// Whether SIGINT, SIGTERM, SIGUSR1 or SIGUSR2 arrived since the handlers were installed (by execute()).
 bool interrupt_requested();
 
 }  // namespace forage::evaluators

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <chrono>
 #include <condition_variable>
+#include <csignal>
 #include <deque>
 #include <exception>
 #include <limits>
@@ -30,16 +31,42 @@
 
 namespace forage::evaluators {
 
+namespace {
+
+int positive_number(const char* name) {
+  const char* value = std::getenv(name);
+  const int number = value ? std::atoi(value) : 0;
+  return number > 0 ? number : 0;
+}
+
+}  // namespace
+
 int launched_world_size() {
   // Open MPI's mpirun, then the PMI variables of MPICH-style launchers.
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
-    if (const char* value = std::getenv(name)) {
-      const int size = std::atoi(value);
-      if (size > 0) return size;
-    }
-  }
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const int size = positive_number(name)) return size;
+  // Slurm's `srun --mpi=pmix` sets PMIX_RANK but no size: the step's task
+  // count is the size of the job.
+  if (std::getenv("PMIX_RANK") != nullptr)
+    if (const int size = positive_number("SLURM_STEP_NUM_TASKS")) return size;
   return 1;
 }
+
+namespace {
+
+// srun started several tasks but no MPI plugin connects them: each task runs
+// the whole command by itself. Said once, by the first task.
+void warn_about_srun_without_mpi() {
+  const int tasks = positive_number("SLURM_STEP_NUM_TASKS");
+  const char* task = std::getenv("SLURM_PROCID");
+  if (tasks <= 1 || launched_world_size() > 1 || task == nullptr || std::string(task) != "0") return;
+  fmt::print(stderr,
+             "forage: warning: srun started {} tasks without an MPI plugin, so every task runs this command on its "
+             "own; for one run over all tasks use `srun --mpi=pmix` (see docs/cluster.md)\n",
+             tasks);
+}
+
+}  // namespace
 
 #ifndef FORAGE_HAVE_MPI
 
@@ -47,13 +74,14 @@ int launched_world_size() {
 // do not all run the same command into the same directory.
 namespace {
 int launched_rank() {
-  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK"})
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
     if (const char* value = std::getenv(name)) return std::atoi(value);
   return 0;
 }
 }  // namespace
 
 MpiSession::MpiSession(int&, char**&) {
+  warn_about_srun_without_mpi();
   if (launched_world_size() > 1 && launched_rank() == 0)
     fmt::print(stderr, "forage: built without MPI (FORAGE_WITH_MPI=OFF): rank 0 runs everything with OpenMP, "
                        "the other ranks exit\n");
@@ -256,6 +284,32 @@ class ComputePool {
 
 // ---------------------------------------------------------------- worker side
 
+// A scheduler signals every rank at once (Slurm: SIGTERM at the time limit,
+// on scancel and on requeue, its --signal warning before the limit); rank 0
+// then finishes the generation in progress, which needs the workers' trials,
+// and stops them. So a worker does not die of these signals: it keeps serving
+// until rank 0 says stop. Should rank 0 be gone instead, the worker stops by
+// itself once it holds no work and has heard nothing from rank 0 for
+// FORAGE_MPI_TIMEOUT seconds. A second Ctrl-C (SIGINT) ends it at once.
+volatile std::sig_atomic_t worker_signalled = 0;
+volatile std::sig_atomic_t worker_sigints = 0;
+
+extern "C" void on_worker_signal(int signal_number) {
+  if (signal_number == SIGINT) {
+    if (worker_sigints != 0) ::_exit(130);
+    worker_sigints = 1;
+  }
+  worker_signalled = 1;
+}
+
+void install_worker_signal_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_worker_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;  // MPI's own threads need not see EINTR
+  for (const int signal_number : {SIGINT, SIGTERM, SIGUSR1, SIGUSR2}) sigaction(signal_number, &action, nullptr);
+}
+
 // FORAGE_MPI_TEST_FAULT=kill:R:K or hang:R:K — rank R sends itself SIGKILL
 // (or SIGSTOP: alive but silent) after finishing K trials. For the tests of
 // lost ranks only.
@@ -326,6 +380,7 @@ class Worker {
       bool activity = false;
       while (try_receive(s_, 0, message)) {
         activity = true;
+        last_heard_ = Clock::now();
         if (message.tag == kTagStop) {
           if (current_) current_->close();
           return 0;
@@ -333,6 +388,15 @@ class Worker {
         handle(message);
       }
       if (current_) activity |= report();
+      if (worker_signalled && (!current_ || current_->held == 0) &&
+          Seconds(Clock::now() - last_heard_).count() > s_.timeout_seconds) {
+        fmt::print(stderr,
+                   "forage: MPI rank {}: signalled, and nothing from rank 0 for {:.0f} s (FORAGE_MPI_TIMEOUT): "
+                   "stopping\n",
+                   s_.rank, s_.timeout_seconds);
+        std::fflush(nullptr);
+        ::_exit(130);  // rank 0 is gone: MPI_Finalize would wait for it
+      }
       if (activity) poller.activity();
       std::unique_lock lock(wake_mutex_);
       // In a batch an assignment may be on its way: look again soon.
@@ -481,6 +545,7 @@ class Worker {
 
   SessionState& s_;
   FaultHook hook_;
+  Clock::time_point last_heard_ = Clock::now();  // the last message from rank 0
   std::unique_ptr<WorkerBatch> current_;
   std::mutex wake_mutex_;
   std::condition_variable wake_;
@@ -744,6 +809,7 @@ std::vector<sim::RunResult> MpiTrialRunner::run(const sim::Scenario& scenario, c
 // ---------------------------------------------------------------- the session
 
 MpiSession::MpiSession(int& argc, char**& argv) {
+  warn_about_srun_without_mpi();
   if (launched_world_size() <= 1) return;
   int provided = 0;
   if (MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) {
@@ -798,6 +864,7 @@ int MpiSession::size() const { return g_state ? g_state->size : 1; }
 
 int MpiSession::serve() {
   SessionState& s = *g_state;
+  install_worker_signal_handlers();
   try {
     Worker(s).run();
     drain_sends(s, Seconds(s.timeout_seconds));

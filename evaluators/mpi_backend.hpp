@@ -23,6 +23,10 @@
 // aborted (MPI_Abort) after the command has printed its error. See
 // docs/cluster.md for what Open MPI itself does when a rank is killed.
 //
+// Signals: worker ranks outlive SIGTERM, SIGUSR1, SIGUSR2 and a first SIGINT,
+// which a scheduler sends to every rank at once, so that rank 0 can finish the
+// generation in progress with them and then stop them (see mpi_backend.cpp).
+//
 // Without mpirun (or with one rank, or built without MPI) nothing of this is
 // active: MPI is not even initialised and make_trial_runner gives OpenMP.
 #include <memory>
@@ -31,8 +35,8 @@
 
 namespace forage::evaluators {
 
-// The number of ranks mpirun (or another MPI launcher) started, from the
-// environment; 1 when not launched by one.
+// The number of ranks mpirun, `srun --mpi=pmix` (Slurm) or another MPI
+// launcher started, from the environment; 1 when not launched by one.
 int launched_world_size();
 
 // The process's part in an MPI job. Create one at the start of `main`.

@@ -11,5 +11,11 @@ foreach(source ${test_sources})
     FORAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FORAGE_BINARY="$<TARGET_FILE:forage>")
   add_dependencies(${name} forage)
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  set(properties "")
+  if(name STREQUAL "slurm_cluster_test")
+    # The cluster's node is shared by these jobs: one test at a time, and
+    # they wait for time limits (minutes).
+    set(properties PROPERTIES RESOURCE_LOCK slurm_cluster TIMEOUT 1200)
+  endif()
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60 ${properties})
 endforeach()

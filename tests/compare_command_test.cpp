@@ -1,6 +1,6 @@
 // `forage compare` end to end, run as a subprocess on a reduced scenario:
 // every file with the expected rows and keys, input errors refused before
-// anything is written, and the same runs.csv at 1 and 2 threads.
+// anything is written, the same runs.csv at 1 and 2 threads, and --resume.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -236,6 +236,52 @@ TEST_F(CompareCommand, ExistingNonEmptyDirectoryIsRefusedUnlessForced) {
   outcome = forage("compare --out " + (root_ / "empty").string() + " --runs 2 --distributions uniform " +
                    "--algorithms CPFA_u " + kReduced);
   EXPECT_EQ(outcome.status, 0) << outcome.err;
+}
+
+TEST_F(CompareCommand, ResumeRunsAnInterruptedComparisonAgainAndKeepsACompleteOne) {
+  const auto dir = root_ / "resumed";
+  const std::string arguments = "compare --out " + dir.string() + " --runs 2 --distributions uniform " +
+                                "--algorithms CPFA_u,DDSA " + kReduced;
+  ASSERT_EQ(forage(arguments).status, 0);
+  std::map<std::string, std::string> complete;
+  for (const auto& entry : fs::directory_iterator(dir)) complete[entry.path().filename()] = read(entry.path());
+  ASSERT_TRUE(complete.count("report.md"));
+
+  // What a kill in the middle of writing leaves: no report.md (it comes last),
+  // a half-written file, an atomic write's temporary.
+  fs::remove(dir / "report.md");
+  { std::ofstream(dir / "summary.json") << "{\"runs\": ["; }
+  { std::ofstream(dir / "runs.csv.tmp.4242") << "run,"; }
+  auto outcome = forage(arguments);
+  EXPECT_EQ(outcome.status, 2) << "without --resume a non-empty directory is refused";
+  outcome = forage(arguments + " --resume");
+  ASSERT_EQ(outcome.status, 0) << outcome.err;
+  EXPECT_NE(outcome.out.find("holds an interrupted comparison: running it again"), std::string::npos) << outcome.out;
+  std::map<std::string, std::string> resumed;
+  for (const auto& entry : fs::directory_iterator(dir)) resumed[entry.path().filename()] = read(entry.path());
+  EXPECT_EQ(resumed, complete);  // every file as the uninterrupted run wrote it, the temporary gone
+
+  // Complete and of the same command: kept as it is.
+  const auto written = fs::last_write_time(dir / "report.md");
+  outcome = forage(arguments + " --resume");
+  ASSERT_EQ(outcome.status, 0) << outcome.err;
+  EXPECT_NE(outcome.out.find("already holds this comparison"), std::string::npos) << outcome.out;
+  EXPECT_EQ(fs::last_write_time(dir / "report.md"), written);
+
+  // Complete, of another command: refused, nothing changed.
+  outcome = forage(arguments + " --seed 2 --resume");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_NE(outcome.err.find("not this one"), std::string::npos) << outcome.err;
+  EXPECT_EQ(read(dir / "runs.csv"), complete["runs.csv"]);
+
+  // A directory that is not a comparison's: refused, nothing changed.
+  fs::create_directories(root_ / "mine");
+  { std::ofstream(root_ / "mine" / "notes.txt") << "mine\n"; }
+  outcome = forage("compare --out " + (root_ / "mine").string() + " --runs 2 --distributions uniform " +
+                   "--algorithms CPFA_u " + kReduced + " --resume");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_NE(outcome.err.find("notes.txt, which forage compare does not write"), std::string::npos) << outcome.err;
+  EXPECT_FALSE(fs::exists(root_ / "mine" / "runs.csv"));
 }
 
 TEST_F(CompareCommand, WithoutAdmaTheStrategySharePictureIsOmittedAndSaidSo) {

@@ -219,6 +219,68 @@ TEST(EvolveCli, SigintSavesExitsWith130AndSaysHowToResume) {
   EXPECT_FALSE(fs::exists(dir / "rescored.csv"));
 }
 
+// What a scheduler sends (Slurm: SIGTERM at the time limit and on scancel, a
+// --signal warning such as SIGUSR1 before the limit): the generation in
+// progress is finished and saved, even when the signal comes twice.
+TEST(EvolveCli, SchedulerSignalsFinishTheGenerationInProgressEvenWhenRepeated) {
+  for (const int signal_number : {SIGTERM, SIGUSR1, SIGUSR2}) {
+    const std::string name = signal_number == SIGTERM ? "SIGTERM" : signal_number == SIGUSR1 ? "SIGUSR1" : "SIGUSR2";
+    const fs::path dir = scratch("signal_" + name);
+    const fs::path log = scratch("signal_" + name + ".log");
+    // Generations of about half a second, so that the signals land inside
+    // one (after the previous one's files are written).
+    const pid_t pid = spawn("evolve -d uniform --out " + dir.string() + kSettings +
+                                " --set generations=100000 --set duration=1200 --set population=16",
+                            log);
+    // After generation 2 and all its files (fitness.png comes last), so that
+    // the signals land in generation 3, not while a generation's files are
+    // written (a signal then stops the run at that generation).
+    ASSERT_TRUE(wait_for_generation(dir, 2)) << name;
+    const auto written = [&] {
+      std::error_code error;
+      const auto plot = fs::last_write_time(dir / "fitness.png", error);
+      return !error && plot >= fs::last_write_time(dir / "checkpoint.bin", error) && !error;
+    };
+    for (int tries = 0; tries < 5000 && !written(); ++tries) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    const int before = ga::load_checkpoint((dir / "checkpoint.bin").string()).generation;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ::kill(pid, signal_number);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ::kill(pid, signal_number);  // a repeat does not abandon the generation
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << name << " killed the process";
+    EXPECT_EQ(WEXITSTATUS(status), 130) << name;
+    const std::string output = read_whole_file(log.string());
+    EXPECT_NE(output.find("forage: " + name + " received"), std::string::npos) << output;
+    EXPECT_EQ(output.find("abandoned"), std::string::npos) << output;
+    EXPECT_NE(output.find("forage resume " + dir.string()), std::string::npos) << output;
+    const ga::GaState state = ga::load_checkpoint((dir / "checkpoint.bin").string());
+    EXPECT_GT(state.generation, before) << name << ": the generation in progress was not saved";
+  }
+}
+
+TEST(EvolveCli, SecondCtrlCAbandonsTheGenerationInProgress) {
+  const fs::path dir = scratch("sigint_twice");
+  const fs::path log = scratch("sigint_twice.log");
+  // Long generations, so that both signals land in the same one.
+  const pid_t pid = spawn("evolve -d uniform --out " + dir.string() + kSettings +
+                              " --set generations=100000 --set duration=3600 --set population=40",
+                          log);
+  ASSERT_TRUE(wait_for_generation(dir, 0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the handlers follow the first checkpoint
+  ::kill(pid, SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const std::string output = read_whole_file(log.string());
+  EXPECT_NE(output.find("abandoned the generation in progress"), std::string::npos) << output;
+  EXPECT_NE(output.find("forage resume " + dir.string()), std::string::npos) << output;
+}
+
 TEST(EvolveCli, CorruptedCheckpointIsRefusedAndNothingIsOverwritten) {
   const fs::path dir = copy_of_reference("corrupt");
   std::string bytes = read_whole_file((dir / "checkpoint.bin").string());

@@ -24,6 +24,8 @@
 #include <thread>
 #include <vector>
 
+#include "evaluators/mpi_backend.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -298,6 +300,56 @@ TEST_F(MpiBackend, SilentWorkerStopsTheRunAndTheDirectoryResumes) {
   EXPECT_NE(outcome.err.find("stopped responding"), std::string::npos) << outcome.err;
   EXPECT_NE(outcome.err.find("forage resume"), std::string::npos) << outcome.err;
   expect_resumes_to_uninterrupted(root_ / "silent", dir("reference"));
+}
+
+TEST_F(MpiBackend, SigtermToEveryRankFinishesTheGenerationAndTheDirectoryResumes) {
+  // What Slurm does at a time limit or on scancel: SIGTERM to every rank at
+  // once. The workers stay to finish the generation in progress with rank 0,
+  // which saves it, stops them and exits with 130.
+  const std::string marker = "FORAGE_TEST_MARKER=" + root_.filename().string();
+  Process job(mpirun(3, marker) + kLongEvolve, dir("signalled"));
+  const fs::path run_directory = root_ / "signalled/run";
+  const auto generation = [&] {
+    const std::string text = read_text(run_directory / "history.csv");
+    return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+  };
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  while (Clock::now() < deadline && job.running() && generation() < 3)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(job.running()) << "the run ended first";
+  std::vector<pid_t> ranks;
+  for (int rank = 0; rank < 3; ++rank)
+    for (const pid_t pid : ranks_with(marker, rank)) ranks.push_back(pid);
+  ASSERT_EQ(ranks.size(), 3u);
+  for (const pid_t pid : ranks) kill(pid, SIGTERM);
+  const auto outcome = job.wait(60);
+  EXPECT_FALSE(outcome.timed_out);
+  EXPECT_EQ(outcome.exit_code, 130) << outcome.err;
+  EXPECT_NE(outcome.err.find("forage: SIGTERM received: finishing the generation in progress"), std::string::npos)
+      << outcome.err;
+  EXPECT_NE(outcome.err.find("forage: interrupted after generation"), std::string::npos) << outcome.err;
+  expect_resumes_to_uninterrupted(root_ / "signalled", dir("reference"));
+}
+
+TEST(LaunchedWorldSize, ReadsMpirunAndSrunWithPmix) {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "SLURM_STEP_NUM_TASKS"}) unsetenv(name);
+  EXPECT_EQ(forage::evaluators::launched_world_size(), 1);
+  setenv("SLURM_STEP_NUM_TASKS", "4", 1);  // srun without an MPI plugin: not one MPI job
+  EXPECT_EQ(forage::evaluators::launched_world_size(), 1);
+  setenv("PMIX_RANK", "0", 1);  // srun --mpi=pmix
+  EXPECT_EQ(forage::evaluators::launched_world_size(), 4);
+  setenv("OMPI_COMM_WORLD_SIZE", "3", 1);  // mpirun (which sets PMIX_RANK too)
+  EXPECT_EQ(forage::evaluators::launched_world_size(), 3);
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "SLURM_STEP_NUM_TASKS"}) unsetenv(name);
+}
+
+TEST_F(MpiBackend, SrunWithoutAnMpiPluginIsSaidToRunEachTaskAlone) {
+  const auto outcome = run(plain("SLURM_STEP_NUM_TASKS=2 SLURM_PROCID=0") +
+                               " evaluate CPFA_u -d uniform --trials 2 --set duration=10 --json",
+                           dir("a"));
+  ASSERT_EQ(outcome.exit_code, 0) << outcome.err;
+  EXPECT_NE(outcome.err.find("srun started 2 tasks without an MPI plugin"), std::string::npos) << outcome.err;
+  EXPECT_NE(outcome.err.find("srun --mpi=pmix"), std::string::npos) << outcome.err;
 }
 
 TEST_F(MpiBackend, PlainRunStaysPlain) {

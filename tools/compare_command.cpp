@@ -7,7 +7,9 @@
 #include <filesystem>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
+#include "core/atomic_file.hpp"
 #include "core/input_error.hpp"
 #include "core/progress_bar.hpp"
 #include "evaluators/backend.hpp"
@@ -29,6 +31,7 @@ struct CompareOptions {
   int threads = 0;
   ScenarioOptions scenario;
   bool force = false;
+  bool resume = false;
 };
 
 std::string joined(const std::vector<std::string>& names) {
@@ -64,6 +67,51 @@ void check_output_directory(const std::string& out, bool force) {
     throw InputError("--out " + out + ": cannot be created (" + ancestor.string() + " is not a directory)");
 }
 
+// --resume: what an earlier `forage compare` left in --out. Its trials are not
+// kept (a comparison takes minutes where an evolution takes hours), so an
+// interrupted one is run again; a complete one of the same command is kept.
+enum class EarlierComparison { none, interrupted, complete };
+
+EarlierComparison earlier_comparison(const std::string& out, const std::string& command) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (!fs::is_directory(out, error) || fs::is_empty(out, error)) return EarlierComparison::none;
+  const auto known = evaluators::all_comparison_file_names();
+  std::vector<fs::path> temporaries;
+  for (const auto& entry : fs::directory_iterator(out)) {
+    std::string name = entry.path().filename().string();
+    // write_file_atomically's temporary ("NAME.tmp.PID"), left by a killed run.
+    const auto temporary = name.find(".tmp.");
+    if (temporary != std::string::npos) {
+      name.erase(temporary);
+      temporaries.push_back(entry.path());
+    }
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      throw InputError(fmt::format("--resume {}: holds {}, which forage compare does not write, so it is not a "
+                                   "comparison directory; nothing was changed (use another --out)",
+                                   out, entry.path().filename().string()));
+  }
+  const fs::path summary = fs::path(out) / "summary.json";
+  if (!fs::exists(fs::path(out) / "report.md")) {
+    for (const auto& path : temporaries) fs::remove(path);
+    return EarlierComparison::interrupted;
+  }
+  // report.md is written last: the set is complete. Of this comparison?
+  std::string recorded;
+  try {
+    recorded = nlohmann::json::parse(read_whole_file(summary.string())).at("command").get<std::string>();
+  } catch (const std::exception&) {
+    throw InputError(fmt::format("--resume {}: holds report.md but no readable summary.json; nothing was changed "
+                                 "(use --force to overwrite it, or another --out)",
+                                 out));
+  }
+  if (recorded != command)
+    throw InputError(fmt::format("--resume {}: holds the complete comparison `{}`, not this one; nothing was "
+                                 "changed (use --force to overwrite it, or another --out)",
+                                 out, recorded));
+  return EarlierComparison::complete;
+}
+
 int run_compare(const CompareOptions& options) {
   // Everything is read and checked before any trial runs or anything is written.
   const auto found = sim::find_strategy_list(
@@ -88,8 +136,6 @@ int run_compare(const CompareOptions& options) {
         {strategy.file.name, strategy.path, strategy.file.strategy, strategy.files, strategy.hashes});
     chosen_algorithms.push_back(strategy.path);
   }
-  check_output_directory(options.out, options.force);
-
   evaluators::ComparisonRecord record;
   record.scenario_source = options.scenario.scenario_file;
   record.settings = overrides.entries();
@@ -99,6 +145,15 @@ int run_compare(const CompareOptions& options) {
                                plan.runs, plan.seed);
   if (!options.scenario.scenario_file.empty()) record.command += " --scenario " + quoted(options.scenario.scenario_file);
   for (const auto& setting : options.scenario.settings) record.command += " --set " + quoted(setting);
+  const auto earlier = options.resume && !options.force ? earlier_comparison(options.out, record.command)
+                                                         : EarlierComparison::none;
+  if (earlier == EarlierComparison::complete) {
+    fmt::print("{} already holds this comparison (report.md is written last); nothing to do\n", options.out);
+    return 0;
+  }
+  if (earlier == EarlierComparison::interrupted)
+    fmt::print("{} holds an interrupted comparison: running it again\n", options.out);
+  check_output_directory(options.out, options.force || earlier == EarlierComparison::interrupted);
 
   std::filesystem::create_directories(options.out);
   const auto runner = evaluators::make_trial_runner(options.threads);
@@ -143,6 +198,9 @@ void add_compare_command(CLI::App& app, Action& action) {
   add_threads_option(*command, options->threads);
   add_scenario_options(*command, options->scenario);
   command->add_flag("--force", options->force, "Write into an existing non-empty output directory");
+  command->add_flag("--resume", options->resume,
+                    "Finish the comparison in --out if an earlier one was interrupted (it runs again); keep it if it "
+                    "is complete and of the same command (for job scripts that are submitted again)");
   command->callback([options, &action] { action = [options] { return run_compare(*options); }; });
 }
 
