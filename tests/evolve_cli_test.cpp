@@ -219,6 +219,31 @@ TEST(EvolveCli, SigintSavesExitsWith130AndSaysHowToResume) {
   EXPECT_FALSE(fs::exists(dir / "rescored.csv"));
 }
 
+// Waits until the log holds `text`.
+bool wait_for_text(const fs::path& log, const std::string& text, double seconds = 60) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(log) && read_whole_file(log.string()).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+// Waits until generation 2 and all its files (fitness.png comes last) are
+// written, so that a signal sent now lands in generation 3, not while a
+// generation's files are written (a signal then stops the run at once).
+bool wait_inside_generation(const fs::path& dir) {
+  if (!wait_for_generation(dir, 2)) return false;
+  const auto written = [&] {
+    std::error_code error;
+    const auto plot = fs::last_write_time(dir / "fitness.png", error);
+    return !error && plot >= fs::last_write_time(dir / "checkpoint.bin", error) && !error;
+  };
+  for (int tries = 0; tries < 30000 && !written(); ++tries) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return written();
+}
+
 // What a scheduler sends (Slurm: SIGTERM at the time limit and on scancel, a
 // --signal warning such as SIGUSR1 before the limit): the generation in
 // progress is finished and saved, even when the signal comes twice.
@@ -232,20 +257,11 @@ TEST(EvolveCli, SchedulerSignalsFinishTheGenerationInProgressEvenWhenRepeated) {
     const pid_t pid = spawn("evolve -d uniform --out " + dir.string() + kSettings +
                                 " --set generations=100000 --set duration=1200 --set population=16",
                             log);
-    // After generation 2 and all its files (fitness.png comes last), so that
-    // the signals land in generation 3, not while a generation's files are
-    // written (a signal then stops the run at that generation).
-    ASSERT_TRUE(wait_for_generation(dir, 2)) << name;
-    const auto written = [&] {
-      std::error_code error;
-      const auto plot = fs::last_write_time(dir / "fitness.png", error);
-      return !error && plot >= fs::last_write_time(dir / "checkpoint.bin", error) && !error;
-    };
-    for (int tries = 0; tries < 5000 && !written(); ++tries) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    ASSERT_TRUE(wait_inside_generation(dir)) << name;
     const int before = ga::load_checkpoint((dir / "checkpoint.bin").string()).generation;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     ::kill(pid, signal_number);
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // The repeat once the first has been taken (two pending signals are one).
+    ASSERT_TRUE(wait_for_text(log, "forage: " + name + " received")) << name;
     ::kill(pid, signal_number);  // a repeat does not abandon the generation
     int status = 0;
     ::waitpid(pid, &status, 0);
@@ -263,14 +279,13 @@ TEST(EvolveCli, SchedulerSignalsFinishTheGenerationInProgressEvenWhenRepeated) {
 TEST(EvolveCli, SecondCtrlCAbandonsTheGenerationInProgress) {
   const fs::path dir = scratch("sigint_twice");
   const fs::path log = scratch("sigint_twice.log");
-  // Long generations, so that both signals land in the same one.
+  // Generations of about half a second; both signals land in the same one.
   const pid_t pid = spawn("evolve -d uniform --out " + dir.string() + kSettings +
-                              " --set generations=100000 --set duration=3600 --set population=40",
+                              " --set generations=100000 --set duration=1200 --set population=16",
                           log);
-  ASSERT_TRUE(wait_for_generation(dir, 0));
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the handlers follow the first checkpoint
+  ASSERT_TRUE(wait_inside_generation(dir));
   ::kill(pid, SIGINT);
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(wait_for_text(log, "press Ctrl-C again"));  // two pending signals are one
   ::kill(pid, SIGINT);
   int status = 0;
   ::waitpid(pid, &status, 0);
