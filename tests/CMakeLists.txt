@@ -15,7 +15,7 @@ foreach(source ${test_sources})
   if(name STREQUAL "slurm_cluster_test")
     # The cluster's node is shared by these jobs: one test at a time, and
     # they wait for time limits (minutes).
-    set(properties PROPERTIES RESOURCE_LOCK slurm_cluster TIMEOUT 1200)
+    set(properties PROPERTIES RESOURCE_LOCK slurm_cluster TIMEOUT 1800)
   endif()
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60 ${properties})
 endforeach()

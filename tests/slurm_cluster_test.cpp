@@ -245,7 +245,7 @@ class SlurmCluster : public testing::Test {
   }
 
   // Waits for the job to end (its processes gone); the job as it ended.
-  Job wait_for_end(const std::string& id, double seconds = 400) {
+  Job wait_for_end(const std::string& id, double seconds = 900) {
     Job job;
     wait_until([&] { return (job = show_job(id)).ended(); }, seconds);
     EXPECT_TRUE(job.ended()) << "the job did not end in " << seconds << " s: " << describe(job);
@@ -343,10 +343,10 @@ TEST_F(SlurmCluster, JobAtItsTimeLimitStopsWithinKillWaitAndAFollowUpJobContinue
   const std::string second =
       submit("evolve.sbatch", "--ntasks=2 --dependency=afterany:" + first, "run uniform" + kLong, where, "second");
   ASSERT_FALSE(second.empty());
-  // The uninterrupted run meanwhile, on the other core.
+  // The uninterrupted run meanwhile, beside the one-core job.
   auto expected = std::async(std::launch::async, [&] {
     const fs::path place = dir("reference");
-    return shell("cd " + place.string() + " && " + kForage + " evolve -d uniform --out run --threads 1" + kLong);
+    return shell("cd " + place.string() + " && " + kForage + " evolve -d uniform --out run --threads 2" + kLong);
   });
 
   const Job limited = wait_for_end(first, 300);
@@ -361,7 +361,7 @@ TEST_F(SlurmCluster, JobAtItsTimeLimitStopsWithinKillWaitAndAFollowUpJobContinue
   EXPECT_GE(saved, 1);
   EXPECT_LT(saved, kLongGenerations) << "the run finished before its time limit: make kLong longer";
 
-  const Job follow_up = wait_for_end(second, 400);
+  const Job follow_up = wait_for_end(second, 900);
   ASSERT_EQ(follow_up.state(), "COMPLETED") << describe(follow_up) << "\n" << read_text(where / "second.out");
   const ShellResult uninterrupted = expected.get();
   ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.output;
@@ -380,7 +380,7 @@ TEST_F(SlurmCluster, WarningSignalStopsTheJobBeforeItsTimeLimit) {
   ASSERT_FALSE(second.empty());
   auto expected = std::async(std::launch::async, [&] {
     const fs::path place = dir("reference");
-    return shell("cd " + place.string() + " && " + kForage + " evolve -d uniform --out run --threads 1" + kWarned);
+    return shell("cd " + place.string() + " && " + kForage + " evolve -d uniform --out run --threads 2" + kWarned);
   });
 
   const Job warned = wait_for_end(first, 300);
@@ -396,7 +396,7 @@ TEST_F(SlurmCluster, WarningSignalStopsTheJobBeforeItsTimeLimit) {
   EXPECT_GE(saved, 1);
   EXPECT_LT(saved, kWarnedGenerations);
 
-  const Job follow_up = wait_for_end(second, 400);
+  const Job follow_up = wait_for_end(second, 900);
   ASSERT_EQ(follow_up.state(), "COMPLETED") << describe(follow_up) << "\n" << read_text(where / "second.out");
   const ShellResult uninterrupted = expected.get();
   ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.output;
