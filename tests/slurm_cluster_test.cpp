@@ -24,8 +24,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -92,7 +94,10 @@ ShellResult shell(const std::string& command) {
   char buffer[4096];
   for (std::size_t count; (count = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) result.output.append(buffer, count);
   const int raw = ::pclose(pipe);
-  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  result.status = raw != -1 && WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  if (result.status == -1)  // say why, for the failure message
+    result.output += raw == -1 ? "\n(pclose failed: " + std::string(std::strerror(errno)) + ")"
+                               : "\n(ended by signal " + std::to_string(WTERMSIG(raw)) + ")";
   return result;
 }
 
@@ -346,7 +351,7 @@ TEST_F(SlurmCluster, JobAtItsTimeLimitStopsWithinKillWaitAndAFollowUpJobContinue
   // The uninterrupted run meanwhile, beside the one-core job.
   auto expected = std::async(std::launch::async, [&] {
     const fs::path place = dir("reference");
-    return shell("cd " + place.string() + " && " + kForage + " evolve -d uniform --out run --threads 2" + kLong);
+    return shell("cd " + place.string() + " && exec " + kForage + " evolve -d uniform --out run --threads 2" + kLong);
   });
 
   const Job limited = wait_for_end(first, 300);
@@ -380,7 +385,7 @@ TEST_F(SlurmCluster, WarningSignalStopsTheJobBeforeItsTimeLimit) {
   ASSERT_FALSE(second.empty());
   auto expected = std::async(std::launch::async, [&] {
     const fs::path place = dir("reference");
-    return shell("cd " + place.string() + " && " + kForage + " evolve -d uniform --out run --threads 2" + kWarned);
+    return shell("cd " + place.string() + " && exec " + kForage + " evolve -d uniform --out run --threads 2" + kWarned);
   });
 
   const Job warned = wait_for_end(first, 300);
