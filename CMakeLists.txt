@@ -28,6 +28,25 @@ if(FORAGE_SANITIZE)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
+option(FORAGE_FUZZ "Build only the libFuzzer targets (clang; see tools/fuzz.sh)" OFF)
+if(FORAGE_FUZZ)
+  # Only what the readers need: the fuzz targets reach core, sim and ga.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(yaml-cpp REQUIRED)
+  find_package(fmt REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+  pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+  add_subdirectory(core)
+  add_subdirectory(sim)
+  add_subdirectory(ga)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(NLopt REQUIRED)
@@ -41,6 +60,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # checkpoint checksums
 find_package(pugixml REQUIRED)  # ARGoS experiment files (interop/)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)  # render --video
 
 # The directories are the architecture: core (random numbers, input errors,
 # files) <- sim (robots) and ga (genomes) <- evaluators (joins them) <- tools.

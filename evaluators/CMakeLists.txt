@@ -10,6 +10,7 @@ add_library(forage_evaluators STATIC
   comparison.cpp
   comparison_report.cpp
   output_schema.cpp
+  comparison_state.cpp
   cpfa_problem.cpp
   evolution_run.cpp
   nlopt_baseline.cpp
@@ -17,6 +18,7 @@ add_library(forage_evaluators STATIC
   local_refinement.cpp
   ga_benchmark.cpp
   fidelity.cpp
+  optimizer_benchmark.cpp
 )
 target_link_libraries(forage_evaluators PUBLIC forage_sim forage_ga forage_core OpenMP::OpenMP_CXX)
 # The comparison protocol and its report (statistics, pictures, summary.json).

@@ -3,8 +3,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <csignal>
-#include <cstring>
 #include <filesystem>
 #include <regex>
 
@@ -15,6 +13,8 @@
 #include "core/atomic_file.hpp"
 #include "core/build_info.hpp"
 #include "core/input_error.hpp"
+#include "core/interruption.hpp"
+#include "core/run_lock.hpp"
 #include "core/progress_bar.hpp"
 #include "core/random.hpp"
 #include "evaluators/backend.hpp"
@@ -29,12 +29,19 @@ namespace forage::evaluators {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+bool is_nlopt(const std::string& optimizer) { return optimizer.rfind("nlopt:", 0) == 0; }
+bool is_pagmo(const std::string& optimizer) { return optimizer.rfind("pagmo:", 0) == 0; }
+
+}  // namespace
+
 // ---------------------------------------------------------------------------
 // Configuration text
 
 const std::vector<std::string>& optimizer_names() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> all{"ga", "nlopt:GN_ESCH", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES"};
+    std::vector<std::string> all{"ga", "random", "nlopt:GN_ESCH", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES"};
     for (const auto& algorithm : pagmo_algorithm_names()) all.push_back("pagmo:" + algorithm);
     return all;
   }();
@@ -46,6 +53,12 @@ void check_optimizer(const std::string& optimizer, const std::string& where) {
   if (std::find(names.begin(), names.end(), optimizer) != names.end()) return;
   throw InputError(fmt::format("{}: unknown optimizer '{}'; expected one of {}", where, optimizer,
                                fmt::join(names, ", ")));
+}
+
+void check_optimizer_population(const std::string& optimizer, int population, const std::string& where) {
+  check_optimizer(optimizer, where);
+  if (is_pagmo(optimizer))
+    check_pagmo_algorithm(optimizer.substr(6), population, static_cast<int>(cpfa_genome_spec().size()), where);
 }
 
 void take_rescore_settings(Overrides& overrides, RunConfig& config) {
@@ -63,6 +76,25 @@ void take_rescore_settings(Overrides& overrides, RunConfig& config) {
   };
   take("rescore_trials", 2, 100000, config.rescore_trials);
   take("rescore_finalists", 1, 100000, config.rescore_finalists);
+}
+
+ga::StopReason run_optimizer(const std::string& optimizer, ga::Problem& problem, ga::GaState& state,
+                             const std::function<bool(const ga::GaState&)>& after_generation) {
+  if (optimizer == "ga") {
+    ga::GeneticAlgorithm algorithm(std::move(state));
+    const ga::StopReason reason = algorithm.run(problem, after_generation);
+    state = algorithm.state();
+    return reason;
+  }
+  if (optimizer == "random") {
+    ga::RandomSearch search(std::move(state));
+    const ga::StopReason reason = search.run(problem, after_generation);
+    state = search.state();
+    return reason;
+  }
+  if (is_pagmo(optimizer)) return run_pagmo_optimizer(optimizer.substr(6), problem, state, after_generation);
+  if (is_nlopt(optimizer)) return run_nlopt_baseline(optimizer.substr(6), problem, state, after_generation);
+  throw std::invalid_argument("unknown optimizer " + optimizer);
 }
 
 std::string run_context(const RunConfig& config) {
@@ -90,13 +122,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& source) {
   // The flat key: value text becomes one Overrides set read by both the GA
   // and the scenario reader (exactly how --set reaches them), so the values
   // are checked by the same code as every other input.
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& error) {
-    throw_input_error(source, error.mark.line + 1, "malformed YAML: " + error.msg);
-  }
-  if (!root.IsMap()) throw_input_error(source, 0, "expected a mapping of key: value lines");
+  const YAML::Node root = parse_yaml_mapping(text, source);
   std::vector<std::string> assignments;
   for (const auto& entry : root) {
     if (!entry.second.IsScalar() || entry.second.Scalar().empty())
@@ -280,94 +306,16 @@ std::string describe_rescored(const analysis::Summary& rescored) {
                      rescored.ci95_low, rescored.ci95_high, rescored.count);
 }
 
-// ---------------------------------------------------------------------------
-// Interrupts: the handler only sets a flag (and, on a second Ctrl-C, writes a
-// preformatted line and _exits); the run checks the flag between generations.
-//
-// SIGINT is a person at the terminal: the first finishes the generation in
-// progress, a second abandons it. SIGTERM, SIGUSR1 and SIGUSR2 come from a
-// scheduler (Slurm sends SIGTERM at the time limit, on scancel and on requeue,
-// then SIGKILL KillWait seconds later; --signal=USR1@S warns S seconds before
-// the limit): each finishes the generation in progress, and a repeat does not
-// abandon it, since the time until the SIGKILL is best spent finishing it.
-
 namespace {
-
-volatile std::sig_atomic_t interrupt_count = 0;
-volatile std::sig_atomic_t sigint_count = 0;
-char second_signal_message[1024];
-std::size_t second_signal_length = 0;
-const char sigint_message[] =
-    "\nforage: interrupted: finishing the generation in progress and saving it (press Ctrl-C again to abandon it)\n";
-const char sigterm_message[] = "\nforage: SIGTERM received: finishing the generation in progress and saving it\n";
-const char sigusr1_message[] =
-    "\nforage: SIGUSR1 received (a warning such as Slurm's --signal): finishing the generation in progress and "
-    "saving it\n";
-const char sigusr2_message[] =
-    "\nforage: SIGUSR2 received (a warning such as Slurm's --signal): finishing the generation in progress and "
-    "saving it\n";
-
-template <std::size_t N>
-void write_message(const char (&text)[N]) {
-  [[maybe_unused]] auto ignored = ::write(STDERR_FILENO, text, N - 1);
-}
-
-extern "C" void on_interrupt(int signal_number) {
-  if (signal_number == SIGINT) {
-    if (sigint_count != 0) {
-      [[maybe_unused]] auto ignored = ::write(STDERR_FILENO, second_signal_message, second_signal_length);
-      ::_exit(130);
-    }
-    sigint_count = 1;
-  }
-  if (interrupt_count != 0) return;  // already finishing the generation
-  interrupt_count = 1;
-  switch (signal_number) {
-    case SIGINT: write_message(sigint_message); break;
-    case SIGTERM: write_message(sigterm_message); break;
-    case SIGUSR1: write_message(sigusr1_message); break;
-    default: write_message(sigusr2_message); break;
-  }
-}
-
-constexpr int kInterruptSignals[] = {SIGINT, SIGTERM, SIGUSR1, SIGUSR2};
-
-// Installs the handlers for one execute() and restores the previous ones.
-class InterruptHandlers {
- public:
-  explicit InterruptHandlers(const std::string& directory) {
-    interrupt_count = 0;
-    sigint_count = 0;
-    const std::string text = fmt::format(
-        "\nforage: abandoned the generation in progress; the last completed generation is saved. "
-        "Continue with: forage resume {}\n",
-        directory);
-    second_signal_length = std::min(text.size(), sizeof second_signal_message);
-    std::memcpy(second_signal_message, text.data(), second_signal_length);
-    struct sigaction action {};
-    action.sa_handler = on_interrupt;
-    sigemptyset(&action.sa_mask);
-    for (const int signal_number : kInterruptSignals) sigaddset(&action.sa_mask, signal_number);
-    action.sa_flags = SA_RESTART;  // the MPI and OpenMP threads need not see EINTR
-    for (std::size_t i = 0; i < std::size(kInterruptSignals); ++i)
-      sigaction(kInterruptSignals[i], &action, &previous_[i]);
-  }
-  ~InterruptHandlers() {
-    for (std::size_t i = 0; i < std::size(kInterruptSignals); ++i) sigaction(kInterruptSignals[i], &previous_[i], nullptr);
-  }
-  InterruptHandlers(const InterruptHandlers&) = delete;
-  InterruptHandlers& operator=(const InterruptHandlers&) = delete;
-
- private:
-  struct sigaction previous_[std::size(kInterruptSignals)] {};
-};
 
 bool directory_has_entries(const std::string& directory) {
   std::error_code error;
   if (!fs::exists(directory, error)) return false;
   if (!fs::is_directory(directory, error))
     throw InputError(fmt::format("--out {}: exists and is not a directory", directory));
-  return fs::directory_iterator(directory, error) != fs::directory_iterator();
+  for (const auto& entry : fs::directory_iterator(directory, error))
+    if (entry.path().filename() != kRunLockFile) return true;  // the lock alone is no run
+  return false;
 }
 
 std::string describe_changes(const std::vector<ga::ConfigChange>& changes) {
@@ -382,12 +330,7 @@ std::string changed_key_list(const std::vector<ga::ConfigChange>& changes) {
   return text;
 }
 
-bool is_nlopt(const std::string& optimizer) { return optimizer.rfind("nlopt:", 0) == 0; }
-bool is_pagmo(const std::string& optimizer) { return optimizer.rfind("pagmo:", 0) == 0; }
-
 }  // namespace
-
-bool interrupt_requested() { return interrupt_count != 0; }
 
 // ---------------------------------------------------------------------------
 // Preparing a run (all checks, no writes)
@@ -401,8 +344,28 @@ EvolutionRun::EvolutionRun(RunPaths paths, RunConfig config, ga::GaState state, 
       fresh_(fresh),
       start_over_(start_over) {}
 
+// A checkpoint whose checksum is right can still hold genomes this problem
+// cannot run (written by another build, or crafted): refuse it at load, not
+// generations later.
+static void check_genomes(const ga::GaState& state, const std::string& source) {
+  if (state.generation == 0) return;
+  const ga::GenomeSpec& spec = cpfa_genome_spec();
+  if (state.gene_names != spec.names())
+    throw_input_error(source, 0, "the checkpoint's genes are not the 7 CPFA parameters (not a forage evolve run?)");
+  const auto refuse = [&](const std::string& which) {
+    throw_input_error(source, 0, fmt::format("{} has a gene outside its bounds (a damaged or foreign checkpoint)", which));
+  };
+  for (Eigen::Index row = 0; row < state.population.genomes.rows(); ++row)
+    if (!spec.contains(state.population.genomes.row(row).transpose()))
+      refuse(fmt::format("genome {} of the population", row));
+  if (!spec.contains(state.best_genome)) refuse("the best genome");
+  for (const auto& history_row : state.history)
+    if (!spec.contains(history_row.best_genome)) refuse(fmt::format("generation {}'s best genome", history_row.generation));
+}
+
 // The configuration a checkpoint was written with; NLopt runs cannot go on.
 static RunConfig resumable_config(const ga::GaState& state, const RunPaths& paths, const std::string& directory) {
+  check_genomes(state, paths.checkpoint);
   RunConfig saved = parse_run_config(ga::config_text(state), paths.checkpoint);
   if (is_nlopt(saved.optimizer))
     throw InputError(fmt::format("{}: the run used --optimizer {}, whose state NLopt cannot save: it cannot be "
@@ -414,10 +377,7 @@ static RunConfig resumable_config(const ga::GaState& state, const RunPaths& path
 EvolutionRun EvolutionRun::prepare_evolve(const EvolveRequest& request) {
   RunPaths paths(request.directory);
   const RunConfig& config = request.config;
-  check_optimizer(config.optimizer, "--optimizer");
-  if (is_pagmo(config.optimizer))
-    check_pagmo_algorithm(config.optimizer.substr(6), config.ga.population,
-                          static_cast<int>(cpfa_genome_spec().size()), "--optimizer");
+  check_optimizer_population(config.optimizer, config.ga.population, "--optimizer");
   ga::GaState fresh_state = ga::GaState::start(config.ga, run_context(config));
   if (!directory_has_entries(request.directory))
     return EvolutionRun(paths, config, std::move(fresh_state), request.threads, true, false);
@@ -477,7 +437,7 @@ EvolutionRun EvolutionRun::prepare_resume(const ResumeRequest& request) {
 
   // config.yaml is for people; if someone edited it, say what changed.
   if (fs::exists(paths.config)) {
-    const RunConfig edited = parse_run_config(read_whole_file(paths.config), paths.config);
+    const RunConfig edited = parse_run_config(read_whole_file(paths.config, kMaxYamlFileBytes), paths.config);
     const auto changes = ga::changed_config_keys(ga::config_text(run.state_), run_config_text(edited));
     if (!changes.empty()) {
       if (!request.force)
@@ -584,7 +544,8 @@ RunOutcome EvolutionRun::execute() {
   const std::int64_t remaining =
       static_cast<std::int64_t>(std::max(0, settings.generations - state_.generation)) * settings.population *
       settings.trials;
-  InterruptHandlers handlers(paths_.directory);
+  set_interrupt_hint(fmt::format("forage: the last completed generation is saved. Continue with: forage resume {}\n",
+                                 paths_.directory));
   ProgressBar progress(fmt::format("evolve {} on {}", config_.optimizer, sim::distribution_name(config_.distribution)),
                        remaining);
   problem.set_on_trial_done([&progress] { progress.advance(); });
@@ -594,19 +555,21 @@ RunOutcome EvolutionRun::execute() {
     const ga::HistoryRow& row = state.history.back();
     progress.set_status(fmt::format("generation {}/{} best {:.1f} mean {:.1f} ({:.0f} eval/s)", state.generation,
                                     state.settings.generations, row.best, row.mean, row.evaluations_per_second));
-    return !interrupt_requested();
+    return !stop_requested();  // a warning signal (SIGUSR1/2) stops here, with this generation saved
   };
 
-  if (config_.optimizer == "ga") {
-    ga::GeneticAlgorithm algorithm(state_);
-    outcome.stop_reason = algorithm.run(problem, after_generation);
-    outcome.state = algorithm.state();
-  } else if (is_pagmo(config_.optimizer)) {
+  try {
     outcome.state = state_;
-    outcome.stop_reason = run_pagmo_optimizer(config_.optimizer.substr(6), problem, outcome.state, after_generation);
-  } else {
-    outcome.state = state_;
-    outcome.stop_reason = run_nlopt_baseline(config_.optimizer.substr(6), problem, outcome.state, after_generation);
+    outcome.stop_reason = run_optimizer(config_.optimizer, problem, outcome.state, after_generation);
+  } catch (...) {
+    // A signal abandoned the generation in progress (NLopt rethrows it as its
+    // own forced_stop): the checkpoint on disk is the last complete one.
+    if (!interrupt_requested()) throw;
+    progress.finish();
+    outcome.state = ga::load_checkpoint(paths_.checkpoint);
+    outcome.stop_reason = ga::StopReason::requested;
+    outcome.interrupted = true;
+    return outcome;
   }
   progress.finish();
   outcome.interrupted = outcome.stop_reason == ga::StopReason::requested &&
@@ -652,6 +615,7 @@ ExportResult export_best(const std::string& directory, const std::string& name, 
   const ga::GaState state = ga::load_checkpoint(paths.checkpoint);
   if (state.generation == 0 || state.best_generation < 0)
     throw InputError(fmt::format("forage export {}: the run has not completed a generation yet", directory));
+  check_genomes(state, paths.checkpoint);
   const RunConfig config = parse_run_config(ga::config_text(state), paths.checkpoint);
   const auto parent = fs::path(to).parent_path();
   if (!parent.empty() && !fs::is_directory(parent))

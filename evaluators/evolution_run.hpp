@@ -21,6 +21,7 @@
 // Every check (directory state, checkpoint readable, configuration unchanged)
 // happens in prepare_*(), before anything is written; execute() does the work.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,7 +43,7 @@ struct RunConfig {
   ga::GaSettings ga;
   sim::Scenario scenario;
   sim::Distribution distribution = sim::Distribution::uniform;
-  std::string optimizer = "ga";  // "ga" or "nlopt:GN_ESCH" | "nlopt:GN_CRS2_LM" | "nlopt:GN_ISRES"
+  std::string optimizer = "ga";  // "ga", "random" (search), "nlopt:NAME" or "pagmo:NAME" (see optimizer_names())
   // Re-scoring when the run stops: trials per candidate on fresh seeds (40
   // gives a 95% CI of about +-3% of the mean at a 10% coefficient of
   // variation), and how many of the final generation's best are candidates
@@ -58,6 +59,15 @@ void take_rescore_settings(Overrides& overrides, RunConfig& config);
 const std::vector<std::string>& optimizer_names();
 // Throws InputError (naming `where`) for an unknown optimizer.
 void check_optimizer(const std::string& optimizer, const std::string& where);
+// check_optimizer(), then, for pagmo:NAME, that pagmo can run a population of
+// `population` CPFA genomes (its own limits: CMA-ES needs 5, SADE 7, ...).
+void check_optimizer_population(const std::string& optimizer, int population, const std::string& where);
+
+// Runs `optimizer` ("ga", "random", "nlopt:NAME" or "pagmo:NAME") on `problem` from `state`
+// (a fresh or loaded one) until its stop criterion; `state` leaves holding the
+// result. `after_generation` as ga::GeneticAlgorithm::run.
+ga::StopReason run_optimizer(const std::string& optimizer, ga::Problem& problem, ga::GaState& state,
+                             const std::function<bool(const ga::GaState&)>& after_generation = {});
 
 // The GaState context: distribution, optimizer, then the scenario.
 std::string run_context(const RunConfig& config);
@@ -133,7 +143,7 @@ struct ResumeRequest {
 struct RunOutcome {
   RunPaths paths{""};
   ga::StopReason stop_reason = ga::StopReason::none;
-  bool interrupted = false;   // SIGINT/SIGTERM/SIGUSR1/SIGUSR2: the last completed generation is saved
+  bool interrupted = false;   // SIGINT/SIGTERM: the last completed generation is saved
   int generations_run = 0;    // in this session
   ga::GaState state;          // the final state
   std::optional<Rescoring> rescoring;  // when the run stopped (not when interrupted)
@@ -148,11 +158,10 @@ class EvolutionRun {
   static EvolutionRun prepare_evolve(const EvolveRequest& request);
   static EvolutionRun prepare_resume(const ResumeRequest& request);
 
-  // Runs to the stop criterion or until SIGINT, SIGTERM, SIGUSR1 or SIGUSR2:
-  // the first finishes the generation in progress and saves it; a second
-  // Ctrl-C (SIGINT) abandons it and exits 130 at once, the previous
-  // generation's checkpoint already on disk. A scheduler's repeated SIGTERM or
-  // warning signal does not abandon it (its SIGKILL follows anyway).
+  // Runs to the stop criterion or until SIGINT/SIGTERM (core/interruption.hpp:
+  // the first abandons the generation in progress within about a second and
+  // returns with the last completed generation saved; a second exits 130 at
+  // once, that checkpoint already on disk).
   RunOutcome execute();
 
   const RunConfig& config() const { return config_; }
@@ -196,7 +205,5 @@ ExportResult export_best(const std::string& directory, const std::string& name, 
 // holds no readable checkpoint).
 std::string exported_distribution(const std::string& directory);
 
-// Whether SIGINT, SIGTERM, SIGUSR1 or SIGUSR2 arrived since the handlers were installed (by execute()).
-bool interrupt_requested();
 
 }  // namespace forage::evaluators

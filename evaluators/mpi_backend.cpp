@@ -285,10 +285,12 @@ class ComputePool {
 // ---------------------------------------------------------------- worker side
 
 // A scheduler signals every rank at once (Slurm: SIGTERM at the time limit,
-// on scancel and on requeue, its --signal warning before the limit); rank 0
-// then finishes the generation in progress, which needs the workers' trials,
-// and stops them. So a worker does not die of these signals: it keeps serving
-// until rank 0 says stop. Should rank 0 be gone instead, the worker stops by
+// on scancel and on requeue, its --signal warning before the limit). Rank 0
+// acts on it (core/interruption.hpp: SIGTERM abandons the generation in
+// progress, a warning finishes it, which needs the workers' trials) and then
+// stops the workers. So a worker does not die of these signals: it keeps
+// serving until rank 0 says stop, and the job ends with rank 0's status
+// rather than a killed rank's. Should rank 0 be gone instead, the worker stops by
 // itself once it holds no work and has heard nothing from rank 0 for
 // FORAGE_MPI_TIMEOUT seconds. A second Ctrl-C (SIGINT) ends it at once.
 volatile std::sig_atomic_t worker_signalled = 0;
@@ -756,6 +758,7 @@ std::vector<sim::RunResult> MpiTrialRunner::run(const sim::Scenario& scenario, c
     Poller poller;
     Message message;
     while (d.completed.load() < count) {
+      throw_if_interrupted();
       progress_sends(s_);
       bool activity = false;
       while (try_receive(s_, MPI_ANY_SOURCE, message)) {
@@ -787,6 +790,8 @@ std::vector<sim::RunResult> MpiTrialRunner::run(const sim::Scenario& scenario, c
   } catch (...) {
     d.cancel();
     local.reset();  // joins: its running trials finish first; they write into `d`
+    // A signal: hand back what is finished (remote ranks' unreported trials are lost).
+    if (interrupt_requested()) throw TrialsInterrupted(std::move(d.results), std::move(d.done));
     throw;
   }
   local.reset();

@@ -1,9 +1,10 @@
 #pragma once
 // The GA's settings (docs/model.md section 7), read from a YAML file such as
 // params/ga.yaml with `--set key=value` overrides. Defaults live in one place:
-// the member initialisers below, which params/ga.yaml must match (a test
-// checks it).
+// GaSettings' constructor, which params/ga.yaml must match (a test checks it).
+#include <array>
 #include <cstdint>
+#include <string_view>
 #include <optional>
 #include <string>
 #include <utility>
@@ -14,26 +15,61 @@
 
 namespace forage::ga {
 
+// Where variation happens: `natural` works on the genes' own values and draws
+// the first generation by each gene's InitialDraw (the SPEC); `scaled` works on
+// the search coordinates of GenomeSpec::to_unit (logarithmic near a gene's low
+// bound when it has a knee) and draws the first generation uniformly in them.
+enum class Encoding { natural, scaled };
+inline constexpr std::array<std::string_view, 2> encoding_names{"natural", "scaled"};
+// `fixed`: every child mutates with mutation_sigma. `self_adaptive`: every
+// individual carries its own step size (starting at mutation_sigma); a child's
+// is the geometric mean of its parents' times exp(N(0, 1) / sqrt(genes)),
+// kept within [0.001, 0.5], and it mutates with it, so selection tunes it.
+enum class Mutation { fixed, self_adaptive };
+inline constexpr std::array<std::string_view, 2> mutation_names{"fixed", "self_adaptive"};
+// What an elite's fitness is after its re-evaluation: `replace` = the mean of
+// this generation's trials only; `accumulate` = the mean of every trial it
+// has had, so a contender that survives gets more trials and its estimate
+// firms up (and the run's best is its champion, see GaState::best_genome).
+enum class EliteScores { replace, accumulate };
+inline constexpr std::array<std::string_view, 2> elite_scores_names{"replace", "accumulate"};
+
+// The defaults are set in one place, the constructor (ga/settings.cpp, out of
+// line so that tuning them rebuilds one file); params/ga.yaml must match them
+// (a test checks it). They follow from `forage bench --optimizers` (README).
 struct GaSettings {
-  int population = 100;                 // individuals per generation
-  int generations = 100;                // generations to run (the count stop criterion)
-  int trials = 8;                       // trial seeds per generation; fitness = mean over them
-  int tournament = 2;                   // tournament size k
-  Crossover crossover = Crossover::uniform;
-  double crossover_rate = 1.0;          // probability a child is a crossover (else a copy of parent a)
-  double mutation_rate = 0.1;           // per-gene probability of a Gaussian mutation
-  double mutation_sigma = 0.05;         // mutation SD as a fraction of the gene's range
-  int elites = 1;                       // fittest individuals carried unchanged (and re-evaluated)
-  double blx_alpha = 0.5;               // BLX-alpha extension (crossover: blx_alpha)
-  double sbx_eta = 15.0;                // SBX distribution index (crossover: sbx)
+  GaSettings();
+  int population;                       // individuals per generation
+  int generations;                      // generations to run (the count stop criterion)
+  int trials;                           // trial seeds per generation; fitness = mean over them
+  int tournament;                       // tournament size k
+  Crossover crossover;
+  double crossover_rate;                // probability a child is a crossover (else a copy of parent a)
+  double mutation_rate;                 // per-gene probability of a Gaussian mutation
+  double mutation_sigma;                // mutation SD as a fraction of the gene's (search) range; the start when self-adaptive
+  int elites;                           // fittest individuals carried unchanged (and re-evaluated)
+  double blx_alpha;                     // BLX-alpha extension (crossover: blx_alpha)
+  double sbx_eta;                       // SBX distribution index (crossover: sbx)
   std::optional<double> target_fitness; // stop once the best-so-far fitness reaches it; none: off
-  int stall_generations = 0;            // stop after this many generations without improvement; 0: off
-  double wall_time_limit = 0.0;         // seconds of wall time per session (start or resume); 0: off
-  std::uint64_t seed = 1;               // seeds the GA's random number generator
+  int stall_generations;                // stop after this many generations without improvement; 0: off
+  double wall_time_limit;               // seconds of wall time per session (start or resume); 0: off
+  std::uint64_t seed;                   // seeds the GA's random number generator
+  Encoding encoding;
+  Mutation mutation;
+  EliteScores elite_scores;
+  double immigrants;                    // share of every generation drawn afresh (diversity), in [0, 1)
+
+  // The GA of SPEC section 7 as first shipped (natural encoding, fixed
+  // mutation 0.1 / 0.05, one elite whose score is replaced, no immigrants),
+  // the other settings as given: the benchmark's "ga-classic".
+  static GaSettings classic(GaSettings settings);
 
   CrossoverSettings crossover_settings() const { return {crossover, blx_alpha, sbx_eta}; }
   bool operator==(const GaSettings&) const = default;
 };
+
+// Individuals of every generation after the first drawn afresh: floor(immigrants x population).
+int immigrant_count(const GaSettings& settings);
 
 // The keys of the GA settings file, in canonical order (for --set messages).
 const std::vector<std::string>& ga_setting_keys();

@@ -1,6 +1,7 @@
 #pragma once
 // One simulated run, start to end: the entry point for evaluators and tools.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "sim/scenario.hpp"
@@ -29,11 +30,26 @@ struct RunResult {
 };
 
 // Placements depend on (scenario, distribution, seed) only, so two strategies
-// run with the same seed see the same resources.
+// run with the same seed see the same resources. Throws forage::Interrupted
+// (abandoning the run) soon after a SIGINT/SIGTERM (core/interruption.hpp).
+// The memory one trial of `scenario` holds at its peak (bytes, an upper
+// estimate: the world's arrays, both robot indexes, the resource field and the
+// pheromone board), known before anything is allocated.
+std::int64_t trial_memory_bytes(const Scenario& scenario);
+
 RunResult run_trial(const Scenario& scenario, const Strategy& strategy, Distribution distribution,
                     std::uint64_t seed);
 
 class World;
+// Runs a world not yet stepped to its end exactly as run_trial does (the same
+// result, deliveries by minute included), calling `after_each_tick` after
+// every tick when given: a replay recorder reads the world there, and only reads.
+RunResult finish_trial(World& world, const std::function<void()>& after_each_tick);
+
+// Runs `world` to `tick` (or its end), checking for SIGINT/SIGTERM every 4
+// simulated seconds of its own clock: throws forage::Interrupted, leaving the
+// world between two ticks.
+void run_interruptibly(World& world, std::int64_t tick);
 // The result of a world run to its end (by run_trial or step by step, as the
 // Python module's trace does): the same numbers either way.
 RunResult final_result(const World& world);

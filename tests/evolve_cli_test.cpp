@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "core/atomic_file.hpp"
@@ -244,12 +245,12 @@ bool wait_inside_generation(const fs::path& dir) {
   return written();
 }
 
-// What a scheduler sends (Slurm: SIGTERM at the time limit and on scancel, a
-// --signal warning such as SIGUSR1 before the limit): the generation in
-// progress is finished and saved, even when the signal comes twice.
-TEST(EvolveCli, SchedulerSignalsFinishTheGenerationInProgressEvenWhenRepeated) {
-  for (const int signal_number : {SIGTERM, SIGUSR1, SIGUSR2}) {
-    const std::string name = signal_number == SIGTERM ? "SIGTERM" : signal_number == SIGUSR1 ? "SIGUSR1" : "SIGUSR2";
+// A scheduler's warning (Slurm's --signal=USR1@S, S seconds before the time
+// limit): the generation in progress is finished and saved, even when the
+// warning comes twice, and the run stops after it.
+TEST(EvolveCli, WarningSignalsFinishTheGenerationInProgressEvenWhenRepeated) {
+  for (const int signal_number : {SIGUSR1, SIGUSR2}) {
+    const std::string name = signal_number == SIGUSR1 ? "SIGUSR1" : "SIGUSR2";
     const fs::path dir = scratch("signal_" + name);
     const fs::path log = scratch("signal_" + name + ".log");
     // Generations of about half a second, so that the signals land inside
@@ -262,38 +263,18 @@ TEST(EvolveCli, SchedulerSignalsFinishTheGenerationInProgressEvenWhenRepeated) {
     ::kill(pid, signal_number);
     // The repeat once the first has been taken (two pending signals are one).
     ASSERT_TRUE(wait_for_text(log, "forage: " + name + " received")) << name;
-    ::kill(pid, signal_number);  // a repeat does not abandon the generation
+    ::kill(pid, signal_number);
     int status = 0;
     ::waitpid(pid, &status, 0);
     ASSERT_TRUE(WIFEXITED(status)) << name << " killed the process";
     EXPECT_EQ(WEXITSTATUS(status), 130) << name;
     const std::string output = read_whole_file(log.string());
-    EXPECT_NE(output.find("forage: " + name + " received"), std::string::npos) << output;
-    EXPECT_EQ(output.find("abandoned"), std::string::npos) << output;
+    EXPECT_EQ(output.find("stopped at once"), std::string::npos) << output;
     EXPECT_NE(output.find("forage resume " + dir.string()), std::string::npos) << output;
     const ga::GaState state = ga::load_checkpoint((dir / "checkpoint.bin").string());
     EXPECT_GT(state.generation, before) << name << ": the generation in progress was not saved";
+    EXPECT_LT(state.generation, 100000) << name << ": the run did not stop";
   }
-}
-
-TEST(EvolveCli, SecondCtrlCAbandonsTheGenerationInProgress) {
-  const fs::path dir = scratch("sigint_twice");
-  const fs::path log = scratch("sigint_twice.log");
-  // Generations of about half a second; both signals land in the same one.
-  const pid_t pid = spawn("evolve -d uniform --out " + dir.string() + kSettings +
-                              " --set generations=100000 --set duration=1200 --set population=16",
-                          log);
-  ASSERT_TRUE(wait_inside_generation(dir));
-  ::kill(pid, SIGINT);
-  ASSERT_TRUE(wait_for_text(log, "press Ctrl-C again"));  // two pending signals are one
-  ::kill(pid, SIGINT);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
-  const std::string output = read_whole_file(log.string());
-  EXPECT_NE(output.find("abandoned the generation in progress"), std::string::npos) << output;
-  EXPECT_NE(output.find("forage resume " + dir.string()), std::string::npos) << output;
 }
 
 TEST(EvolveCli, CorruptedCheckpointIsRefusedAndNothingIsOverwritten) {
@@ -330,9 +311,10 @@ TEST(EvolveCli, ChangedConfigIsRefusedNamingTheKey) {
 
   // evolve --resume with a different --set.
   result = forage("evolve -d uniform --out " + dir.string() + kSettings +
-                  " --set generations=6 --set mutation_rate=0.3 --resume");
+                  " --set generations=6 --set mutation_rate=0.45 --resume");
   EXPECT_EQ(result.status, 2) << result.output;
-  EXPECT_NE(result.output.find("mutation_rate: 0.1 -> 0.3"), std::string::npos) << result.output;
+  const std::string changed = fmt::format("mutation_rate: {} -> 0.45", ga::GaSettings().mutation_rate);
+  EXPECT_NE(result.output.find(changed), std::string::npos) << result.output;
   EXPECT_EQ(files_snapshot(dir), before);
 
   // --force accepts the edit and carries on.

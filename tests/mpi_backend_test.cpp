@@ -302,10 +302,10 @@ TEST_F(MpiBackend, SilentWorkerStopsTheRunAndTheDirectoryResumes) {
   expect_resumes_to_uninterrupted(root_ / "silent", dir("reference"));
 }
 
-TEST_F(MpiBackend, SigtermToEveryRankFinishesTheGenerationAndTheDirectoryResumes) {
+TEST_F(MpiBackend, SigtermToEveryRankStopsCleanlyAndTheDirectoryResumes) {
   // What Slurm does at a time limit or on scancel: SIGTERM to every rank at
-  // once. The workers stay to finish the generation in progress with rank 0,
-  // which saves it, stops them and exits with 130.
+  // once. Rank 0 abandons the generation in progress, stops the workers (which
+  // outlive the signal for that) and exits with 130, not killed by a rank.
   const std::string marker = "FORAGE_TEST_MARKER=" + root_.filename().string();
   Process job(mpirun(3, marker) + kLongEvolve, dir("signalled"));
   const fs::path run_directory = root_ / "signalled/run";
@@ -325,7 +325,7 @@ TEST_F(MpiBackend, SigtermToEveryRankFinishesTheGenerationAndTheDirectoryResumes
   const auto outcome = job.wait(60);
   EXPECT_FALSE(outcome.timed_out);
   EXPECT_EQ(outcome.exit_code, 130) << outcome.err;
-  EXPECT_NE(outcome.err.find("forage: SIGTERM received: finishing the generation in progress"), std::string::npos)
+  EXPECT_NE(outcome.err.find("forage: SIGTERM received: abandoning the trials in progress"), std::string::npos)
       << outcome.err;
   EXPECT_NE(outcome.err.find("forage: interrupted after generation"), std::string::npos) << outcome.err;
   expect_resumes_to_uninterrupted(root_ / "signalled", dir("reference"));

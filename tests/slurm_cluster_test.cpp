@@ -324,8 +324,8 @@ TEST_F(SlurmCluster, CancelledJobIsContinuedByAFollowUpJobToTheUninterruptedResu
   const Job cancelled = wait_for_end(first);
   const std::string log = read_text(where / "first.out");
   EXPECT_EQ(cancelled.state(), "CANCELLED") << describe(cancelled);
-  // forage finished the generation in progress and said so before KillWait ran out.
-  EXPECT_NE(log.find("forage: SIGTERM received: finishing the generation in progress"), std::string::npos) << log;
+  // forage abandoned the generation in progress and said so before KillWait ran out.
+  EXPECT_NE(log.find("forage: SIGTERM received: abandoning the trials in progress"), std::string::npos) << log;
   EXPECT_NE(log.find("forage: interrupted after generation"), std::string::npos) << log;
   const int saved = saved_generation(where / "run");
   EXPECT_GE(saved, before) << log;
@@ -360,7 +360,7 @@ TEST_F(SlurmCluster, JobAtItsTimeLimitStopsWithinKillWaitAndAFollowUpJobContinue
   EXPECT_NE(log.find("DUE TO TIME LIMIT"), std::string::npos) << log;
   // No warning signal was asked for: Slurm's SIGTERM at the limit, and forage
   // stopped by itself (its last words are there) before the SIGKILL.
-  EXPECT_NE(log.find("forage: SIGTERM received: finishing the generation in progress"), std::string::npos) << log;
+  EXPECT_NE(log.find("forage: SIGTERM received: abandoning the trials in progress"), std::string::npos) << log;
   EXPECT_NE(log.find("forage: interrupted after generation"), std::string::npos) << log;
   const int saved = saved_generation(where / "run");
   EXPECT_GE(saved, 1);
@@ -530,7 +530,7 @@ TEST_F(SlurmCluster, CompareJobCancelledAndSubmittedAgainWritesTheUninterruptedF
   ASSERT_FALSE(third.empty());
   const Job again = wait_for_end(third);
   EXPECT_EQ(again.state(), "COMPLETED") << describe(again);
-  EXPECT_NE(read_text(where / "third.out").find("already holds this comparison"), std::string::npos)
+  EXPECT_NE(read_text(where / "third.out").find("already holds a complete comparison"), std::string::npos)
       << read_text(where / "third.out");
   EXPECT_EQ(fs::last_write_time(where / "out" / "report.md"), before);
 }

@@ -10,6 +10,7 @@
 
 #include "core/build_info.hpp"
 #include "core/input_error.hpp"
+#include "core/interruption.hpp"
 #include "evaluators/mpi_backend.hpp"
 #include "tools/commands.hpp"
 
@@ -29,18 +30,28 @@ static int run_command(int argc, char** argv) {
   forage::tools::add_compare_command(app, action);
   forage::tools::add_argos_xml_command(app, action);
   forage::tools::add_fidelity_command(app, action);
+  forage::tools::add_record_command(app, action);
+  forage::tools::add_view_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     const int code = app.exit(error);
     return code == 0 ? 0 : 2;
   }
+  forage::install_interrupt_handlers();
   try {
     return action ? action() : 2;
+  } catch (const forage::Interrupted&) {
+    fmt::print(stderr, "forage: interrupted; nothing of this command was saved\n");
+    return 130;
   } catch (const forage::InputError& error) {
     fmt::print(stderr, "forage: error: {}\n", error.what());
     return 2;
   } catch (const std::exception& error) {
+    if (forage::interrupt_requested()) {  // a library rethrew the abandonment as its own error
+      fmt::print(stderr, "forage: interrupted; nothing of this command was saved\n");
+      return 130;
+    }
     fmt::print(stderr, "forage: error: {}\n", error.what());
     return 1;
   }

@@ -11,9 +11,10 @@
 #
 #   sbatch --dependency=afterany:JOBID tools/cluster/evolve.sbatch RUN_DIR DISTRIBUTION [the same options]
 #
-# On SIGTERM (time limit, scancel, requeue) or on the warning of
-# `sbatch --signal=USR1@SECONDS`, forage finishes the generation in progress,
-# saves it and exits with status 130.
+# On SIGTERM (time limit, scancel, requeue) forage abandons the generation in
+# progress within about a second, keeping every finished one; on the warning
+# of `sbatch --signal=USR1@SECONDS` it finishes the generation in progress and
+# saves it. Either way it exits with status 130.
 #
 # FORAGE is the forage binary (default: forage on PATH); every node must run
 # the same build. Ranks are --ntasks, threads per rank --cpus-per-task.
