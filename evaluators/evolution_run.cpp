@@ -555,7 +555,7 @@ RunOutcome EvolutionRun::execute() {
     const ga::HistoryRow& row = state.history.back();
     progress.set_status(fmt::format("generation {}/{} best {:.1f} mean {:.1f} ({:.0f} eval/s)", state.generation,
                                     state.settings.generations, row.best, row.mean, row.evaluations_per_second));
-    return !interrupt_requested();
+    return !stop_requested();  // a warning signal (SIGUSR1/2) stops here, with this generation saved
   };
 
   try {

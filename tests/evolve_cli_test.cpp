@@ -220,6 +220,63 @@ TEST(EvolveCli, SigintSavesExitsWith130AndSaysHowToResume) {
   EXPECT_FALSE(fs::exists(dir / "rescored.csv"));
 }
 
+// Waits until the log holds `text`.
+bool wait_for_text(const fs::path& log, const std::string& text, double seconds = 60) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(log) && read_whole_file(log.string()).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+// Waits until generation 2 and all its files (fitness.png comes last) are
+// written, so that a signal sent now lands in generation 3, not while a
+// generation's files are written (a signal then stops the run at once).
+bool wait_inside_generation(const fs::path& dir) {
+  if (!wait_for_generation(dir, 2)) return false;
+  const auto written = [&] {
+    std::error_code error;
+    const auto plot = fs::last_write_time(dir / "fitness.png", error);
+    return !error && plot >= fs::last_write_time(dir / "checkpoint.bin", error) && !error;
+  };
+  for (int tries = 0; tries < 30000 && !written(); ++tries) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return written();
+}
+
+// A scheduler's warning (Slurm's --signal=USR1@S, S seconds before the time
+// limit): the generation in progress is finished and saved, even when the
+// warning comes twice, and the run stops after it.
+TEST(EvolveCli, WarningSignalsFinishTheGenerationInProgressEvenWhenRepeated) {
+  for (const int signal_number : {SIGUSR1, SIGUSR2}) {
+    const std::string name = signal_number == SIGUSR1 ? "SIGUSR1" : "SIGUSR2";
+    const fs::path dir = scratch("signal_" + name);
+    const fs::path log = scratch("signal_" + name + ".log");
+    // Generations of about half a second, so that the signals land inside
+    // one (after the previous one's files are written).
+    const pid_t pid = spawn("evolve -d uniform --out " + dir.string() + kSettings +
+                                " --set generations=100000 --set duration=1200 --set population=16",
+                            log);
+    ASSERT_TRUE(wait_inside_generation(dir)) << name;
+    const int before = ga::load_checkpoint((dir / "checkpoint.bin").string()).generation;
+    ::kill(pid, signal_number);
+    // The repeat once the first has been taken (two pending signals are one).
+    ASSERT_TRUE(wait_for_text(log, "forage: " + name + " received")) << name;
+    ::kill(pid, signal_number);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << name << " killed the process";
+    EXPECT_EQ(WEXITSTATUS(status), 130) << name;
+    const std::string output = read_whole_file(log.string());
+    EXPECT_EQ(output.find("stopped at once"), std::string::npos) << output;
+    EXPECT_NE(output.find("forage resume " + dir.string()), std::string::npos) << output;
+    const ga::GaState state = ga::load_checkpoint((dir / "checkpoint.bin").string());
+    EXPECT_GT(state.generation, before) << name << ": the generation in progress was not saved";
+    EXPECT_LT(state.generation, 100000) << name << ": the run did not stop";
+  }
+}
+
 TEST(EvolveCli, CorruptedCheckpointIsRefusedAndNothingIsOverwritten) {
   const fs::path dir = copy_of_reference("corrupt");
   std::string bytes = read_whole_file((dir / "checkpoint.bin").string());
