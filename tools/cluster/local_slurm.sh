@@ -21,8 +21,8 @@
 #
 # This machine's CPUs are one node (as `slurmd -C` reports them). KillWait is
 # 10 s here instead of Slurm's default 30 s so that the tests of time limits
-# and cancellation take less time; forage's behaviour does not depend on it as
-# long as a generation in progress finishes within it.
+# and cancellation take less time; forage's behaviour does not depend on it
+# (on SIGTERM it stops within about a second).
 set -euo pipefail
 
 dir=${FORAGE_SLURM_DIR:-/tmp/forage-slurm}
