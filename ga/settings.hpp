@@ -16,7 +16,7 @@
 namespace forage::ga {
 
 // Where variation happens: `natural` works on the genes' own values and draws
-// the first generation by each gene's InitialDraw (the SPEC); `scaled` works on
+// the first generation by each gene's InitialDraw (docs/model.md section 4); `scaled` works on
 // the search coordinates of GenomeSpec::to_unit (logarithmic near a gene's low
 // bound when it has a knee) and draws the first generation uniformly in them.
 enum class Encoding { natural, scaled };
@@ -59,7 +59,7 @@ struct GaSettings {
   EliteScores elite_scores;
   double immigrants;                    // share of every generation drawn afresh (diversity), in [0, 1)
 
-  // The GA of SPEC section 7 as first shipped (natural encoding, fixed
+  // The GA of docs/model.md section 7 as first shipped (natural encoding, fixed
   // mutation 0.1 / 0.05, one elite whose score is replaced, no immigrants),
   // the other settings as given: the benchmark's "ga-classic".
   static GaSettings classic(GaSettings settings);

@@ -6,7 +6,7 @@
 # mutation, elite_scores, immigrants) and the values of mutation_rate,
 # mutation_sigma and elites were chosen with `forage bench --optimizers` (README,
 # "Choosing an optimiser": together, not one by one, at small budgets); the GA
-# first shipped (SPEC section 7) is natural / fixed 0.1 and 0.05 / 1 elite /
+# first shipped (docs/model.md section 7) is natural / fixed 0.1 and 0.05 / 1 elite /
 # replace / no immigrants.
 
 population: 100          # individuals per generation, >= 2
@@ -24,7 +24,7 @@ target_fitness: none     # stop once the best fitness reaches this number; none:
 stall_generations: 0     # stop after this many generations without a new best; 0: off
 wall_time_limit: 0       # seconds of wall time per session (a resume gets a fresh allowance); 0: off
 seed: 1                  # the GA's random seed (forage evolve --seed overrides it)
-encoding: scaled         # natural (genes' own values, SPEC initial draw) | scaled (logarithmic near a gene's low bound where its knee says, uniform initial draw there)
+encoding: scaled         # natural (genes' own values, the initial draw of docs/model.md section 4) | scaled (logarithmic near a gene's low bound where its knee says, uniform initial draw there)
 mutation: self_adaptive  # fixed (mutation_sigma) | self_adaptive (each individual carries its step size, starting at mutation_sigma)
 elite_scores: accumulate # replace (an elite's fitness is its latest generation's mean) | accumulate (the mean of all its trials; the run's best is the champion)
 immigrants: 0.1          # share of every generation drawn afresh, in [0, 0.99)

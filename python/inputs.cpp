@@ -199,7 +199,7 @@ void bind_inputs(py::module_& module) {
              py::arg("encoding") = default_encoding(),
              "count x 7 genomes drawn as forage's GA draws its first generation, from the given seed: encoding "
              "'scaled' (the GA's default) draws uniformly on the logarithmic-near-zero scale of p_r, omega, "
-             "lambda_id and lambda_pd (uniform elsewhere); 'natural' is the SPEC's draw (uniform within bounds; "
+             "lambda_id and lambda_pd (uniform elsewhere); 'natural' is the initial draw of docs/model.md section 4 (uniform within bounds; "
              "lambda_id and lambda_pd exponential).");
   module.def("distributions", &sim::distribution_names, "The resource distribution names.");
   module.def(

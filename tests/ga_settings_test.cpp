@@ -47,7 +47,7 @@ TEST(GaSettings, ShippedFileEqualsTheBuiltInDefaults) {
   EXPECT_EQ(defaults.mutation, Mutation::self_adaptive);
   EXPECT_EQ(defaults.elite_scores, EliteScores::accumulate);
   EXPECT_EQ(defaults.immigrants, 0.1);
-  // The classic GA of SPEC section 7, as first shipped.
+  // The classic GA of docs/model.md section 7, as first shipped.
   const GaSettings classic = GaSettings::classic(defaults);
   EXPECT_EQ(classic.encoding, Encoding::natural);
   EXPECT_EQ(classic.mutation_rate, 0.1);

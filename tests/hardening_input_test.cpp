@@ -235,7 +235,7 @@ TEST_F(Refusal, SeedOutOfRange) {
 TEST_F(Refusal, CheckpointWithGenesOutOfBoundsIsRefusedAtLoad) {
   const auto run = (directory_ / "run").string();
   const auto first = run_forage("evolve -d uniform --out " + run +
-                                " --set population=4 --set generations=1 --set trials=1 --set duration=10 --threads 1");
+                                " --set population=4 --set elites=1 --set generations=1 --set trials=1 --set duration=10 --threads 1");
   ASSERT_EQ(first.status, 0) << first.output;
   const auto checkpoint = (fs::path(run) / "checkpoint.bin").string();
   ga::GaState state = ga::load_checkpoint(checkpoint);

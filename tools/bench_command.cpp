@@ -22,8 +22,8 @@ namespace {
 
 // The optimisers `forage bench --optimizers` compares when no --optimizer is given.
 const std::vector<std::string>& default_benchmark_entries() {
-  // ga: params/ga.yaml as shipped; ga-classic: the GA first shipped (SPEC section 7);
-  // random: random search with the GA's initial draw (scaled), random-natural with the SPEC's;
+  // ga: params/ga.yaml as shipped; ga-classic: the GA first shipped (docs/model.md section 7);
+  // random: random search with the GA's initial draw (scaled), random-natural with the natural one of docs/model.md section 4;
   // pagmo's CMA-ES in both encodings, SADE and PSO in the GA's (scaled); NLopt in the genes' own values.
   static const std::vector<std::string> entries{
       "ga",

@@ -50,6 +50,7 @@ int run_evolve(const EvolveOptions& options) {
   for (const auto& key : sim::scenario_keys()) known.push_back(key);
   overrides.reject_unused(known);
   if (options.seed) config.ga.seed = *options.seed;
+  evaluators::check_optimizer_population(options.optimizer, config.ga.population, "--optimizer");
 
   check_before_trials(config.scenario, {config.distribution}, options.threads);
   // Locked before the directory is looked at, so what prepare sees stays true.

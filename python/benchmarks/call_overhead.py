@@ -32,8 +32,8 @@ def main():
     repeats = 5 if options.quick else options.repeats
     binary = os.environ.get("FORAGE", "build/tools/forage")
 
-    # A zero-length trial: the world is built and scored, nothing is simulated.
-    empty = forage.Scenario(duration=0)
+    # A one-tick trial (the shortest there is): the world is built, stepped once and scored.
+    empty = forage.Scenario(duration=0.0625)
     genome = forage.load_strategy("CPFA_u").genome
     call = median_seconds(lambda: forage.evaluate(genome, "uniform", trials=1, threads=1, scenario=empty), repeats)
     batch = forage.initial_genomes(100, seed=1)
@@ -48,7 +48,7 @@ def main():
     with tempfile.TemporaryDirectory() as directory:
         path = os.path.join(directory, "genome.yaml")
         arguments = [binary, "evaluate", path, "-d", "uniform", "--trials", "2", "--threads", "1",
-                     "--set", "duration=0"]
+                     "--set", "duration=0.0625"]
 
         def cli():
             forage.cpfa_strategy(genome).save(path, overwrite=True)
@@ -56,9 +56,9 @@ def main():
 
         cli_call = median_seconds(cli, max(1, repeats // 4))
 
-    print(f"forage.evaluate per-call overhead (1 genome x 1 zero-length trial): {call * 1e6:.1f} us")
+    print(f"forage.evaluate per-call overhead (1 genome x 1 one-tick trial): {call * 1e6:.1f} us")
     print(f"forage.evaluate per genome in a batch of 100:                       {per_genome * 1e6:.1f} us")
-    print(f"forage CLI per evaluation (process + strategy file, zero-length):   {cli_call * 1e3:.2f} ms")
+    print(f"forage CLI per evaluation (process + strategy file, one tick):      {cli_call * 1e3:.2f} ms")
     print(f"ratio CLI / module call:                                            {cli_call / call:.0f}x")
     print(f"one default-scenario trial (1 simulated hour) through the module:   {default_trial * 1e3:.1f} ms")
 

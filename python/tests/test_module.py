@@ -55,7 +55,7 @@ def test_initial_genomes_are_the_ga_first_generation(tmp_path):
     assert np.all(genomes >= spec["low"]) and np.all(genomes <= spec["high"])
     assert np.array_equal(genomes, forage.initial_genomes(8, seed=21))
     assert not np.array_equal(genomes, forage.initial_genomes(8, seed=22))
-    # The default is the GA's default encoding (scaled); the SPEC's draw is another.
+    # The default is the GA's default encoding (scaled); the natural draw is another.
     natural = forage.initial_genomes(8, seed=21, encoding="natural")
     assert np.array_equal(genomes, forage.initial_genomes(8, seed=21, encoding="scaled"))
     assert not np.array_equal(genomes, natural)
