@@ -18,6 +18,11 @@ target_link_libraries(forage_sim PUBLIC forage_core)
 add_library(forage_sim_picture STATIC arena_picture.cpp)
 target_link_libraries(forage_sim_picture PUBLIC forage_sim PkgConfig::CAIRO)
 
+# The fuzz build (FORAGE_FUZZ) reaches the readers only: no replays, no videos.
+if(FORAGE_FUZZ)
+  return()
+endif()
+
 # Replay files (recorded runs for the browser viewer and videos).
 add_library(forage_replay STATIC replay.cpp)
 target_link_libraries(forage_replay PUBLIC forage_sim nlohmann_json::nlohmann_json fmt::fmt)
