@@ -64,10 +64,11 @@ const std::string kShort = kBase + " --set population=8 --set trials=2 --set dur
 constexpr int kMediumGenerations = 50;
 const std::string kMedium = kBase + " --set population=8 --set trials=2 --set duration=600 --set generations=" +
                             std::to_string(kMediumGenerations);
-// 130 core-seconds, 1.9 a generation (well within KillWait): on one core it
-// outlasts a time limit of one minute with the slack of Slurm's time-limit
-// check (every 30 s).
-constexpr int kLongGenerations = 70;
+// About 1.2 core-seconds a generation on an idle machine (70 generations
+// took 85 s on one core), so some 220 s on one core: well past a time limit of
+// one minute plus the slack of Slurm's time-limit check (every 30 s; the
+// limit was seen to strike at 90 s), even on a faster machine.
+constexpr int kLongGenerations = 180;
 const std::string kLong = kBase + " --set population=16 --set trials=4 --set duration=1200 --set generations=" +
                           std::to_string(kLongGenerations);
 // Half of it: outlasts the 40 s after which the warning of --signal=USR1@50 has come.
