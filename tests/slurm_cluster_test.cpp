@@ -71,8 +71,9 @@ const std::string kMedium = kBase + " --set population=8 --set trials=2 --set du
 constexpr int kLongGenerations = 180;
 const std::string kLong = kBase + " --set population=16 --set trials=4 --set duration=1200 --set generations=" +
                           std::to_string(kLongGenerations);
-// Half of it: outlasts the 40 s after which the warning of --signal=USR1@50 has come.
-constexpr int kWarnedGenerations = 35;
+// Some 95 s on one core: well past the 40 s after which the warning of
+// --signal=USR1@50 has come, even on a faster machine.
+constexpr int kWarnedGenerations = 80;
 const std::string kWarned = kBase + " --set population=16 --set trials=4 --set duration=1200 --set generations=" +
                             std::to_string(kWarnedGenerations);
 
