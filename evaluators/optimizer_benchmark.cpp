@@ -271,6 +271,26 @@ OutputProvenance optimizer_benchmark_provenance(const std::string& command, cons
   return provenance;
 }
 
+nlohmann::json optimizer_results_json(const OptimizerBenchmarkResult& result) {
+  nlohmann::json json;
+  for (const auto& summary : result.summaries)
+    json["summaries"].push_back({{"optimizer", summary.label},
+                                 {"distribution", sim::distribution_name(summary.distribution)},
+                                 {"rescored_mean", summary.mean},
+                                 {"rescored_sd", summary.sd},
+                                 {"believed_mean", summary.believed_mean},
+                                 {"mann_whitney_u", summary.against_reference.u},
+                                 {"superiority", summary.against_reference.superiority},
+                                 {"p_two_tailed", summary.against_reference.p_two_tailed},
+                                 {"exact", summary.against_reference.exact}});
+  for (const auto& score : result.references)
+    json["shipped"].push_back({{"strategy", score.name},
+                               {"distribution", sim::distribution_name(score.distribution)},
+                               {"mean", score.mean},
+                               {"sd", score.sd}});
+  return json;
+}
+
 void write_optimizer_benchmark(const std::string& directory, const std::string& command,
                                const OptimizerBenchmarkSettings& settings, const OptimizerBenchmarkResult& result) {
   fs::create_directories(directory);
@@ -302,21 +322,7 @@ void write_optimizer_benchmark(const std::string& directory, const std::string& 
   json["reference"] = settings.entries.front().label;
   for (const auto& entry : settings.entries)
     json["optimizers"].push_back({{"label", entry.label}, {"optimizer", entry.optimizer}, {"settings", entry.settings}});
-  for (const auto& summary : result.summaries)
-    json["summaries"].push_back({{"optimizer", summary.label},
-                                 {"distribution", sim::distribution_name(summary.distribution)},
-                                 {"rescored_mean", summary.mean},
-                                 {"rescored_sd", summary.sd},
-                                 {"believed_mean", summary.believed_mean},
-                                 {"mann_whitney_u", summary.against_reference.u},
-                                 {"superiority", summary.against_reference.superiority},
-                                 {"p_two_tailed", summary.against_reference.p_two_tailed},
-                                 {"exact", summary.against_reference.exact}});
-  for (const auto& score : result.references)
-    json["shipped"].push_back({{"strategy", score.name},
-                               {"distribution", sim::distribution_name(score.distribution)},
-                               {"mean", score.mean},
-                               {"sd", score.sd}});
+  json.update(optimizer_results_json(result));
   write_file_atomically((dir / "summary.json").string(), json.dump(2) + "\n");
 
   write_file_atomically((dir / "report.md").string(),

@@ -18,6 +18,7 @@
 // Each run is a pure function of (entry, distribution, seed, scenario,
 // budget): results are bit-identical at any thread count.
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <functional>
 #include <string>
 #include <utility>
@@ -125,6 +126,9 @@ std::string optimizer_table_markdown(const OptimizerBenchmarkSettings& settings,
 // forage's version and commit, the scenario, how the seeds were made and the
 // shipped strategies' files.
 OutputProvenance optimizer_benchmark_provenance(const std::string& command, const OptimizerBenchmarkSettings& settings);
+
+// Each optimiser's summary and the shipped sets' scores, as summary.json and `bench --json` give them.
+nlohmann::json optimizer_results_json(const OptimizerBenchmarkResult& result);
 
 // Writes DIR/runs.csv, DIR/summary.json, DIR/report.md and
 // DIR/best_so_far_<distribution>.png, each with the provenance above.

@@ -115,20 +115,7 @@ int run_optimizer_bench(const BenchOptions& options, const std::string& command_
   });
   if (!options.out.empty()) evaluators::write_optimizer_benchmark(options.out, command_line, settings, result);
   if (options.json) {
-    nlohmann::json json;
-    for (const auto& summary : result.summaries)
-      json["summaries"].push_back({{"optimizer", summary.label},
-                                   {"distribution", sim::distribution_name(summary.distribution)},
-                                   {"rescored_mean", summary.mean},
-                                   {"rescored_sd", summary.sd},
-                                   {"believed_mean", summary.believed_mean},
-                                   {"p_two_tailed", summary.against_reference.p_two_tailed},
-                                   {"superiority", summary.against_reference.superiority}});
-    for (const auto& score : result.references)
-      json["shipped"].push_back({{"strategy", score.name},
-                                 {"distribution", sim::distribution_name(score.distribution)},
-                                 {"mean", score.mean},
-                                 {"sd", score.sd}});
+    const nlohmann::json json = evaluators::optimizer_results_json(result);
     fmt::print("{}\n", json.dump(2));
     return 0;
   }
