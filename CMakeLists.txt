@@ -73,6 +73,7 @@ add_subdirectory(sim)
 add_subdirectory(ga)
 add_subdirectory(analysis)
 add_subdirectory(evaluators)
+add_subdirectory(experiments)
 add_subdirectory(interop)
 add_subdirectory(tools)
 

@@ -1,6 +1,7 @@
 #include "evaluators/comparison_state.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <charconv>
 #include <filesystem>
 #include <sstream>
@@ -9,7 +10,11 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.hpp"
 #include "core/input_error.hpp"
+#include "core/interruption.hpp"
+#include "core/progress_bar.hpp"
+#include "evaluators/backend.hpp"
 #include "sim/placement.hpp"
 #include "sim/strategy_library.hpp"
 
@@ -199,6 +204,62 @@ FinishedTrials parse_finished_trials(const std::string& text, const std::string&
     finished.done[index] = 1;
   }
   return finished;
+}
+
+}  // namespace forage::evaluators
+
+namespace forage::evaluators {
+
+ComparisonDirectoryOutcome run_comparison_directory(
+    const std::string& directory, ComparisonPlan& plan, ComparisonRecord& record, bool resuming, int threads,
+    const std::function<void(const ComparisonPlan&, const ComparisonRecord&)>& check) {
+  namespace fs = std::filesystem;
+  const fs::path plan_path = fs::path(directory) / kComparisonPlanFile;
+  const fs::path trials_path = fs::path(directory) / kFinishedTrialsFile;
+  FinishedTrials finished;
+  if (resuming) {
+    if (!fs::exists(plan_path))
+      throw InputError("--resume " + directory + ": no unfinished comparison in it (no " +
+                       std::string(kComparisonPlanFile) + "; a finished one has its report.md)");
+    parse_comparison_plan(read_whole_file(plan_path.string()), plan_path.string(), plan, record);
+    if (check) check(plan, record);
+    if (fs::exists(trials_path))
+      finished = parse_finished_trials(read_whole_file(trials_path.string()), trials_path.string(), plan);
+  } else {
+    fs::create_directories(directory);
+    fs::remove(trials_path);  // --force over an unfinished comparison starts it over
+    write_file_atomically(plan_path.string(), comparison_plan_json(plan, record));
+  }
+
+  ComparisonDirectoryOutcome outcome;
+  const auto runner = make_trial_runner(threads);
+  outcome.workers = runner->workers();
+  outcome.trials = static_cast<std::int64_t>(plan.distributions.size() * plan.algorithms.size()) * plan.runs;
+  const auto start = std::chrono::steady_clock::now();
+  ProgressBar progress(fmt::format("compare ({} trials)", outcome.trials), outcome.trials);
+  for (std::size_t i = 0; i < finished.count(); ++i) progress.advance();
+  const auto save = [&](const FinishedTrials& so_far) {
+    write_file_atomically(trials_path.string(), finished_trials_csv(plan, so_far));
+  };
+  ComparisonResults results;
+  try {
+    results = run_comparison(record.scenario, plan, *runner, [&] { progress.advance(); }, &finished, save);
+  } catch (const Interrupted&) {
+    progress.finish();
+    outcome.interrupted = true;
+    outcome.finished_trials = finished.count();
+    return outcome;
+  }
+  progress.finish();
+  outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  outcome.finished_trials = static_cast<std::size_t>(outcome.trials);
+  outcome.statistics = compare_statistics(plan, results);
+  outcome.share = strategy_share(plan, results);
+  outcome.written = write_comparison_report(directory, plan, results, outcome.statistics, outcome.share, record);
+  // Complete: what an uninterrupted comparison leaves, and nothing else.
+  fs::remove(trials_path);
+  fs::remove(plan_path);
+  return outcome;
 }
 
 }  // namespace forage::evaluators

@@ -10,6 +10,7 @@
 //                              the plan's trial order (rewritten atomically
 //                              after each slice of trials and on a signal)
 // Both go once report.md is written: a complete comparison has neither.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,5 +32,33 @@ void parse_comparison_plan(const std::string& text, const std::string& source, C
 std::string finished_trials_csv(const ComparisonPlan& plan, const FinishedTrials& finished);
 // Rows must name trials of `plan` with their seeds; anything else is an InputError.
 FinishedTrials parse_finished_trials(const std::string& text, const std::string& source, const ComparisonPlan& plan);
+
+}  // namespace forage::evaluators
+
+namespace forage::evaluators {
+
+// What run_comparison_directory did.
+struct ComparisonDirectoryOutcome {
+  bool interrupted = false;        // a signal: the finished trials are saved for --resume
+  std::size_t finished_trials = 0;
+  std::int64_t trials = 0;
+  ComparisonStatistics statistics;  // when complete
+  StrategyShare share;
+  std::vector<std::string> written;
+  double seconds = 0.0;
+  int workers = 0;
+};
+
+// A comparison in `directory`, the one way `forage compare` and `forage
+// reproduce` run one. New (`resuming` false): writes the plan, runs every
+// trial. Resuming: reads the plan and the finished trials from `directory`
+// (InputError when it holds no unfinished comparison), calls `check` on the
+// plan read (feasibility and memory before any trial), runs the rest. Either
+// way the finished trials are saved after each slice and on a signal, and a
+// complete comparison writes every report file and removes its plan and
+// finished trials. The caller holds the directory's lock.
+ComparisonDirectoryOutcome run_comparison_directory(
+    const std::string& directory, ComparisonPlan& plan, ComparisonRecord& record, bool resuming, int threads,
+    const std::function<void(const ComparisonPlan&, const ComparisonRecord&)>& check = {});
 
 }  // namespace forage::evaluators

@@ -57,6 +57,10 @@ std::string reductions(const std::string& example) {
   if (command == "compare")
     return std::string(example.find("--runs") == std::string::npos ? " --runs 2" : "") + " --set duration=60";
   if (command == "refine") return " --set duration=60";
+  if (command == "calibrate")
+    return " --set robots=6 --set duration=60 --set arena_size=8 --set resources=96 --set population=4 --set generations=2 "
+           "--set elites=1 --set calibration_runs=1 --set validation_runs=3 --set calibration_finalists=1";
+  if (command == "reproduce") return " --scale tiny";
   if (command == "bench" && example.find("--optimizers") != std::string::npos) {
     // A tiny budget (SADE needs 7 genomes), and fewer seeds, trials and distributions where the example leaves them.
     const auto unless_given = [&](const std::string& option, const std::string& value) {
@@ -113,7 +117,8 @@ TEST_F(ReadmeExamples, EveryHelpRuns) {
   std::string output;
   ASSERT_EQ(run("--help", output), 0) << output;
   for (const auto* command :
-       {"evaluate", "render", "record", "view", "bench", "evolve", "resume", "export", "refine", "compare"}) {
+       {"evaluate", "render", "record", "view", "bench", "evolve", "resume", "export", "refine", "compare",
+        "calibrate", "reproduce"}) {
     EXPECT_EQ(run(std::string(command) + " --help", output), 0) << command << "\n" << output;
     // The example every --set help gives must work as written.
     if (output.find("--set robots=48 --set duration=600") != std::string::npos) {

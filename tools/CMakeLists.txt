@@ -16,6 +16,6 @@ add_custom_command(OUTPUT ${viewer_page_source}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/viewer/embed_text.cmake
   DEPENDS ${viewer_page} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/embed_text.cmake)
 add_executable(forage main.cpp ${command_sources} ${viewer_page_source})
-target_link_libraries(forage PRIVATE forage_cli_options forage_sim_video forage_sim_picture forage_replay forage_interop forage_evaluators
+target_link_libraries(forage PRIVATE forage_cli_options forage_experiments forage_sim_video forage_sim_picture forage_replay forage_interop forage_evaluators
   forage_analysis forage_sim forage_ga forage_core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(forage PRIVATE FORAGE_PARAMS_DIR="${PROJECT_SOURCE_DIR}/params")

@@ -23,5 +23,7 @@ void add_argos_xml_command(CLI::App& app, Action& action);
 void add_fidelity_command(CLI::App& app, Action& action);
 void add_record_command(CLI::App& app, Action& action);
 void add_view_command(CLI::App& app, Action& action);
+void add_calibrate_command(CLI::App& app, Action& action);
+void add_reproduce_command(CLI::App& app, Action& action);
 
 }  // namespace forage::tools

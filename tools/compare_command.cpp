@@ -137,53 +137,26 @@ int run_compare(const CompareOptions& options) {
     throw InputError("--resume " + out + ": no such directory");
   }
   const RunLock lock(out, "forage compare " + std::string(resuming ? "--resume " : "--out ") + out, !resuming);
-  const fs::path plan_path = fs::path(out) / evaluators::kComparisonPlanFile;
-  const fs::path trials_path = fs::path(out) / evaluators::kFinishedTrialsFile;
-  evaluators::FinishedTrials finished;
-  if (resuming) {
-    if (!fs::exists(plan_path))
-      throw InputError("--resume " + out + ": no unfinished comparison in it (no " +
-                       std::string(evaluators::kComparisonPlanFile) + "; a finished one has its report.md)");
-    evaluators::parse_comparison_plan(read_whole_file(plan_path.string()), plan_path.string(), plan, record);
-    check_plan_before_trials(record.scenario, plan, options.threads);
-    if (fs::exists(trials_path))
-      finished = evaluators::parse_finished_trials(read_whole_file(trials_path.string()), trials_path.string(), plan);
-  } else {
-    fs::remove(trials_path);  // --force over an unfinished comparison starts it over
-    write_file_atomically(plan_path.string(), evaluators::comparison_plan_json(plan, record));
-  }
-
-  const auto runner = evaluators::make_trial_runner(options.threads);
-  const auto trials = static_cast<std::int64_t>(plan.distributions.size() * plan.algorithms.size()) * plan.runs;
-  const auto start = std::chrono::steady_clock::now();
-  ProgressBar progress(fmt::format("compare ({} trials)", trials), trials);
-  for (std::size_t i = 0; i < finished.count(); ++i) progress.advance();
   set_interrupt_hint("forage: the finished trials are saved. Continue with: forage compare --resume " + quoted(out) + "\n");
-  const auto save = [&](const evaluators::FinishedTrials& so_far) {
-    write_file_atomically(trials_path.string(), evaluators::finished_trials_csv(plan, so_far));
-  };
-  evaluators::ComparisonResults results;
-  try {
-    results = evaluators::run_comparison(record.scenario, plan, *runner, [&] { progress.advance(); }, &finished, save);
-  } catch (const Interrupted&) {
-    progress.finish();
+  const auto outcome = evaluators::run_comparison_directory(
+      out, plan, record, resuming, options.threads,
+      [&](const evaluators::ComparisonPlan& read, const evaluators::ComparisonRecord& read_record) {
+        check_plan_before_trials(read_record.scenario, read, options.threads);
+      });
+  if (outcome.interrupted) {
     fmt::print(stderr, "forage: interrupted; {} of {} trials are saved in {}.\nContinue with: forage compare --resume {}\n",
-               finished.count(), trials, trials_path.string(), quoted(out));
+               outcome.finished_trials, outcome.trials,
+               (fs::path(out) / evaluators::kFinishedTrialsFile).string(), quoted(out));
     return 130;
   }
-  progress.finish();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  const auto statistics = evaluators::compare_statistics(plan, results);
-  const auto share = evaluators::strategy_share(plan, results);
-  const auto written = evaluators::write_comparison_report(out, plan, results, statistics, share, record);
-  // Complete: what an uninterrupted comparison leaves, and nothing else.
-  fs::remove(trials_path);
-  fs::remove(plan_path);
-
+  const auto& statistics = outcome.statistics;
+  const auto& share = outcome.share;
+  const auto trials = outcome.trials;
+  const double seconds = outcome.seconds;
+  const auto& written = outcome.written;
   fmt::print("{}\n", evaluators::comparison_tables(plan, statistics, share));
   fmt::print("{} trials ({:.1f} simulated hours) in {:.1f} s on {} workers; wrote {} files, see {}\n", trials,
-             static_cast<double>(trials) * record.scenario.duration / 3600.0, seconds, runner->workers(), written.size(),
+             static_cast<double>(trials) * record.scenario.duration / 3600.0, seconds, outcome.workers, written.size(),
              (fs::path(out) / "report.md").string());
   return 0;
 }

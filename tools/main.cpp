@@ -32,6 +32,8 @@ static int run_command(int argc, char** argv) {
   forage::tools::add_fidelity_command(app, action);
   forage::tools::add_record_command(app, action);
   forage::tools::add_view_command(app, action);
+  forage::tools::add_calibrate_command(app, action);
+  forage::tools::add_reproduce_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -1,0 +1,544 @@
+#include "experiments/reproduction.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
+#include "core/input_error.hpp"
+#include "core/interruption.hpp"
+#include "core/run_lock.hpp"
+#include "evaluators/comparison.hpp"
+#include "evaluators/comparison_state.hpp"
+#include "evaluators/evolution_run.hpp"
+#include "experiments/adma_calibration.hpp"
+#include "ga/checkpoint.hpp"
+#include "sim/strategy_library.hpp"
+#include "sim/world.hpp"
+
+namespace forage::experiments {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The library's names, one per distribution (the published naming).
+struct Specialist {
+  sim::Distribution distribution;
+  const char* name;
+};
+constexpr Specialist kSpecialists[] = {{sim::Distribution::uniform, "CPFA_u"},
+                                       {sim::Distribution::clustered, "CPFA_c"},
+                                       {sim::Distribution::powerlaw, "CPFA_p"},
+                                       {sim::Distribution::jumble, "CPFA_j"},
+                                       {sim::Distribution::mystery, "CPFA_m"}};
+constexpr const char* kCalibratedName = "ADMA_calibrated";
+constexpr const char* kLibraries[] = {"evolved", "published"};
+
+sim::Scenario scenario_with(const std::vector<std::string>& settings) {
+  Overrides overrides(settings);
+  sim::Scenario scenario = sim::default_scenario(&overrides);
+  overrides.reject_unused(sim::scenario_keys());
+  return scenario;
+}
+
+ga::GaSettings ga_with(ga::GaSettings settings, int population, int generations, int trials, int elites,
+                       std::uint64_t seed) {
+  settings.population = population;
+  settings.generations = generations;
+  settings.trials = trials;
+  settings.elites = elites;
+  settings.seed = seed;
+  return settings;
+}
+
+std::string path_in(const std::string& directory, const std::string& relative) {
+  return (fs::path(directory) / relative).string();
+}
+
+// Progress: which stage, on standard error (each stage's own bar follows).
+void announce(int stage, int stages, const std::string& what) {
+  fmt::print(stderr, "forage reproduce: stage {}/{}: {}\n", stage, stages, what);
+  std::fflush(stderr);
+}
+
+struct StageClock {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
+};
+
+void record_stage_time(const std::string& directory, const std::string& stage, double seconds) {
+  const std::string path = path_in(directory, "stages.csv");
+  std::string text = fs::exists(path) ? read_whole_file(path) : std::string("stage,wall_seconds\n");
+  text += fmt::format("{},{:.1f}\n", stage, seconds);
+  write_file_atomically(path, text);
+}
+
+// ---------------------------------------------------------------------------
+// Stages
+
+// Returns false when interrupted.
+bool evolve_stage(const ReproduceRequest& request, const ReproductionSettings& settings, const Specialist& specialist) {
+  const std::string directory = path_in(request.directory, std::string("evolve/") +
+                                                               sim::distribution_name(specialist.distribution));
+  evaluators::EvolveRequest evolve;
+  evolve.directory = directory;
+  evolve.threads = request.threads;
+  evolve.resume = true;
+  evolve.config.ga = settings.evolve;
+  evolve.config.scenario = settings.scenario;
+  evolve.config.distribution = specialist.distribution;
+  evolve.config.rescore_trials = settings.rescore_trials;
+  evolve.config.rescore_finalists = settings.rescore_finalists;
+  // Killed between creating the directory and its first checkpoint: nothing to keep.
+  if (fs::exists(directory) && !fs::exists(evaluators::RunPaths(directory).checkpoint)) fs::remove_all(directory);
+  auto run = evaluators::EvolutionRun::prepare_evolve(evolve);
+  const auto outcome = run.execute();
+  return !outcome.interrupted;
+}
+
+bool evolve_done(const std::string& directory, sim::Distribution distribution) {
+  return fs::exists(evaluators::RunPaths(path_in(directory, std::string("evolve/") + sim::distribution_name(distribution)))
+                        .rescored);
+}
+
+std::string library_directory(const std::string& directory) { return path_in(directory, "library"); }
+
+bool library_done(const std::string& directory) { return fs::exists(path_in(library_directory(directory), "ADMA.yaml")); }
+
+void library_stage(const ReproduceRequest& request) {
+  const std::string library = library_directory(request.directory);
+  fs::create_directories(library);
+  for (const auto& specialist : kSpecialists) {
+    const std::string to = path_in(library, std::string(specialist.name) + ".yaml");
+    if (fs::exists(to)) continue;  // written atomically: present means complete
+    evaluators::export_best(path_in(request.directory, std::string("evolve/") +
+                                                           sim::distribution_name(specialist.distribution)),
+                            specialist.name, to, true, request.threads);
+  }
+  // Last, so its presence means the library is complete.
+  write_file_atomically(path_in(library, "ADMA.yaml"),
+                        "# forage reproduce: ADMA over this library's CPFA_u and CPFA_c with the paper's thresholds\n" +
+                            sim::adma_strategy_to_yaml("ADMA", "CPFA_u.yaml", "CPFA_c.yaml", 1.0, 1.0));
+}
+
+// The ADMA file and specialists of a library ("evolved" or "published").
+CalibrationInputs library_inputs(const ReproduceRequest& request, const std::string& which) {
+  const std::string library = which == "evolved" ? library_directory(request.directory) : request.published_library;
+  std::vector<sim::FoundStrategy> specialists;
+  for (const auto& specialist : kSpecialists)
+    specialists.push_back(sim::find_strategy(specialist.name, library, "library"));
+  return calibration_inputs(sim::find_strategy("ADMA", library, "library"), std::move(specialists));
+}
+
+std::string calibrate_directory(const std::string& directory, const std::string& which) {
+  return path_in(directory, "calibrate/" + which);
+}
+
+bool calibrate_stage(const ReproduceRequest& request, const ReproductionSettings& settings, const std::string& which) {
+  CalibrateRequest calibrate;
+  calibrate.directory = calibrate_directory(request.directory, which);
+  calibrate.name = kCalibratedName;
+  calibrate.threads = request.threads;
+  calibrate.config.ga = settings.calibrate;
+  calibrate.config.scenario = settings.scenario;
+  calibrate.config.runs = settings.calibration_runs;
+  calibrate.config.validation_runs = settings.validation_runs;
+  calibrate.config.finalists = settings.calibration_finalists;
+  calibrate.inputs = library_inputs(request, which);
+  calibrate.provenance.command = command_line();
+  calibrate.provenance.scenario_source = fmt::format("forage reproduce --scale {}", scale_name(request.scale));
+  const auto outcome = run_calibration(calibrate);
+  return !outcome.interrupted;
+}
+
+std::string compare_directory(const std::string& directory, const std::string& which) {
+  return path_in(directory, "compare/" + which);
+}
+
+bool compare_stage(const ReproduceRequest& request, const ReproductionSettings& settings, const std::string& which) {
+  const std::string directory = compare_directory(request.directory, which);
+  evaluators::ComparisonPlan plan;
+  evaluators::ComparisonRecord record;
+  const bool resuming = fs::exists(path_in(directory, evaluators::kComparisonPlanFile));
+  if (!resuming) {
+    const std::string library = which == "evolved" ? library_directory(request.directory) : request.published_library;
+    std::vector<sim::FoundStrategy> found;
+    found.push_back(sim::load_found_strategy(
+        path_in(calibrate_directory(request.directory, which), std::string(kCalibratedName) + ".yaml")));
+    for (const auto& specialist : kSpecialists) found.push_back(sim::find_strategy(specialist.name, library, "library"));
+    found.push_back(sim::find_strategy("DDSA", request.published_library, "library"));
+    for (const auto& strategy : found)
+      plan.algorithms.push_back(
+          {strategy.file.name, strategy.path, strategy.file.strategy, strategy.files, strategy.hashes});
+    for (const auto& name : sim::distribution_names()) plan.distributions.push_back(sim::parse_distribution(name));
+    plan.runs = settings.compare_runs;
+    plan.seed = request.seed;
+    record.scenario = settings.scenario;
+    record.scenario_source = "";
+    record.command = fmt::format("forage reproduce --out {} --scale {} --seed {} (stage compare/{})", request.directory,
+                                 scale_name(request.scale), request.seed, which);
+    for (const auto& algorithm : plan.algorithms)
+      sim::check_motion(record.scenario, algorithm.strategy, algorithm.strategy_file);
+  }
+  const auto outcome = evaluators::run_comparison_directory(directory, plan, record, resuming, request.threads);
+  return !outcome.interrupted;
+}
+
+bool compare_done(const std::string& directory, const std::string& which) {
+  const std::string compare = compare_directory(directory, which);
+  return fs::exists(path_in(compare, "report.md")) && !fs::exists(path_in(compare, evaluators::kComparisonPlanFile));
+}
+
+// ---------------------------------------------------------------------------
+// The report
+
+std::string demoted(const std::string& markdown) {
+  std::string text;
+  std::size_t start = 0;
+  while (start < markdown.size()) {
+    const std::size_t end = markdown.find('\n', start);
+    std::string line = markdown.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    if (!line.empty() && line[0] == '#') line = "##" + line;
+    text += line + "\n";
+    start = end == std::string::npos ? markdown.size() : end + 1;
+  }
+  return text;
+}
+
+std::string evolution_section(const ReproduceRequest& request, const ReproductionSettings& settings) {
+  std::string text = fmt::format(
+      "## Evolution\n\nEach set evolved by `forage evolve` (population {}, {} generations, {} trials per genome per "
+      "generation), the chosen genome re-scored on {} fresh trials (`library/`).\n\n"
+      "| set | distribution | score during evolution | re-scored mean [95% CI] | chosen |\n| --- | --- | --- | --- | --- |\n",
+      settings.evolve.population, settings.evolve.generations, settings.evolve.trials, settings.rescore_trials);
+  for (const auto& specialist : kSpecialists) {
+    const auto file = sim::load_strategy(path_in(library_directory(request.directory), std::string(specialist.name) + ".yaml"));
+    const auto& provenance = *file.provenance;
+    text += fmt::format("| {} | {} | {} | {} [{}, {}] | generation {} |\n", specialist.name,
+                        sim::distribution_name(specialist.distribution), provenance.fitness, provenance.rescored_mean,
+                        provenance.rescored_ci95_low, provenance.rescored_ci95_high, provenance.generation);
+  }
+  text += "\n";
+  for (const auto& specialist : kSpecialists)
+    text += fmt::format("![{} on {}](evolve/{}/fitness.png)\n", specialist.name,
+                        sim::distribution_name(specialist.distribution), sim::distribution_name(specialist.distribution));
+  return text + "\n";
+}
+
+std::string parameters_section(const ReproduceRequest& request) {
+  std::string text = "## Evolved and published parameters\n\n| parameter |";
+  for (const auto& specialist : kSpecialists) text += fmt::format(" {} evolved | {} published |", specialist.name, specialist.name);
+  text += "\n| --- |";
+  for (std::size_t i = 0; i < std::size(kSpecialists); ++i) text += " --- | --- |";
+  text += "\n";
+  std::vector<std::vector<double>> evolved, published;
+  for (const auto& specialist : kSpecialists) {
+    evolved.push_back(sim::to_vector(std::get<sim::CpfaParameters>(
+        sim::load_strategy(path_in(library_directory(request.directory), std::string(specialist.name) + ".yaml")).strategy)));
+    published.push_back(sim::to_vector(std::get<sim::CpfaParameters>(
+        sim::find_strategy(specialist.name, request.published_library, "library").file.strategy)));
+  }
+  const auto& info = sim::cpfa_parameter_info();
+  for (std::size_t p = 0; p < info.size(); ++p) {
+    text += fmt::format("| {} |", info[p].symbol);
+    for (std::size_t s = 0; s < evolved.size(); ++s) text += fmt::format(" {:.4g} | {:.4g} |", evolved[s][p], published[s][p]);
+    text += "\n";
+  }
+  return text + "\n";
+}
+
+std::string calibration_section(const ReproduceRequest& request) {
+  std::string text = "## Calibration\n\n";
+  for (const char* which : kLibraries) {
+    text += fmt::format("### {} library (`calibrate/{}/`)\n\n", which, which);
+    std::string report = read_whole_file(path_in(calibrate_directory(request.directory, which), "report.md"));
+    text += demoted(report.substr(report.find('\n') + 1)) + "\n";
+  }
+  return text;
+}
+
+nlohmann::json comparison_summary(const ReproduceRequest& request, const std::string& which) {
+  return nlohmann::json::parse(read_whole_file(path_in(compare_directory(request.directory, which), "summary.json")));
+}
+
+std::string number_text(const nlohmann::json& value) {
+  return value.is_number() ? fmt::format("{:.1f}", value.get<double>()) : "-";
+}
+
+std::string comparisons_section(const ReproduceRequest& request) {
+  std::string text = "## Comparisons\n\n";
+  for (const char* which : kLibraries) {
+    const auto summary = comparison_summary(request, which);
+    text += fmt::format("### With the {} library (`compare/{}/`, {} runs per cell, reference {})\n\n| algorithm |",
+                        which, which, summary["runs"].get<int>(), summary["reference"].get<std::string>());
+    for (const auto& distribution : summary["distributions"])
+      text += " " + distribution["distribution"].get<std::string>() + " |";
+    text += "\n| --- |";
+    for (std::size_t i = 0; i < summary["distributions"].size(); ++i) text += " --- |";
+    text += "\n";
+    const auto& first = summary["distributions"][0]["algorithms"];
+    for (std::size_t a = 0; a < first.size(); ++a) {
+      text += "| " + first[a]["algorithm"].get<std::string>() + " |";
+      for (const auto& distribution : summary["distributions"]) {
+        const auto& entry = distribution["algorithms"][a];
+        text += fmt::format(" {} [{}, {}] |", number_text(entry["mean"]), number_text(entry["ci95_low"]),
+                            number_text(entry["ci95_high"]));
+      }
+      text += "\n";
+    }
+    text += "\nMean resources delivered [bootstrap 95% CI]. Tests, box plots and deliveries over time: "
+            "`compare/" + std::string(which) + "/report.md`.\n\n";
+    for (const auto& distribution : summary["distributions"])
+      text += fmt::format("![{}](compare/{}/boxplot_{}.png)\n", distribution["distribution"].get<std::string>(), which,
+                          distribution["distribution"].get<std::string>());
+    text += "\n";
+  }
+  return text;
+}
+
+std::string flexibility_section(const ReproduceRequest& request) {
+  std::string text =
+      "## Flexibility\n\nPer distribution: the best algorithm, ADMA's (the calibrated one's) mean as a fraction of "
+      "the best's, and whether ADMA is statistically indistinguishable from it (Holm-adjusted Wilcoxon signed-rank "
+      "on the shared seeds, alpha 0.05).\n\n"
+      "| library | distribution | best | best mean | ADMA mean | ADMA / best | indistinguishable |\n"
+      "| --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const char* which : kLibraries) {
+    const auto summary = comparison_summary(request, which);
+    const std::string reference = summary["reference"].get<std::string>();
+    for (const auto& distribution : summary["distributions"]) {
+      const std::string best = distribution["best"].get<std::string>();
+      double best_mean = 0.0, adma_mean = 0.0;
+      for (const auto& entry : distribution["algorithms"]) {
+        if (entry["algorithm"] == best) best_mean = entry["mean"].get<double>();
+        if (entry["algorithm"] == reference) adma_mean = entry["mean"].get<double>();
+      }
+      bool same = best == reference;
+      for (const auto& name : distribution["indistinguishable_from_best"]) same = same || name == reference;
+      text += fmt::format("| {} | {} | {} | {:.1f} | {:.1f} | {} | {} |\n", which,
+                          distribution["distribution"].get<std::string>(), best, best_mean, adma_mean,
+                          best_mean > 0.0 ? fmt::format("{:.3f}", adma_mean / best_mean) : std::string("-"),
+                          best == reference ? "ADMA is the best" : (same ? "yes" : "no"));
+    }
+  }
+  return text + "\n";
+}
+
+std::string cost_section(const ReproduceRequest& request) {
+  std::string text = "## Cost\n\nWall seconds of each stage in the session that finished it (`stages.csv`; a stage "
+                     "resumed after an interruption counts only its last session):\n\n| stage | wall seconds |\n"
+                     "| --- | --- |\n";
+  const std::string path = path_in(request.directory, "stages.csv");
+  if (!fs::exists(path)) return text + "\n";
+  const std::string csv = read_whole_file(path);
+  std::size_t start = csv.find('\n') + 1;
+  while (start < csv.size()) {
+    const std::size_t end = csv.find('\n', start);
+    const std::string line = csv.substr(start, end - start);
+    const std::size_t comma = line.find(',');
+    text += fmt::format("| {} | {} |\n", line.substr(0, comma), line.substr(comma + 1));
+    start = end == std::string::npos ? csv.size() : end + 1;
+  }
+  return text + "\n";
+}
+
+std::string report_markdown(const ReproduceRequest& request, const ReproductionSettings& settings) {
+  std::string text = fmt::format(
+      "# forage reproduce: the study at {} scale\n\nforage {} commit {}; seed {}; scenario: {}. Settings of every "
+      "stage: `reproduce.yaml`.\n\n",
+      scale_name(request.scale), forage_version(), forage_commit(), request.seed,
+      evaluators::describe_scenario(settings.scenario));
+  text += evolution_section(request, settings);
+  text += parameters_section(request);
+  text += calibration_section(request);
+  text += comparisons_section(request);
+  text += flexibility_section(request);
+  // Wall times last: the only part of the report that differs between runs.
+  text += cost_section(request);
+  return text;
+}
+
+}  // namespace
+
+Scale parse_scale(const std::string& text) {
+  if (text == "tiny") return Scale::tiny;
+  if (text == "quick") return Scale::quick;
+  if (text == "paper") return Scale::paper;
+  throw InputError(fmt::format("--scale {}: expected quick, paper or tiny", text));
+}
+
+const char* scale_name(Scale scale) {
+  switch (scale) {
+    case Scale::tiny: return "tiny";
+    case Scale::quick: return "quick";
+    case Scale::paper: return "paper";
+  }
+  return "?";
+}
+
+ReproductionSettings reproduction_settings(Scale scale, std::uint64_t seed) {
+  ReproductionSettings settings;
+  const ga::GaSettings evolve_defaults;  // params/ga.yaml
+  const ga::GaSettings calibrate_defaults = default_calibration_ga();
+  switch (scale) {
+    case Scale::tiny:  // tests and smoke runs: seconds
+      settings.scenario = scenario_with({"robots=6", "duration=60", "arena_size=8", "resources=96"});
+      settings.evolve = ga_with(evolve_defaults, 4, 2, 1, 1, seed);
+      settings.rescore_trials = 3;
+      settings.rescore_finalists = 1;
+      settings.calibrate = ga_with(calibrate_defaults, 4, 2, 1, 1, seed);
+      settings.calibration_runs = 1;
+      settings.validation_runs = 3;
+      settings.calibration_finalists = 1;
+      settings.compare_runs = 3;
+      break;
+    case Scale::quick:  // a few minutes on 2 cores
+      settings.scenario = scenario_with({"duration=600"});
+      settings.evolve = ga_with(evolve_defaults, 16, 8, 2, 2, seed);
+      settings.rescore_trials = 10;
+      settings.rescore_finalists = 2;
+      settings.calibrate = ga_with(calibrate_defaults, 8, 5, 1, 2, seed);
+      settings.calibration_runs = 2;
+      settings.validation_runs = 10;
+      settings.calibration_finalists = 2;
+      settings.compare_runs = 10;
+      break;
+    case Scale::paper:  // the original study's evolution: 100 x 100 x 8 on the default scenario
+      settings.scenario = sim::default_scenario();
+      settings.evolve = ga_with(evolve_defaults, 100, 100, 8, evolve_defaults.elites, seed);
+      settings.rescore_trials = 40;
+      settings.rescore_finalists = 5;
+      settings.calibrate = ga_with(calibrate_defaults, 20, 20, 1, 2, seed);
+      settings.calibration_runs = 8;
+      settings.validation_runs = 100;
+      settings.calibration_finalists = 3;
+      settings.compare_runs = 100;
+      break;
+  }
+  return settings;
+}
+
+std::string reproduction_settings_text(Scale scale, std::uint64_t seed) {
+  const auto settings = reproduction_settings(scale, seed);
+  std::string text = fmt::format("scale: {}\nseed: {}\n", scale_name(scale), seed);
+  text += fmt::format("rescore_trials: {}\nrescore_finalists: {}\ncalibration_runs: {}\nvalidation_runs: {}\n"
+                      "calibration_finalists: {}\ncompare_runs: {}\n",
+                      settings.rescore_trials, settings.rescore_finalists, settings.calibration_runs,
+                      settings.validation_runs, settings.calibration_finalists, settings.compare_runs);
+  const auto prefixed = [](const std::string& prefix, const std::string& lines) {
+    std::string result;
+    std::size_t start = 0;
+    while (start < lines.size()) {
+      const std::size_t end = lines.find('\n', start);
+      result += prefix + lines.substr(start, end - start) + "\n";
+      start = end == std::string::npos ? lines.size() : end + 1;
+    }
+    return result;
+  };
+  text += prefixed("evolve_", ga::canonical_settings_text(settings.evolve));
+  text += prefixed("calibrate_", ga::canonical_settings_text(settings.calibrate));
+  text += sim::scenario_to_yaml(settings.scenario);
+  return text;
+}
+
+ReproduceOutcome run_reproduction(const ReproduceRequest& request) {
+  const std::string settings_path = path_in(request.directory, "reproduce.yaml");
+  const std::string settings_text = reproduction_settings_text(request.scale, request.seed);
+  std::error_code error;
+  if (fs::exists(request.directory, error)) {
+    if (!fs::is_directory(request.directory, error))
+      throw InputError(fmt::format("--out {}: exists and is not a directory", request.directory));
+    if (fs::exists(settings_path)) {
+      const std::string saved = read_whole_file(settings_path);
+      const std::string body = saved.substr(saved.find("\nscale:") + 1);
+      if (body != settings_text) {
+        std::string listed;
+        for (const auto& change : ga::changed_config_keys(body, settings_text))
+          listed += fmt::format("\n  {}: {} -> {}", change.key, change.before, change.after);
+        throw InputError(fmt::format("--out {}: holds a study with other settings (saved -> now):{}\nnothing was "
+                                     "changed; use the same --scale and --seed to continue it, or another --out",
+                                     request.directory, listed));
+      }
+    } else {
+      for (const auto& entry : fs::directory_iterator(request.directory, error))
+        if (entry.path().filename() != kRunLockFile)
+          throw InputError(fmt::format("--out {}: the directory is not empty and holds no study (no reproduce.yaml); "
+                                       "nothing was changed (use another --out)",
+                                       request.directory));
+    }
+  }
+  const RunLock lock(request.directory, "forage reproduce --out " + request.directory, true);
+  if (!fs::exists(settings_path))
+    write_file_atomically(settings_path, fmt::format("# forage {} commit {}\n# {}\n", forage_version(), forage_commit(),
+                                                     command_line()) +
+                                             "# forage reproduce: the study's settings; a restart must match them\n" +
+                                             settings_text);
+  const ReproductionSettings settings = reproduction_settings(request.scale, request.seed);
+  set_interrupt_hint(fmt::format("forage: finished stages and the stage in progress are saved. Continue with: "
+                                 "forage reproduce --out {} --scale {} --seed {}\n",
+                                 request.directory, scale_name(request.scale), request.seed));
+
+  struct Stage {
+    std::string name;
+    std::function<bool()> done;
+    std::function<bool()> run;  // false: interrupted
+  };
+  std::vector<Stage> stages;
+  for (const auto& specialist : kSpecialists)
+    stages.push_back({fmt::format("evolve {} on {}", specialist.name, sim::distribution_name(specialist.distribution)),
+                      [&request, &specialist] { return evolve_done(request.directory, specialist.distribution); },
+                      [&request, &settings, &specialist] { return evolve_stage(request, settings, specialist); }});
+  stages.push_back({"export the evolved library", [&request] { return library_done(request.directory); },
+                    [&request] {
+                      library_stage(request);
+                      return true;
+                    }});
+  for (const char* which : kLibraries) {
+    const std::string name = which;
+    stages.push_back(
+        {"calibrate ADMA on the " + name + " library",
+         [&request, name] { return fs::exists(path_in(calibrate_directory(request.directory, name), "report.md")); },
+         [&request, &settings, name] { return calibrate_stage(request, settings, name); }});
+  }
+  for (const char* which : kLibraries) {
+    const std::string name = which;
+    stages.push_back({"compare every algorithm with the " + name + " library",
+                      [&request, name] { return compare_done(request.directory, name); },
+                      [&request, &settings, name] { return compare_stage(request, settings, name); }});
+  }
+
+  ReproduceOutcome outcome;
+  const int count = static_cast<int>(stages.size()) + 1;
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    if (stages[i].done()) {
+      ++outcome.stages_skipped;
+      continue;
+    }
+    announce(static_cast<int>(i) + 1, count, stages[i].name);
+    const StageClock clock;
+    bool finished = false;
+    try {
+      finished = stages[i].run();
+    } catch (const Interrupted&) {
+      finished = false;
+    }
+    if (!finished || interrupt_requested()) {
+      outcome.interrupted = true;
+      return outcome;
+    }
+    ++outcome.stages_run;
+    record_stage_time(request.directory, stages[i].name, clock.seconds());
+  }
+  announce(count, count, "write report.md");
+  outcome.report = path_in(request.directory, "report.md");
+  write_file_atomically(outcome.report, report_markdown(request, settings));
+  return outcome;
+}
+
+}  // namespace forage::experiments

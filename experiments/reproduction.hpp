@@ -1,0 +1,74 @@
+#pragma once
+// `forage reproduce --out DIR`: the whole study in one resumable directory.
+//
+//   DIR/reproduce.yaml          the study's settings (scale, seed, every stage's
+//                               settings); a second start must match it
+//   DIR/evolve/D/               `forage evolve` of CPFA_x on D, for the five
+//                               distributions (evaluators/evolution_run.hpp)
+//   DIR/library/CPFA_x.yaml     the five evolved sets, exported (re-scored on
+//                               fresh seeds, with provenance) like `forage export`,
+//                               and ADMA.yaml (CPFA_u and CPFA_c of this library,
+//                               the paper's thresholds 1 / 1)
+//   DIR/calibrate/evolved/      `forage calibrate` of library/ADMA.yaml against
+//                               the evolved five; calibrate/published/ the same for
+//                               the published ADMA and sets
+//   DIR/compare/evolved/        `forage compare` of the calibrated ADMA, the five
+//                               CPFA sets and DDSA on all five distributions with
+//                               the evolved library; compare/published/ with the
+//                               published one
+//   DIR/stages.csv              wall seconds of every stage finished, by session
+//   DIR/report.md               everything on one page (written last)
+//
+// Every stage keeps its own resumable state (a GA checkpoint per generation, a
+// comparison's finished trials), a finished stage is recognised by its last
+// file and never run again, so the study survives Ctrl-C or kill -9 anywhere
+// and a restart gives the same numbers as an uninterrupted run.
+#include <cstdint>
+#include <string>
+
+#include "ga/settings.hpp"
+#include "sim/scenario.hpp"
+
+namespace forage::experiments {
+
+enum class Scale { tiny, quick, paper };
+Scale parse_scale(const std::string& text);  // InputError naming --scale
+const char* scale_name(Scale scale);
+
+// Every stage's settings at a scale (docs/outputs.md, "forage reproduce").
+struct ReproductionSettings {
+  sim::Scenario scenario;
+  ga::GaSettings evolve;
+  int rescore_trials = 40;
+  int rescore_finalists = 5;
+  ga::GaSettings calibrate;
+  int calibration_runs = 8;
+  int validation_runs = 100;
+  int calibration_finalists = 3;
+  int compare_runs = 100;
+};
+ReproductionSettings reproduction_settings(Scale scale, std::uint64_t seed);
+// "key: value" lines of every setting (reproduce.yaml, compared on restart).
+std::string reproduction_settings_text(Scale scale, std::uint64_t seed);
+
+struct ReproduceRequest {
+  std::string directory;
+  Scale scale = Scale::quick;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::string published_library;  // where ADMA, CPFA_u..CPFA_m and DDSA are found (params/)
+};
+
+struct ReproduceOutcome {
+  bool interrupted = false;
+  int stages_run = 0;      // in this session
+  int stages_skipped = 0;  // finished before
+  std::string report;      // DIR/report.md, when complete
+};
+
+// InputError (nothing written) for a directory holding something else or a
+// study of other settings. Runs every unfinished stage in order; stops at a
+// signal with everything finished kept.
+ReproduceOutcome run_reproduction(const ReproduceRequest& request);
+
+}  // namespace forage::experiments

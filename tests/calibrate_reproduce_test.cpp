@@ -1,0 +1,279 @@
+// forage calibrate and forage reproduce on a tiny scenario, through the
+// command line: calibration keeps or improves its objective and writes an
+// ADMA file that forage evaluate runs to the figures it reports; both resume
+// after kill -9 to exactly the numbers of an uninterrupted run; bad input is
+// refused with exit status 2.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/atomic_file.hpp"
+#include "core/random.hpp"
+#include "experiments/adma_calibration.hpp"
+#include "sim/strategy.hpp"
+
+namespace forage {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+fs::path scratch(const std::string& name) {
+  const fs::path path = fs::temp_directory_path() / ("forage_calibrate_test_" + std::to_string(::getpid())) / name;
+  fs::remove_all(path);
+  fs::create_directories(path.parent_path());
+  return path;
+}
+
+struct Result {
+  int status = -1;
+  std::string output;
+};
+
+Result forage(const std::string& arguments) {
+  const fs::path log = fs::temp_directory_path() / ("forage_calibrate_test_" + std::to_string(::getpid()) + ".log");
+  const std::string command = std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
+  const int raw = std::system(command.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_whole_file(log.string())};
+}
+
+// Starts forage, waits until `ready` holds (or it ends), then kill -9s it.
+// Returns whether it was killed (false: it finished first).
+bool kill_when(const std::string& arguments, const std::function<bool()>& ready) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string command = "exec " + std::string(FORAGE_BINARY) + " " + arguments + " > /dev/null 2>&1";
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int raw = 0;
+  const auto deadline = Clock::now() + std::chrono::seconds(300);
+  while (::waitpid(pid, &raw, WNOHANG) == 0) {
+    if (ready() || Clock::now() > deadline) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &raw, 0);
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+// A file's lines that are not '#' provenance (which names the directory).
+std::string without_comments(const fs::path& path) {
+  std::istringstream lines(read_whole_file(path.string()));
+  std::string text, line;
+  while (std::getline(lines, line))
+    if (line.rfind("#", 0) != 0) text += line + "\n";
+  return text;
+}
+
+std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
+  std::istringstream lines(without_comments(path));
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cells;
+    std::stringstream cells_text(line);
+    std::string cell;
+    while (std::getline(cells_text, cell, ',')) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+std::size_t column(const std::vector<std::vector<std::string>>& rows, const std::string& name) {
+  for (std::size_t i = 0; i < rows.at(0).size(); ++i)
+    if (rows[0][i] == name) return i;
+  ADD_FAILURE() << "no column " << name;
+  return 0;
+}
+
+const std::string kTiny = " --set robots=6 --set duration=60 --set arena_size=8 --set resources=96";
+const std::string kTinyCalibration = kTiny +
+                                     " --set population=4 --set generations=3 --set elites=1 --set calibration_runs=1 "
+                                     "--set validation_runs=3 --set calibration_finalists=1 --threads 2";
+
+TEST(Calibrate, KeepsOrImprovesItsObjectiveAndWritesAnAdmaFileEvaluateReproduces) {
+  const fs::path dir = scratch("calibrated");
+  const Result run = forage("calibrate adma --out " + dir.string() + kTinyCalibration);
+  ASSERT_EQ(run.status, 0) << run.output;
+
+  const auto candidates = csv_rows(dir / "candidates.csv");
+  ASSERT_GE(candidates.size(), 3u);  // header, the starting thresholds, at least one generation's best
+  const std::size_t objective = column(candidates, "objective"), chosen = column(candidates, "chosen");
+  EXPECT_EQ(candidates[1][1], "starting thresholds");
+  double chosen_objective = -1.0;
+  for (std::size_t row = 1; row < candidates.size(); ++row) {
+    if (candidates[row][chosen] == "1") chosen_objective = std::stod(candidates[row][objective]);
+  }
+  ASSERT_GE(chosen_objective, 0.0) << "no candidate chosen";
+  // The chosen one is the best re-scored objective, the starting thresholds' included.
+  for (std::size_t row = 1; row < candidates.size(); ++row)
+    EXPECT_LE(std::stod(candidates[row][objective]), chosen_objective) << "candidate " << row;
+  EXPECT_GE(chosen_objective, std::stod(candidates[1][objective]));
+
+  // The calibrated file: an ADMA strategy with the chosen thresholds, over the published CPFA_u and CPFA_c.
+  const fs::path file = dir / "ADMA_calibrated.yaml";
+  const auto loaded = sim::load_strategy(file.string());
+  ASSERT_TRUE(std::holds_alternative<sim::AdmaSettings>(loaded.strategy));
+  const auto& adma = std::get<sim::AdmaSettings>(loaded.strategy);
+  const auto published = std::get<sim::CpfaParameters>(
+      sim::load_strategy(std::string(FORAGE_SOURCE_DIR) + "/params/CPFA_u.yaml").strategy);
+  EXPECT_EQ(sim::to_vector(adma.uniform_strategy), sim::to_vector(published));
+  EXPECT_NE(read_whole_file(file.string()).find("# forage "), std::string::npos) << "no provenance";
+
+  // forage evaluate runs it, on the validation seeds, to the mean calibration.csv reports.
+  const auto calibration = csv_rows(dir / "calibration.csv");
+  std::string reported;
+  for (const auto& row : calibration)
+    if (row[0] == "calibrated" && row[column(calibration, "distribution")] == "uniform") {
+      reported = row[column(calibration, "adma_mean")];
+      EXPECT_EQ(std::stod(row[column(calibration, "pickup_threshold")]), adma.pickup_threshold);
+      EXPECT_EQ(std::stod(row[column(calibration, "nest_threshold")]), adma.nest_threshold);
+    }
+  ASSERT_FALSE(reported.empty());
+  const std::uint64_t seed = derive_seed(derive_seed(1, experiments::kValidationStream), 0);  // uniform = index 0
+  const fs::path trials = dir / "trials.csv";
+  const Result evaluated = forage("evaluate " + file.string() + " -d uniform --trials 3 --seed " + std::to_string(seed) +
+                                  " --csv " + trials.string() + kTiny);
+  ASSERT_EQ(evaluated.status, 0) << evaluated.output;
+  const auto rows = csv_rows(trials);
+  double sum = 0.0;
+  for (std::size_t row = 1; row < rows.size(); ++row) sum += std::stod(rows[row][column(rows, "delivered")]);
+  EXPECT_DOUBLE_EQ(sum / 3.0, std::stod(reported));
+
+  // The same command again: complete, nothing run, nothing changed.
+  const std::string before = read_whole_file(file.string());
+  const Result again = forage("calibrate adma --out " + dir.string() + kTinyCalibration);
+  EXPECT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("already holds this calibration"), std::string::npos) << again.output;
+  EXPECT_EQ(read_whole_file(file.string()), before);
+}
+
+TEST(Calibrate, KilledAndRestartedGivesTheFilesOfAnUninterruptedRun) {
+  const fs::path whole = scratch("whole"), killed = scratch("killed");
+  ASSERT_EQ(forage("calibrate adma --out " + whole.string() + kTinyCalibration).status, 0);
+  const bool was_killed = kill_when("calibrate adma --out " + killed.string() + kTinyCalibration,
+                                    [&] { return fs::exists(killed / "history.csv"); });
+  const Result resumed = forage("calibrate adma --out " + killed.string() + kTinyCalibration);
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  if (was_killed) EXPECT_NE(resumed.output.find("Resumed after generation"), std::string::npos) << resumed.output;
+  for (const char* name : {"history.csv", "candidates.csv", "calibration.csv", "ADMA_calibrated.yaml", "report.md"}) {
+    std::string expected = without_comments(whole / name), got = without_comments(killed / name);
+    if (std::string(name) == "history.csv") {  // its wall-clock columns differ
+      const auto strip = [](const std::string& text) {
+        std::istringstream lines(text);
+        std::string kept, line;
+        while (std::getline(lines, line)) {
+          std::stringstream cells(line);
+          std::string cell, row;
+          int index = 0;
+          while (std::getline(cells, cell, ',')) {
+            if (index != 6 && index != 7) row += cell + ",";  // evaluations_per_second, wall_seconds
+            ++index;
+          }
+          kept += row + "\n";
+        }
+        return kept;
+      };
+      expected = strip(expected);
+      got = strip(got);
+    }
+    EXPECT_EQ(got, expected) << name;
+  }
+}
+
+TEST(Calibrate, RefusesBadInput) {
+  const fs::path dir = scratch("bad");
+  Result result = forage("calibrate CPFA_u --out " + dir.string() + kTinyCalibration);
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("is not adma"), std::string::npos) << result.output;
+  result = forage("calibrate adma --out " + dir.string() + kTinyCalibration + " --set calibration_runs=0");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("calibration_runs"), std::string::npos) << result.output;
+  result = forage("calibrate adma --out " + dir.string() + kTinyCalibration + " --specialists ddsa");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_FALSE(fs::exists(dir)) << "a refused calibration wrote something";
+  // A directory holding another calibration is not overwritten.
+  ASSERT_EQ(forage("calibrate adma --out " + dir.string() + kTinyCalibration).status, 0);
+  const std::string before = read_whole_file((dir / "ADMA_calibrated.yaml").string());
+  result = forage("calibrate adma --out " + dir.string() + kTinyCalibration + " --set validation_runs=4");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("validation_runs: 3 -> 4"), std::string::npos) << result.output;
+  EXPECT_EQ(read_whole_file((dir / "ADMA_calibrated.yaml").string()), before);
+}
+
+// report.md without its Cost section (wall times, the one part that differs).
+std::string report_numbers(const fs::path& dir) {
+  const std::string report = read_whole_file((dir / "report.md").string());
+  return report.substr(0, report.find("## Cost"));
+}
+
+TEST(Reproduce, RunsEndToEndAndResumesAfterKillMinus9ToTheSameReport) {
+  const fs::path whole = scratch("study"), killed = scratch("study_killed");
+  const std::string arguments = " --scale tiny --seed 3 --threads 2";
+  const Result run = forage("reproduce --out " + whole.string() + arguments);
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("stage 1/11: evolve CPFA_u on uniform"), std::string::npos) << run.output;
+  for (const char* name : {"library/CPFA_u.yaml", "library/CPFA_m.yaml", "library/ADMA.yaml",
+                           "calibrate/evolved/ADMA_calibrated.yaml", "calibrate/published/ADMA_calibrated.yaml",
+                           "compare/evolved/summary.json", "compare/published/summary.json", "report.md"})
+    EXPECT_TRUE(fs::exists(whole / name)) << name;
+  const auto evolved = sim::load_strategy((whole / "library/CPFA_c.yaml").string());
+  ASSERT_TRUE(evolved.provenance.has_value());
+  EXPECT_EQ(evolved.provenance->distribution, "clustered");
+  EXPECT_FALSE(evolved.provenance->rescored_mean.empty());
+  const std::string report = report_numbers(whole);
+  for (const char* section : {"## Evolution", "## Evolved and published parameters", "## Calibration", "## Comparisons",
+                              "## Flexibility"})
+    EXPECT_NE(report.find(section), std::string::npos) << section;
+
+  // Killed during an evolution, then during the calibration, then during a comparison, then finished.
+  kill_when("reproduce --out " + killed.string() + arguments,
+            [&] { return fs::exists(killed / "evolve/clustered/checkpoint.bin"); });
+  kill_when("reproduce --out " + killed.string() + arguments,
+            [&] { return fs::exists(killed / "calibrate/evolved/history.csv"); });
+  kill_when("reproduce --out " + killed.string() + arguments,
+            [&] { return fs::exists(killed / "compare/evolved/compare_plan.json"); });
+  const Result resumed = forage("reproduce --out " + killed.string() + arguments);
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  EXPECT_EQ(report_numbers(killed), report);
+
+  // Finished: the same command again runs nothing.
+  const Result again = forage("reproduce --out " + killed.string() + arguments);
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("0 stages run, 10 finished before"), std::string::npos) << again.output;
+  EXPECT_EQ(report_numbers(killed), report);
+
+  // Other settings in the same directory are refused, nothing changed.
+  const Result other = forage("reproduce --out " + killed.string() + " --scale tiny --seed 4 --threads 2");
+  EXPECT_EQ(other.status, 2) << other.output;
+  EXPECT_NE(other.output.find("seed: 3 -> 4"), std::string::npos) << other.output;
+}
+
+TEST(Reproduce, RefusesBadInput) {
+  const fs::path dir = scratch("bad_study");
+  Result result = forage("reproduce --out " + dir.string() + " --scale huge");
+  EXPECT_NE(result.status, 0) << result.output;
+  EXPECT_FALSE(fs::exists(dir));
+  fs::create_directories(dir);
+  write_file_atomically((dir / "notes.txt").string(), "mine\n");
+  result = forage("reproduce --out " + dir.string() + " --scale tiny");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("holds no study"), std::string::npos) << result.output;
+  EXPECT_EQ(read_whole_file((dir / "notes.txt").string()), "mine\n");
+}
+
+}  // namespace
+}  // namespace forage
