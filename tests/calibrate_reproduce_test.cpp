@@ -21,53 +21,15 @@
 #include "core/random.hpp"
 #include "experiments/adma_calibration.hpp"
 #include "sim/strategy.hpp"
+#include "tests/support/forage_process.hpp"
 
 namespace forage {
 namespace {
 
+using namespace test_support;
+
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-fs::path scratch(const std::string& name) {
-  const fs::path path = fs::temp_directory_path() / ("forage_calibrate_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(path);
-  fs::create_directories(path.parent_path());
-  return path;
-}
-
-struct Result {
-  int status = -1;
-  std::string output;
-};
-
-Result forage(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() / ("forage_calibrate_test_" + std::to_string(::getpid()) + ".log");
-  const std::string command = std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
-  const int raw = std::system(command.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_whole_file(log.string())};
-}
-
-// Starts forage, waits until `ready` holds (or it ends), then kill -9s it.
-// Returns whether it was killed (false: it finished first).
-bool kill_when(const std::string& arguments, const std::function<bool()>& ready) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const std::string command = "exec " + std::string(FORAGE_BINARY) + " " + arguments + " > /dev/null 2>&1";
-    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  int raw = 0;
-  const auto deadline = Clock::now() + std::chrono::seconds(300);
-  while (::waitpid(pid, &raw, WNOHANG) == 0) {
-    if (ready() || Clock::now() > deadline) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &raw, 0);
-      return true;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return false;
-}
 
 // A file's lines that are not '#' provenance (which names the directory).
 std::string without_comments(const fs::path& path) {
@@ -168,7 +130,9 @@ TEST(Calibrate, KilledAndRestartedGivesTheFilesOfAnUninterruptedRun) {
                                     [&] { return fs::exists(killed / "history.csv"); });
   const Result resumed = forage("calibrate adma --out " + killed.string() + kTinyCalibration);
   ASSERT_EQ(resumed.status, 0) << resumed.output;
-  if (was_killed) EXPECT_NE(resumed.output.find("Resumed after generation"), std::string::npos) << resumed.output;
+  if (was_killed) {
+    EXPECT_NE(resumed.output.find("Resumed after generation"), std::string::npos) << resumed.output;
+  }
   for (const char* name : {"history.csv", "candidates.csv", "calibration.csv", "ADMA_calibrated.yaml", "report.md"}) {
     std::string expected = without_comments(whole / name), got = without_comments(killed / name);
     if (std::string(name) == "history.csv") {  // its wall-clock columns differ

@@ -22,9 +22,12 @@
 #include "evaluators/cpfa_problem.hpp"
 #include "ga/checkpoint.hpp"
 #include "sim/strategy.hpp"
+#include "tests/support/forage_process.hpp"
 
 namespace forage {
 namespace {
+
+using namespace test_support;
 
 namespace fs = std::filesystem;
 
@@ -32,39 +35,6 @@ namespace fs = std::filesystem;
 const std::string kSettings =
     " --set duration=120 --set robots=6 --set resources=200 --set arena_size=10"
     " --set population=8 --set trials=2 --seed 11 --threads 2";
-
-fs::path scratch(const std::string& name) {
-  const fs::path path = fs::temp_directory_path() / ("forage_evolve_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(path);
-  fs::create_directories(path.parent_path());
-  return path;
-}
-
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result forage(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() / ("forage_evolve_test_" + std::to_string(::getpid()) + ".log");
-  const std::string command = std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
-  const int raw = std::system(command.c_str());
-  Result result;
-  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  result.output = read_whole_file(log.string());
-  return result;
-}
-
-// Starts forage in the background (its own process, not a shell's child).
-pid_t spawn(const std::string& arguments, const fs::path& log) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const std::string command = "exec " + std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
-    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  return pid;
-}
 
 // Waits until `dir`'s checkpoint holds at least `generation` generations.
 bool wait_for_generation(const fs::path& dir, int generation, double seconds = 60) {

@@ -25,41 +25,15 @@
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
 #include "sim/trial.hpp"
+#include "tests/support/forage_process.hpp"
 
 namespace forage {
 namespace {
 
+using namespace test_support;
+
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-fs::path scratch(const std::string& name) {
-  const fs::path path = fs::temp_directory_path() / ("forage_signals_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(path);
-  fs::create_directories(path.parent_path());
-  return path;
-}
-
-struct Result {
-  int status = -1;
-  std::string output;
-};
-
-Result forage(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() / ("forage_signals_test_" + std::to_string(::getpid()) + ".log");
-  const std::string command = std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
-  const int raw = std::system(command.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_whole_file(log.string())};
-}
-
-pid_t spawn(const std::string& arguments, const fs::path& log) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const std::string command = "exec " + std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
-    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  return pid;
-}
 
 struct Ending {
   bool exited = false;

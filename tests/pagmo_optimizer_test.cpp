@@ -21,9 +21,12 @@
 #include "ga/genome.hpp"
 #include "ga/history.hpp"
 #include "sim/strategy.hpp"
+#include "tests/support/forage_process.hpp"
 
 namespace forage {
 namespace {
+
+using namespace test_support;
 
 namespace fs = std::filesystem;
 using evaluators::pagmo_algorithm_names;
@@ -194,24 +197,6 @@ TEST(PagmoOptimizer, PopulationsPagmoCannotRunAreRefusedUpFront) {
 const std::string kSettings =
     " --set duration=120 --set robots=6 --set resources=200 --set arena_size=10"
     " --set population=8 --set trials=2 --seed 3";
-
-fs::path scratch(const std::string& name) {
-  const fs::path path = fs::temp_directory_path() / ("forage_pagmo_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(path);
-  fs::create_directories(path.parent_path());
-  return path;
-}
-
-struct Result {
-  int status = -1;
-  std::string output;
-};
-
-Result forage(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() / ("forage_pagmo_test_" + std::to_string(::getpid()) + ".log");
-  const int raw = std::system((std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1").c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_whole_file(log.string())};
-}
 
 // history.csv without its wall-clock columns (evaluations_per_second, wall_seconds).
 std::string history_without_clock(const fs::path& dir) {

@@ -1,0 +1,82 @@
+#pragma once
+// What the tests that drive the forage binary share: a path of their own per
+// test process, running forage to its end, starting it in the background and
+// killing it at a chosen moment. FORAGE_BINARY comes from tests/CMakeLists.txt.
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <thread>
+
+#include "core/atomic_file.hpp"
+
+namespace forage::test_support {
+
+namespace fs = std::filesystem;
+
+// TMP/forage_TEST_PID, TEST being the test executable: no two test processes
+// (ctest -j) share it.
+inline fs::path process_directory() {
+  return fs::temp_directory_path() /
+         (std::string("forage_") + program_invocation_short_name + "_" + std::to_string(::getpid()));
+}
+
+// process_directory()/NAME, removed if it was there, its parent created.
+inline fs::path scratch(const std::string& name) {
+  const fs::path path = process_directory() / name;
+  fs::remove_all(path);
+  fs::create_directories(path.parent_path());
+  return path;
+}
+
+struct Result {
+  int status = -1;     // exit status; -1 when ended by a signal
+  std::string output;  // stdout and stderr
+};
+
+// Runs `forage ARGUMENTS` (through the shell, so redirections work) to its end.
+inline Result forage(const std::string& arguments) {
+  fs::create_directories(process_directory());
+  const fs::path log = process_directory() / "last_command.log";
+  const std::string command = std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
+  const int raw = std::system(command.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_whole_file(log.string())};
+}
+
+// Starts `forage ARGUMENTS` with its output in LOG and returns at once; the
+// pid is forage's own (exec), so signals sent to it reach forage.
+inline pid_t spawn(const std::string& arguments, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string command = "exec " + std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// Starts forage, waits until `ready` holds (or five minutes pass), then kill -9s
+// it. Returns whether it was killed (false: it finished first).
+inline bool kill_when(const std::string& arguments, const std::function<bool()>& ready) {
+  const pid_t pid = spawn(arguments, "/dev/null");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  int raw = 0;
+  while (::waitpid(pid, &raw, WNOHANG) == 0) {
+    if (ready() || std::chrono::steady_clock::now() > deadline) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &raw, 0);
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+}  // namespace forage::test_support
