@@ -80,6 +80,21 @@ bool YamlReader::has(const std::string& key) const { return static_cast<bool>(ro
 
 bool YamlReader::given(const std::string& key) const { return has(key) || (overrides_ && overrides_->contains(key)); }
 
+void Overrides::take_whole_number(const std::string& key, long low, long high, int& value) {
+  const std::string* text = take(key);
+  if (!text) return;
+  std::size_t used = 0;
+  long parsed = 0;
+  try {
+    parsed = std::stol(*text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text->size() || parsed < low || parsed > high)
+    throw InputError(fmt::format("--set {}={}: expected a whole number from {} to {}", key, *text, low, high));
+  value = static_cast<int>(parsed);
+}
+
 bool Overrides::contains(const std::string& key) const {
   return std::any_of(entries_.begin(), entries_.end(), [&](const auto& entry) { return entry.first == key; });
 }

@@ -26,6 +26,9 @@ class Overrides {
 
   // The value given for `key`, or nullptr. Marks it as used.
   const std::string* take(const std::string& key);
+  // Sets `value` to the whole number given for `key`, if one was; anything
+  // but a whole number in [low, high] is an InputError naming the assignment.
+  void take_whole_number(const std::string& key, long low, long high, int& value);
   bool empty() const { return entries_.empty(); }
   bool contains(const std::string& key) const;
   // Throws for the first assignment no reader took, naming the known keys.

@@ -62,20 +62,8 @@ void check_optimizer_population(const std::string& optimizer, int population, co
 }
 
 void take_rescore_settings(Overrides& overrides, RunConfig& config) {
-  const auto take = [&](const char* key, int low, int high, int& value) {
-    const std::string* text = overrides.take(key);
-    if (!text) return;
-    try {
-      std::size_t used = 0;
-      const long parsed = std::stol(*text, &used);
-      if (used != text->size() || parsed < low || parsed > high) throw std::invalid_argument(*text);
-      value = static_cast<int>(parsed);
-    } catch (const std::exception&) {
-      throw InputError(fmt::format("--set {}={}: expected a whole number from {} to {}", key, *text, low, high));
-    }
-  };
-  take("rescore_trials", 2, 100000, config.rescore_trials);
-  take("rescore_finalists", 1, 100000, config.rescore_finalists);
+  overrides.take_whole_number("rescore_trials", 2, 100000, config.rescore_trials);
+  overrides.take_whole_number("rescore_finalists", 1, 100000, config.rescore_finalists);
 }
 
 ga::StopReason run_optimizer(const std::string& optimizer, ga::Problem& problem, ga::GaState& state,

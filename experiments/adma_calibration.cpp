@@ -156,21 +156,9 @@ ga::GaSettings default_calibration_ga() {
 }
 
 void take_calibration_settings(Overrides& overrides, CalibrationConfig& config) {
-  const auto take = [&](const char* key, int low, int high, int& value) {
-    const std::string* text = overrides.take(key);
-    if (!text) return;
-    try {
-      std::size_t used = 0;
-      const long parsed = std::stol(*text, &used);
-      if (used != text->size() || parsed < low || parsed > high) throw std::invalid_argument(*text);
-      value = static_cast<int>(parsed);
-    } catch (const std::exception&) {
-      throw InputError(fmt::format("--set {}={}: expected a whole number from {} to {}", key, *text, low, high));
-    }
-  };
-  take("calibration_runs", 1, 100000, config.runs);
-  take("validation_runs", 2, 100000, config.validation_runs);
-  take("calibration_finalists", 0, 100000, config.finalists);
+  overrides.take_whole_number("calibration_runs", 1, 100000, config.runs);
+  overrides.take_whole_number("validation_runs", 2, 100000, config.validation_runs);
+  overrides.take_whole_number("calibration_finalists", 0, 100000, config.finalists);
 }
 
 CalibrationInputs calibration_inputs(const sim::FoundStrategy& adma, std::vector<sim::FoundStrategy> specialists) {
@@ -408,7 +396,7 @@ std::string calibration_markdown(const CalibrateRequest& request, const ga::GaSt
       "and mystery are validation only. GA: population {}, {} generations done, {} block(s) of {} runs per "
       "distribution per generation. Candidates re-scored on {} fresh runs per distribution.\n\n"
       "| | theta_1 (pickup) | theta_2 (nest) | objective (re-scored) |\n| --- | --- | --- | --- |\n"
-      "| start ({}) | {} | {} | {:.3f} |\n| calibrated ({}) | {} | {} | {:.3f} |\n\n"
+      "| start ({}) | {:.4g} | {:.4g} | {:.3f} |\n| calibrated ({}) | {:.4g} | {:.4g} | {:.3f} |\n\n"
       "Calibrated file: `{}`\n\n"
       "| distribution | role | best specialist | start ratio [95% CI] | calibrated ratio [95% CI] | calibrated CPFA_u "
       "share [95% CI] |\n| --- | --- | --- | --- | --- | --- |\n",

@@ -1,7 +1,15 @@
 #include "experiments/reproduction.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <optional>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 
@@ -72,7 +80,28 @@ struct StageClock {
   double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
 };
 
+// The evolutions of a job array share the study directory: its settings
+// file and stages.csv are read and written under this lock, which waits. It
+// is a lock on the directory itself, so it adds no file to it.
+class SetupLock {
+ public:
+  explicit SetupLock(const std::string& directory) {
+    fs::create_directories(directory);
+    descriptor_ = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (descriptor_ < 0) throw InputError(fmt::format("{}: cannot open ({})", directory, std::strerror(errno)));
+    while (::flock(descriptor_, LOCK_EX) != 0 && errno == EINTR) {
+    }
+  }
+  ~SetupLock() { ::close(descriptor_); }
+  SetupLock(const SetupLock&) = delete;
+  SetupLock& operator=(const SetupLock&) = delete;
+
+ private:
+  int descriptor_ = -1;
+};
+
 void record_stage_time(const std::string& directory, const std::string& stage, double seconds) {
+  const SetupLock lock(directory);
   const std::string path = path_in(directory, "stages.csv");
   std::string text = fs::exists(path) ? read_whole_file(path) : std::string("stage,wall_seconds\n");
   text += fmt::format("{},{:.1f}\n", stage, seconds);
@@ -95,8 +124,14 @@ bool evolve_stage(const ReproduceRequest& request, const ReproductionSettings& s
   evolve.config.distribution = specialist.distribution;
   evolve.config.rescore_trials = settings.rescore_trials;
   evolve.config.rescore_finalists = settings.rescore_finalists;
+  // One process per evolution, whether the whole study or a job-array task.
+  const RunLock lock(directory, fmt::format("forage reproduce --out {} (stage evolve/{})", request.directory,
+                                            sim::distribution_name(specialist.distribution)),
+                     true);
   // Killed between creating the directory and its first checkpoint: nothing to keep.
-  if (fs::exists(directory) && !fs::exists(evaluators::RunPaths(directory).checkpoint)) fs::remove_all(directory);
+  if (!fs::exists(evaluators::RunPaths(directory).checkpoint))
+    for (const auto& entry : fs::directory_iterator(directory))
+      if (entry.path().filename() != kRunLockFile) fs::remove_all(entry.path());
   auto run = evaluators::EvolutionRun::prepare_evolve(evolve);
   const auto outcome = run.execute();
   return !outcome.interrupted;
@@ -220,9 +255,14 @@ std::string evolution_section(const ReproduceRequest& request, const Reproductio
   for (const auto& specialist : kSpecialists) {
     const auto file = sim::load_strategy(path_in(library_directory(request.directory), std::string(specialist.name) + ".yaml"));
     const auto& provenance = *file.provenance;
+    // Provenance keeps every digit; the table shows what a reader compares.
+    const auto rounded = [](const std::string& number) {
+      return fmt::format("{:.1f}", std::strtod(number.c_str(), nullptr));
+    };
     text += fmt::format("| {} | {} | {} | {} [{}, {}] | generation {} |\n", specialist.name,
-                        sim::distribution_name(specialist.distribution), provenance.fitness, provenance.rescored_mean,
-                        provenance.rescored_ci95_low, provenance.rescored_ci95_high, provenance.generation);
+                        sim::distribution_name(specialist.distribution), rounded(provenance.fitness),
+                        rounded(provenance.rescored_mean), rounded(provenance.rescored_ci95_low),
+                        rounded(provenance.rescored_ci95_high), provenance.generation);
   }
   text += "\n";
   for (const auto& specialist : kSpecialists)
@@ -388,7 +428,7 @@ ReproductionSettings reproduction_settings(Scale scale, std::uint64_t seed) {
   const ga::GaSettings calibrate_defaults = default_calibration_ga();
   switch (scale) {
     case Scale::tiny:  // tests and smoke runs: seconds
-      settings.scenario = scenario_with({"robots=6", "duration=60", "arena_size=8", "resources=96"});
+      settings.scenario = scenario_with({"robots=6", "duration=60", "jumble_period=20", "arena_size=8", "resources=96"});
       settings.evolve = ga_with(evolve_defaults, 4, 2, 1, 1, seed);
       settings.rescore_trials = 3;
       settings.rescore_finalists = 1;
@@ -399,7 +439,9 @@ ReproductionSettings reproduction_settings(Scale scale, std::uint64_t seed) {
       settings.compare_runs = 3;
       break;
     case Scale::quick:  // a few minutes on 2 cores
-      settings.scenario = scenario_with({"duration=600"});
+      // jumble re-draws three times an hour by default; a shorter run keeps the
+      // three, or jumble (re-drawn) and mystery (drawn once) would be one
+      settings.scenario = scenario_with({"duration=600", "jumble_period=200"});
       settings.evolve = ga_with(evolve_defaults, 16, 8, 2, 2, seed);
       settings.rescore_trials = 10;
       settings.rescore_finalists = 2;
@@ -447,13 +489,18 @@ std::string reproduction_settings_text(Scale scale, std::uint64_t seed) {
   return text;
 }
 
-ReproduceOutcome run_reproduction(const ReproduceRequest& request) {
+namespace {
+
+// Checks DIR holds this study (or nothing) and writes its settings file when
+// it is new; InputError, nothing written, otherwise.
+void check_or_start_study(const ReproduceRequest& request) {
   const std::string settings_path = path_in(request.directory, "reproduce.yaml");
   const std::string settings_text = reproduction_settings_text(request.scale, request.seed);
   std::error_code error;
-  if (fs::exists(request.directory, error)) {
-    if (!fs::is_directory(request.directory, error))
-      throw InputError(fmt::format("--out {}: exists and is not a directory", request.directory));
+  if (fs::exists(request.directory, error) && !fs::is_directory(request.directory, error))
+    throw InputError(fmt::format("--out {}: exists and is not a directory", request.directory));
+  const SetupLock lock(request.directory);
+  {
     if (fs::exists(settings_path)) {
       const std::string saved = read_whole_file(settings_path);
       const std::string body = saved.substr(saved.find("\nscale:") + 1);
@@ -473,22 +520,22 @@ ReproduceOutcome run_reproduction(const ReproduceRequest& request) {
                                        request.directory));
     }
   }
-  const RunLock lock(request.directory, "forage reproduce --out " + request.directory, true);
   if (!fs::exists(settings_path))
     write_file_atomically(settings_path, fmt::format("# forage {} commit {}\n# {}\n", forage_version(), forage_commit(),
                                                      command_line()) +
                                              "# forage reproduce: the study's settings; a restart must match them\n" +
                                              settings_text);
-  const ReproductionSettings settings = reproduction_settings(request.scale, request.seed);
-  set_interrupt_hint(fmt::format("forage: finished stages and the stage in progress are saved. Continue with: "
-                                 "forage reproduce --out {} --scale {} --seed {}\n",
-                                 request.directory, scale_name(request.scale), request.seed));
+}
 
-  struct Stage {
-    std::string name;
-    std::function<bool()> done;
-    std::function<bool()> run;  // false: interrupted
-  };
+// A stage: its name, whether it is finished, and running it (false: interrupted).
+struct Stage {
+  std::string name;
+  std::function<bool()> done;
+  std::function<bool()> run;
+};
+
+// The study's stages in order: the five evolutions (kSpecialists' order) first.
+std::vector<Stage> study_stages(const ReproduceRequest& request, const ReproductionSettings& settings) {
   std::vector<Stage> stages;
   for (const auto& specialist : kSpecialists)
     stages.push_back({fmt::format("evolve {} on {}", specialist.name, sim::distribution_name(specialist.distribution)),
@@ -512,10 +559,32 @@ ReproduceOutcome run_reproduction(const ReproduceRequest& request) {
                       [&request, name] { return compare_done(request.directory, name); },
                       [&request, &settings, name] { return compare_stage(request, settings, name); }});
   }
+  return stages;
+}
+
+}  // namespace
+
+ReproduceOutcome run_reproduction(const ReproduceRequest& request) {
+  check_or_start_study(request);
+  const ReproductionSettings settings = reproduction_settings(request.scale, request.seed);
+  const std::vector<Stage> stages = study_stages(request, settings);
+  // The whole study holds the directory; a job-array task only its evolution's.
+  std::optional<RunLock> lock;
+  std::vector<std::size_t> selected;
+  if (request.evolve_only) {
+    for (std::size_t i = 0; i < std::size(kSpecialists); ++i)
+      if (kSpecialists[i].distribution == *request.evolve_only) selected.push_back(i);
+  } else {
+    lock.emplace(request.directory, "forage reproduce --out " + request.directory, true);
+    for (std::size_t i = 0; i < stages.size(); ++i) selected.push_back(i);
+  }
+  set_interrupt_hint(fmt::format("forage: finished stages and the stage in progress are saved. Continue with: "
+                                 "forage reproduce --out {} --scale {} --seed {}\n",
+                                 request.directory, scale_name(request.scale), request.seed));
 
   ReproduceOutcome outcome;
   const int count = static_cast<int>(stages.size()) + 1;
-  for (std::size_t i = 0; i < stages.size(); ++i) {
+  for (const std::size_t i : selected) {
     if (stages[i].done()) {
       ++outcome.stages_skipped;
       continue;
@@ -535,6 +604,7 @@ ReproduceOutcome run_reproduction(const ReproduceRequest& request) {
     ++outcome.stages_run;
     record_stage_time(request.directory, stages[i].name, clock.seconds());
   }
+  if (request.evolve_only) return outcome;
   announce(count, count, "write report.md");
   outcome.report = path_in(request.directory, "report.md");
   write_file_atomically(outcome.report, report_markdown(request, settings));

@@ -24,6 +24,7 @@
 // file and never run again, so the study survives Ctrl-C or kill -9 anywhere
 // and a restart gives the same numbers as an uninterrupted run.
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "ga/settings.hpp"
@@ -57,6 +58,9 @@ struct ReproduceRequest {
   std::uint64_t seed = 1;
   int threads = 0;
   std::string published_library;  // where ADMA, CPFA_u..CPFA_m and DDSA are found (params/)
+  // Run only this distribution's evolution (one task of a cluster job array,
+  // tools/cluster/reproduce.sh); the study without it then does the rest.
+  std::optional<sim::Distribution> evolve_only;
 };
 
 struct ReproduceOutcome {
@@ -67,8 +71,9 @@ struct ReproduceOutcome {
 };
 
 // InputError (nothing written) for a directory holding something else or a
-// study of other settings. Runs every unfinished stage in order; stops at a
-// signal with everything finished kept.
+// study of other settings. Runs every unfinished stage in order (or only the
+// one evolution of `evolve_only`: several of those may run at once on one
+// directory); stops at a signal with everything finished kept.
 ReproduceOutcome run_reproduction(const ReproduceRequest& request);
 
 }  // namespace forage::experiments

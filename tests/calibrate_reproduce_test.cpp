@@ -239,5 +239,35 @@ TEST(Reproduce, RefusesBadInput) {
   EXPECT_EQ(read_whole_file((dir / "notes.txt").string()), "mine\n");
 }
 
+TEST(Reproduce, EvolutionsRunAtOnceAsSeparateProcessesThenTheRestGiveTheSameReport) {
+  const fs::path whole = scratch("study_whole"), split = scratch("study_split");
+  const std::string arguments = " --scale tiny --seed 5 --threads 1";
+  ASSERT_EQ(forage("reproduce --out " + whole.string() + arguments).status, 0);
+  // The five evolutions at once on one new directory, as a job array's tasks.
+  std::vector<pid_t> tasks;
+  for (const char* distribution : {"uniform", "clustered", "powerlaw", "jumble", "mystery"})
+    tasks.push_back(spawn("reproduce --out " + split.string() + arguments + " --evolve-only " + distribution,
+                          split.string() + "." + distribution + ".log"));
+  for (const pid_t task : tasks) {
+    int raw = 0;
+    ASSERT_EQ(::waitpid(task, &raw, 0), task);
+    EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0);
+  }
+  EXPECT_FALSE(fs::exists(split / "library")) << "an evolution task went on to the next stage";
+  const Result rest = forage("reproduce --out " + split.string() + arguments);
+  ASSERT_EQ(rest.status, 0) << rest.output;
+  EXPECT_NE(rest.output.find("5 stages run, 5 finished before"), std::string::npos) << rest.output;
+  EXPECT_EQ(report_numbers(split), report_numbers(whole));
+  // Every evolution's time is in stages.csv, none lost to another task's write.
+  const std::string stages = read_whole_file((split / "stages.csv").string());
+  for (const char* name : {"CPFA_u on uniform", "CPFA_c on clustered", "CPFA_p on powerlaw", "CPFA_j on jumble",
+                           "CPFA_m on mystery"})
+    EXPECT_NE(stages.find(std::string("evolve ") + name + ","), std::string::npos) << stages;
+
+  const Result bad = forage("reproduce --out " + split.string() + arguments + " --evolve-only everywhere");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--evolve-only"), std::string::npos) << bad.output;
+}
+
 }  // namespace
 }  // namespace forage

@@ -11,7 +11,9 @@
 //   - a requeued job (scontrol requeue) continues from its checkpoint;
 //   - a rank lost (kill -9, as on a failed node) ends the job, and a follow-up
 //     job continues the run;
-//   - `forage compare` as a job, cancelled and submitted again.
+//   - `forage compare` as a job, cancelled and submitted again;
+//   - `forage reproduce` as a job array (tools/cluster/reproduce.sh): the
+//     five evolutions as array tasks, the rest as a dependent job.
 //
 // Skipped, with the reason, when no cluster answers or forage was built
 // without MPI; FORAGE_REQUIRE_SLURM=1 (set by .ci/run) turns the skip into a
@@ -535,6 +537,56 @@ TEST_F(SlurmCluster, CompareJobCancelledAndSubmittedAgainWritesTheUninterruptedF
   EXPECT_NE(read_text(where / "third.out").find("already holds a complete comparison"), std::string::npos)
       << read_text(where / "third.out");
   EXPECT_EQ(fs::last_write_time(where / "out" / "report.md"), before);
+}
+
+TEST_F(SlurmCluster, StudyAsAJobArrayWritesTheOneMachineReport) {
+  const auto report_without_cost = [](const fs::path& study) {
+    const std::string report = read_text(study / "report.md");
+    return report.substr(0, report.find("\n## Cost"));
+  };
+  const fs::path reference_place = dir("reference");
+  const ShellResult one_machine =
+      shell("cd " + reference_place.string() + " && " + kForage + " reproduce --out study --scale tiny --threads 2");
+  ASSERT_EQ(one_machine.status, 0) << one_machine.output;
+  const std::string expected = report_without_cost(reference_place / "study");
+  ASSERT_NE(expected.find("## Flexibility"), std::string::npos) << expected;
+
+  const fs::path where = dir("cluster");
+  const auto submit_study = [&] {
+    const ShellResult submitted =
+        shell("cd " + where.string() + " && env FORAGE=" + kForage + " ASAN_OPTIONS=detect_leaks=0 bash " +
+              (kScripts / "reproduce.sh").string() + " study --scale tiny -- --cpus-per-task=1");
+    EXPECT_EQ(submitted.status, 0) << submitted.output;
+    std::string array, rest;
+    std::istringstream lines(submitted.output);
+    for (std::string word, id; lines >> word >> id;) (word == "array" ? array : rest) = id;
+    jobs_.push_back(array);
+    jobs_.push_back(rest);
+    return std::make_pair(array, rest);
+  };
+  const auto [array, rest] = submit_study();
+  ASSERT_FALSE(array.empty());
+  ASSERT_FALSE(rest.empty());
+  const Job done = wait_for_end(rest);
+  ASSERT_EQ(done.state(), "COMPLETED") << describe(done) << "\n" << read_text(where / "study.logs" / ("rest-" + rest + ".out"));
+  // Each array task ran its one evolution, and the dependent job none.
+  const char* distributions[] = {"uniform", "clustered", "powerlaw", "jumble", "mystery"};
+  for (int task = 0; task < 5; ++task) {
+    const std::string log = read_text(where / "study.logs" / ("evolve-" + array + "_" + std::to_string(task) + ".out"));
+    EXPECT_NE(log.find(std::string("evolve/") + distributions[task] + " done;"), std::string::npos) << log;
+  }
+  const std::string rest_log = read_text(where / "study.logs" / ("rest-" + rest + ".out"));
+  EXPECT_NE(rest_log.find("5 stages run, 5 finished before"), std::string::npos) << rest_log;
+  EXPECT_EQ(report_without_cost(where / "study"), expected);
+
+  // Submitted again, the finished study is left as it is.
+  const auto [array_again, rest_again] = submit_study();
+  ASSERT_FALSE(rest_again.empty());
+  const Job again = wait_for_end(rest_again);
+  EXPECT_EQ(again.state(), "COMPLETED") << describe(again);
+  EXPECT_NE(read_text(where / "study.logs" / ("rest-" + rest_again + ".out")).find("0 stages run, 10 finished before"),
+            std::string::npos);
+  EXPECT_EQ(report_without_cost(where / "study"), expected);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@ struct ReproduceOptions {
   std::string scale = "quick";
   std::uint64_t seed = 1;
   int threads = 0;
+  std::string evolve_only;
 };
 
 int run_reproduce(const ReproduceOptions& options) {
@@ -24,6 +25,7 @@ int run_reproduce(const ReproduceOptions& options) {
   request.seed = options.seed;
   request.threads = options.threads;
   request.published_library = params_directory();
+  if (!options.evolve_only.empty()) request.evolve_only = sim::parse_distribution(options.evolve_only, "--evolve-only");
   // Placement and memory of the study's scenario, before anything is written.
   check_before_trials(experiments::reproduction_settings(request.scale, request.seed).scenario,
                       {sim::Distribution::uniform, sim::Distribution::clustered, sim::Distribution::powerlaw,
@@ -35,6 +37,12 @@ int run_reproduce(const ReproduceOptions& options) {
                "Continue with: forage reproduce --out {} --scale {} --seed {}\n",
                options.out, options.scale, options.seed);
     return 130;
+  }
+  if (request.evolve_only) {
+    fmt::print("evolve/{} {}; the rest of the study: forage reproduce --out {} --scale {} --seed {}\n",
+               options.evolve_only, outcome.stages_run > 0 ? "done" : "was finished before", options.out,
+               options.scale, options.seed);
+    return 0;
   }
   fmt::print("{} stages run, {} finished before; report: {}\n", outcome.stages_run, outcome.stages_skipped,
              outcome.report);
@@ -60,6 +68,10 @@ void add_reproduce_command(CLI::App& app, Action& action) {
   command->add_option("--seed", options->seed, "Seed of every stage (same seed, same study)")
       ->capture_default_str()
       ->check(seed_validator());
+  command->add_option("--evolve-only", options->evolve_only,
+                      "Run only the evolution on this distribution (uniform, clustered, powerlaw, jumble or mystery), "
+                      "as one task of a cluster job array; the same command without it then does the rest "
+                      "(tools/cluster/reproduce.sh)");
   add_threads_option(*command, options->threads);
   command->callback([options, &action] { action = [options] { return run_reproduce(*options); }; });
 }
