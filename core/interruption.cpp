@@ -105,6 +105,8 @@ void set_interrupt_hint(const std::string& text) {
   hint_length.store(length);
 }
 
+std::string interrupt_hint() { return std::string(hint, hint_length.load()); }
+
 void clear_interrupt() {
   signals_received.store(0);
   warnings_received.store(0);

@@ -59,6 +59,8 @@ void throw_if_interrupted();
 // What a second signal prints before exiting (for example the resume
 // command); copied now, because the handler may not allocate.
 void set_interrupt_hint(const std::string& text);
+// The hint registered last (empty when none): what the command keeps.
+std::string interrupt_hint();
 // Forgets an earlier signal (tests that run several commands in one process).
 void clear_interrupt();
 

@@ -111,6 +111,27 @@ const std::string kSteady = kWorld + " --set duration=600 --set population=48 --
 // One generation of this would take hours: only abandoning its trials stops it soon.
 const std::string kEndless = kWorld + " --set duration=3600 --set population=100000 --set trials=4 --seed 5";
 
+TEST(Signals, SigtermDuringTheFinalRescoringSaysTheGenerationsAreSaved) {
+  // Before: after "the last completed generation is saved", forage went on to
+  // print "nothing of this command was saved".
+  const fs::path dir = scratch("rescoring");
+  const fs::path log = scratch("rescoring.log");
+  const pid_t pid = spawn("evolve -d uniform --out " + dir.string() + kWorld +
+                              " --set duration=600 --set population=8 --set trials=1 --set generations=1 --seed 5"
+                              " --set rescore_trials=100000",
+                          log);
+  ASSERT_TRUE(wait_until([&] { return saved_generation(dir) == 1; })) << read_whole_file(log.string());
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // into the re-scoring
+  ::kill(pid, SIGTERM);
+  const Ending ending = wait_or_kill(pid, 30);
+  ASSERT_TRUE(ending.exited);
+  EXPECT_EQ(ending.status, 130);
+  const std::string output = read_whole_file(log.string());
+  EXPECT_NE(output.find("Continue with: forage resume " + dir.string()), std::string::npos) << output;
+  EXPECT_EQ(output.find("of this command was saved"), std::string::npos) << output;
+  EXPECT_EQ(saved_generation(dir), 1);
+}
+
 TEST(Signals, SigtermAbandonsAnEndlessGenerationWithinSeconds) {
   // Before: the signal was noted and the run went on until the generation ended.
   const fs::path dir = scratch("endless");

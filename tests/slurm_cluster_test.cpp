@@ -379,8 +379,10 @@ TEST_F(SlurmCluster, JobAtItsTimeLimitStopsWithinKillWaitAndAFollowUpJobContinue
 
 TEST_F(SlurmCluster, WarningSignalStopsTheJobBeforeItsTimeLimit) {
   const fs::path where = dir("job");
-  // SIGUSR1 50 s before the one-minute limit (Slurm checks every 30 s, so it
-  // comes 10 to 40 s after the start).
+  // SIGUSR1 50 s before the one-minute limit. Slurm may send it "up to 60
+  // seconds earlier than specified" (sbatch(1)), so at once: it came 2 s after
+  // the start in one CI run, before forage had its handlers and killed it
+  // (exit 138); they are now the first thing main() does.
   const std::string first =
       submit("evolve.sbatch", "--ntasks=1 --time=1 --signal=USR1@50", "run uniform" + kWarned, where, "first");
   ASSERT_FALSE(first.empty());

@@ -40,26 +40,32 @@ static int run_command(int argc, char** argv) {
     const int code = app.exit(error);
     return code == 0 ? 0 : 2;
   }
-  forage::install_interrupt_handlers();
+  forage::install_interrupt_handlers();  // again: MPI's start-up may have set its own
+  // A command that keeps its work registered a hint saying what it keeps.
+  const auto report_interrupted = [] {
+    const std::string hint = forage::interrupt_hint();
+    fmt::print(stderr, "forage: interrupted. {}", hint.empty() ? "Nothing of this command was saved.\n" : hint);
+    return 130;
+  };
   try {
     return action ? action() : 2;
   } catch (const forage::Interrupted&) {
-    fmt::print(stderr, "forage: interrupted; nothing of this command was saved\n");
-    return 130;
+    return report_interrupted();
   } catch (const forage::InputError& error) {
     fmt::print(stderr, "forage: error: {}\n", error.what());
     return 2;
   } catch (const std::exception& error) {
-    if (forage::interrupt_requested()) {  // a library rethrew the abandonment as its own error
-      fmt::print(stderr, "forage: interrupted; nothing of this command was saved\n");
-      return 130;
-    }
+    if (forage::interrupt_requested()) return report_interrupted();  // a library rethrew it as its own error
     fmt::print(stderr, "forage: error: {}\n", error.what());
     return 1;
   }
 }
 
 int main(int argc, char** argv) {
+  // First of all: a scheduler's warning (sbatch --signal) may come "up to 60
+  // seconds earlier than specified", before MPI is up or the command parsed,
+  // and a signal without a handler would kill the process.
+  forage::install_interrupt_handlers();
   // Under mpirun with several ranks only rank 0 runs the command; the other
   // ranks serve its trials (evaluators/mpi_backend.hpp). Otherwise MPI stays
   // uninitialised and this is a plain OpenMP program.
