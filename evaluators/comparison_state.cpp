@@ -206,10 +206,6 @@ FinishedTrials parse_finished_trials(const std::string& text, const std::string&
   return finished;
 }
 
-}  // namespace forage::evaluators
-
-namespace forage::evaluators {
-
 ComparisonDirectoryOutcome run_comparison_directory(
     const std::string& directory, ComparisonPlan& plan, ComparisonRecord& record, bool resuming, int threads,
     const std::function<void(const ComparisonPlan&, const ComparisonRecord&)>& check) {

@@ -2,18 +2,14 @@
 // command: every algorithm on every distribution, statistics against ADMA,
 // box plots, ADMA's strategy share and a one-page report.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
 #include <fmt/format.h>
 
-#include "core/atomic_file.hpp"
 #include "core/input_error.hpp"
 #include "core/interruption.hpp"
 #include "core/run_lock.hpp"
-#include "core/progress_bar.hpp"
-#include "evaluators/backend.hpp"
 #include "evaluators/comparison.hpp"
 #include "evaluators/comparison_report.hpp"
 #include "evaluators/comparison_state.hpp"
@@ -149,15 +145,10 @@ int run_compare(const CompareOptions& options) {
                (fs::path(out) / evaluators::kFinishedTrialsFile).string(), quoted(out));
     return 130;
   }
-  const auto& statistics = outcome.statistics;
-  const auto& share = outcome.share;
-  const auto trials = outcome.trials;
-  const double seconds = outcome.seconds;
-  const auto& written = outcome.written;
-  fmt::print("{}\n", evaluators::comparison_tables(plan, statistics, share));
-  fmt::print("{} trials ({:.1f} simulated hours) in {:.1f} s on {} workers; wrote {} files, see {}\n", trials,
-             static_cast<double>(trials) * record.scenario.duration / 3600.0, seconds, outcome.workers, written.size(),
-             (fs::path(out) / "report.md").string());
+  fmt::print("{}\n", evaluators::comparison_tables(plan, outcome.statistics, outcome.share));
+  fmt::print("{} trials ({:.1f} simulated hours) in {:.1f} s on {} workers; wrote {} files, see {}\n", outcome.trials,
+             static_cast<double>(outcome.trials) * record.scenario.duration / 3600.0, outcome.seconds, outcome.workers,
+             outcome.written.size(), (fs::path(out) / "report.md").string());
   return 0;
 }
 
