@@ -14,19 +14,25 @@ namespace {
 
 struct InterruptSignal {
   int number;
+  bool warning;  // a scheduler's warning (finish the generation) rather than a request to stop now
   std::string_view first_message;  // printed by the handler: a literal, no formatting
 };
 
 constexpr InterruptSignal kInterruptSignals[] = {
-    {SIGINT, "\nforage: SIGINT received: abandoning the trials in progress and saving what is complete "
+    {SIGINT, false, "\nforage: SIGINT received: abandoning the trials in progress and saving what is complete "
              "(a second signal stops at once)\n"},
-    {SIGTERM, "\nforage: SIGTERM received: abandoning the trials in progress and saving what is complete "
+    {SIGTERM, false, "\nforage: SIGTERM received: abandoning the trials in progress and saving what is complete "
               "(a second signal stops at once)\n"},
+    {SIGUSR1, true, "\nforage: SIGUSR1 received (a warning, such as Slurm's --signal): evolve and resume finish the "
+                    "generation in progress and stop with it saved; other commands carry on\n"},
+    {SIGUSR2, true, "\nforage: SIGUSR2 received (a warning, such as Slurm's --signal): evolve and resume finish the "
+                    "generation in progress and stop with it saved; other commands carry on\n"},
 };
 
 // Lock-free atomics are async-signal-safe; two signals handled at once on two
 // threads still count as a first and a second.
-std::atomic<int> signals_received{0};
+std::atomic<int> signals_received{0};  // SIGINT and SIGTERM
+std::atomic<int> warnings_received{0};
 std::atomic<int> first_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free);
 
@@ -43,12 +49,28 @@ void write_all(const char* text, std::size_t length) {
   }
 }
 
-// Async-signal-safe: atomics, write(2) and _exit(2) only.
+void write_first_message(int number) {
+  for (const auto& signal : kInterruptSignals)
+    if (signal.number == number) write_all(signal.first_message.data(), signal.first_message.size());
+}
+
+bool is_warning(int number) {
+  for (const auto& signal : kInterruptSignals)
+    if (signal.number == number) return signal.warning;
+  return false;
+}
+
+// Async-signal-safe: atomics, write(2) and _exit(2) only. A warning never
+// stops the process: only SIGINT and SIGTERM count as a first and a second.
 extern "C" void on_signal(int number) {
+  int none = 0;
+  first_signal.compare_exchange_strong(none, number);
+  if (is_warning(number)) {
+    if (warnings_received.fetch_add(1) == 0) write_first_message(number);
+    return;
+  }
   if (signals_received.fetch_add(1) == 0) {
-    first_signal.store(number);
-    for (const auto& signal : kInterruptSignals)
-      if (signal.number == number) write_all(signal.first_message.data(), signal.first_message.size());
+    write_first_message(number);
     return;
   }
   write_all(second_message, sizeof second_message - 1);
@@ -68,6 +90,8 @@ void install_interrupt_handlers() {
 
 bool interrupt_requested() { return signals_received.load() != 0; }
 
+bool stop_requested() { return interrupt_requested() || warnings_received.load() != 0; }
+
 int interrupt_signal() { return first_signal.load(); }
 
 void throw_if_interrupted() {
@@ -81,8 +105,11 @@ void set_interrupt_hint(const std::string& text) {
   hint_length.store(length);
 }
 
+std::string interrupt_hint() { return std::string(hint, hint_length.load()); }
+
 void clear_interrupt() {
   signals_received.store(0);
+  warnings_received.store(0);
   first_signal.store(0);
 }
 

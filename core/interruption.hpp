@@ -1,5 +1,5 @@
 #pragma once
-// SIGINT and SIGTERM: the one place the process handles them (installed by
+// SIGINT, SIGTERM, SIGUSR1 and SIGUSR2: the one place the process handles them (installed by
 // tools/main.cpp, once, before a command runs; nothing else may install a
 // handler for them).
 //
@@ -24,13 +24,17 @@
 // far longer. Abandoning keeps every finished generation and loses nothing
 // the checkpoint could hold.
 //
-// Under mpirun only rank 0 runs a command (tools/main.cpp); worker ranks keep
-// the default dispositions, so a SIGTERM that reaches them (Open MPI forwards
-// mpirun's to every rank) ends them, and rank 0 ends with mpirun.
+// Under mpirun or srun only rank 0 runs a command (tools/main.cpp); worker
+// ranks have their own handlers (evaluators/mpi_backend.cpp): they outlive
+// these signals, which a launcher or scheduler sends to every rank, and serve
+// until rank 0 stops them, so the job ends with rank 0's status.
 //
-// Adding a signal (for example Slurm's `--signal=USR1@S` warning): add it to
-// kInterruptSignals in interruption.cpp with its name; interrupt_signal() then
-// tells a command which one arrived first, should it want to act differently.
+// SIGUSR1 and SIGUSR2 are a scheduler's warning (Slurm's `--signal=USR1@S`,
+// S seconds before the time limit): there is time to finish the generation in
+// progress, so evolve and resume do that and stop with it saved (exit 130);
+// other commands carry on. Only stop_requested() sees a warning; a SIGTERM
+// after it (the time limit itself) is still a first signal and abandons.
+// Without the handler their default action would end the process unsaved.
 #include <stdexcept>
 #include <string>
 
@@ -42,17 +46,21 @@ class Interrupted : public std::runtime_error {
   Interrupted() : std::runtime_error("interrupted by a signal") {}
 };
 
-// Installs the handlers for SIGINT and SIGTERM (main, once, before any command runs).
+// Installs the handlers (main, once, before any command runs).
 void install_interrupt_handlers();
-// Whether one of them arrived since the handlers were installed.
+// Whether SIGINT or SIGTERM arrived since the handlers were installed: abandon the work in progress.
 bool interrupt_requested();
-// The first signal that arrived (SIGINT, SIGTERM), 0 when none did.
+// Whether any of the four arrived: stop at the next point where the work is complete (a generation's end).
+bool stop_requested();
+// The first signal that arrived (SIGINT, SIGTERM, SIGUSR1, SIGUSR2), 0 when none did.
 int interrupt_signal();
 // Throws Interrupted when a signal arrived.
 void throw_if_interrupted();
 // What a second signal prints before exiting (for example the resume
 // command); copied now, because the handler may not allocate.
 void set_interrupt_hint(const std::string& text);
+// The hint registered last (empty when none): what the command keeps.
+std::string interrupt_hint();
 // Forgets an earlier signal (tests that run several commands in one process).
 void clear_interrupt();
 

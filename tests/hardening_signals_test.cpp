@@ -25,41 +25,15 @@
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
 #include "sim/trial.hpp"
+#include "tests/support/forage_process.hpp"
 
 namespace forage {
 namespace {
 
+using namespace test_support;
+
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-fs::path scratch(const std::string& name) {
-  const fs::path path = fs::temp_directory_path() / ("forage_signals_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(path);
-  fs::create_directories(path.parent_path());
-  return path;
-}
-
-struct Result {
-  int status = -1;
-  std::string output;
-};
-
-Result forage(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() / ("forage_signals_test_" + std::to_string(::getpid()) + ".log");
-  const std::string command = std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
-  const int raw = std::system(command.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_whole_file(log.string())};
-}
-
-pid_t spawn(const std::string& arguments, const fs::path& log) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const std::string command = "exec " + std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
-    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  return pid;
-}
 
 struct Ending {
   bool exited = false;
@@ -136,6 +110,27 @@ const std::string kWorld = " --set robots=6 --set resources=200 --set arena_size
 const std::string kSteady = kWorld + " --set duration=600 --set population=48 --set trials=2 --seed 5";
 // One generation of this would take hours: only abandoning its trials stops it soon.
 const std::string kEndless = kWorld + " --set duration=3600 --set population=100000 --set trials=4 --seed 5";
+
+TEST(Signals, SigtermDuringTheFinalRescoringSaysTheGenerationsAreSaved) {
+  // Before: after "the last completed generation is saved", forage went on to
+  // print "nothing of this command was saved".
+  const fs::path dir = scratch("rescoring");
+  const fs::path log = scratch("rescoring.log");
+  const pid_t pid = spawn("evolve -d uniform --out " + dir.string() + kWorld +
+                              " --set duration=600 --set population=8 --set trials=1 --set generations=1 --seed 5"
+                              " --set rescore_trials=100000",
+                          log);
+  ASSERT_TRUE(wait_until([&] { return saved_generation(dir) == 1; })) << read_whole_file(log.string());
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // into the re-scoring
+  ::kill(pid, SIGTERM);
+  const Ending ending = wait_or_kill(pid, 30);
+  ASSERT_TRUE(ending.exited);
+  EXPECT_EQ(ending.status, 130);
+  const std::string output = read_whole_file(log.string());
+  EXPECT_NE(output.find("Continue with: forage resume " + dir.string()), std::string::npos) << output;
+  EXPECT_EQ(output.find("of this command was saved"), std::string::npos) << output;
+  EXPECT_EQ(saved_generation(dir), 1);
+}
 
 TEST(Signals, SigtermAbandonsAnEndlessGenerationWithinSeconds) {
   // Before: the signal was noted and the run went on until the generation ended.
