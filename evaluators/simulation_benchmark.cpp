@@ -6,6 +6,7 @@
 
 #include "core/random.hpp"
 #include "sim/trial.hpp"
+#include "sim/world.hpp"
 
 namespace forage::evaluators {
 
@@ -65,18 +66,26 @@ std::vector<BenchCase> standard_bench_cases(const sim::Strategy& strategy, bool 
   return cases;
 }
 
-BenchFigure run_bench_case(const BenchCase& bench_case) {
+namespace {
+
+struct BenchRun {
+  double seconds;
+  sim::RunResult result;
+};
+
+BenchRun run_once(const BenchCase& bench_case, int repeat) {
+  const auto start = std::chrono::steady_clock::now();
+  sim::RunResult result = sim::run_trial(bench_case.scenario, bench_case.strategy, bench_case.distribution,
+                                         derive_seed(2024, static_cast<std::uint64_t>(repeat)), bench_case.engine);
+  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), std::move(result)};
+}
+
+BenchFigure figure_of(const BenchCase& bench_case, const std::vector<BenchRun>& runs) {
   std::vector<double> seconds;
   double delivered = 0.0;
-  std::uint64_t first_hash = 0;
-  for (int repeat = 0; repeat < bench_case.repeats; ++repeat) {
-    const auto start = std::chrono::steady_clock::now();
-    const sim::RunResult result = sim::run_trial(bench_case.scenario, bench_case.strategy, bench_case.distribution,
-                                                 derive_seed(2024, static_cast<std::uint64_t>(repeat)),
-                                                 bench_case.engine);
-    if (repeat == 0) first_hash = result.delivery_hash;
-    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    delivered += result.resources_delivered;
+  for (const auto& run : runs) {
+    seconds.push_back(run.seconds);
+    delivered += run.result.resources_delivered;
   }
   std::sort(seconds.begin(), seconds.end());
   const double median = seconds[seconds.size() / 2];
@@ -92,9 +101,41 @@ BenchFigure run_bench_case(const BenchCase& bench_case) {
   figure.seconds_per_simulated_hour = median * 3600.0 / s.duration;
   figure.robot_ticks_per_second = robot_ticks / median;
   figure.nanoseconds_per_robot_tick = median * 1e9 / robot_ticks;
-  figure.mean_delivered = delivered / bench_case.repeats;
-  figure.first_delivery_hash = first_hash;
+  figure.mean_delivered = delivered / static_cast<double>(runs.size());
+  figure.first_delivery_hash = runs.front().result.delivery_hash;
   return figure;
+}
+
+}  // namespace
+
+BenchFigure run_bench_case(const BenchCase& bench_case) {
+  std::vector<BenchRun> runs;
+  for (int repeat = 0; repeat < bench_case.repeats; ++repeat) runs.push_back(run_once(bench_case, repeat));
+  return figure_of(bench_case, runs);
+}
+
+std::pair<BenchFigure, BenchFigure> run_bench_pair(const BenchCase& fast_case, const BenchCase& reference_case) {
+  std::vector<BenchRun> fast, reference;
+  for (int repeat = 0; repeat < std::max(fast_case.repeats, reference_case.repeats); ++repeat) {
+    fast.push_back(run_once(fast_case, repeat));
+    reference.push_back(run_once(reference_case, repeat));
+  }
+  return {figure_of(fast_case, fast), figure_of(reference_case, reference)};
+}
+
+RobotTimeSplit profile_robot_time(const sim::Scenario& scenario, const sim::Strategy& strategy,
+                                  sim::Distribution distribution) {
+  sim::World world(scenario, strategy, distribution, derive_seed(2024, 0));
+  world.enable_profiling(true);
+  world.run_to_end();
+  const sim::StepProfile& profile = world.profile();
+  RobotTimeSplit split;
+  const double robot_seconds = profile.lone_seconds + profile.crowd_seconds;
+  if (profile.robot_ticks == 0 || robot_seconds <= 0) return split;
+  split.lone_share_of_robot_ticks = static_cast<double>(profile.lone_robot_ticks) / profile.robot_ticks;
+  split.lone_share_of_time = profile.lone_seconds / robot_seconds;
+  split.bound_if_alone_robots_were_free = profile.crowd_seconds > 0 ? robot_seconds / profile.crowd_seconds : 0;
+  return split;
 }
 
 }  // namespace forage::evaluators

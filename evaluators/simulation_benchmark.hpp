@@ -4,6 +4,7 @@
 // ratios measured in one run).
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/scenario.hpp"
@@ -48,5 +49,22 @@ sim::Scenario scaled_scenario(const sim::Scenario& base, int robots, double dura
 std::vector<BenchCase> standard_bench_cases(const sim::Strategy& strategy, bool quick);
 
 BenchFigure run_bench_case(const BenchCase& bench_case);
+// A case and its reference-engine twin, their repeats alternated (fast,
+// reference, fast, ...) so that a machine speeding up or slowing down during
+// the bench weighs on both alike: {fast figure, reference figure}.
+std::pair<BenchFigure, BenchFigure> run_bench_pair(const BenchCase& fast_case, const BenchCase& reference_case);
+
+// Where one run's robot time goes: a run with per-robot timing (slower than a
+// plain run; the clock's own cost is taken off each sample), split by whether
+// the robot was provably alone, with no other robot within sensing reach.
+struct RobotTimeSplit {
+  double lone_share_of_robot_ticks = 0;  // fraction of robot-ticks with the robot alone
+  double lone_share_of_time = 0;         // fraction of the robots' physics and controller time spent on them
+  // The speed-up an engine would have if alone robots cost nothing at all
+  // (Amdahl's bound on skipping their ticks): all robot time / crowd time.
+  double bound_if_alone_robots_were_free = 0;
+};
+RobotTimeSplit profile_robot_time(const sim::Scenario& scenario, const sim::Strategy& strategy,
+                                  sim::Distribution distribution);
 
 }  // namespace forage::evaluators

@@ -11,6 +11,9 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDegreesPerRadian = 180.0 / kPi;
 // Half-width of the cone ahead in which an obstacle makes the robot turn away.
 constexpr double kAvoidanceConeDegrees = 37.5;
+// tan(38 degrees): a reading steeper than this is outside the 37.5-degree
+// cone by half a degree, far beyond atan2's rounding.
+constexpr double kOutsideConeSlope = 0.7812856265067174;
 // CPFA-ARGoS's turn-time estimate: arc length = 0.105 m x angle in degrees.
 constexpr double kTurnArcPerDegree = 0.105;
 
@@ -77,6 +80,9 @@ void Navigation::step(Navigator& navigator, RobotIo& io) const {
 bool Navigation::avoid_collision(Navigator& navigator, RobotIo& io) const {
   const ProximityVector reading = io.proximity();
   if (reading.x == 0.0 && reading.y == 0.0) return false;
+  // Outside the cone for certain (the angle is 90 degrees or more, or clearly
+  // beyond 37.5): the atan2 below would say so too, so it is skipped.
+  if (reading.x <= 0.0 || std::abs(reading.y) > kOutsideConeSlope * reading.x) return false;
   const double angle = std::atan2(reading.y, reading.x) * kDegreesPerRadian;
   if (angle < -kAvoidanceConeDegrees || angle > kAvoidanceConeDegrees) return false;
   stop(navigator);

@@ -336,24 +336,48 @@ void World::apply_physics() {
   // blocked by one that moves away later in the same tick tries once more.
   blocked_.clear();
   for (int robot = 0; robot < scenario_.robots; ++robot) {
-    const auto i = static_cast<std::size_t>(robot);
-    const Wheels now = wheels_[i], before = previous_wheels_[i];
-    previous_wheels_[i] = now;
-    if (now == before) {  // the common case: the same command as the last tick
-      if (now == Wheels::stopped) continue;
-      const double distance = drive_per_tick(now);
-      if (distance == 0.0)
-        rotate(robot, turn_per_tick(now));
-      else if (!drive(robot, distance))
-        blocked_.push_back({robot, distance});
+    if (!profiling_) {
+      move_robot(robot);
       continue;
     }
-    const double distance = kCommandLag * drive_per_tick(before) + (1 - kCommandLag) * drive_per_tick(now);
-    if (distance != 0.0 && !drive(robot, distance)) blocked_.push_back({robot, distance});
-    const double angle = kCommandLag * turn_per_tick(before) + (1 - kCommandLag) * turn_per_tick(now);
-    if (angle != 0.0) rotate(robot, angle);
+    const bool alone = tick_ <= robot_clear_until_[static_cast<std::size_t>(robot)];
+    const auto start = std::chrono::steady_clock::now();
+    move_robot(robot);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    (alone ? profile_.lone_seconds : profile_.crowd_seconds) += std::max(0.0, seconds - clock_cost_);
   }
   for (const auto& [robot, distance] : blocked_) drive(robot, distance);
+}
+
+void World::move_robot(int robot) {
+  const auto i = static_cast<std::size_t>(robot);
+  const Wheels now = wheels_[i], before = previous_wheels_[i];
+  previous_wheels_[i] = now;
+  if (now == before) {  // the common case: the same command as the last tick
+    if (now == Wheels::stopped) return;
+    const double distance = drive_per_tick(now);
+    if (distance == 0.0)
+      rotate(robot, turn_per_tick(now));
+    else if (!drive(robot, distance))
+      blocked_.push_back({robot, distance});
+    return;
+  }
+  const double distance = kCommandLag * drive_per_tick(before) + (1 - kCommandLag) * drive_per_tick(now);
+  if (distance != 0.0 && !drive(robot, distance)) blocked_.push_back({robot, distance});
+  const double angle = kCommandLag * turn_per_tick(before) + (1 - kCommandLag) * turn_per_tick(now);
+  if (angle != 0.0) rotate(robot, angle);
+}
+
+void World::enable_profiling(bool on) {
+  profiling_ = on;
+  if (!on || clock_cost_ > 0) return;
+  // The smallest of many back-to-back readings: what a timed robot adds.
+  double cheapest = 1.0;
+  for (int k = 0; k < 1000; ++k) {
+    const auto start = std::chrono::steady_clock::now();
+    cheapest = std::min(cheapest, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  clock_cost_ = cheapest;
 }
 
 void World::rotate(int robot, double angle) {
@@ -676,7 +700,17 @@ void World::run_controllers() {
       [&](auto& controller) {
         for (int robot = 0; robot < scenario_.robots; ++robot) {
           RobotIo io(*this, robot);
+          if (!profiling_) {
+            controller.step(robot, io);
+            continue;
+          }
+          const bool alone = tick_ <= robot_clear_until_[static_cast<std::size_t>(robot)];
+          const auto start = std::chrono::steady_clock::now();
           controller.step(robot, io);
+          const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          (alone ? profile_.lone_seconds : profile_.crowd_seconds) += std::max(0.0, seconds - clock_cost_);
+          ++profile_.robot_ticks;
+          if (alone) ++profile_.lone_robot_ticks;
         }
       },
       controller_);

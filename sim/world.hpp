@@ -43,9 +43,17 @@ struct Decision {
   StrategyChoice choice;
 };
 
-// Wall time spent in each phase (filled only when profiling is on).
+// Wall time spent in each phase (filled only when profiling is on). Robot
+// work (its physics and its controller step) is also timed robot by robot and
+// split by whether the robot was provably alone at that moment (no other
+// robot within sensing reach: its ring reads zero without a look) or not;
+// the cost of reading the clock is measured once and taken off each sample.
 struct StepProfile {
   double physics = 0, loop = 0, control = 0;  // seconds
+  std::int64_t robot_ticks = 0;       // robots x ticks
+  std::int64_t lone_robot_ticks = 0;  // of which the robot was alone at its controller step
+  double lone_seconds = 0;            // physics and controller work of alone robots
+  double crowd_seconds = 0;           // the same for the others
 };
 
 // The scenario a strategy actually runs in: DDSA brings its own clock rate
@@ -100,7 +108,7 @@ class World {
   Engine engine() const { return engine_; }
 
   // Options off by default (they cost time or memory).
-  void enable_profiling(bool on) { profiling_ = on; }
+  void enable_profiling(bool on);
   const StepProfile& profile() const { return profile_; }
   void record_decisions(bool on) { record_decisions_ = on; }
   const std::vector<Decision>& decisions() const { return decisions_; }
@@ -115,6 +123,8 @@ class World {
   void place_start_grid();
   void place_initial_resources(Distribution distribution);
   void apply_physics();
+  void move_robot(int robot);  // this tick's physics for one robot
+  double clock_cost_ = 0.0;    // seconds one clock reading pair costs (profiling)
   void run_loop_functions();
   void run_controllers();
 

@@ -146,5 +146,37 @@ TEST(FastEngine, RunTrialRunsEitherEngineAndBothEqualTheUnprunedRing) {
   EXPECT_EQ(exact.result().collisions, fast.collisions);
 }
 
+// Timing robot by robot (forage bench's split) changes no result, and the
+// split tells a crowd from open ground.
+TEST(FastEngine, ProfilingChangesNoResultAndSplitsAloneRobotsFromTheCrowd) {
+  Scenario scenario = default_scenario();
+  scenario.duration = 300;
+  const Strategy strategy = shipped("CPFA_u");
+  World profiled(scenario, strategy, Distribution::uniform, derive_seed(2024, 0));
+  profiled.enable_profiling(true);
+  profiled.run_to_end();
+  const RunResult plain = run_trial(scenario, strategy, Distribution::uniform, derive_seed(2024, 0));
+  EXPECT_EQ(final_result(profiled).delivery_hash, plain.delivery_hash);
+  EXPECT_EQ(bits(final_result(profiled).distance_driven), bits(plain.distance_driven));
+  const StepProfile& profile = profiled.profile();
+  EXPECT_EQ(profile.robot_ticks, scenario.total_ticks() * scenario.robots);
+  EXPECT_GT(profile.lone_seconds, 0);
+  EXPECT_GT(profile.crowd_seconds, 0);
+
+  Scenario hour = default_scenario();  // past the start crowd
+  const auto open = evaluators::profile_robot_time(hour, strategy, Distribution::uniform);
+  Scenario cramped = hour;
+  cramped.arena_size = 3.0;
+  cramped.resources = 60;
+  const auto crowd = evaluators::profile_robot_time(cramped, strategy, Distribution::uniform);
+  EXPECT_GT(open.lone_share_of_robot_ticks, 0.5) << "most of a default hour is robots on their own";
+  EXPECT_LT(crowd.lone_share_of_robot_ticks, open.lone_share_of_robot_ticks / 2) << "24 robots on 3 m are a crowd";
+  for (const auto& split : {open, crowd}) {
+    EXPECT_GE(split.lone_share_of_time, 0);
+    EXPECT_LE(split.lone_share_of_time, 1);
+    EXPECT_GE(split.bound_if_alone_robots_were_free, 1);
+  }
+}
+
 }  // namespace
 }  // namespace forage::sim

@@ -1,6 +1,7 @@
 // forage bench: the simulator benchmark (one core, medians).
 #include <algorithm>
 #include <filesystem>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -167,37 +168,51 @@ int run_bench(const BenchOptions& options, const std::string& command_line) {
   const auto file = find_strategy_option(options.strategy, "--strategy").file;
   const auto cases = evaluators::standard_bench_cases(file.strategy, options.quick);
   nlohmann::json json = nlohmann::json::array();
-  std::vector<evaluators::BenchFigure> figures;
   if (!options.json)
     fmt::print("{:<68} {:>10} {:>14} {:>16} {:>12}\n", "case (" + file.name + " on uniform, one core)", "median s",
                "s per sim hour", "robot-ticks/s", "ns/robot-tick");
   // Progress on stderr, per case (the table goes to stdout).
   ProgressBar progress(fmt::format("bench ({} cases)", cases.size()), static_cast<std::int64_t>(cases.size()));
-  for (const auto& bench_case : cases) {
-    progress.set_status(bench_case.name);
-    const auto figure = evaluators::run_bench_case(bench_case);
-    progress.advance();
-    figures.push_back(figure);
-    if (options.json) {
-      json.push_back({{"name", figure.name},
-                      {"robots", figure.robots},
-                      {"resources", figure.resources},
-                      {"arena_size", figure.arena_size},
-                      {"simulated_seconds", figure.simulated_seconds},
-                      {"median_seconds", figure.median_seconds},
-                      {"seconds_per_simulated_hour", figure.seconds_per_simulated_hour},
-                      {"robot_ticks_per_second", figure.robot_ticks_per_second},
-                      {"nanoseconds_per_robot_tick", figure.nanoseconds_per_robot_tick},
-                      {"mean_delivered", figure.mean_delivered},
-                      {"engine", bench_case.engine == sim::Engine::fast ? "fast" : "reference"}});
-      if (bench_case.reference_for >= 0) {
-        const auto& fast = figures[static_cast<std::size_t>(bench_case.reference_for)];
-        json.back()["speedup_of_fast_engine"] = figure.median_seconds / fast.median_seconds;
-      }
-    } else {
+  std::vector<evaluators::BenchFigure> figures(cases.size());
+  const auto report = [&](std::size_t n) {
+    const auto& figure = figures[n];
+    if (!options.json) {
       fmt::print("{:<68} {:>10.4f} {:>14.4f} {:>16.3e} {:>12.1f}\n", figure.name, figure.median_seconds,
                  figure.seconds_per_simulated_hour, figure.robot_ticks_per_second, figure.nanoseconds_per_robot_tick);
+      return;
     }
+    json.push_back({{"name", figure.name},
+                    {"robots", figure.robots},
+                    {"resources", figure.resources},
+                    {"arena_size", figure.arena_size},
+                    {"simulated_seconds", figure.simulated_seconds},
+                    {"median_seconds", figure.median_seconds},
+                    {"seconds_per_simulated_hour", figure.seconds_per_simulated_hour},
+                    {"robot_ticks_per_second", figure.robot_ticks_per_second},
+                    {"nanoseconds_per_robot_tick", figure.nanoseconds_per_robot_tick},
+                    {"mean_delivered", figure.mean_delivered},
+                    {"engine", cases[n].engine == sim::Engine::fast ? "fast" : "reference"}});
+    if (cases[n].reference_for >= 0)
+      json.back()["speedup_of_fast_engine"] =
+          figure.median_seconds / figures[static_cast<std::size_t>(cases[n].reference_for)].median_seconds;
+  };
+  for (std::size_t n = 0; n < cases.size(); ++n) {
+    if (cases[n].reference_for >= 0) continue;  // run with its fast case
+    progress.set_status(cases[n].name);
+    const auto twin = std::find_if(cases.begin(), cases.end(), [&](const evaluators::BenchCase& other) {
+      return other.reference_for == static_cast<int>(n);
+    });
+    if (twin == cases.end()) {
+      figures[n] = evaluators::run_bench_case(cases[n]);
+      progress.advance();
+      report(n);
+      continue;
+    }
+    const auto m = static_cast<std::size_t>(twin - cases.begin());
+    std::tie(figures[n], figures[m]) = evaluators::run_bench_pair(cases[n], cases[m]);
+    progress.advance(2);
+    report(n);
+    report(m);
   }
   progress.finish();
   // A reference run and its fast case ran the same seeds: the same runs, or the engines disagree.
@@ -211,7 +226,12 @@ int run_bench(const BenchOptions& options, const std::string& command_line) {
       return 1;
     }
   }
+  const auto split = evaluators::profile_robot_time(cases.front().scenario, file.strategy, cases.front().distribution);
   if (options.json) {
+    json.push_back({{"name", "robot time split, " + cases.front().name},
+                    {"lone_share_of_robot_ticks", split.lone_share_of_robot_ticks},
+                    {"lone_share_of_time", split.lone_share_of_time},
+                    {"bound_if_alone_robots_were_free", split.bound_if_alone_robots_were_free}});
     fmt::print("{}\n", json.dump(2));
     return 0;
   }
@@ -227,6 +247,12 @@ int run_bench(const BenchOptions& options, const std::string& command_line) {
       fmt::print("  {:<68} {:.2f}x\n", fast.name, figures[n].median_seconds / fast.median_seconds);
     }
   fmt::print("real-time factor of the default scenario: {:.0f}x\n", 3600.0 / figures.front().seconds_per_simulated_hour);
+  fmt::print("where the default scenario's robot time goes (one run timed robot by robot):\n"
+             "  robot-ticks with the robot provably alone (no robot within sensing reach) {:>6.1f} %\n"
+             "  share of the robots' physics and controller time spent on them          {:>6.1f} %\n"
+             "  speed-up if alone robots cost nothing (the bound on skipping their ticks) {:>6.2f}x\n",
+             100 * split.lone_share_of_robot_ticks, 100 * split.lone_share_of_time,
+             split.bound_if_alone_robots_were_free);
   return 0;
 }
 
