@@ -172,7 +172,13 @@ int run_bench(const BenchOptions& options, const std::string& command_line) {
     fmt::print("{:<68} {:>10} {:>14} {:>16} {:>12}\n", "case (" + file.name + " on uniform, one core)", "median s",
                "s per sim hour", "robot-ticks/s", "ns/robot-tick");
   // Progress on stderr, per case (the table goes to stdout).
-  ProgressBar progress(fmt::format("bench ({} cases)", cases.size()), static_cast<std::int64_t>(cases.size()));
+  // Progress in robot-ticks, so that the ETA knows a 960-robot hour from a 24-robot one.
+  const auto work = [](const evaluators::BenchCase& bench_case) {
+    return bench_case.scenario.total_ticks() * bench_case.scenario.robots * bench_case.repeats;
+  };
+  std::int64_t total_work = 0;
+  for (const auto& bench_case : cases) total_work += work(bench_case);
+  ProgressBar progress(fmt::format("bench ({} cases, robot-ticks)", cases.size()), total_work);
   std::vector<evaluators::BenchFigure> figures(cases.size());
   const auto report = [&](std::size_t n) {
     const auto& figure = figures[n];
@@ -204,13 +210,13 @@ int run_bench(const BenchOptions& options, const std::string& command_line) {
     });
     if (twin == cases.end()) {
       figures[n] = evaluators::run_bench_case(cases[n]);
-      progress.advance();
+      progress.advance(work(cases[n]));
       report(n);
       continue;
     }
     const auto m = static_cast<std::size_t>(twin - cases.begin());
     std::tie(figures[n], figures[m]) = evaluators::run_bench_pair(cases[n], cases[m]);
-    progress.advance(2);
+    progress.advance(work(cases[n]) + work(cases[m]));
     report(n);
     report(m);
   }
