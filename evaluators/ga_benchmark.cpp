@@ -8,8 +8,14 @@
 
 namespace forage::evaluators {
 
+std::int64_t ga_benchmark_trials(const GaBenchmarkSettings& settings) {
+  return static_cast<std::int64_t>(settings.threads.size()) * settings.population * settings.trials *
+         settings.generations;
+}
+
 GaBenchmarkResult run_ga_benchmark(const GaBenchmarkSettings& settings,
-                                   const std::function<void(const GaBenchmarkFigure&)>& on_figure) {
+                                   const std::function<void(const GaBenchmarkFigure&)>& on_figure,
+                                   const std::function<void()>& on_trial_done) {
   GaBenchmarkResult result;
   ga::GaSettings ga_settings;
   ga_settings.population = settings.population;
@@ -19,6 +25,7 @@ GaBenchmarkResult run_ga_benchmark(const GaBenchmarkSettings& settings,
   for (const int threads : settings.threads) {
     const auto runner = make_trial_runner(threads);
     CpfaProblem problem(settings.scenario, settings.distribution, *runner);
+    if (on_trial_done) problem.set_on_trial_done(on_trial_done);
     ga::GeneticAlgorithm algorithm(ga::GaState::start(ga_settings));
     double generation_seconds = 0.0;
     for (int generation = 0; generation < settings.generations; ++generation) {

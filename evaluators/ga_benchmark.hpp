@@ -49,9 +49,14 @@ struct GaBenchmarkResult {
   double projected_paper_seconds = 0.0;
 };
 
-// Runs the measurements (expensive: population x trials x generations
-// simulations per thread count). `on_figure` is called as each is done.
+// The trials the measurements run: population x trials x generations per thread count.
+std::int64_t ga_benchmark_trials(const GaBenchmarkSettings& settings);
+
+// Runs the measurements (expensive: ga_benchmark_trials simulations).
+// `on_figure` is called as each is done, `on_trial_done` after every trial,
+// from any worker thread (progress bars).
 GaBenchmarkResult run_ga_benchmark(const GaBenchmarkSettings& settings,
-                                   const std::function<void(const GaBenchmarkFigure&)>& on_figure = {});
+                                   const std::function<void(const GaBenchmarkFigure&)>& on_figure = {},
+                                   const std::function<void()>& on_trial_done = {});
 
 }  // namespace forage::evaluators

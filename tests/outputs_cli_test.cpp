@@ -302,6 +302,11 @@ TEST_F(OutputsCli, ProgressWithoutATerminalIsPlainLines) {
   ASSERT_EQ(outcome.status, 0) << outcome.err;
   EXPECT_NE(outcome.err.find("bench ("), std::string::npos) << outcome.err;
   EXPECT_NO_THROW(nlohmann::json::parse(outcome.out));  // stdout keeps only the JSON
+  // The GA bench counts its trials: 10 genomes x 2 trials x 1 generation, at 1 and 2 threads.
+  outcome = forage("bench --ga --quick --generations 1", "FORAGE_PROGRESS_SECONDS=0");
+  ASSERT_EQ(outcome.status, 0) << outcome.err;
+  EXPECT_NE(outcome.err.find("bench --ga (trials): done, 40/40"), std::string::npos) << outcome.err;
+  EXPECT_NE(outcome.out.find("2 thread(s):"), std::string::npos) << outcome.out;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // forage bench: the simulator benchmark (one core, medians).
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <tuple>
 
@@ -135,11 +136,18 @@ int run_ga_bench(const BenchOptions& options) {
   if (!options.json)
     fmt::print("GA generation, population {} x {} trials, default scenario ({} s simulated), {} generation(s) each:\n",
                settings.population, settings.trials, settings.scenario.duration, settings.generations);
-  const auto result = evaluators::run_ga_benchmark(settings, [&](const evaluators::GaBenchmarkFigure& figure) {
-    if (!options.json)
-      fmt::print("  {} thread(s): {:.2f} s per generation, {:.1f} trials/s, GA overhead {:.4f}%\n", figure.threads,
-                 figure.seconds_per_generation, figure.trials_per_second, 100 * figure.overhead_share);
-  });
+  // Progress on stderr (the figures go to stdout, perhaps a file).
+  ProgressBar progress("bench --ga (trials)", evaluators::ga_benchmark_trials(settings));
+  const auto result = evaluators::run_ga_benchmark(
+      settings,
+      [&](const evaluators::GaBenchmarkFigure& figure) {
+        if (!options.json)
+          fmt::print("  {} thread(s): {:.2f} s per generation, {:.1f} trials/s, GA overhead {:.4f}%\n", figure.threads,
+                     figure.seconds_per_generation, figure.trials_per_second, 100 * figure.overhead_share);
+        std::fflush(stdout);
+      },
+      [&progress] { progress.advance(); });
+  progress.finish();
   if (options.json) {
     nlohmann::json json = {{"speedup", result.speedup},
                            {"projected_threads", result.projected_threads},
