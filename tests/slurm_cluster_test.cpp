@@ -426,6 +426,10 @@ TEST_F(SlurmCluster, RequeuedJobContinuesFromItsCheckpoint) {
   ASSERT_TRUE(wait_until([&] { return show_job(id).state() == "PENDING"; }, 120)) << describe(show_job(id));
   const int saved = saved_generation(where / "run");
   EXPECT_GE(saved, 2);
+  // slurmd refuses to launch a job whose credential was revoked in the same
+  // second ("Job credential revoked", the job then FAILED with exit 1), and a
+  // fast requeue reaches PENDING within that second: let two seconds pass.
+  std::this_thread::sleep_for(std::chrono::seconds(2));
   ASSERT_EQ(shell("scontrol update jobid=" + id + " StartTime=now").status, 0);
 
   const Job job = wait_for_end(id);
