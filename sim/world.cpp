@@ -539,7 +539,6 @@ ProximityVector World::sense_proximity_fast(int robot) {
   if (tick_ <= robot_clear_until_[i]) return reading;
   refresh_direction(i);
   const double x = x_[i], y = y_[i], ux0 = direction_x_[i], uy0 = direction_y_[i];
-  const double body = scenario_.robot_radius, range = scenario_.obstacle_range;
   const double reach_squared = sensing_reach_ * sensing_reach_;
   double closest_squared = std::numeric_limits<double>::infinity();
   int* neighbours = &neighbours_[i * kNeighbourCapacity];
@@ -568,30 +567,42 @@ ProximityVector World::sense_proximity_fast(int robot) {
     const double distance_squared = (ox - x) * (ox - x) + (oy - y) * (oy - y);
     for (std::uint32_t mask = sensors_possibly_hit(ox - x, oy - y, ux0, uy0, distance_squared); mask != 0;
          mask &= mask - 1) {
-      const int k = std::countr_zero(mask);
-      const auto& sensor = sensor_directions_[static_cast<std::size_t>(k)];
-      const double ux = ux0 * sensor[0] - uy0 * sensor[1], uy = ux0 * sensor[1] + uy0 * sensor[0];
-      const double along = ray_to_disc(x + body * ux, y + body * uy, ux, uy, ox, oy, body);
-      if (along <= range && along < hit[static_cast<std::size_t>(k)]) {
-        hit[static_cast<std::size_t>(k)] = along;
-        seen = true;
-      }
+      seen |= cast_ray(std::countr_zero(mask), x, y, ux0, uy0, ox, oy, hit);
     }
   }
   if (seen) {
-    for (int k = 0; k < kProximitySensors; ++k) {
-      const double along = hit[static_cast<std::size_t>(k)];
-      if (along > range) continue;
-      const double value = std::exp(-along);  // ARGoS's proximity reading
-      reading.x += value * sensor_directions_[static_cast<std::size_t>(k)][0];
-      reading.y += value * sensor_directions_[static_cast<std::size_t>(k)][1];
-    }
-    reading.x /= kProximitySensors;
-    reading.y /= kProximitySensors;
     robot_clear_until_[i] = -1;
-    return reading;
+    return reading_of(hit);
   }
   remember_robot_clearance(robot, closest_squared);
+  return reading;
+}
+
+// Sensor k's ray from a robot at (x, y) heading (ux0, uy0) against the body
+// at (ox, oy): keeps the nearer hit within range; true when it hit.
+bool World::cast_ray(int k, double x, double y, double ux0, double uy0, double ox, double oy,
+                     std::array<double, kProximitySensors>& hit) const {
+  const double body = scenario_.robot_radius;
+  const auto& sensor = sensor_directions_[static_cast<std::size_t>(k)];
+  const double ux = ux0 * sensor[0] - uy0 * sensor[1], uy = ux0 * sensor[1] + uy0 * sensor[0];
+  const double along = ray_to_disc(x + body * ux, y + body * uy, ux, uy, ox, oy, body);
+  if (along > scenario_.obstacle_range || along >= hit[static_cast<std::size_t>(k)]) return false;
+  hit[static_cast<std::size_t>(k)] = along;
+  return true;
+}
+
+// The ring's summed reading from each sensor's nearest hit (infinity: none).
+ProximityVector World::reading_of(const std::array<double, kProximitySensors>& hit) const {
+  ProximityVector reading;
+  for (int k = 0; k < kProximitySensors; ++k) {
+    const double along = hit[static_cast<std::size_t>(k)];
+    if (along > scenario_.obstacle_range) continue;
+    const double value = std::exp(-along);  // ARGoS's proximity reading
+    reading.x += value * sensor_directions_[static_cast<std::size_t>(k)][0];
+    reading.y += value * sensor_directions_[static_cast<std::size_t>(k)][1];
+  }
+  reading.x /= kProximitySensors;
+  reading.y /= kProximitySensors;
   return reading;
 }
 
@@ -601,7 +612,7 @@ ProximityVector World::sense_proximity_reference(int robot) {
   if (proximity_shortcuts_ && tick_ <= robot_clear_until_[i]) return reading;
   refresh_direction(i);
   const double x = x_[i], y = y_[i], ux0 = direction_x_[i], uy0 = direction_y_[i];
-  const double body = scenario_.robot_radius, range = scenario_.obstacle_range;
+  const double body = scenario_.robot_radius;
   double closest_squared = std::numeric_limits<double>::infinity();
   std::array<double, kProximitySensors> hit;
   hit.fill(std::numeric_limits<double>::infinity());
@@ -616,28 +627,12 @@ ProximityVector World::sense_proximity_reference(int robot) {
                                     ? sensors_facing(ox - x, oy - y, ux0, uy0, distance_squared, body)
                                     : SensorWindow{0, kProximitySensors};
     for (int n = 0; n < window.count; ++n) {
-      const int k = (window.first + n) % kProximitySensors;
-      const auto& sensor = sensor_directions_[static_cast<std::size_t>(k)];
-      const double ux = ux0 * sensor[0] - uy0 * sensor[1], uy = ux0 * sensor[1] + uy0 * sensor[0];
-      const double along = ray_to_disc(x + body * ux, y + body * uy, ux, uy, ox, oy, body);
-      if (along <= range && along < hit[static_cast<std::size_t>(k)]) {
-        hit[static_cast<std::size_t>(k)] = along;
-        seen = true;
-      }
+      seen |= cast_ray((window.first + n) % kProximitySensors, x, y, ux0, uy0, ox, oy, hit);
     }
   });
   if (seen) {
-    for (int k = 0; k < kProximitySensors; ++k) {
-      const double along = hit[static_cast<std::size_t>(k)];
-      if (along > range) continue;
-      const double value = std::exp(-along);  // ARGoS's proximity reading
-      reading.x += value * sensor_directions_[static_cast<std::size_t>(k)][0];
-      reading.y += value * sensor_directions_[static_cast<std::size_t>(k)][1];
-    }
-    reading.x /= kProximitySensors;
-    reading.y /= kProximitySensors;
     robot_clear_until_[i] = -1;
-    return reading;
+    return reading_of(hit);
   }
   if (proximity_shortcuts_) remember_robot_clearance(robot, closest_squared);
   return reading;

@@ -141,6 +141,9 @@ class World {
   int body_blocker_from_neighbours(int robot, double x, double y) const;
   ProximityVector sense_proximity(int robot);
   ProximityVector sense_proximity_reference(int robot);
+  bool cast_ray(int k, double x, double y, double ux0, double uy0, double ox, double oy,
+                std::array<double, 24>& hit) const;
+  ProximityVector reading_of(const std::array<double, 24>& hit) const;
   ProximityVector sense_proximity_fast(int robot);
   std::uint32_t sensors_possibly_hit(double dx, double dy, double ux, double uy, double distance_squared) const;
   void remember_robot_clearance(int robot, double closest_squared);
