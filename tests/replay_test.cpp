@@ -21,6 +21,7 @@
 #include "sim/strategy.hpp"
 #include "sim/trial.hpp"
 #include "sim/world.hpp"
+#include "tests/support/run_result_equality.hpp"
 
 namespace forage::sim {
 namespace {
@@ -37,18 +38,7 @@ Scenario short_scenario(double duration = 600) {
   return scenario;
 }
 
-void expect_same_result(const RunResult& a, const RunResult& b) {
-  EXPECT_EQ(a.resources_delivered, b.resources_delivered);
-  EXPECT_EQ(a.delivery_hash, b.delivery_hash);
-  EXPECT_EQ(a.collisions, b.collisions);
-  EXPECT_EQ(a.pheromones_laid, b.pheromones_laid);
-  EXPECT_EQ(a.site_fidelity_returns, b.site_fidelity_returns);
-  EXPECT_EQ(a.distance_driven, b.distance_driven);
-  EXPECT_EQ(a.uniform_strategy_choices, b.uniform_strategy_choices);
-  EXPECT_EQ(a.clustered_strategy_choices, b.clustered_strategy_choices);
-  EXPECT_EQ(a.deliveries_per_minute, b.deliveries_per_minute);
-  EXPECT_EQ(a.delivered_by_minute, b.delivered_by_minute);
-}
+using test_support::expect_same_result;
 
 std::string bytes_of(const Recording& recording) { return replay_file(recording, {}); }
 

@@ -6,12 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <bit>
 #include <cstring>
 #include <string>
 
 #include "evaluators/simulation_benchmark.hpp"
 #include "sim/world.hpp"
+#include "tests/support/run_result_equality.hpp"
 
 namespace forage::sim {
 namespace {
@@ -20,7 +20,7 @@ Strategy shipped(const std::string& name) {
   return load_strategy(FORAGE_SOURCE_DIR "/params/" + name + ".yaml").strategy;
 }
 
-std::uint64_t bits(double value) { return std::bit_cast<std::uint64_t>(value); }
+using test_support::bits;
 
 // The first robot whose state differs between the worlds, or -1.
 int first_difference(const World& fast, const World& reference) {
@@ -61,19 +61,8 @@ RunResult expect_same_run(const Scenario& scenario, const std::string& strategy_
     }
   }
   EXPECT_TRUE(fast.finished());
-  const RunResult a = final_result(fast), b = final_result(reference);
-  EXPECT_EQ(a.resources_delivered, b.resources_delivered);
-  EXPECT_EQ(bits(a.deliveries_per_minute), bits(b.deliveries_per_minute));
-  EXPECT_EQ(a.collisions, b.collisions);
-  EXPECT_EQ(a.pheromones_laid, b.pheromones_laid);
-  EXPECT_EQ(a.site_fidelity_returns, b.site_fidelity_returns);
-  EXPECT_EQ(bits(a.distance_driven), bits(b.distance_driven));
-  EXPECT_EQ(a.uniform_strategy_choices, b.uniform_strategy_choices);
-  EXPECT_EQ(a.clustered_strategy_choices, b.clustered_strategy_choices);
-  EXPECT_EQ(a.initially_isolated_resources, b.initially_isolated_resources);
-  EXPECT_EQ(a.initial_resources, b.initial_resources);
-  EXPECT_STREQ(a.placed_distribution, b.placed_distribution);
-  EXPECT_EQ(a.delivery_hash, b.delivery_hash);
+  const RunResult b = final_result(reference);
+  test_support::expect_same_result(final_result(fast), b);
   EXPECT_EQ(fast.redistributions(), reference.redistributions());
   EXPECT_EQ(fast.decisions().size(), reference.decisions().size());
   for (std::size_t n = 0; n < std::min(fast.decisions().size(), reference.decisions().size()); ++n) {
