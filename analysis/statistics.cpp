@@ -306,6 +306,25 @@ Difference paired_mean_difference(std::span<const double> a, std::span<const dou
   return result;
 }
 
+Ratio paired_ratio_of_means(std::span<const double> a, std::span<const double> b, std::uint64_t seed,
+                            int replicates, double if_no_denominator) {
+  require_pairs(a, b, "paired ratio", 1);
+  const auto ratio = [&](double numerator, double denominator) {
+    return denominator > 0.0 ? numerator / denominator : if_no_denominator;
+  };
+  double a_sum = 0.0, b_sum = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) a_sum += a[i], b_sum += b[i];
+  const auto n = static_cast<double>(a.size());
+  Ratio result;
+  result.ratio = ratio(a_sum / n, b_sum / n);
+  result.ci95 = bootstrap_percentile(a.size(), seed, replicates, [&](const std::vector<std::size_t>& indices) {
+    double a_resampled = 0.0, b_resampled = 0.0;
+    for (const auto index : indices) a_resampled += a[index], b_resampled += b[index];
+    return ratio(a_resampled, b_resampled);
+  });
+  return result;
+}
+
 namespace {
 
 // P(U <= u) under the null for samples of sizes m and n without ties: the

@@ -122,6 +122,18 @@ struct Difference {
 Difference paired_mean_difference(std::span<const double> a, std::span<const double> b, std::uint64_t seed,
                                   int replicates = 10000);
 
+// The ratio of two paired samples' means, mean(a) / mean(b) (each summed in
+// order), with a bootstrap percentile 95% interval that resamples the pairs
+// (the seeds) together, each replicate's ratio taken of its sums. A mean or
+// a replicate's sum of b that is not positive gives `if_no_denominator`
+// (1 where b is a best to match: nothing to beat is matched by anything).
+struct Ratio {
+  double ratio = 0.0;
+  Interval ci95;
+};
+Ratio paired_ratio_of_means(std::span<const double> a, std::span<const double> b, std::uint64_t seed,
+                            int replicates = 10000, double if_no_denominator = 1.0);
+
 // Mann-Whitney U test (Wilcoxon rank-sum) of two independent samples: does a
 // tend to be larger or smaller than b? No assumption of normality, which suits
 // optimisers' results (skewed, often many zeros). U counts the pairs (x in a,

@@ -97,25 +97,6 @@ std::size_t best_specialist(const std::vector<std::vector<std::vector<sim::RunRe
   return best;
 }
 
-analysis::Interval ratio_bootstrap(const std::vector<double>& adma, const std::vector<double>& specialist,
-                                   std::uint64_t seed) {
-  Random random(seed);
-  std::vector<double> ratios;
-  ratios.reserve(kBootstrapReplicates);
-  const std::size_t n = adma.size();
-  for (int b = 0; b < kBootstrapReplicates; ++b) {
-    double adma_sum = 0.0, specialist_sum = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t pick = static_cast<std::size_t>(random.below(n));
-      adma_sum += adma[pick];
-      specialist_sum += specialist[pick];
-    }
-    ratios.push_back(ratio_of(adma_sum, specialist_sum));
-  }
-  std::sort(ratios.begin(), ratios.end());
-  return {analysis::quantile_sorted(ratios, 0.025), analysis::quantile_sorted(ratios, 0.975)};
-}
-
 std::string specialist_names(const CalibrationInputs& inputs) {
   std::string names;
   for (const auto& specialist : inputs.specialists) names += (names.empty() ? "" : ",") + specialist.file.name;
@@ -234,8 +215,11 @@ void score_on(const CalibrationConfig& config, const CalibrationInputs& inputs,
       score.adma = delivered(results[c][d]);
       score.best_specialist = inputs.specialists[best - candidates.size()].file.name;
       score.specialist = delivered(results[best][d]);
-      score.ratio = ratio_of(mean_of(score.adma), mean_of(score.specialist));
-      score.ratio_ci95 = ratio_bootstrap(score.adma, score.specialist, derive_seed(seed, 1000 + distribution_index(distributions[d])));
+      const analysis::Ratio ratio = analysis::paired_ratio_of_means(
+          score.adma, score.specialist, derive_seed(seed, 1000 + distribution_index(distributions[d])),
+          kBootstrapReplicates);
+      score.ratio = ratio.ratio;
+      score.ratio_ci95 = ratio.ci95;
       std::size_t uniform = 0, decisions = 0;
       for (const auto& run : results[c][d]) {
         uniform += static_cast<std::size_t>(run.uniform_strategy_choices);

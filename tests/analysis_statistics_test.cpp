@@ -380,6 +380,32 @@ TEST(AnalysisBootstrap, PairedDifferenceResamplesPairs) {
   EXPECT_GT(d.ci95.high, -1.58);
 }
 
+TEST(AnalysisBootstrap, PairedRatioResamplesPairsTogether) {
+  // a = 2 b pair by pair: every resample of the pairs has ratio 2, so the
+  // interval is the point [2, 2]; resampling a and b apart would widen it.
+  const std::vector<double> b{10, 40, 5, 80, 25, 60, 15, 35};
+  std::vector<double> a;
+  for (const double value : b) a.push_back(2 * value);
+  const fa::Ratio doubled = fa::paired_ratio_of_means(a, b, 11);
+  EXPECT_DOUBLE_EQ(doubled.ratio, 2.0);
+  EXPECT_DOUBLE_EQ(doubled.ci95.low, 2.0);
+  EXPECT_DOUBLE_EQ(doubled.ci95.high, 2.0);
+  // Noisy pairs: the interval brackets mean(a) / mean(b) and depends on the seed only.
+  const std::vector<double> noisy{30, 70, 4, 150, 60, 100, 20, 90};
+  const fa::Ratio ratio = fa::paired_ratio_of_means(noisy, b, 11);
+  EXPECT_NEAR(ratio.ratio, 524.0 / 270.0, 1e-12);
+  EXPECT_LT(ratio.ci95.low, ratio.ratio);
+  EXPECT_GT(ratio.ci95.high, ratio.ratio);
+  const fa::Ratio again = fa::paired_ratio_of_means(noisy, b, 11);
+  EXPECT_EQ(again.ci95.low, ratio.ci95.low);
+  EXPECT_EQ(again.ci95.high, ratio.ci95.high);
+  // Nothing to divide by: the stated ratio.
+  const std::vector<double> zeros(4, 0.0), some{1, 2, 3, 4};
+  EXPECT_EQ(fa::paired_ratio_of_means(some, zeros, 1).ratio, 1.0);
+  EXPECT_EQ(fa::paired_ratio_of_means(some, zeros, 1, 100, 0.0).ci95.high, 0.0);
+  EXPECT_THROW(fa::paired_ratio_of_means(some, b, 1), std::invalid_argument);
+}
+
 // Mann-Whitney U. Exact reference p values: every split of the pooled values
 // enumerated in Python (itertools.combinations), P(U <= u) and P(U >= u)
 // counted. The tied case: R's normal approximation (tie-corrected variance,
