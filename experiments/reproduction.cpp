@@ -370,10 +370,34 @@ std::string flexibility_section(const ReproduceRequest& request) {
   return text + "\n";
 }
 
+std::string evolve_stage_name(const Specialist& specialist) {
+  return fmt::format("evolve {} on {}", specialist.name, sim::distribution_name(specialist.distribution));
+}
+
+std::string calibrate_stage_name(const std::string& which) { return "calibrate ADMA on the " + which + " library"; }
+
+// A GA stage's own clock: the wall seconds of its generations over every
+// session (kept in its checkpoint, so a kill -9 loses at most the generation
+// it interrupted); empty for the other stages.
+std::string ga_seconds_of_stage(const std::string& directory, const std::string& stage) {
+  std::string checkpoint;
+  for (const auto& specialist : kSpecialists)
+    if (stage == evolve_stage_name(specialist))
+      checkpoint = evaluators::RunPaths(path_in(directory, std::string("evolve/") +
+                                                               sim::distribution_name(specialist.distribution)))
+                       .checkpoint;
+  for (const char* which : kLibraries)
+    if (stage == calibrate_stage_name(which)) checkpoint = path_in(calibrate_directory(directory, which), "checkpoint.bin");
+  if (checkpoint.empty() || !fs::exists(checkpoint)) return "";
+  return fmt::format("{:.2f}", ga::load_checkpoint(checkpoint).wall_seconds);
+}
+
 std::string cost_section(const ReproduceRequest& request) {
-  std::string text = "## Cost\n\nWall seconds of each stage in the session that finished it (`stages.csv`; a stage "
-                     "resumed after an interruption counts only its last session):\n\n| stage | wall seconds |\n"
-                     "| --- | --- |\n";
+  std::string text =
+      "## Cost\n\nWall seconds of each stage in the session that finished it (`stages.csv`; a stage resumed after "
+      "an interruption counts only its last session) and, for the evolutions and calibrations, the GA's own clock: "
+      "its generations' wall seconds over every session (from its checkpoint; re-scoring and exporting not "
+      "included):\n\n| stage | wall seconds, last session | GA wall seconds, all sessions |\n| --- | --- | --- |\n";
   const std::string path = path_in(request.directory, "stages.csv");
   if (!fs::exists(path)) return text + "\n";
   const std::string csv = read_whole_file(path);
@@ -382,7 +406,9 @@ std::string cost_section(const ReproduceRequest& request) {
     const std::size_t end = csv.find('\n', start);
     const std::string line = csv.substr(start, end - start);
     const std::size_t comma = line.find(',');
-    text += fmt::format("| {} | {} |\n", line.substr(0, comma), line.substr(comma + 1));
+    const std::string stage = line.substr(0, comma);
+    text += fmt::format("| {} | {} | {} |\n", stage, line.substr(comma + 1),
+                        ga_seconds_of_stage(request.directory, stage));
     start = end == std::string::npos ? csv.size() : end + 1;
   }
   return text + "\n";
@@ -538,7 +564,7 @@ struct Stage {
 std::vector<Stage> study_stages(const ReproduceRequest& request, const ReproductionSettings& settings) {
   std::vector<Stage> stages;
   for (const auto& specialist : kSpecialists)
-    stages.push_back({fmt::format("evolve {} on {}", specialist.name, sim::distribution_name(specialist.distribution)),
+    stages.push_back({evolve_stage_name(specialist),
                       [&request, &specialist] { return evolve_done(request.directory, specialist.distribution); },
                       [&request, &settings, &specialist] { return evolve_stage(request, settings, specialist); }});
   stages.push_back({"export the evolved library", [&request] { return library_done(request.directory); },
@@ -549,7 +575,7 @@ std::vector<Stage> study_stages(const ReproduceRequest& request, const Reproduct
   for (const char* which : kLibraries) {
     const std::string name = which;
     stages.push_back(
-        {"calibrate ADMA on the " + name + " library",
+        {calibrate_stage_name(name),
          [&request, name] { return fs::exists(path_in(calibrate_directory(request.directory, name), "report.md")); },
          [&request, &settings, name] { return calibrate_stage(request, settings, name); }});
   }

@@ -203,6 +203,30 @@ TEST(Reproduce, RunsEndToEndAndResumesAfterKillMinus9ToTheSameReport) {
                               "## Flexibility"})
     EXPECT_NE(report.find(section), std::string::npos) << section;
 
+  // The Cost section: every GA stage with its own clock over all sessions, the others without.
+  const std::string whole_report = read_whole_file((whole / "report.md").string());
+  const std::string cost = whole_report.substr(whole_report.find("## Cost"));
+  for (const char* stage : {"evolve CPFA_u on uniform", "evolve CPFA_m on mystery", "calibrate ADMA on the evolved library",
+                            "calibrate ADMA on the published library", "export the evolved library",
+                            "compare every algorithm with the published library"}) {
+    const std::size_t row = cost.find(std::string("| ") + stage + " | ");
+    ASSERT_NE(row, std::string::npos) << stage << "\n" << cost;
+    // "| stage | last session | all sessions |": the cell between the last two bars, unpadded.
+    const std::string line = cost.substr(row, cost.find('\n', row) - row);
+    const std::size_t last_bar = line.rfind('|'), bar_before = line.rfind('|', last_bar - 1);
+    std::string ga_seconds = line.substr(bar_before + 1, last_bar - bar_before - 1);
+    ga_seconds.erase(0, ga_seconds.find_first_not_of(' '));
+    ga_seconds.erase(ga_seconds.find_last_not_of(' ') + 1);
+    const bool ga_stage = std::string(stage).starts_with("evolve") || std::string(stage).starts_with("calibrate");
+    if (ga_stage) {
+      char* end = nullptr;
+      EXPECT_GE(std::strtod(ga_seconds.c_str(), &end), 0.0) << line;
+      EXPECT_TRUE(end != ga_seconds.c_str() && *end == '\0') << "not a number of seconds: " << line;
+    } else {
+      EXPECT_EQ(ga_seconds, "") << line;
+    }
+  }
+
   // Killed during an evolution, then during the calibration, then during a comparison, then finished.
   kill_when("reproduce --out " + killed.string() + arguments,
             [&] { return fs::exists(killed / "evolve/clustered/checkpoint.bin"); });
