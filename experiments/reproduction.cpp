@@ -111,10 +111,13 @@ void record_stage_time(const std::string& directory, const std::string& stage, d
 // ---------------------------------------------------------------------------
 // Stages
 
+std::string evolve_directory(const std::string& directory, sim::Distribution distribution) {
+  return path_in(directory, std::string("evolve/") + sim::distribution_name(distribution));
+}
+
 // Returns false when interrupted.
 bool evolve_stage(const ReproduceRequest& request, const ReproductionSettings& settings, const Specialist& specialist) {
-  const std::string directory = path_in(request.directory, std::string("evolve/") +
-                                                               sim::distribution_name(specialist.distribution));
+  const std::string directory = evolve_directory(request.directory, specialist.distribution);
   evaluators::EvolveRequest evolve;
   evolve.directory = directory;
   evolve.threads = request.threads;
@@ -138,8 +141,7 @@ bool evolve_stage(const ReproduceRequest& request, const ReproductionSettings& s
 }
 
 bool evolve_done(const std::string& directory, sim::Distribution distribution) {
-  return fs::exists(evaluators::RunPaths(path_in(directory, std::string("evolve/") + sim::distribution_name(distribution)))
-                        .rescored);
+  return fs::exists(evaluators::RunPaths(evolve_directory(directory, distribution)).rescored);
 }
 
 std::string library_directory(const std::string& directory) { return path_in(directory, "library"); }
@@ -152,9 +154,8 @@ void library_stage(const ReproduceRequest& request) {
   for (const auto& specialist : kSpecialists) {
     const std::string to = path_in(library, std::string(specialist.name) + ".yaml");
     if (fs::exists(to)) continue;  // written atomically: present means complete
-    evaluators::export_best(path_in(request.directory, std::string("evolve/") +
-                                                           sim::distribution_name(specialist.distribution)),
-                            specialist.name, to, true, request.threads);
+    evaluators::export_best(evolve_directory(request.directory, specialist.distribution), specialist.name, to, true,
+                            request.threads);
   }
   // Last, so its presence means the library is complete.
   write_file_atomically(path_in(library, "ADMA.yaml"),
@@ -370,29 +371,26 @@ std::string flexibility_section(const ReproduceRequest& request) {
   return text + "\n";
 }
 
-std::string evolve_stage_name(const Specialist& specialist) {
-  return fmt::format("evolve {} on {}", specialist.name, sim::distribution_name(specialist.distribution));
-}
-
-std::string calibrate_stage_name(const std::string& which) { return "calibrate ADMA on the " + which + " library"; }
-
-// A GA stage's own clock: the wall seconds of its generations over every
-// session (kept in its checkpoint, so a kill -9 loses at most the generation
-// it interrupted); empty for the other stages.
-std::string ga_seconds_of_stage(const std::string& directory, const std::string& stage) {
+// A stage: its name, whether it is finished, running it (false: interrupted),
+// and for a GA stage its checkpoint, which keeps the GA's own clock.
+struct Stage {
+  std::string name;
+  std::function<bool()> done;
+  std::function<bool()> run;
   std::string checkpoint;
-  for (const auto& specialist : kSpecialists)
-    if (stage == evolve_stage_name(specialist))
-      checkpoint = evaluators::RunPaths(path_in(directory, std::string("evolve/") +
-                                                               sim::distribution_name(specialist.distribution)))
-                       .checkpoint;
-  for (const char* which : kLibraries)
-    if (stage == calibrate_stage_name(which)) checkpoint = path_in(calibrate_directory(directory, which), "checkpoint.bin");
-  if (checkpoint.empty() || !fs::exists(checkpoint)) return "";
-  return fmt::format("{:.2f}", ga::load_checkpoint(checkpoint).wall_seconds);
+};
+
+// A GA stage's wall seconds over every session (its generations', kept in its
+// checkpoint, so a kill -9 loses at most the generation it interrupted); empty
+// for the other stages.
+std::string ga_seconds_of_stage(const std::vector<Stage>& stages, const std::string& name) {
+  for (const auto& stage : stages)
+    if (stage.name == name && !stage.checkpoint.empty() && fs::exists(stage.checkpoint))
+      return fmt::format("{:.2f}", ga::load_checkpoint(stage.checkpoint).wall_seconds);
+  return "";
 }
 
-std::string cost_section(const ReproduceRequest& request) {
+std::string cost_section(const ReproduceRequest& request, const std::vector<Stage>& stages) {
   std::string text =
       "## Cost\n\nWall seconds of each stage in the session that finished it (`stages.csv`; a stage resumed after "
       "an interruption counts only its last session) and, for the evolutions and calibrations, the GA's own clock: "
@@ -408,13 +406,14 @@ std::string cost_section(const ReproduceRequest& request) {
     const std::size_t comma = line.find(',');
     const std::string stage = line.substr(0, comma);
     text += fmt::format("| {} | {} | {} |\n", stage, line.substr(comma + 1),
-                        ga_seconds_of_stage(request.directory, stage));
+                        ga_seconds_of_stage(stages, stage));
     start = end == std::string::npos ? csv.size() : end + 1;
   }
   return text + "\n";
 }
 
-std::string report_markdown(const ReproduceRequest& request, const ReproductionSettings& settings) {
+std::string report_markdown(const ReproduceRequest& request, const ReproductionSettings& settings,
+                            const std::vector<Stage>& stages) {
   std::string text = fmt::format(
       "# forage reproduce: the study at {} scale\n\nforage {} commit {}; seed {}; scenario: {}. Settings of every "
       "stage: `reproduce.yaml`.\n\n",
@@ -426,7 +425,7 @@ std::string report_markdown(const ReproduceRequest& request, const ReproductionS
   text += comparisons_section(request);
   text += flexibility_section(request);
   // Wall times last: the only part of the report that differs between runs.
-  text += cost_section(request);
+  text += cost_section(request, stages);
   return text;
 }
 
@@ -553,37 +552,35 @@ void check_or_start_study(const ReproduceRequest& request) {
                                              settings_text);
 }
 
-// A stage: its name, whether it is finished, and running it (false: interrupted).
-struct Stage {
-  std::string name;
-  std::function<bool()> done;
-  std::function<bool()> run;
-};
 
 // The study's stages in order: the five evolutions (kSpecialists' order) first.
 std::vector<Stage> study_stages(const ReproduceRequest& request, const ReproductionSettings& settings) {
   std::vector<Stage> stages;
   for (const auto& specialist : kSpecialists)
-    stages.push_back({evolve_stage_name(specialist),
+    stages.push_back({fmt::format("evolve {} on {}", specialist.name, sim::distribution_name(specialist.distribution)),
                       [&request, &specialist] { return evolve_done(request.directory, specialist.distribution); },
-                      [&request, &settings, &specialist] { return evolve_stage(request, settings, specialist); }});
+                      [&request, &settings, &specialist] { return evolve_stage(request, settings, specialist); },
+                      evaluators::RunPaths(evolve_directory(request.directory, specialist.distribution)).checkpoint});
   stages.push_back({"export the evolved library", [&request] { return library_done(request.directory); },
                     [&request] {
                       library_stage(request);
                       return true;
-                    }});
+                    },
+                    ""});
   for (const char* which : kLibraries) {
     const std::string name = which;
     stages.push_back(
-        {calibrate_stage_name(name),
+        {"calibrate ADMA on the " + name + " library",
          [&request, name] { return fs::exists(path_in(calibrate_directory(request.directory, name), "report.md")); },
-         [&request, &settings, name] { return calibrate_stage(request, settings, name); }});
+         [&request, &settings, name] { return calibrate_stage(request, settings, name); },
+         path_in(calibrate_directory(request.directory, name), "checkpoint.bin")});
   }
   for (const char* which : kLibraries) {
     const std::string name = which;
     stages.push_back({"compare every algorithm with the " + name + " library",
                       [&request, name] { return compare_done(request.directory, name); },
-                      [&request, &settings, name] { return compare_stage(request, settings, name); }});
+                      [&request, &settings, name] { return compare_stage(request, settings, name); },
+                      ""});
   }
   return stages;
 }
@@ -633,7 +630,7 @@ ReproduceOutcome run_reproduction(const ReproduceRequest& request) {
   if (request.evolve_only) return outcome;
   announce(count, count, "write report.md");
   outcome.report = path_in(request.directory, "report.md");
-  write_file_atomically(outcome.report, report_markdown(request, settings));
+  write_file_atomically(outcome.report, report_markdown(request, settings, stages));
   return outcome;
 }
 
