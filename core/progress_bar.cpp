@@ -3,11 +3,74 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <algorithm>
 #include <cstdlib>
 
 #include <fmt/format.h>
 
 namespace forage {
+
+std::string duration_text(double seconds) {
+  const long long whole = static_cast<long long>(seconds + 0.5);
+  if (whole < 60) return fmt::format("{} s", whole);
+  const long long minutes = (whole + 30) / 60;
+  if (minutes < 60) return fmt::format("{} min", minutes);
+  return fmt::format("{} h {} min", minutes / 60, minutes % 60);
+}
+
+namespace {
+std::atomic<WholeProgress*> current_whole{nullptr};
+
+// 440600 -> "440,600"
+std::string grouped(std::int64_t number) {
+  std::string digits = fmt::format("{}", number);
+  for (int at = static_cast<int>(digits.size()) - 3; at > 0; at -= 3) digits.insert(static_cast<std::size_t>(at), ",");
+  return digits;
+}
+}  // namespace
+
+WholeProgress::WholeProgress(std::string label, std::string unit) : label_(std::move(label)), unit_(std::move(unit)) {
+  current_whole = this;
+}
+
+WholeProgress::~WholeProgress() {
+  WholeProgress* self = this;
+  current_whole.compare_exchange_strong(self, nullptr);
+}
+
+void WholeProgress::estimate(std::int64_t total, std::int64_t left) {
+  total_ = std::max<std::int64_t>(total, 1);
+  left_at_estimate_ = std::clamp<std::int64_t>(left, 0, total_);
+  steps_at_estimate_ = steps_.load();
+}
+
+void WholeProgress::advance(std::int64_t steps) {
+  if (WholeProgress* whole = current_whole.load()) whole->steps_ += steps;
+}
+
+std::string WholeProgress::describe() {
+  const WholeProgress* whole = current_whole.load();
+  return whole ? whole->text() : std::string();
+}
+
+std::string WholeProgress::text() const {
+  const std::int64_t steps = steps_.load(), total = total_.load();
+  const std::int64_t left = std::max<std::int64_t>(0, left_at_estimate_.load() - (steps - steps_at_estimate_.load()));
+  const int percent = static_cast<int>(100.0 * static_cast<double>(total - left) / static_cast<double>(total));
+  std::string text = fmt::format("{}: {}% of {} {} done, ", label_, percent, grouped(total), unit_);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (steps == 0 || elapsed <= 0.0) return text + fmt::format("ETA once its first {} have run", unit_);
+  return text + "ETA " + duration_text(static_cast<double>(left) * elapsed / static_cast<double>(steps));
+}
+
+namespace {
+// A bar's status, then the whole job's share and ETA when one is running.
+std::string with_whole(const std::string& status) {
+  const std::string whole = WholeProgress::describe();
+  if (whole.empty()) return status;
+  return status.empty() ? "(" + whole + ")" : status + "  (" + whole + ")";
+}
+}  // namespace
 
 bool ProgressBar::enabled() { return ::isatty(STDERR_FILENO) == 1; }
 
@@ -30,6 +93,7 @@ ProgressBar::~ProgressBar() { finish(); }
 
 void ProgressBar::advance(std::int64_t steps) {
   done_ += steps;
+  WholeProgress::advance(steps);
   if (enabled_)
     draw(false);
   else
@@ -48,13 +112,14 @@ void ProgressBar::log_line(bool last) {
   const double fraction = static_cast<double>(done) / static_cast<double>(total_);
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double remaining = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+  const std::string status = with_whole(status_);
   if (last)
     std::fprintf(stderr, "%s: done, %lld/%lld in %.0f s  %s\n", label_.c_str(), static_cast<long long>(done),
-                 static_cast<long long>(total_), elapsed, status_.c_str());
+                 static_cast<long long>(total_), elapsed, status.c_str());
   else
     std::fprintf(stderr, "%s: %d%% %lld/%lld, %.0f s elapsed, ETA %.0f s  %s\n", label_.c_str(),
                  static_cast<int>(fraction * 100), static_cast<long long>(done), static_cast<long long>(total_),
-                 elapsed, remaining, status_.c_str());
+                 elapsed, remaining, status.c_str());
   std::fflush(stderr);
 }
 
@@ -90,7 +155,7 @@ void ProgressBar::draw(bool force) {
   const std::string bar = std::string(filled, '#') + std::string(width - filled, '-');
   std::fprintf(stderr, "\r%s [%s] %3d%% %lld/%lld  %.0fs elapsed, ETA %.0fs  %s\x1b[K", label_.c_str(),
                bar.c_str(), static_cast<int>(fraction * 100), static_cast<long long>(done),
-               static_cast<long long>(total_), elapsed, remaining, status_.c_str());
+               static_cast<long long>(total_), elapsed, remaining, with_whole(status_).c_str());
   std::fflush(stderr);
 }
 

@@ -11,6 +11,39 @@
 
 namespace forage {
 
+// "11 h 42 min", "42 min", "35 s": a duration as a reader plans with it.
+std::string duration_text(double seconds);
+
+// The whole of a job that runs as a sequence of bars (forage reproduce's
+// stages). While one lives, every bar's line ends with the whole's share done
+// and its ETA: the work left at the pace every bar has advanced since the
+// whole began in this process. The job re-estimates its work as each part
+// starts, in the bars' steps. One at a time per process.
+class WholeProgress {
+ public:
+  WholeProgress(std::string label, std::string unit);
+  ~WholeProgress();
+  WholeProgress(const WholeProgress&) = delete;
+  WholeProgress& operator=(const WholeProgress&) = delete;
+
+  // The whole's work and what is left of it, from now.
+  void estimate(std::int64_t total, std::int64_t left);
+  // "study: 4% of 493,200 trials done, ETA 11 h 42 min"; "" when none lives.
+  static std::string describe();
+  // Every bar's steps (ProgressBar::advance).
+  static void advance(std::int64_t steps);
+
+ private:
+  std::string text() const;
+  std::string label_;
+  std::string unit_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::atomic<std::int64_t> total_{0};
+  std::atomic<std::int64_t> left_at_estimate_{0};
+  std::atomic<std::int64_t> steps_{0};  // advanced since the whole began
+  std::atomic<std::int64_t> steps_at_estimate_{0};
+};
+
 class ProgressBar {
  public:
   ProgressBar(std::string label, std::int64_t total);

@@ -289,6 +289,15 @@ std::string rescoring_csv(const Rescoring& rescoring, const std::vector<std::str
   return csv;
 }
 
+std::int64_t rescoring_trials(const RunConfig& config) {
+  return static_cast<std::int64_t>(config.ga.generations + config.rescore_finalists) * config.rescore_trials;
+}
+
+std::int64_t evolution_trials_left(const RunConfig& config, int generations_done) {
+  const std::int64_t generations_left = std::max(0, config.ga.generations - generations_done);
+  return generations_left * config.ga.population * config.ga.trials + rescoring_trials(config);
+}
+
 std::string describe_rescored(const analysis::Summary& rescored) {
   return fmt::format("re-scored {:.2f} [{:.2f}, {:.2f}] (95% CI) over {} fresh trials", rescored.mean,
                      rescored.ci95_low, rescored.ci95_high, rescored.count);

@@ -52,6 +52,14 @@ struct RunConfig {
   int rescore_finalists = 5;
 };
 
+// Trials a GA run of `config` has left after `generations_done` generations:
+// the rest of its generations and the re-scoring when it stops. The re-scoring
+// is an upper bound (one candidate a generation and the finalists; fewer when
+// a genome repeats), known exactly only at the end.
+std::int64_t evolution_trials_left(const RunConfig& config, int generations_done);
+// Its re-scoring alone (`forage export` re-scores too): the same upper bound.
+std::int64_t rescoring_trials(const RunConfig& config);
+
 // Takes rescore_trials / rescore_finalists from --set overrides (range-checked).
 void take_rescore_settings(Overrides& overrides, RunConfig& config);
 

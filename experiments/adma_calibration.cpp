@@ -169,9 +169,26 @@ CalibrationProblem::CalibrationProblem(const CalibrationConfig& config, const Ca
                                        evaluators::TrialRunner& runner)
     : config_(config), inputs_(inputs), runner_(runner) {}
 
+namespace {
+// Every candidate and specialist, `runs` runs on each of `distributions`.
+std::int64_t block_trials(std::int64_t candidates, std::size_t specialists, std::size_t distributions, int runs) {
+  return (candidates + static_cast<std::int64_t>(specialists)) * static_cast<std::int64_t>(distributions) * runs;
+}
+}  // namespace
+
 std::int64_t CalibrationProblem::trials_per_evaluation(std::int64_t individuals, std::int64_t seeds) const {
-  return seeds * (individuals + static_cast<std::int64_t>(inputs_.specialists.size())) *
-         static_cast<std::int64_t>(objective_distributions().size()) * config_.runs;
+  return seeds * block_trials(individuals, inputs_.specialists.size(), objective_distributions().size(), config_.runs);
+}
+
+std::int64_t calibration_trials_left(const CalibrationConfig& config, std::size_t specialists, int generations_done) {
+  const std::int64_t generations_left = std::max(0, config.ga.generations - generations_done);
+  const std::int64_t genetic = generations_left * config.ga.trials *
+                               block_trials(config.ga.population, specialists, objective_distributions().size(),
+                                            config.runs);
+  const std::int64_t rescoring = block_trials(1 + config.ga.generations + config.finalists, specialists,
+                                              objective_distributions().size(), config.validation_runs);
+  const std::int64_t validation = block_trials(2, specialists, validation_distributions().size(), config.validation_runs);
+  return genetic + rescoring + validation;
 }
 
 void CalibrationProblem::evaluate(const Eigen::MatrixXd& genomes, std::span<const std::uint64_t> trial_seeds,

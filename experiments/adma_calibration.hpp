@@ -88,6 +88,11 @@ struct CalibrationConfig {
 ga::GaSettings default_calibration_ga();
 // Takes calibration_runs / validation_runs / calibration_finalists from --set overrides.
 void take_calibration_settings(Overrides& overrides, CalibrationConfig& config);
+// Trials a calibration of `config` over `specialists` CPFA sets has left after
+// `generations_done` generations: the rest of the GA, the re-scoring (an upper
+// bound: one candidate a generation, the finalists and the starting
+// thresholds, fewer when they repeat) and the validation.
+std::int64_t calibration_trials_left(const CalibrationConfig& config, std::size_t specialists, int generations_done);
 
 // The ADMA file and specialists of a calibration, found and hashed.
 struct CalibrationInputs {

@@ -20,6 +20,7 @@
 #include "core/build_info.hpp"
 #include "core/input_error.hpp"
 #include "core/interruption.hpp"
+#include "core/progress_bar.hpp"
 #include "core/run_lock.hpp"
 #include "evaluators/comparison.hpp"
 #include "evaluators/comparison_state.hpp"
@@ -71,7 +72,9 @@ std::string path_in(const std::string& directory, const std::string& relative) {
 
 // Progress: which stage, on standard error (each stage's own bar follows).
 void announce(int stage, int stages, const std::string& what) {
-  fmt::print(stderr, "forage reproduce: stage {}/{}: {}\n", stage, stages, what);
+  const std::string study = WholeProgress::describe();
+  fmt::print(stderr, "forage reproduce: stage {}/{}: {}{}\n", stage, stages, what,
+             study.empty() ? "" : " (" + study + ")");
   std::fflush(stderr);
 }
 
@@ -115,6 +118,21 @@ std::string evolve_directory(const std::string& directory, sim::Distribution dis
   return path_in(directory, std::string("evolve/") + sim::distribution_name(distribution));
 }
 
+evaluators::RunConfig evolve_config(const ReproductionSettings& settings, sim::Distribution distribution) {
+  evaluators::RunConfig config;
+  config.ga = settings.evolve;
+  config.scenario = settings.scenario;
+  config.distribution = distribution;
+  config.rescore_trials = settings.rescore_trials;
+  config.rescore_finalists = settings.rescore_finalists;
+  return config;
+}
+
+// Generations a GA stage has saved in its checkpoint (0 before the first).
+int generations_saved(const std::string& checkpoint) {
+  return fs::exists(checkpoint) ? ga::load_checkpoint(checkpoint).generation : 0;
+}
+
 // Returns false when interrupted.
 bool evolve_stage(const ReproduceRequest& request, const ReproductionSettings& settings, const Specialist& specialist) {
   const std::string directory = evolve_directory(request.directory, specialist.distribution);
@@ -122,11 +140,7 @@ bool evolve_stage(const ReproduceRequest& request, const ReproductionSettings& s
   evolve.directory = directory;
   evolve.threads = request.threads;
   evolve.resume = true;
-  evolve.config.ga = settings.evolve;
-  evolve.config.scenario = settings.scenario;
-  evolve.config.distribution = specialist.distribution;
-  evolve.config.rescore_trials = settings.rescore_trials;
-  evolve.config.rescore_finalists = settings.rescore_finalists;
+  evolve.config = evolve_config(settings, specialist.distribution);
   // One process per evolution, whether the whole study or a job-array task.
   const RunLock lock(directory, fmt::format("forage reproduce --out {} (stage evolve/{})", request.directory,
                                             sim::distribution_name(specialist.distribution)),
@@ -176,16 +190,22 @@ std::string calibrate_directory(const std::string& directory, const std::string&
   return path_in(directory, "calibrate/" + which);
 }
 
+CalibrationConfig calibrate_config(const ReproductionSettings& settings) {
+  CalibrationConfig config;
+  config.ga = settings.calibrate;
+  config.scenario = settings.scenario;
+  config.runs = settings.calibration_runs;
+  config.validation_runs = settings.validation_runs;
+  config.finalists = settings.calibration_finalists;
+  return config;
+}
+
 bool calibrate_stage(const ReproduceRequest& request, const ReproductionSettings& settings, const std::string& which) {
   CalibrateRequest calibrate;
   calibrate.directory = calibrate_directory(request.directory, which);
   calibrate.name = kCalibratedName;
   calibrate.threads = request.threads;
-  calibrate.config.ga = settings.calibrate;
-  calibrate.config.scenario = settings.scenario;
-  calibrate.config.runs = settings.calibration_runs;
-  calibrate.config.validation_runs = settings.validation_runs;
-  calibrate.config.finalists = settings.calibration_finalists;
+  calibrate.config = calibrate_config(settings);
   calibrate.inputs = library_inputs(request, which);
   calibrate.provenance.command = command_line();
   calibrate.provenance.scenario_source = fmt::format("forage reproduce --scale {}", scale_name(request.scale));
@@ -372,12 +392,15 @@ std::string flexibility_section(const ReproduceRequest& request) {
 }
 
 // A stage: its name, whether it is finished, running it (false: interrupted),
-// and for a GA stage its checkpoint, which keeps the GA's own clock.
+// for a GA stage its checkpoint, which keeps the GA's own clock, and its trials
+// (all, and left when unfinished: the study's ETA).
 struct Stage {
   std::string name;
   std::function<bool()> done;
   std::function<bool()> run;
   std::string checkpoint;
+  std::int64_t trials = 0;
+  std::function<std::int64_t()> trials_left;
 };
 
 // A GA stage's wall seconds over every session (its generations', kept in its
@@ -556,33 +579,64 @@ void check_or_start_study(const ReproduceRequest& request) {
 // The study's stages in order: the five evolutions (kSpecialists' order) first.
 std::vector<Stage> study_stages(const ReproduceRequest& request, const ReproductionSettings& settings) {
   std::vector<Stage> stages;
-  for (const auto& specialist : kSpecialists)
+  for (const auto& specialist : kSpecialists) {
+    const auto config = evolve_config(settings, specialist.distribution);
+    const std::string checkpoint = evaluators::RunPaths(evolve_directory(request.directory, specialist.distribution)).checkpoint;
     stages.push_back({fmt::format("evolve {} on {}", specialist.name, sim::distribution_name(specialist.distribution)),
                       [&request, &specialist] { return evolve_done(request.directory, specialist.distribution); },
                       [&request, &settings, &specialist] { return evolve_stage(request, settings, specialist); },
-                      evaluators::RunPaths(evolve_directory(request.directory, specialist.distribution)).checkpoint});
+                      checkpoint, evaluators::evolution_trials_left(config, 0),
+                      [config, checkpoint] { return evaluators::evolution_trials_left(config, generations_saved(checkpoint)); }});
+  }
+  // Each export re-scores its evolution's candidates.
+  const std::int64_t export_trials = evaluators::rescoring_trials(evolve_config(settings, sim::Distribution::uniform));
   stages.push_back({"export the evolved library", [&request] { return library_done(request.directory); },
                     [&request] {
                       library_stage(request);
                       return true;
                     },
-                    ""});
+                    "", export_trials * static_cast<std::int64_t>(std::size(kSpecialists)),
+                    [&request, export_trials] {
+                      std::int64_t left = 0;
+                      for (const auto& specialist : kSpecialists)
+                        if (!fs::exists(path_in(library_directory(request.directory), std::string(specialist.name) + ".yaml")))
+                          left += export_trials;
+                      return left;
+                    }});
+  const auto calibration = calibrate_config(settings);
+  const std::size_t specialists = std::size(kSpecialists);
   for (const char* which : kLibraries) {
     const std::string name = which;
+    const std::string checkpoint = path_in(calibrate_directory(request.directory, name), "checkpoint.bin");
     stages.push_back(
         {"calibrate ADMA on the " + name + " library",
          [&request, name] { return fs::exists(path_in(calibrate_directory(request.directory, name), "report.md")); },
-         [&request, &settings, name] { return calibrate_stage(request, settings, name); },
-         path_in(calibrate_directory(request.directory, name), "checkpoint.bin")});
+         [&request, &settings, name] { return calibrate_stage(request, settings, name); }, checkpoint,
+         calibration_trials_left(calibration, specialists, 0), [calibration, specialists, checkpoint] {
+           return calibration_trials_left(calibration, specialists, generations_saved(checkpoint));
+         }});
   }
+  // ADMA, the five sets and DDSA on every distribution.
+  const std::int64_t compare_trials = static_cast<std::int64_t>(specialists + 2) *
+                                      static_cast<std::int64_t>(sim::distribution_names().size()) * settings.compare_runs;
   for (const char* which : kLibraries) {
     const std::string name = which;
     stages.push_back({"compare every algorithm with the " + name + " library",
                       [&request, name] { return compare_done(request.directory, name); },
-                      [&request, &settings, name] { return compare_stage(request, settings, name); },
-                      ""});
+                      [&request, &settings, name] { return compare_stage(request, settings, name); }, "",
+                      compare_trials, [compare_trials] { return compare_trials; }});
   }
   return stages;
+}
+
+// The study's trials, all and left, over the stages this process runs.
+void estimate_study(WholeProgress& progress, const std::vector<Stage>& stages, const std::vector<std::size_t>& selected) {
+  std::int64_t total = 0, left = 0;
+  for (const std::size_t i : selected) {
+    total += stages[i].trials;
+    if (!stages[i].done()) left += stages[i].trials_left();
+  }
+  progress.estimate(total, left);
 }
 
 }  // namespace
@@ -607,11 +661,13 @@ ReproduceOutcome run_reproduction(const ReproduceRequest& request) {
 
   ReproduceOutcome outcome;
   const int count = static_cast<int>(stages.size()) + 1;
+  WholeProgress study_progress("study", "trials");
   for (const std::size_t i : selected) {
     if (stages[i].done()) {
       ++outcome.stages_skipped;
       continue;
     }
+    estimate_study(study_progress, stages, selected);
     announce(static_cast<int>(i) + 1, count, stages[i].name);
     const StageClock clock;
     bool finished = false;

@@ -10,11 +10,13 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "core/atomic_file.hpp"
@@ -178,6 +180,19 @@ TEST(Calibrate, RefusesBadInput) {
   EXPECT_EQ(read_whole_file((dir / "ADMA_calibrated.yaml").string()), before);
 }
 
+// The first "(study: P% of N trials done, ETA ...)" of a reproduce run's output.
+struct StudyProgress {
+  int percent = -1;
+  long trials = -1;
+};
+StudyProgress first_study_progress(const std::string& output) {
+  std::smatch match;
+  if (!std::regex_search(output, match, std::regex(R"(\(study: ([0-9]+)% of ([0-9,]+) trials done, ETA)"))) return {};
+  std::string digits = match[2].str();
+  std::erase(digits, ',');
+  return {std::stoi(match[1].str()), std::stol(digits)};
+}
+
 // report.md without its Cost section (wall times, the one part that differs).
 std::string report_numbers(const fs::path& dir) {
   const std::string report = read_whole_file((dir / "report.md").string());
@@ -190,6 +205,14 @@ TEST(Reproduce, RunsEndToEndAndResumesAfterKillMinus9ToTheSameReport) {
   const Result run = forage("reproduce --out " + whole.string() + arguments);
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("stage 1/11: evolve CPFA_u on uniform"), std::string::npos) << run.output;
+  // Each stage's announcement gives the whole study's share done and its ETA.
+  const StudyProgress fresh = first_study_progress(run.output);
+  EXPECT_EQ(fresh.percent, 0) << run.output;
+  EXPECT_GT(fresh.trials, 0) << run.output;
+  EXPECT_NE(run.output.find(fmt::format("stage 11/11: write report.md (study: 100% of {} trials done, ETA 0 s)",
+                                        fresh.trials)),
+            std::string::npos)
+      << run.output;
   for (const char* name : {"library/CPFA_u.yaml", "library/CPFA_m.yaml", "library/ADMA.yaml",
                            "calibrate/evolved/ADMA_calibrated.yaml", "calibrate/published/ADMA_calibrated.yaml",
                            "compare/evolved/summary.json", "compare/published/summary.json", "report.md"})
@@ -236,6 +259,10 @@ TEST(Reproduce, RunsEndToEndAndResumesAfterKillMinus9ToTheSameReport) {
             [&] { return fs::exists(killed / "compare/evolved/compare_plan.json"); });
   const Result resumed = forage("reproduce --out " + killed.string() + arguments);
   ASSERT_EQ(resumed.status, 0) << resumed.output;
+  // The same study's trials, the killed sessions' share counted as done.
+  const StudyProgress later = first_study_progress(resumed.output);
+  EXPECT_EQ(later.trials, fresh.trials) << resumed.output;
+  EXPECT_GT(later.percent, 50) << resumed.output;
   EXPECT_EQ(report_numbers(killed), report);
 
   // Finished: the same command again runs nothing.
