@@ -3,7 +3,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <regex>
 
 #include <fmt/format.h>
@@ -222,7 +224,7 @@ std::vector<RescoredCandidate> candidates_of(const RunConfig& config, const ga::
                    [&](Eigen::Index a, Eigen::Index b) { return population.fitness(a) > population.fitness(b); });
   const std::size_t finalists = std::min(order.size(), static_cast<std::size_t>(config.rescore_finalists));
   for (std::size_t rank = 0; rank < finalists; ++rank)
-    add(fmt::format("final generation, rank {}", rank + 1), state.generation,
+    add(fmt::format("final generation rank {}", rank + 1), state.generation,
         population.genomes.row(order[rank]).transpose(), population.fitness(order[rank]));
   return candidates;
 }
@@ -289,13 +291,89 @@ std::string rescoring_csv(const Rescoring& rescoring, const std::vector<std::str
   return csv;
 }
 
-std::int64_t rescoring_trials(const RunConfig& config) {
-  return static_cast<std::int64_t>(config.ga.generations + config.rescore_finalists) * config.rescore_trials;
+namespace {
+
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (std::size_t comma = line.find(','); comma != std::string::npos; comma = line.find(',', start)) {
+    fields.push_back(line.substr(start, comma - start));
+    start = comma + 1;
+  }
+  fields.push_back(line.substr(start));
+  return fields;
+}
+
+// Every character of `text` is the number (a recorded value read back exactly).
+std::optional<double> whole_number(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (*end != '\0') return std::nullopt;
+  return value;
+}
+
+// A recorded row is the candidate it stands for, its genome to the bit.
+bool row_is_candidate(const std::vector<std::string>& fields, const RescoredCandidate& candidate) {
+  if (fields[1] != candidate.source || fields[2] != fmt::format("{}", candidate.generation) ||
+      fields[3] != fmt::format("{}", candidate.evolution_fitness))
+    return false;
+  for (Eigen::Index g = 0; g < candidate.genome.size(); ++g)
+    if (fields[11 + static_cast<std::size_t>(g)] != fmt::format("{}", candidate.genome(g))) return false;
+  return true;
+}
+
+}  // namespace
+
+std::optional<Rescoring> recorded_rescoring(const RunConfig& config, const ga::GaState& state, const std::string& csv) {
+  Rescoring rescoring;
+  rescoring.generation = state.generation;
+  rescoring.seed = derive_seed(config.ga.seed, kRescoreStream);
+  rescoring.trials = config.rescore_trials;
+  rescoring.candidates = candidates_of(config, state);
+  const std::string header = rescoring_csv(Rescoring{}, state.gene_names);
+  std::vector<std::string> rows;
+  std::size_t start = 0;
+  while (start < csv.size()) {
+    const std::size_t end = csv.find('\n', start);
+    const std::string line = csv.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    if (!line.empty() && line[0] != '#') rows.push_back(line);
+    start = end == std::string::npos ? csv.size() : end + 1;
+  }
+  if (rows.empty() || rows.front() + "\n" != header || rows.size() != rescoring.candidates.size() + 1) return std::nullopt;
+  const std::size_t columns = split_fields(rows.front()).size();
+  std::optional<std::size_t> chosen;
+  for (std::size_t i = 0; i < rescoring.candidates.size(); ++i) {
+    const auto fields = split_fields(rows[i + 1]);
+    auto& candidate = rescoring.candidates[i];
+    if (fields.size() != columns || fields[0] != fmt::format("{}", i + 1) || !row_is_candidate(fields, candidate) ||
+        fields[8] != fmt::format("{}", rescoring.trials) || fields[9] != fmt::format("{}", rescoring.seed))
+      return std::nullopt;
+    const auto mean = whole_number(fields[4]), sd = whole_number(fields[5]), low = whole_number(fields[6]),
+               high = whole_number(fields[7]);
+    if (!mean || !sd || !low || !high) return std::nullopt;
+    constexpr double unknown = std::numeric_limits<double>::quiet_NaN();
+    auto& summary = candidate.rescored;
+    summary.count = static_cast<std::size_t>(rescoring.trials);
+    summary.mean = *mean;
+    summary.sd = *sd;
+    summary.ci95_low = *low;
+    summary.ci95_high = *high;
+    summary.min = summary.max = summary.median = summary.q1 = summary.q3 = unknown;
+    summary.whisker_low = summary.whisker_high = unknown;
+    if (fields[10] == "1") chosen = i;
+    // The choice rescore_candidates makes: the first of the highest means.
+    if (candidate.rescored.mean > rescoring.candidates[rescoring.chosen].rescored.mean) rescoring.chosen = i;
+  }
+  if (chosen != rescoring.chosen) return std::nullopt;
+  return rescoring;
 }
 
 std::int64_t evolution_trials_left(const RunConfig& config, int generations_done) {
   const std::int64_t generations_left = std::max(0, config.ga.generations - generations_done);
-  return generations_left * config.ga.population * config.ga.trials + rescoring_trials(config);
+  const std::int64_t rescoring =
+      static_cast<std::int64_t>(config.ga.generations + config.rescore_finalists) * config.rescore_trials;
+  return generations_left * config.ga.population * config.ga.trials + rescoring;
 }
 
 std::string describe_rescored(const analysis::Summary& rescored) {
@@ -619,14 +697,20 @@ ExportResult export_best(const std::string& directory, const std::string& name, 
     throw InputError(fmt::format("--to {}: the directory {} does not exist", to, parent.string()));
   if (fs::exists(to) && !force)
     throw InputError(fmt::format("--to {}: the file exists; nothing was written (pass --force to overwrite it)", to));
-  // Re-scoring is deterministic, so doing it again gives what the run
-  // recorded when it stopped; an interrupted run has not recorded one.
-  const auto runner = make_trial_runner(threads);
-  ProgressBar progress("re-scoring candidates on fresh seeds",
-                       static_cast<std::int64_t>(config.rescore_trials) *
-                           static_cast<std::int64_t>(candidates_of(config, state).size()));
-  const Rescoring rescoring = rescore_candidates(config, state, *runner, [&] { progress.advance(); });
-  progress.finish();
+  // A stopped run recorded its re-scoring; an interrupted one (or one resumed
+  // since) has not, and re-scoring is deterministic, so doing it here gives
+  // what the run would record.
+  const Rescoring rescoring = [&] {
+    if (fs::exists(paths.rescored))
+      if (auto recorded = recorded_rescoring(config, state, read_whole_file(paths.rescored))) return *recorded;
+    const auto runner = make_trial_runner(threads);
+    ProgressBar progress("re-scoring candidates on fresh seeds",
+                         static_cast<std::int64_t>(config.rescore_trials) *
+                             static_cast<std::int64_t>(candidates_of(config, state).size()));
+    Rescoring done = rescore_candidates(config, state, *runner, [&] { progress.advance(); });
+    progress.finish();
+    return done;
+  }();
   write_file_atomically(to, best_strategy_yaml(name, config, state, fmt::format("forage export {}", directory),
                                                &rescoring));
   const auto& chosen = rescoring.candidates[rescoring.chosen];

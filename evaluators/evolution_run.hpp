@@ -57,8 +57,6 @@ struct RunConfig {
 // is an upper bound (one candidate a generation and the finalists; fewer when
 // a genome repeats), known exactly only at the end.
 std::int64_t evolution_trials_left(const RunConfig& config, int generations_done);
-// Its re-scoring alone (`forage export` re-scores too): the same upper bound.
-std::int64_t rescoring_trials(const RunConfig& config);
 
 // Takes rescore_trials / rescore_finalists from --set overrides (range-checked).
 void take_rescore_settings(Overrides& overrides, RunConfig& config);
@@ -111,7 +109,7 @@ inline constexpr std::uint64_t kRescoreStream = 0x52455343'4f524553ULL;  // "RES
 std::vector<std::uint64_t> rescore_seeds(const RunConfig& config);
 
 struct RescoredCandidate {
-  std::string source;              // "best of generation 7" / "final generation, rank 2"
+  std::string source;              // "best of generation 7" / "final generation rank 2"
   int generation = 0;              // 1-based generation it comes from
   Eigen::VectorXd genome;
   double evolution_fitness = 0.0;  // its score during the evolution
@@ -130,6 +128,12 @@ Rescoring rescore_candidates(const RunConfig& config, const ga::GaState& state, 
                              const std::function<void()>& on_trial_done = {});
 // rescored.csv: one row per candidate.
 std::string rescoring_csv(const Rescoring& rescoring, const std::vector<std::string>& gene_names);
+// The re-scoring a stopped run recorded in rescored.csv (`csv`), when it is
+// `state`'s: the same candidates in order (source, generation, score during
+// evolution, genome to the bit), trials, seed and choice. Each candidate's
+// count, mean, sd and 95% CI are read back (every digit is written); its other
+// summary figures are NaN. nullopt for anything else (re-score instead).
+std::optional<Rescoring> recorded_rescoring(const RunConfig& config, const ga::GaState& state, const std::string& csv);
 // "re-scored 312.4 [305.1, 319.7] (95% CI) over 40 fresh trials"
 std::string describe_rescored(const analysis::Summary& rescored);
 

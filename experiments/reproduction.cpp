@@ -588,21 +588,13 @@ std::vector<Stage> study_stages(const ReproduceRequest& request, const Reproduct
                       checkpoint, evaluators::evolution_trials_left(config, 0),
                       [config, checkpoint] { return evaluators::evolution_trials_left(config, generations_saved(checkpoint)); }});
   }
-  // Each export re-scores its evolution's candidates.
-  const std::int64_t export_trials = evaluators::rescoring_trials(evolve_config(settings, sim::Distribution::uniform));
+  // The exports read the re-scoring each evolution recorded: no trials.
   stages.push_back({"export the evolved library", [&request] { return library_done(request.directory); },
                     [&request] {
                       library_stage(request);
                       return true;
                     },
-                    "", export_trials * static_cast<std::int64_t>(std::size(kSpecialists)),
-                    [&request, export_trials] {
-                      std::int64_t left = 0;
-                      for (const auto& specialist : kSpecialists)
-                        if (!fs::exists(path_in(library_directory(request.directory), std::string(specialist.name) + ".yaml")))
-                          left += export_trials;
-                      return left;
-                    }});
+                    "", 0, [] { return std::int64_t{0}; }});
   const auto calibration = calibrate_config(settings);
   const std::size_t specialists = std::size(kSpecialists);
   for (const char* which : kLibraries) {

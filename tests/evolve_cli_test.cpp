@@ -360,6 +360,39 @@ TEST(EvolveCli, ExportWritesAStrategyThatReadsBackExactly) {
   EXPECT_NO_THROW(sim::load_strategy(to.string()));
 }
 
+TEST(EvolveCli, ExportReadsTheRecordedRescoringAndWritesWhatReScoringWould) {
+  const fs::path dir = copy_of_reference("export_recorded");
+  const fs::path to = scratch("export_recorded_library") / "CPFA_x.yaml";
+  fs::create_directories(to.parent_path());
+  const std::string command = "export " + dir.string() + " --name CPFA_x --to " + to.string() + " --force";
+  const std::string record = read_whole_file((dir / "rescored.csv").string());
+  ::setenv("FORAGE_PROGRESS_SECONDS", "0", 1);  // a re-scoring shows its bar
+  const Result recorded = forage(command);
+  ASSERT_EQ(recorded.status, 0) << recorded.output;
+  EXPECT_EQ(recorded.output.find("re-scoring candidates"), std::string::npos)
+      << "re-scored what the run recorded:\n" << recorded.output;
+  const std::string from_record = read_whole_file(to.string());
+  // No record (an interrupted run's, or one resumed since): re-scored, the same file.
+  fs::remove(dir / "rescored.csv");
+  Result rescored = forage(command);
+  ASSERT_EQ(rescored.status, 0) << rescored.output;
+  EXPECT_NE(rescored.output.find("re-scoring candidates"), std::string::npos) << rescored.output;
+  EXPECT_EQ(read_whole_file(to.string()), from_record);
+  // A record that is not this run's (another re-scoring seed) is not trusted.
+  const std::size_t row = record.find("\n1,") + 1;
+  const std::size_t seed_field = [&] {
+    std::size_t at = row;
+    for (int comma = 0; comma < 9; ++comma) at = record.find(',', at) + 1;
+    return at;
+  }();
+  write_file_atomically((dir / "rescored.csv").string(), record.substr(0, seed_field) + "7" + record.substr(seed_field));
+  rescored = forage(command);
+  ::unsetenv("FORAGE_PROGRESS_SECONDS");
+  ASSERT_EQ(rescored.status, 0) << rescored.output;
+  EXPECT_NE(rescored.output.find("re-scoring candidates"), std::string::npos) << rescored.output;
+  EXPECT_EQ(read_whole_file(to.string()), from_record);
+}
+
 TEST(EvolveCli, NloptBaselinesRunAtTheGaBudgetAndAreNotResumable) {
   for (const std::string name : {"GN_ESCH", "GN_CRS2_LM", "GN_ISRES"}) {
     const fs::path dir = scratch("nlopt_" + name);

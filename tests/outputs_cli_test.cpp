@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -103,7 +104,10 @@ TEST_F(OutputsCli, ExportThenCompareWithFilesDirectoriesAndNamesMixed) {
   EXPECT_NE(history.at(0).find("rescored_mean,rescored_ci95_low,rescored_ci95_high"), std::string::npos);
   EXPECT_EQ(history.at(1).substr(0, 2), "1,") << "generations are numbered from 1";
   const auto rescored = data_lines(read_whole_file((root_ / "run/rescored.csv").string()));
-  EXPECT_GE(rescored.size(), 2u);
+  EXPECT_GE(rescored.size(), 3u) << "a generation's best and a finalist at least";
+  // Plain CSV: every row has the header's fields (a source has no comma).
+  const auto fields = [](const std::string& line) { return std::count(line.begin(), line.end(), ',') + 1; };
+  for (const auto& line : rescored) EXPECT_EQ(fields(line), fields(rescored.at(0))) << line;
 
   // Export into a library directory, with an ADMA file running it.
   fs::create_directories(root_ / "library");
