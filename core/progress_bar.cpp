@@ -18,15 +18,19 @@ std::string duration_text(double seconds) {
   return fmt::format("{} h {} min", minutes / 60, minutes % 60);
 }
 
+std::string count_text(std::int64_t count) {
+  const std::uint64_t magnitude = count < 0 ? 0 - static_cast<std::uint64_t>(count) : static_cast<std::uint64_t>(count);
+  const std::string digits = fmt::format("{}", magnitude);
+  std::string text = count < 0 ? "-" : "";
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) text += ',';
+    text += digits[i];
+  }
+  return text;
+}
+
 namespace {
 std::atomic<WholeProgress*> current_whole{nullptr};
-
-// 440600 -> "440,600"
-std::string grouped(std::int64_t number) {
-  std::string digits = fmt::format("{}", number);
-  for (int at = static_cast<int>(digits.size()) - 3; at > 0; at -= 3) digits.insert(static_cast<std::size_t>(at), ",");
-  return digits;
-}
 }  // namespace
 
 WholeProgress::WholeProgress(std::string label, std::string unit) : label_(std::move(label)), unit_(std::move(unit)) {
@@ -57,7 +61,7 @@ std::string WholeProgress::text() const {
   const std::int64_t steps = steps_.load(), total = total_.load();
   const std::int64_t left = std::max<std::int64_t>(0, left_at_estimate_.load() - (steps - steps_at_estimate_.load()));
   const int percent = static_cast<int>(100.0 * static_cast<double>(total - left) / static_cast<double>(total));
-  std::string text = fmt::format("{}: {}% of {} {} done, ", label_, percent, grouped(total), unit_);
+  std::string text = fmt::format("{}: {}% of {} {} done, ", label_, percent, count_text(total), unit_);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (steps == 0 || elapsed <= 0.0) return text + fmt::format("ETA once its first {} have run", unit_);
   return text + "ETA " + duration_text(static_cast<double>(left) * elapsed / static_cast<double>(steps));

@@ -13,6 +13,8 @@ namespace forage {
 
 // "11 h 42 min", "42 min", "35 s": a duration as a reader plans with it.
 std::string duration_text(double seconds);
+// 493200 -> "493,200"
+std::string count_text(std::int64_t count);
 
 // The whole of a job that runs as a sequence of bars (forage reproduce's
 // stages). While one lives, every bar's line ends with the whole's share done

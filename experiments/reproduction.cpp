@@ -246,6 +246,24 @@ bool compare_stage(const ReproduceRequest& request, const ReproductionSettings& 
   return !outcome.interrupted;
 }
 
+// Trials an unfinished comparison has saved (0 before its plan, or when its
+// files cannot be read: the stage itself then says why).
+std::int64_t comparison_trials_finished(const ReproduceRequest& request, const std::string& which) {
+  const std::string directory = compare_directory(request.directory, which);
+  const std::string plan_path = path_in(directory, evaluators::kComparisonPlanFile);
+  const std::string finished_path = path_in(directory, evaluators::kFinishedTrialsFile);
+  if (!fs::exists(plan_path) || !fs::exists(finished_path)) return 0;
+  try {
+    evaluators::ComparisonPlan plan;
+    evaluators::ComparisonRecord record;
+    evaluators::parse_comparison_plan(read_whole_file(plan_path), plan_path, plan, record);
+    return static_cast<std::int64_t>(
+        evaluators::parse_finished_trials(read_whole_file(finished_path), finished_path, plan).count());
+  } catch (const InputError&) {
+    return 0;
+  }
+}
+
 bool compare_done(const std::string& directory, const std::string& which) {
   const std::string compare = compare_directory(directory, which);
   return fs::exists(path_in(compare, "report.md")) && !fs::exists(path_in(compare, evaluators::kComparisonPlanFile));
@@ -401,6 +419,7 @@ struct Stage {
   std::string checkpoint;
   std::int64_t trials = 0;
   std::function<std::int64_t()> trials_left;
+  std::string directory;  // exists once the stage has started
 };
 
 // A GA stage's wall seconds over every session (its generations', kept in its
@@ -586,7 +605,8 @@ std::vector<Stage> study_stages(const ReproduceRequest& request, const Reproduct
                       [&request, &specialist] { return evolve_done(request.directory, specialist.distribution); },
                       [&request, &settings, &specialist] { return evolve_stage(request, settings, specialist); },
                       checkpoint, evaluators::evolution_trials_left(config, 0),
-                      [config, checkpoint] { return evaluators::evolution_trials_left(config, generations_saved(checkpoint)); }});
+                      [config, checkpoint] { return evaluators::evolution_trials_left(config, generations_saved(checkpoint)); },
+                      evolve_directory(request.directory, specialist.distribution)});
   }
   // The exports read the re-scoring each evolution recorded: no trials.
   stages.push_back({"export the evolved library", [&request] { return library_done(request.directory); },
@@ -594,7 +614,7 @@ std::vector<Stage> study_stages(const ReproduceRequest& request, const Reproduct
                       library_stage(request);
                       return true;
                     },
-                    "", 0, [] { return std::int64_t{0}; }});
+                    "", 0, [] { return std::int64_t{0}; }, library_directory(request.directory)});
   const auto calibration = calibrate_config(settings);
   const std::size_t specialists = std::size(kSpecialists);
   for (const char* which : kLibraries) {
@@ -606,7 +626,8 @@ std::vector<Stage> study_stages(const ReproduceRequest& request, const Reproduct
          [&request, &settings, name] { return calibrate_stage(request, settings, name); }, checkpoint,
          calibration_trials_left(calibration, specialists, 0), [calibration, specialists, checkpoint] {
            return calibration_trials_left(calibration, specialists, generations_saved(checkpoint));
-         }});
+         },
+         calibrate_directory(request.directory, name)});
   }
   // ADMA, the five sets and DDSA on every distribution.
   const std::int64_t compare_trials = static_cast<std::int64_t>(specialists + 2) *
@@ -616,7 +637,10 @@ std::vector<Stage> study_stages(const ReproduceRequest& request, const Reproduct
     stages.push_back({"compare every algorithm with the " + name + " library",
                       [&request, name] { return compare_done(request.directory, name); },
                       [&request, &settings, name] { return compare_stage(request, settings, name); }, "",
-                      compare_trials, [compare_trials] { return compare_trials; }});
+                      compare_trials, [&request, name, compare_trials] {
+                        return compare_trials - comparison_trials_finished(request, name);
+                      },
+                      compare_directory(request.directory, name)});
   }
   return stages;
 }
@@ -631,7 +655,82 @@ void estimate_study(WholeProgress& progress, const std::vector<Stage>& stages, c
   progress.estimate(total, left);
 }
 
+// "generation 30/100, GA clock 2 h 3 min" for a GA stage's checkpoint and,
+// unfinished, its generations left at the pace of its last ten (a GA's early
+// generations, and any pause, would say little of the rest).
+std::string ga_progress(const std::string& checkpoint) {
+  if (checkpoint.empty() || !fs::exists(checkpoint)) return "";
+  const ga::GaState state = ga::load_checkpoint(checkpoint);
+  std::string text = fmt::format("generation {}/{}, GA clock {}", state.generation, state.settings.generations,
+                                 duration_text(state.wall_seconds));
+  const int rows = static_cast<int>(state.history.size()), left = state.settings.generations - state.generation;
+  if (left > 0 && rows >= 2) {
+    const int recent = std::min(10, rows - 1);
+    const double seconds = state.history[rows - 1].wall_seconds - state.history[rows - 1 - recent].wall_seconds;
+    text += fmt::format("; its {} generations left: about {} at the pace of its last {}", left,
+                        duration_text(seconds / recent * left), recent);
+  }
+  return text;
+}
+
+// The scale and seed a study directory was started with.
+ReproduceRequest saved_study(const std::string& directory, const std::string& published_library) {
+  const std::string path = path_in(directory, "reproduce.yaml");
+  if (!fs::exists(path))
+    throw InputError(fmt::format("--out {}: holds no study (no reproduce.yaml); start one with forage reproduce --out {}",
+                                 directory, directory));
+  const std::string text = read_whole_file(path);
+  const auto value = [&](const std::string& key) {
+    const std::size_t at = text.find("\n" + key + ": ");
+    if (at == std::string::npos) throw InputError(fmt::format("{}: no '{}:' line (expected the study's settings)", path, key));
+    const std::size_t start = at + key.size() + 3;
+    return text.substr(start, text.find('\n', start) - start);
+  };
+  ReproduceRequest request;
+  request.directory = directory;
+  request.published_library = published_library;
+  request.scale = parse_scale(value("scale"));
+  char* end = nullptr;
+  const std::string seed = value("seed");
+  request.seed = std::strtoull(seed.c_str(), &end, 10);
+  if (seed.empty() || *end != '\0') throw InputError(fmt::format("{}: seed '{}' (expected a whole number)", path, seed));
+  return request;
+}
+
 }  // namespace
+
+std::string reproduction_status(const std::string& directory, const std::string& published_library) {
+  const ReproduceRequest request = saved_study(directory, published_library);
+  const ReproductionSettings settings = reproduction_settings(request.scale, request.seed);
+  const std::vector<Stage> stages = study_stages(request, settings);
+  std::string text = fmt::format("Study {} ({} scale, seed {})\n", directory, scale_name(request.scale), request.seed);
+  std::int64_t total = 0, left = 0, ga_trials = 0;
+  double ga_seconds = 0.0;
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    const Stage& stage = stages[i];
+    const bool done = stage.done();
+    const std::int64_t stage_left = done ? 0 : stage.trials_left();
+    total += stage.trials;
+    left += stage_left;
+    const std::string ga = ga_progress(stage.checkpoint);
+    if (!ga.empty()) {
+      ga_trials += stage.trials - stage_left;
+      ga_seconds += ga::load_checkpoint(stage.checkpoint).wall_seconds;
+    }
+    std::string state = done ? "done" : (fs::exists(stage.directory) ? "in progress" : "not started");
+    if (!ga.empty()) state += ": " + ga;
+    text += fmt::format("{:>3}  {:<52} {}\n", i + 1, stage.name, state);
+  }
+  text += fmt::format("{:>3}  {:<52} {}\n", stages.size() + 1, "write report.md",
+                      fs::exists(path_in(directory, "report.md")) ? "done" : "not started");
+  const int percent = static_cast<int>(100.0 * static_cast<double>(total - left) / static_cast<double>(std::max<std::int64_t>(total, 1)));
+  text += fmt::format("Trials: {} of {} done ({}%)", count_text(total - left), count_text(total), percent);
+  if (left > 0 && ga_trials > 0 && ga_seconds > 0.0)
+    text += fmt::format("; ETA {} at the pace of its GA stages so far ({:.1f} trials/s)",
+                        duration_text(static_cast<double>(left) * ga_seconds / static_cast<double>(ga_trials)),
+                        static_cast<double>(ga_trials) / ga_seconds);
+  return text + "\n";
+}
 
 ReproduceOutcome run_reproduction(const ReproduceRequest& request) {
   check_or_start_study(request);

@@ -76,4 +76,10 @@ struct ReproduceOutcome {
 // directory); stops at a signal with everything finished kept.
 ReproduceOutcome run_reproduction(const ReproduceRequest& request);
 
+// `forage reproduce --out DIR --status`: each stage's state (a GA stage's
+// generation and clock), the study's trials done, and an ETA at the pace its
+// GA stages kept. Reads only, so it is safe while the study runs; the scale
+// and seed are the ones DIR was started with. InputError when DIR holds no study.
+std::string reproduction_status(const std::string& directory, const std::string& published_library);
+
 }  // namespace forage::experiments

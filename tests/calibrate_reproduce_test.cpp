@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -193,6 +194,17 @@ StudyProgress first_study_progress(const std::string& output) {
   return {std::stoi(match[1].str()), std::stol(digits)};
 }
 
+// Every file under `dir` with its content, in path order.
+std::string directory_snapshot(const fs::path& dir) {
+  std::vector<std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    if (entry.is_regular_file()) files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  std::string snapshot;
+  for (const auto& file : files) snapshot += file + "\n" + read_whole_file(file) + "\n";
+  return snapshot;
+}
+
 // report.md without its Cost section (wall times, the one part that differs).
 std::string report_numbers(const fs::path& dir) {
   const std::string report = read_whole_file((dir / "report.md").string());
@@ -257,6 +269,26 @@ TEST(Reproduce, RunsEndToEndAndResumesAfterKillMinus9ToTheSameReport) {
             [&] { return fs::exists(killed / "calibrate/evolved/history.csv"); });
   kill_when("reproduce --out " + killed.string() + arguments,
             [&] { return fs::exists(killed / "compare/evolved/compare_plan.json"); });
+  // --status reads the killed study and changes nothing.
+  const std::string files_before = directory_snapshot(killed);
+  const Result status = forage("reproduce --out " + killed.string() + " --status");
+  ASSERT_EQ(status.status, 0) << status.output;
+  EXPECT_EQ(directory_snapshot(killed), files_before) << "--status changed the study";
+  EXPECT_NE(status.output.find("(tiny scale, seed 3)"), std::string::npos) << status.output;
+  for (const char* line : {R"(\n +1  evolve CPFA_u on uniform +done: generation 2/2, GA clock [0-9])",
+                           R"(\n +6  export the evolved library +done\n)",
+                           R"(\n +8  calibrate ADMA on the published library +done: generation 2/2)",
+                           R"(\n +9  compare every algorithm with the evolved library +in progress\n)",
+                           R"(\n +10  compare every algorithm with the published library +not started\n)",
+                           R"(\n +11  write report.md +not started\n)"})
+    EXPECT_TRUE(std::regex_search(status.output, std::regex(line))) << line << "\n" << status.output;
+  std::smatch share;
+  ASSERT_TRUE(std::regex_search(status.output, share, std::regex(R"(Trials: [0-9,]+ of ([0-9,]+) done \(([0-9]+)%\))")))
+      << status.output;
+  EXPECT_GT(std::stoi(share[2].str()), 50) << status.output;
+  EXPECT_LT(std::stoi(share[2].str()), 100) << status.output;
+  EXPECT_NE(status.output.find("ETA "), std::string::npos) << status.output;
+
   const Result resumed = forage("reproduce --out " + killed.string() + arguments);
   ASSERT_EQ(resumed.status, 0) << resumed.output;
   // The same study's trials, the killed sessions' share counted as done.
@@ -268,6 +300,10 @@ TEST(Reproduce, RunsEndToEndAndResumesAfterKillMinus9ToTheSameReport) {
   // Finished: the same command again runs nothing.
   const Result again = forage("reproduce --out " + killed.string() + arguments);
   ASSERT_EQ(again.status, 0) << again.output;
+  const Result finished = forage("reproduce --out " + killed.string() + " --status");
+  EXPECT_NE(finished.output.find(fmt::format("Trials: {} of {} done (100%)\n", fresh.trials, fresh.trials)),
+            std::string::npos)
+      << finished.output;
   EXPECT_NE(again.output.find("0 stages run, 10 finished before"), std::string::npos) << again.output;
   EXPECT_EQ(report_numbers(killed), report);
 
@@ -282,6 +318,10 @@ TEST(Reproduce, RefusesBadInput) {
   Result result = forage("reproduce --out " + dir.string() + " --scale huge");
   EXPECT_NE(result.status, 0) << result.output;
   EXPECT_FALSE(fs::exists(dir));
+  result = forage("reproduce --out " + dir.string() + " --status");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("holds no study (no reproduce.yaml)"), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(dir)) << "--status created the directory";
   fs::create_directories(dir);
   write_file_atomically((dir / "notes.txt").string(), "mine\n");
   result = forage("reproduce --out " + dir.string() + " --scale tiny");

@@ -21,6 +21,16 @@ TEST(DurationText, RoundsToWhatAReaderPlansWith) {
   EXPECT_EQ(duration_text(42120), "11 h 42 min");
 }
 
+TEST(CountText, GroupsThousands) {
+  EXPECT_EQ(count_text(0), "0");
+  EXPECT_EQ(count_text(999), "999");
+  EXPECT_EQ(count_text(1000), "1,000");
+  EXPECT_EQ(count_text(493200), "493,200");
+  EXPECT_EQ(count_text(1234567), "1,234,567");
+  EXPECT_EQ(count_text(-1234), "-1,234");
+  EXPECT_EQ(count_text(-123), "-123");
+}
+
 TEST(WholeProgress, CountsEveryBarsStepsAgainstItsEstimate) {
   EXPECT_EQ(WholeProgress::describe(), "") << "no whole job runs";
   {

@@ -16,9 +16,14 @@ struct ReproduceOptions {
   std::uint64_t seed = 1;
   int threads = 0;
   std::string evolve_only;
+  bool status = false;
 };
 
 int run_reproduce(const ReproduceOptions& options) {
+  if (options.status) {
+    fmt::print("{}", experiments::reproduction_status(options.out, params_directory()));
+    return 0;
+  }
   experiments::ReproduceRequest request;
   request.directory = options.out;
   request.scale = experiments::parse_scale(options.scale);
@@ -72,6 +77,9 @@ void add_reproduce_command(CLI::App& app, Action& action) {
                       "Run only the evolution on this distribution (uniform, clustered, powerlaw, jumble or mystery), "
                       "as one task of a cluster job array; the same command without it then does the rest "
                       "(tools/cluster/reproduce.sh)");
+  command->add_flag("--status", options->status,
+                    "Print each stage's state, the trials done and an ETA, then exit (reads only: safe while the "
+                    "study runs; the scale and seed are the study's own)");
   add_threads_option(*command, options->threads);
   command->callback([options, &action] { action = [options] { return run_reproduce(*options); }; });
 }
