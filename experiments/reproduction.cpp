@@ -7,12 +7,14 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <ctime>
 #include <optional>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
 
+#include <fmt/chrono.h>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -111,6 +113,21 @@ void record_stage_time(const std::string& directory, const std::string& stage, d
   write_file_atomically(path, text);
 }
 
+// A study at paper scale runs over many sessions, perhaps by several builds:
+// each session that has work to do adds its start, forage build and first
+// stage to DIR/sessions.csv, so the report can say who made what.
+void record_session(const std::string& directory, const std::string& scope, const std::string& first_stage,
+                    const std::string& first_stage_state) {
+  const SetupLock lock(directory);
+  const std::string path = path_in(directory, "sessions.csv");
+  std::string text = fs::exists(path) ? read_whole_file(path)
+                                      : std::string("started_utc,forage,commit,scope,first_stage,first_stage_state\n");
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  text += fmt::format("{:%Y-%m-%dT%H:%M:%SZ},{},{},{},{},{}\n", fmt::gmtime(now), forage_version(), forage_commit(),
+                      scope, first_stage, first_stage_state);
+  write_file_atomically(path, text);
+}
+
 // ---------------------------------------------------------------------------
 // Stages
 
@@ -131,6 +148,13 @@ evaluators::RunConfig evolve_config(const ReproductionSettings& settings, sim::D
 // Generations a GA stage has saved in its checkpoint (0 before the first).
 int generations_saved(const std::string& checkpoint) {
   return fs::exists(checkpoint) ? ga::load_checkpoint(checkpoint).generation : 0;
+}
+
+// "generation 36/100" from a GA stage's checkpoint; "" before its first.
+std::string generation_text(const std::string& checkpoint) {
+  if (checkpoint.empty() || !fs::exists(checkpoint)) return "";
+  const ga::GaState state = ga::load_checkpoint(checkpoint);
+  return fmt::format("generation {}/{}", state.generation, state.settings.generations);
 }
 
 // Returns false when interrupted.
@@ -357,7 +381,7 @@ std::string comparisons_section(const ReproduceRequest& request) {
     text += fmt::format("### With the {} library (`compare/{}/`, {} runs per cell, reference {})\n\n| algorithm |",
                         which, which, summary["runs"].get<int>(), summary["reference"].get<std::string>());
     for (const auto& distribution : summary["distributions"])
-      text += " " + distribution["distribution"].get<std::string>() + " |";
+      text += fmt::format(" {} |", distribution["distribution"].get<std::string>());
     text += "\n| --- |";
     for (std::size_t i = 0; i < summary["distributions"].size(); ++i) text += " --- |";
     text += "\n";
@@ -454,6 +478,30 @@ std::string cost_section(const ReproduceRequest& request, const std::vector<Stag
   return text + "\n";
 }
 
+std::string sessions_section(const ReproduceRequest& request) {
+  std::string text =
+      "## Sessions\n\nEvery session that ran part of the study (`sessions.csv`): when it started (UTC), the forage "
+      "build that ran it and the stage it started from.\n\n| started (UTC) | forage | commit | scope | first stage | "
+      "its state then |\n| --- | --- | --- | --- | --- | --- |\n";
+  const std::string path = path_in(request.directory, "sessions.csv");
+  if (!fs::exists(path)) return text + "\n";
+  const std::string csv = read_whole_file(path);
+  std::size_t start = csv.find('\n') + 1;
+  while (start < csv.size()) {
+    const std::size_t end = csv.find('\n', start);
+    const std::string row = csv.substr(start, end - start);
+    std::string cells = "|";
+    std::size_t cell = 0;
+    for (std::size_t comma = row.find(','); comma != std::string::npos; comma = row.find(',', cell)) {
+      cells += fmt::format(" {} |", row.substr(cell, comma - cell));
+      cell = comma + 1;
+    }
+    text += fmt::format("{} {} |\n", cells, row.substr(cell));
+    start = end == std::string::npos ? csv.size() : end + 1;
+  }
+  return text + "\n";
+}
+
 std::string report_markdown(const ReproduceRequest& request, const ReproductionSettings& settings,
                             const std::vector<Stage>& stages) {
   std::string text = fmt::format(
@@ -466,8 +514,9 @@ std::string report_markdown(const ReproduceRequest& request, const ReproductionS
   text += calibration_section(request);
   text += comparisons_section(request);
   text += flexibility_section(request);
-  // Wall times last: the only part of the report that differs between runs.
+  // Wall times and sessions last: the only parts of the report that differ between runs.
   text += cost_section(request, stages);
+  text += sessions_section(request);
   return text;
 }
 
@@ -661,8 +710,7 @@ void estimate_study(WholeProgress& progress, const std::vector<Stage>& stages, c
 std::string ga_progress(const std::string& checkpoint) {
   if (checkpoint.empty() || !fs::exists(checkpoint)) return "";
   const ga::GaState state = ga::load_checkpoint(checkpoint);
-  std::string text = fmt::format("generation {}/{}, GA clock {}", state.generation, state.settings.generations,
-                                 duration_text(state.wall_seconds));
+  std::string text = generation_text(checkpoint) + ", GA clock " + duration_text(state.wall_seconds);
   const int rows = static_cast<int>(state.history.size()), left = state.settings.generations - state.generation;
   if (left > 0 && rows >= 2) {
     const int recent = std::min(10, rows - 1);
@@ -753,10 +801,18 @@ ReproduceOutcome run_reproduction(const ReproduceRequest& request) {
   ReproduceOutcome outcome;
   const int count = static_cast<int>(stages.size()) + 1;
   WholeProgress study_progress("study", "trials");
+  bool session_recorded = false;
   for (const std::size_t i : selected) {
     if (stages[i].done()) {
       ++outcome.stages_skipped;
       continue;
+    }
+    if (!session_recorded) {
+      const std::string scope = request.evolve_only
+                                    ? fmt::format("evolve/{} only", sim::distribution_name(*request.evolve_only))
+                                    : "the study";
+      record_session(request.directory, scope, stages[i].name, generation_text(stages[i].checkpoint));
+      session_recorded = true;
     }
     estimate_study(study_progress, stages, selected);
     announce(static_cast<int>(i) + 1, count, stages[i].name);

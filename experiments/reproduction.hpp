@@ -17,6 +17,9 @@
 //                               the evolved library; compare/published/ with the
 //                               published one
 //   DIR/stages.csv              wall seconds of every stage finished, by session
+//   DIR/sessions.csv            every session that had work to do: its start
+//                               (UTC), forage version and commit, scope and
+//                               first stage (a paper-scale study spans many)
 //   DIR/report.md               everything on one page (written last)
 //
 // Every stage keeps its own resumable state (a GA checkpoint per generation, a

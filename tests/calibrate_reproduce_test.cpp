@@ -297,9 +297,29 @@ TEST(Reproduce, RunsEndToEndAndResumesAfterKillMinus9ToTheSameReport) {
   EXPECT_GT(later.percent, 50) << resumed.output;
   EXPECT_EQ(report_numbers(killed), report);
 
+  // Four sessions, the three killed and the last, each with its build and first stage.
+  const std::string sessions = read_whole_file((killed / "sessions.csv").string());
+  std::vector<std::string> rows;
+  for (std::size_t at = sessions.find('\n') + 1; at < sessions.size(); at = sessions.find('\n', at) + 1)
+    rows.push_back(sessions.substr(at, sessions.find('\n', at) - at));
+  ASSERT_EQ(rows.size(), 4u) << sessions;
+  const std::string version = forage("--version").output;
+  const std::size_t commit_at = version.find("commit ") + 7;
+  const std::string commit = version.substr(commit_at, version.find(')', commit_at) - commit_at);
+  EXPECT_TRUE(std::regex_search(rows[0], std::regex("^20[0-9]{2}-[0-9]{2}-[0-9]{2}T[0-9:]{8}Z,[^,]+," + commit +
+                                                    ",the study,evolve CPFA_u on uniform,$")))
+      << rows[0];
+  for (const auto& row : rows) EXPECT_NE(row.find("," + commit + ",the study,"), std::string::npos) << row;
+  EXPECT_NE(rows[3].find(",compare every algorithm with the evolved library,"), std::string::npos) << rows[3];
+  const std::string killed_report = read_whole_file((killed / "report.md").string());
+  EXPECT_NE(killed_report.find("## Sessions"), std::string::npos);
+  EXPECT_NE(killed_report.find(" | the study | compare every algorithm with the evolved library |  |"), std::string::npos)
+      << killed_report.substr(killed_report.find("## Sessions"));
+
   // Finished: the same command again runs nothing.
   const Result again = forage("reproduce --out " + killed.string() + arguments);
   ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_EQ(read_whole_file((killed / "sessions.csv").string()), sessions) << "a session with nothing to do is no session";
   const Result finished = forage("reproduce --out " + killed.string() + " --status");
   EXPECT_NE(finished.output.find(fmt::format("Trials: {} of {} done (100%)\n", fresh.trials, fresh.trials)),
             std::string::npos)
