@@ -145,15 +145,20 @@ evaluators::RunConfig evolve_config(const ReproductionSettings& settings, sim::D
   return config;
 }
 
-// Generations a GA stage has saved in its checkpoint (0 before the first).
-int generations_saved(const std::string& checkpoint) {
-  return fs::exists(checkpoint) ? ga::load_checkpoint(checkpoint).generation : 0;
+// A GA stage's saved state: none before its first checkpoint (or for a stage
+// without one).
+std::optional<ga::GaState> saved_ga_state(const std::string& checkpoint) {
+  if (checkpoint.empty() || !fs::exists(checkpoint)) return std::nullopt;
+  return ga::load_checkpoint(checkpoint);
 }
 
-// "generation 36/100" from a GA stage's checkpoint; "" before its first.
-std::string generation_text(const std::string& checkpoint) {
-  if (checkpoint.empty() || !fs::exists(checkpoint)) return "";
-  const ga::GaState state = ga::load_checkpoint(checkpoint);
+int generations_saved(const std::string& checkpoint) {
+  const auto state = saved_ga_state(checkpoint);
+  return state ? state->generation : 0;
+}
+
+// "generation 36/100"
+std::string generation_text(const ga::GaState& state) {
   return fmt::format("generation {}/{}", state.generation, state.settings.generations);
 }
 
@@ -451,8 +456,8 @@ struct Stage {
 // for the other stages.
 std::string ga_seconds_of_stage(const std::vector<Stage>& stages, const std::string& name) {
   for (const auto& stage : stages)
-    if (stage.name == name && !stage.checkpoint.empty() && fs::exists(stage.checkpoint))
-      return fmt::format("{:.2f}", ga::load_checkpoint(stage.checkpoint).wall_seconds);
+    if (stage.name == name)
+      if (const auto state = saved_ga_state(stage.checkpoint)) return fmt::format("{:.2f}", state->wall_seconds);
   return "";
 }
 
@@ -704,13 +709,11 @@ void estimate_study(WholeProgress& progress, const std::vector<Stage>& stages, c
   progress.estimate(total, left);
 }
 
-// "generation 30/100, GA clock 2 h 3 min" for a GA stage's checkpoint and,
-// unfinished, its generations left at the pace of its last ten (a GA's early
-// generations, and any pause, would say little of the rest).
-std::string ga_progress(const std::string& checkpoint) {
-  if (checkpoint.empty() || !fs::exists(checkpoint)) return "";
-  const ga::GaState state = ga::load_checkpoint(checkpoint);
-  std::string text = generation_text(checkpoint) + ", GA clock " + duration_text(state.wall_seconds);
+// "generation 30/100, GA clock 2 h 3 min" and, unfinished, its generations
+// left at the pace of its last ten (a GA's early generations, and any pause,
+// would say little of the rest).
+std::string ga_progress(const ga::GaState& state) {
+  std::string text = generation_text(state) + ", GA clock " + duration_text(state.wall_seconds);
   const int rows = static_cast<int>(state.history.size()), left = state.settings.generations - state.generation;
   if (left > 0 && rows >= 2) {
     const int recent = std::min(10, rows - 1);
@@ -760,13 +763,13 @@ std::string reproduction_status(const std::string& directory, const std::string&
     const std::int64_t stage_left = done ? 0 : stage.trials_left();
     total += stage.trials;
     left += stage_left;
-    const std::string ga = ga_progress(stage.checkpoint);
-    if (!ga.empty()) {
+    const auto ga_state = saved_ga_state(stage.checkpoint);
+    if (ga_state) {
       ga_trials += stage.trials - stage_left;
-      ga_seconds += ga::load_checkpoint(stage.checkpoint).wall_seconds;
+      ga_seconds += ga_state->wall_seconds;
     }
     std::string state = done ? "done" : (fs::exists(stage.directory) ? "in progress" : "not started");
-    if (!ga.empty()) state += ": " + ga;
+    if (ga_state) state += ": " + ga_progress(*ga_state);
     text += fmt::format("{:>3}  {:<52} {}\n", i + 1, stage.name, state);
   }
   text += fmt::format("{:>3}  {:<52} {}\n", stages.size() + 1, "write report.md",
@@ -811,7 +814,8 @@ ReproduceOutcome run_reproduction(const ReproduceRequest& request) {
       const std::string scope = request.evolve_only
                                     ? fmt::format("evolve/{} only", sim::distribution_name(*request.evolve_only))
                                     : "the study";
-      record_session(request.directory, scope, stages[i].name, generation_text(stages[i].checkpoint));
+      const auto state = saved_ga_state(stages[i].checkpoint);
+      record_session(request.directory, scope, stages[i].name, state ? generation_text(*state) : "");
       session_recorded = true;
     }
     estimate_study(study_progress, stages, selected);
