@@ -553,6 +553,10 @@ CalibrateOutcome run_calibration(const CalibrateRequest& request) {
   write_file_atomically(paths.candidates, head + candidates_csv(result));
   write_file_atomically(paths.calibration, head + calibration_csv(result));
   write_file_atomically(paths.calibrated, calibrated_yaml(request, result, request.directory));
+  if (!request.library_copy.empty())
+    write_file_atomically(request.library_copy,
+                          calibrated_yaml(request, result, fs::path(request.library_copy).parent_path().string()));
+  // Last: report.md marks the calibration complete.
   write_file_atomically(paths.report, calibration_markdown(request, outcome.state, result, paths.calibrated));
   return outcome;
 }

@@ -154,6 +154,9 @@ struct CalibrateRequest {
   CalibrationInputs inputs;
   evaluators::OutputProvenance provenance;  // command, scenario record, strategies
   int threads = 0;
+  // Also write the calibrated file here, its strategy paths relative to it
+  // (forage reproduce's library/, which then holds the whole library).
+  std::string library_copy;
 };
 
 struct CalibrateOutcome {

@@ -238,6 +238,9 @@ bool calibrate_stage(const ReproduceRequest& request, const ReproductionSettings
   calibrate.inputs = library_inputs(request, which);
   calibrate.provenance.command = command_line();
   calibrate.provenance.scenario_source = fmt::format("forage reproduce --scale {}", scale_name(request.scale));
+  // The evolved library is then complete in library/: five sets, ADMA and ADMA calibrated.
+  if (which == "evolved")
+    calibrate.library_copy = path_in(library_directory(request.directory), std::string(kCalibratedName) + ".yaml");
   const auto outcome = run_calibration(calibrate);
   return !outcome.interrupted;
 }

@@ -8,7 +8,9 @@
 //   DIR/library/CPFA_x.yaml     the five evolved sets, exported (re-scored on
 //                               fresh seeds, with provenance) like `forage export`,
 //                               and ADMA.yaml (CPFA_u and CPFA_c of this library,
-//                               the paper's thresholds 1 / 1)
+//                               the paper's thresholds 1 / 1); once calibrated,
+//                               ADMA_calibrated.yaml too (the calibration's file,
+//                               its paths relative to library/)
 //   DIR/calibrate/evolved/      `forage calibrate` of library/ADMA.yaml against
 //                               the evolved five; calibrate/published/ the same for
 //                               the published ADMA and sets

@@ -229,6 +229,15 @@ TEST(Reproduce, RunsEndToEndAndResumesAfterKillMinus9ToTheSameReport) {
                            "calibrate/evolved/ADMA_calibrated.yaml", "calibrate/published/ADMA_calibrated.yaml",
                            "compare/evolved/summary.json", "compare/published/summary.json", "report.md"})
     EXPECT_TRUE(fs::exists(whole / name)) << name;
+  // library/ is the whole evolved library: the calibrated ADMA beside the sets it runs.
+  const auto calibrated = sim::load_strategy((whole / "library/ADMA_calibrated.yaml").string());
+  const auto& calibrated_adma = std::get<sim::AdmaSettings>(calibrated.strategy);
+  EXPECT_EQ(fs::canonical(calibrated_adma.uniform_strategy_file), fs::canonical(whole / "library/CPFA_u.yaml"));
+  EXPECT_EQ(fs::canonical(calibrated_adma.clustered_strategy_file), fs::canonical(whole / "library/CPFA_c.yaml"));
+  const auto& reference_adma = std::get<sim::AdmaSettings>(
+      sim::load_strategy((whole / "calibrate/evolved/ADMA_calibrated.yaml").string()).strategy);
+  EXPECT_EQ(calibrated_adma.pickup_threshold, reference_adma.pickup_threshold);
+  EXPECT_EQ(calibrated_adma.nest_threshold, reference_adma.nest_threshold);
   const auto evolved = sim::load_strategy((whole / "library/CPFA_c.yaml").string());
   ASSERT_TRUE(evolved.provenance.has_value());
   EXPECT_EQ(evolved.provenance->distribution, "clustered");
