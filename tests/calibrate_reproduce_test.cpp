@@ -234,8 +234,8 @@ TEST(Reproduce, RunsEndToEndAndResumesAfterKillMinus9ToTheSameReport) {
   const auto& calibrated_adma = std::get<sim::AdmaSettings>(calibrated.strategy);
   EXPECT_EQ(fs::canonical(calibrated_adma.uniform_strategy_file), fs::canonical(whole / "library/CPFA_u.yaml"));
   EXPECT_EQ(fs::canonical(calibrated_adma.clustered_strategy_file), fs::canonical(whole / "library/CPFA_c.yaml"));
-  const auto& reference_adma = std::get<sim::AdmaSettings>(
-      sim::load_strategy((whole / "calibrate/evolved/ADMA_calibrated.yaml").string()).strategy);
+  const auto reference = sim::load_strategy((whole / "calibrate/evolved/ADMA_calibrated.yaml").string());
+  const auto& reference_adma = std::get<sim::AdmaSettings>(reference.strategy);
   EXPECT_EQ(calibrated_adma.pickup_threshold, reference_adma.pickup_threshold);
   EXPECT_EQ(calibrated_adma.nest_threshold, reference_adma.nest_threshold);
   const auto evolved = sim::load_strategy((whole / "library/CPFA_c.yaml").string());
