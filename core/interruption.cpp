@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <ctime>
 #include <cstring>
 #include <string_view>
 
@@ -35,6 +36,26 @@ std::atomic<int> signals_received{0};  // SIGINT and SIGTERM
 std::atomic<int> warnings_received{0};
 std::atomic<int> first_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free);
+
+// A scheduler's stop can arrive twice: Slurm signals the job step's tasks
+// and srun forwards its own SIGTERM to them a moment later. A SIGTERM within
+// this long of a first SIGTERM is that same request, not a second one.
+constexpr long long kRepeatedSigtermNanoseconds = 1'000'000'000;
+std::atomic<long long> first_sigterm_at{0};  // CLOCK_MONOTONIC, nanoseconds
+static_assert(std::atomic<long long>::is_always_lock_free);
+
+long long monotonic_nanoseconds() {
+  timespec now{};
+  ::clock_gettime(CLOCK_MONOTONIC, &now);  // async-signal-safe
+  return static_cast<long long>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+}
+
+// The same scheduler stop delivered again (see above).
+bool repeated_sigterm(int number) {
+  if (number != SIGTERM || first_signal.load() != SIGTERM) return false;
+  const long long first = first_sigterm_at.load();
+  return first != 0 && monotonic_nanoseconds() - first < kRepeatedSigtermNanoseconds;
+}
 
 char hint[2048];
 std::atomic<std::size_t> hint_length{0};
@@ -69,7 +90,9 @@ extern "C" void on_signal(int number) {
     if (warnings_received.fetch_add(1) == 0) write_first_message(number);
     return;
   }
+  if (repeated_sigterm(number)) return;
   if (signals_received.fetch_add(1) == 0) {
+    if (number == SIGTERM) first_sigterm_at.store(monotonic_nanoseconds());
     write_first_message(number);
     return;
   }
@@ -108,6 +131,7 @@ void set_interrupt_hint(const std::string& text) {
 std::string interrupt_hint() { return std::string(hint, hint_length.load()); }
 
 void clear_interrupt() {
+  first_sigterm_at.store(0);
   signals_received.store(0);
   warnings_received.store(0);
   first_signal.store(0);

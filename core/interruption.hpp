@@ -14,7 +14,10 @@
 //     finished trial, for `compare --resume`), prints how to continue and
 //     exits 130. Commands with nothing to keep say so and exit 130.
 //   - A second signal of either kind exits 130 at once (_exit), printing the
-//     hint the command registered with set_interrupt_hint. Every output is
+//     hint the command registered with set_interrupt_hint; but a SIGTERM
+//     within a second of a first SIGTERM is that stop delivered twice (Slurm
+//     signals a step's tasks, and srun forwards its own SIGTERM), not a second
+//     one. Every output is
 //     written atomically (core/atomic_file.hpp), so nothing is half-written;
 //     run-directory locks (core/run_lock.hpp) are flocks the kernel drops.
 //

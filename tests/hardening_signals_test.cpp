@@ -166,6 +166,19 @@ TEST(Signals, SecondSignalStopsAtOnce) {
   EXPECT_EQ(saved_generation(dir), 0);
 }
 
+TEST(Signals, SigtermRepeatedWithinASecondIsOneStop) {
+  // Slurm's stop can reach a task twice, from the job step and forwarded by
+  // srun a moment later: the same request, so it must not stop at once (a
+  // second request would _exit this test process with status 130).
+  install_interrupt_handlers();
+  ::raise(SIGTERM);
+  ::raise(SIGTERM);
+  EXPECT_TRUE(interrupt_requested());
+  EXPECT_EQ(interrupt_signal(), SIGTERM);
+  clear_interrupt();
+  EXPECT_FALSE(interrupt_requested());
+}
+
 TEST(Signals, SchedulerSigtermThenSigkillKeepsEveryFinishedGenerationAndResumesExactly) {
   const std::string settings = kSteady + " --set generations=6";
   const fs::path straight = scratch("straight");
