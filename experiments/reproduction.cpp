@@ -105,12 +105,39 @@ class SetupLock {
   int descriptor_ = -1;
 };
 
-void record_stage_time(const std::string& directory, const std::string& stage, double seconds) {
+// Adds `row` to DIR/`file` (written with `header` when new), under the lock
+// the job array's tasks share.
+void append_row(const std::string& directory, const std::string& file, const std::string& header,
+                const std::string& row) {
   const SetupLock lock(directory);
-  const std::string path = path_in(directory, "stages.csv");
-  std::string text = fs::exists(path) ? read_whole_file(path) : std::string("stage,wall_seconds\n");
-  text += fmt::format("{},{:.1f}\n", stage, seconds);
-  write_file_atomically(path, text);
+  const std::string path = path_in(directory, file);
+  std::string text = fs::exists(path) ? read_whole_file(path) : header + "\n";
+  write_file_atomically(path, text + row + "\n");
+}
+
+// The data rows of one of the study's own CSV files (no header, no quoting), split into cells.
+std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  if (!fs::exists(path)) return rows;
+  const std::string csv = read_whole_file(path);
+  for (std::size_t start = csv.find('\n') + 1; start > 0 && start < csv.size();) {
+    const std::size_t end = csv.find('\n', start);
+    const std::string line = csv.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    std::vector<std::string> cells;
+    std::size_t cell = 0;
+    for (std::size_t comma = line.find(','); comma != std::string::npos; comma = line.find(',', cell)) {
+      cells.push_back(line.substr(cell, comma - cell));
+      cell = comma + 1;
+    }
+    cells.push_back(line.substr(cell));
+    rows.push_back(std::move(cells));
+    start = end == std::string::npos ? csv.size() : end + 1;
+  }
+  return rows;
+}
+
+void record_stage_time(const std::string& directory, const std::string& stage, double seconds) {
+  append_row(directory, "stages.csv", "stage,wall_seconds", fmt::format("{},{:.1f}", stage, seconds));
 }
 
 // A study at paper scale runs over many sessions, perhaps by several builds:
@@ -118,14 +145,10 @@ void record_stage_time(const std::string& directory, const std::string& stage, d
 // stage to DIR/sessions.csv, so the report can say who made what.
 void record_session(const std::string& directory, const std::string& scope, const std::string& first_stage,
                     const std::string& first_stage_state) {
-  const SetupLock lock(directory);
-  const std::string path = path_in(directory, "sessions.csv");
-  std::string text = fs::exists(path) ? read_whole_file(path)
-                                      : std::string("started_utc,forage,commit,scope,first_stage,first_stage_state\n");
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  text += fmt::format("{:%Y-%m-%dT%H:%M:%SZ},{},{},{},{},{}\n", fmt::gmtime(now), forage_version(), forage_commit(),
-                      scope, first_stage, first_stage_state);
-  write_file_atomically(path, text);
+  append_row(directory, "sessions.csv", "started_utc,forage,commit,scope,first_stage,first_stage_state",
+             fmt::format("{:%Y-%m-%dT%H:%M:%SZ},{},{},{},{},{}", fmt::gmtime(now), forage_version(), forage_commit(),
+                         scope, first_stage, first_stage_state));
 }
 
 // ---------------------------------------------------------------------------
@@ -470,19 +493,8 @@ std::string cost_section(const ReproduceRequest& request, const std::vector<Stag
       "an interruption counts only its last session) and, for the evolutions and calibrations, the GA's own clock: "
       "its generations' wall seconds over every session (from its checkpoint; re-scoring and exporting not "
       "included):\n\n| stage | wall seconds, last session | GA wall seconds, all sessions |\n| --- | --- | --- |\n";
-  const std::string path = path_in(request.directory, "stages.csv");
-  if (!fs::exists(path)) return text + "\n";
-  const std::string csv = read_whole_file(path);
-  std::size_t start = csv.find('\n') + 1;
-  while (start < csv.size()) {
-    const std::size_t end = csv.find('\n', start);
-    const std::string line = csv.substr(start, end - start);
-    const std::size_t comma = line.find(',');
-    const std::string stage = line.substr(0, comma);
-    text += fmt::format("| {} | {} | {} |\n", stage, line.substr(comma + 1),
-                        ga_seconds_of_stage(stages, stage));
-    start = end == std::string::npos ? csv.size() : end + 1;
-  }
+  for (const auto& row : csv_rows(path_in(request.directory, "stages.csv")))
+    text += fmt::format("| {} | {} | {} |\n", row[0], row.size() > 1 ? row[1] : "", ga_seconds_of_stage(stages, row[0]));
   return text + "\n";
 }
 
@@ -491,21 +503,10 @@ std::string sessions_section(const ReproduceRequest& request) {
       "## Sessions\n\nEvery session that ran part of the study (`sessions.csv`): when it started (UTC), the forage "
       "build that ran it and the stage it started from.\n\n| started (UTC) | forage | commit | scope | first stage | "
       "its state then |\n| --- | --- | --- | --- | --- | --- |\n";
-  const std::string path = path_in(request.directory, "sessions.csv");
-  if (!fs::exists(path)) return text + "\n";
-  const std::string csv = read_whole_file(path);
-  std::size_t start = csv.find('\n') + 1;
-  while (start < csv.size()) {
-    const std::size_t end = csv.find('\n', start);
-    const std::string row = csv.substr(start, end - start);
-    std::string cells = "|";
-    std::size_t cell = 0;
-    for (std::size_t comma = row.find(','); comma != std::string::npos; comma = row.find(',', cell)) {
-      cells += fmt::format(" {} |", row.substr(cell, comma - cell));
-      cell = comma + 1;
-    }
-    text += fmt::format("{} {} |\n", cells, row.substr(cell));
-    start = end == std::string::npos ? csv.size() : end + 1;
+  for (const auto& row : csv_rows(path_in(request.directory, "sessions.csv"))) {
+    text += "|";
+    for (const auto& cell : row) text += fmt::format(" {} |", cell);
+    text += "\n";
   }
   return text + "\n";
 }
