@@ -56,6 +56,33 @@ std::vector<fs::path> yaml_files(const std::string& directory) {
   return files;
 }
 
+// The library's sub-directory `name` when it holds strategy files (the
+// shipped evolved library is params/evolved/), else "".
+std::string sub_library_of(const std::string& name, const std::string& library) {
+  if (name.empty() || name.front() == '/' || name.find("..") != std::string::npos) return {};
+  const fs::path directory = fs::path(library) / name;
+  std::error_code error;
+  if (!fs::is_directory(directory, error)) return {};
+  for (const auto& file : yaml_files(directory.string()))
+    if (looks_like_strategy(file)) return directory.string();
+  return {};
+}
+
+// ", and the sub-libraries evolved/ (name one as evolved, a strategy in it as
+// evolved/NAME)" for the library's sub-directories holding strategy files.
+std::string sub_libraries_text(const std::string& library) {
+  std::vector<std::string> subs;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(library, error))
+    if (!sub_library_of(entry.path().filename().string(), library).empty())
+      subs.push_back(entry.path().filename().string() + "/");
+  if (subs.empty()) return {};
+  std::sort(subs.begin(), subs.end());
+  return fmt::format(", and the sub-librar{} {} (name one as {}, a strategy in it as {}NAME)",
+                     subs.size() == 1 ? "y" : "ies", joined(subs), subs.front().substr(0, subs.front().size() - 1),
+                     subs.front());
+}
+
 std::string find_by_name(const std::string& name, const std::string& library, const std::string& option) {
   std::vector<fs::path> files;
   for (const auto& file : yaml_files(library))
@@ -72,9 +99,9 @@ std::string find_by_name(const std::string& name, const std::string& library, co
                                  option, name, joined(matches), library));
   const auto names = library_names(library);
   const std::string suggestion = closest_match(name, names.data(), names.size());
-  throw InputError(fmt::format("{} {}: no such file, directory or strategy name{}; the strategy library {} holds {}",
+  throw InputError(fmt::format("{} {}: no such file, directory or strategy name{}; the strategy library {} holds {}{}",
                                option, name, suggestion.empty() ? "" : " (did you mean " + suggestion + "?)", library,
-                               names.empty() ? "no strategy files" : joined(names)));
+                               names.empty() ? "no strategy files" : joined(names), sub_libraries_text(library)));
 }
 
 }  // namespace
@@ -111,11 +138,16 @@ std::vector<FoundStrategy> find_strategies(const std::string& spec, const std::s
                                    option, spec));
     return found;
   }
-  // An existing file, or something that can only be a path: the strategy
-  // loader reads it (and says what is wrong with a missing one).
-  if (fs::exists(spec, error) || spec.find('/') != std::string::npos || is_yaml(spec))
-    return {load_found_strategy(spec)};
-  return {load_found_strategy(find_by_name(spec, library, option))};
+  if (fs::exists(spec, error) || is_yaml(spec)) return {load_found_strategy(spec)};
+  const std::string sub_library = sub_library_of(spec, library);
+  if (!sub_library.empty()) return find_strategies(sub_library, library, option);
+  const auto slash = spec.rfind('/');
+  if (slash == std::string::npos) return {load_found_strategy(find_by_name(spec, library, option))};
+  // SUB/NAME: a name in one of the library's sub-libraries; anything else
+  // with a slash can only be a path, and the loader says what is wrong with it.
+  const std::string in_library = sub_library_of(spec.substr(0, slash), library);
+  if (in_library.empty()) return {load_found_strategy(spec)};
+  return {load_found_strategy(find_by_name(spec.substr(slash + 1), in_library, option))};
 }
 
 FoundStrategy find_strategy(const std::string& spec, const std::string& library, const std::string& option) {

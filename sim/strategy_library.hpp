@@ -7,7 +7,9 @@
 // (`adma`, `ADMA` and `Adma` all find adma.yaml); an exact spelling wins over
 // a case-insensitive one. A file or directory that exists is taken as such
 // before any name lookup, so `./CPFA_u.yaml` and `runs/x/best.yaml` mean
-// those files. A strategy is labelled by its file's `name:`.
+// those files. A sub-directory of the library that holds strategy files is a
+// sub-library: `evolved` names all of params/evolved/, `evolved/CPFA_u` a
+// name in it. A strategy is labelled by its file's `name:`.
 #include <string>
 #include <vector>
 

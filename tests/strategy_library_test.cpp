@@ -78,6 +78,43 @@ TEST_F(StrategyLibrary, FilesAndDirectories) {
   EXPECT_THROW(find_strategies((root_ / "empty").string(), kParams, "test"), InputError);
 }
 
+TEST_F(StrategyLibrary, SubLibrariesAreNamedByTheirDirectory) {
+  // A library with a sub-library, as params/ holds the shipped evolved one in evolved/.
+  write("lib/CPFA_u.yaml", cpfa("CPFA_u"));
+  write("lib/evolved/CPFA_u.yaml", cpfa("CPFA_u_evolved"));
+  write("lib/evolved/CPFA_c.yaml", cpfa("CPFA_c_evolved"));
+  write("lib/notes/readme.yaml", "title: not a strategy\n");
+  const std::string library = (root_ / "lib").string();
+  EXPECT_EQ(find_strategy("CPFA_u", library, "test").file.name, "CPFA_u");
+  EXPECT_EQ(find_strategy("evolved/CPFA_u", library, "test").file.name, "CPFA_u_evolved");
+  EXPECT_EQ(find_strategy("evolved/cpfa_C", library, "test").file.name, "CPFA_c_evolved");
+  const auto all = find_strategies("evolved", library, "test");
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0].file.name, "CPFA_c_evolved");
+  // A directory without strategy files is no sub-library: "notes" is an unknown name.
+  EXPECT_THROW(find_strategies("notes", library, "test"), InputError);
+  EXPECT_THROW(find_strategies("notes/readme", library, "test"), InputError);
+  // Names stay inside the library.
+  EXPECT_THROW(find_strategies("../lib/CPFA_u", library, "test"), InputError);
+  try {
+    find_strategy("evolved/CPFA_x", library, "--algorithms");
+    FAIL();
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find((root_ / "lib/evolved").string()), std::string::npos) << message;
+    EXPECT_NE(message.find("CPFA_c, CPFA_u"), std::string::npos) << message;
+  }
+  try {
+    find_strategy("CPFA_x", library, "--algorithms");
+    FAIL();
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("sub-library evolved/ (name one as evolved, a strategy in it as evolved/NAME)"),
+              std::string::npos)
+        << message;
+  }
+}
+
 TEST_F(StrategyLibrary, ListsMixKindsAndRefuseDuplicateLabels) {
   const auto mine = write("mine/CPFA_mine.yaml", cpfa("CPFA_mine"));
   const auto list = find_strategy_list("ADMA, " + mine.string() + ",ddsa", kParams, "--algorithms");
