@@ -79,9 +79,8 @@ class ReadmeExamples : public ::testing::Test {
     fs::remove_all(root_);
     // The examples run from the source directory: params/ beside them, and
     // the strategy library is that params/ (where export puts new sets).
-    fs::create_directories(root_ / "params");
-    for (const auto& entry : fs::directory_iterator(std::string(FORAGE_SOURCE_DIR) + "/params"))
-      fs::copy_file(entry.path(), root_ / "params" / entry.path().filename());
+    fs::create_directories(root_);
+    fs::copy(std::string(FORAGE_SOURCE_DIR) + "/params", root_ / "params", fs::copy_options::recursive);
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(root_);
