@@ -14,6 +14,7 @@ add_library(forage_core STATIC
   command_line.cpp
   interruption.cpp
   run_lock.cpp
+  csv.cpp
   ${FORAGE_BUILD_INFO}
 )
 add_dependencies(forage_core forage_build_info)

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
+#include "core/csv.hpp"
 #include "core/input_error.hpp"
 #include "core/interruption.hpp"
 #include "core/progress_bar.hpp"
@@ -170,11 +171,8 @@ FinishedTrials parse_finished_trials(const std::string& text, const std::string&
     throw_input_error(source, 1, "not a forage finished-trials file (unexpected header)");
   while (std::getline(lines, line)) {
     ++number;
-    std::vector<std::string> fields;
-    std::istringstream cells(line);
-    for (std::string cell; std::getline(cells, cell, ',');) fields.push_back(cell);
+    const std::vector<std::string> fields = csv_fields(line);  // the last is empty for a run without minutes
     const auto bad = [&](const std::string& what) { throw_input_error(source, number, what); };
-    if (!line.empty() && line.back() == ',') fields.emplace_back();  // an empty last field (no minutes)
     if (fields.size() != 15) bad("expected 15 fields");
     std::size_t index = 0;
     std::uint64_t seed = 0;

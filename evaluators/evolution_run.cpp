@@ -14,11 +14,12 @@
 #include "analysis/plots.hpp"
 #include "core/atomic_file.hpp"
 #include "core/build_info.hpp"
+#include "core/csv.hpp"
 #include "core/input_error.hpp"
 #include "core/interruption.hpp"
-#include "core/run_lock.hpp"
 #include "core/progress_bar.hpp"
 #include "core/random.hpp"
+#include "core/run_lock.hpp"
 #include "evaluators/backend.hpp"
 #include "evaluators/cpfa_problem.hpp"
 #include "evaluators/nlopt_baseline.hpp"
@@ -293,17 +294,6 @@ std::string rescoring_csv(const Rescoring& rescoring, const std::vector<std::str
 
 namespace {
 
-std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  for (std::size_t comma = line.find(','); comma != std::string::npos; comma = line.find(',', start)) {
-    fields.push_back(line.substr(start, comma - start));
-    start = comma + 1;
-  }
-  fields.push_back(line.substr(start));
-  return fields;
-}
-
 // Every character of `text` is the number (a recorded value read back exactly).
 std::optional<double> whole_number(const std::string& text) {
   if (text.empty()) return std::nullopt;
@@ -332,19 +322,12 @@ std::optional<Rescoring> recorded_rescoring(const RunConfig& config, const ga::G
   rescoring.trials = config.rescore_trials;
   rescoring.candidates = candidates_of(config, state);
   const std::string header = rescoring_csv(Rescoring{}, state.gene_names);
-  std::vector<std::string> rows;
-  std::size_t start = 0;
-  while (start < csv.size()) {
-    const std::size_t end = csv.find('\n', start);
-    const std::string line = csv.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    if (!line.empty() && line[0] != '#') rows.push_back(line);
-    start = end == std::string::npos ? csv.size() : end + 1;
-  }
+  const std::vector<std::string> rows = csv_lines(csv);
   if (rows.empty() || rows.front() + "\n" != header || rows.size() != rescoring.candidates.size() + 1) return std::nullopt;
-  const std::size_t columns = split_fields(rows.front()).size();
+  const std::size_t columns = csv_fields(rows.front()).size();
   std::optional<std::size_t> chosen;
   for (std::size_t i = 0; i < rescoring.candidates.size(); ++i) {
-    const auto fields = split_fields(rows[i + 1]);
+    const auto fields = csv_fields(rows[i + 1]);
     auto& candidate = rescoring.candidates[i];
     if (fields.size() != columns || fields[0] != fmt::format("{}", i + 1) || !row_is_candidate(fields, candidate) ||
         fields[8] != fmt::format("{}", rescoring.trials) || fields[9] != fmt::format("{}", rescoring.seed))

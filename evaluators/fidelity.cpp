@@ -13,6 +13,7 @@
 
 #include "analysis/plots.hpp"
 #include "core/atomic_file.hpp"
+#include "core/csv.hpp"
 #include "core/input_error.hpp"
 #include "evaluators/strategy_evaluation.hpp"
 
@@ -21,15 +22,6 @@ namespace forage::evaluators {
 namespace {
 
 constexpr const char* kArgosHeader = "cell,algorithm,distribution,seed,resources_delivered,argos_seconds";
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream stream(line);
-  while (std::getline(stream, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
 
 double parse_number(const std::string& text, const std::string& path, int line, const char* column) {
   double value = 0.0;
@@ -85,7 +77,7 @@ std::vector<ArgosRun> read_argos_runs(const std::string& path) {
       header = true;
       continue;
     }
-    const auto fields = split(line);
+    const auto fields = csv_fields(line);
     if (fields.size() != 6)
       throw_input_error(path, number, fmt::format("expected 6 comma-separated columns ({}), got {}", kArgosHeader,
                                                   fields.size()));

@@ -20,6 +20,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/build_info.hpp"
+#include "core/csv.hpp"
 #include "core/input_error.hpp"
 #include "core/interruption.hpp"
 #include "core/progress_bar.hpp"
@@ -119,20 +120,8 @@ void append_row(const std::string& directory, const std::string& file, const std
 std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
   std::vector<std::vector<std::string>> rows;
   if (!fs::exists(path)) return rows;
-  const std::string csv = read_whole_file(path);
-  for (std::size_t start = csv.find('\n') + 1; start > 0 && start < csv.size();) {
-    const std::size_t end = csv.find('\n', start);
-    const std::string line = csv.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    std::vector<std::string> cells;
-    std::size_t cell = 0;
-    for (std::size_t comma = line.find(','); comma != std::string::npos; comma = line.find(',', cell)) {
-      cells.push_back(line.substr(cell, comma - cell));
-      cell = comma + 1;
-    }
-    cells.push_back(line.substr(cell));
-    rows.push_back(std::move(cells));
-    start = end == std::string::npos ? csv.size() : end + 1;
-  }
+  const auto lines = csv_lines(read_whole_file(path));
+  for (std::size_t i = 1; i < lines.size(); ++i) rows.push_back(csv_fields(lines[i]));
   return rows;
 }
 
