@@ -5,7 +5,6 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -78,12 +77,14 @@ struct Link {
 };
 
 std::vector<Link> relative_links() {
-  const std::regex link(R"(\]\(([^)\s]+)\))");
   std::vector<Link> links;
   for (const auto& document : documents()) {
     const std::string text = prose(read(document));
-    for (auto match = std::sregex_iterator(text.begin(), text.end(), link); match != std::sregex_iterator(); ++match) {
-      const std::string target = (*match)[1];
+    for (auto open = text.find("]("); open != std::string::npos; open = text.find("](", open + 2)) {
+      const auto close = text.find(')', open + 2);
+      if (close == std::string::npos) break;
+      const std::string target = text.substr(open + 2, close - open - 2);
+      if (target.empty() || target.find_first_of(" \t\n") != std::string::npos) continue;
       if (target.rfind("http://", 0) == 0 || target.rfind("https://", 0) == 0 || target.rfind("mailto:", 0) == 0)
         continue;
       links.push_back({document, target});
