@@ -62,10 +62,8 @@ std::string sub_library_of(const std::string& name, const std::string& library) 
   if (name.empty() || name.front() == '/' || name.find("..") != std::string::npos) return {};
   const fs::path directory = fs::path(library) / name;
   std::error_code error;
-  if (!fs::is_directory(directory, error)) return {};
-  for (const auto& file : yaml_files(directory.string()))
-    if (looks_like_strategy(file)) return directory.string();
-  return {};
+  if (!fs::is_directory(directory, error) || library_names(directory.string()).empty()) return {};
+  return directory.string();
 }
 
 // ", and the sub-libraries evolved/ (name one as evolved, a strategy in it as
