@@ -1,0 +1,177 @@
+// tools/ship_reproduction.sh on a tiny study, into a copy of the repository's
+// params/ and docs/: the evolved library, its histories, the calibration on the
+// published sets and the report land where the docs say, the report's pictures
+// are all there, the shipped strategies run to the study's numbers, and a
+// refused run changes nothing.
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <string>
+#include <variant>
+
+#include <gtest/gtest.h>
+
+#include "core/atomic_file.hpp"
+#include "sim/strategy.hpp"
+#include "tests/support/forage_process.hpp"
+
+namespace forage {
+namespace {
+
+using namespace test_support;
+namespace fs = std::filesystem;
+
+const std::string kTinyScenario =
+    " --set robots=6 --set duration=60 --set arena_size=8 --set resources=96 --set jumble_period=20";
+
+Result run_shell(const std::string& command) {
+  const fs::path log = process_directory() / "shell.log";
+  const int raw = std::system((command + " > " + log.string() + " 2>&1").c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_whole_file(log.string())};
+}
+
+Result ship(const std::string& arguments) {
+  return run_shell(std::string("bash ") + FORAGE_SOURCE_DIR + "/tools/ship_reproduction.sh " + arguments);
+}
+
+// forage with LIBRARY as its strategy library (FORAGE_PARAMS).
+Result forage_in_library(const fs::path& library, const std::string& arguments) {
+  return run_shell("FORAGE_PARAMS=" + library.string() + " " + FORAGE_BINARY + " " + arguments);
+}
+
+// Every file under DIR, by its path relative to DIR.
+std::set<std::string> files_under(const fs::path& dir) {
+  std::set<std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    if (entry.is_regular_file()) files.insert(fs::relative(entry.path(), dir).string());
+  return files;
+}
+
+// A file's lines that are not '#' provenance (which names paths and commands).
+std::string without_comments(const std::string& text) {
+  std::istringstream lines(text);
+  std::string kept, line;
+  while (std::getline(lines, line))
+    if (line.rfind("#", 0) != 0) kept += line + "\n";
+  return kept;
+}
+
+class ShipReproduction : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    study_ = new fs::path(scratch("study"));
+    const Result run = forage("reproduce --out " + study_->string() + " --scale tiny --seed 3 --threads 2");
+    ASSERT_EQ(run.status, 0) << run.output;
+  }
+  static void TearDownTestSuite() { delete study_; }
+
+  // A repository as far as the script is concerned: the shipped params/ and an empty docs/.
+  fs::path make_repository(const std::string& name) {
+    const fs::path repository = scratch(name);
+    fs::create_directories(repository);
+    fs::copy(std::string(FORAGE_SOURCE_DIR) + "/params", repository / "params", fs::copy_options::recursive);
+    fs::remove_all(repository / "params" / "evolved");
+    fs::remove(repository / "params" / "ADMA_calibrated.yaml");
+    fs::create_directories(repository / "docs");
+    return repository;
+  }
+
+  static fs::path* study_;
+};
+
+fs::path* ShipReproduction::study_ = nullptr;
+
+TEST_F(ShipReproduction, PutsTheLibraryHistoriesCalibrationAndReportWhereTheDocsSay) {
+  const fs::path repository = make_repository("repository");
+  const Result run = ship(study_->string() + " --repository " + repository.string() + " --any-scale");
+  ASSERT_EQ(run.status, 0) << run.output;
+
+  const fs::path evolved = repository / "params" / "evolved";
+  for (const char* name : {"CPFA_u", "CPFA_c", "CPFA_p", "CPFA_j", "CPFA_m", "ADMA", "ADMA_calibrated"}) {
+    const std::string file = std::string(name) + ".yaml";
+    ASSERT_TRUE(fs::exists(evolved / file)) << file;
+    EXPECT_EQ(read_whole_file((evolved / file).string()), read_whole_file((*study_ / "library" / file).string()))
+        << file;
+  }
+  for (const char* distribution : {"uniform", "clustered", "powerlaw", "jumble", "mystery"})
+    EXPECT_EQ(read_whole_file((evolved / "history" / (std::string(distribution) + ".csv")).string()),
+              read_whole_file((*study_ / "evolve" / distribution / "history.csv").string()))
+        << distribution;
+
+  // Every picture the shipped report shows is in docs/reproduction/, and nothing else is.
+  const std::string report = read_whole_file((repository / "docs" / "reproduction.md").string());
+  std::set<std::string> shown;
+  for (std::size_t at = report.find("](reproduction/"); at != std::string::npos;
+       at = report.find("](reproduction/", at + 1)) {
+    const std::size_t start = at + 2;
+    shown.insert(report.substr(start, report.find(')', start) - start));
+  }
+  EXPECT_EQ(shown.size(), 15u) << report;  // 5 fitness curves, 5 + 5 box plots
+  std::set<std::string> shipped;
+  for (const auto& file : files_under(repository / "docs" / "reproduction")) shipped.insert("reproduction/" + file);
+  EXPECT_EQ(shown, shipped);
+  EXPECT_EQ(report.find("](evolve/"), std::string::npos) << report;
+  EXPECT_EQ(report.find("](compare/"), std::string::npos) << report;
+  EXPECT_NE(report.find("## Flexibility"), std::string::npos) << report;
+  EXPECT_NE(report.find("--scale tiny"), std::string::npos) << report;
+  for (const auto& entry : fs::directory_iterator(repository))
+    EXPECT_EQ(entry.path().filename().string().rfind(".ship_reproduction", 0), std::string::npos) << entry.path();
+}
+
+TEST_F(ShipReproduction, ShippedStrategiesRunByNameToTheStudysNumbers) {
+  const fs::path repository = make_repository("repository_run");
+  ASSERT_EQ(ship(study_->string() + " --repository " + repository.string() + " --any-scale").status, 0);
+  const fs::path library = repository / "params";
+  const std::string trials = " -d clustered --trials 2 --threads 1 --csv -" + kTinyScenario;
+  // The evolved calibrated ADMA by its sub-library name, against the study's own file.
+  const Result shipped = forage_in_library(library, "evaluate evolved/ADMA_calibrated" + trials);
+  const Result original = forage("evaluate " + (*study_ / "library" / "ADMA_calibrated.yaml").string() + trials);
+  ASSERT_EQ(shipped.status, 0) << shipped.output;
+  ASSERT_EQ(original.status, 0) << original.output;
+  EXPECT_EQ(without_comments(shipped.output), without_comments(original.output));
+  // The published calibration by its name, now beside the published sets it runs.
+  const auto calibrated = sim::load_strategy((library / "ADMA_calibrated.yaml").string());
+  const auto& adma = std::get<sim::AdmaSettings>(calibrated.strategy);
+  EXPECT_EQ(fs::canonical(adma.uniform_strategy_file), fs::canonical(library / "CPFA_u.yaml"));
+  EXPECT_EQ(fs::canonical(adma.clustered_strategy_file), fs::canonical(library / "CPFA_c.yaml"));
+  const Result published = forage_in_library(library, "evaluate ADMA_calibrated" + trials);
+  const Result study_published =
+      forage("evaluate " + (*study_ / "calibrate" / "published" / "ADMA_calibrated.yaml").string() + trials);
+  ASSERT_EQ(published.status, 0) << published.output;
+  ASSERT_EQ(study_published.status, 0) << study_published.output;
+  EXPECT_EQ(without_comments(published.output), without_comments(study_published.output));
+}
+
+TEST_F(ShipReproduction, RefusesAnUnfinishedStudyAnotherScaleAndUnknownLinksChangingNothing) {
+  const fs::path repository = make_repository("repository_refused");
+  const std::set<std::string> before = files_under(repository);
+
+  const Result tiny = ship(study_->string() + " --repository " + repository.string());
+  EXPECT_EQ(tiny.status, 2) << tiny.output;
+  EXPECT_NE(tiny.output.find("a study at tiny scale"), std::string::npos) << tiny.output;
+
+  const fs::path unfinished = scratch("unfinished");
+  fs::copy(*study_, unfinished, fs::copy_options::recursive);
+  fs::remove(unfinished / "report.md");
+  const Result not_done = ship(unfinished.string() + " --repository " + repository.string() + " --any-scale");
+  EXPECT_EQ(not_done.status, 2) << not_done.output;
+  EXPECT_NE(not_done.output.find("the study is not finished (no report.md"), std::string::npos) << not_done.output;
+
+  // A picture the script does not know how to ship would be a broken link in a clone.
+  const fs::path extra_link = scratch("extra_link");
+  fs::copy(*study_, extra_link, fs::copy_options::recursive);
+  write_file_atomically((extra_link / "report.md").string(),
+                        read_whole_file((*study_ / "report.md").string()) +
+                            "\n![share](compare/evolved/strategy_share.png)\n");
+  const Result unknown = ship(extra_link.string() + " --repository " + repository.string() + " --any-scale");
+  EXPECT_EQ(unknown.status, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("](compare/evolved/strategy_share.png)"), std::string::npos) << unknown.output;
+
+  const Result no_study = ship("--repository " + repository.string());
+  EXPECT_EQ(no_study.status, 2) << no_study.output;
+  EXPECT_EQ(files_under(repository), before);
+}
+
+}  // namespace
+}  // namespace forage
