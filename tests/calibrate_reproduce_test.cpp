@@ -24,6 +24,7 @@
 #include "core/random.hpp"
 #include "experiments/adma_calibration.hpp"
 #include "sim/strategy.hpp"
+#include "tests/support/csv_rows.hpp"
 #include "tests/support/forage_process.hpp"
 
 namespace forage {
@@ -44,17 +45,7 @@ std::string without_comments(const fs::path& path) {
 }
 
 std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
-  std::istringstream lines(without_comments(path));
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(lines, line)) {
-    std::vector<std::string> cells;
-    std::stringstream cells_text(line);
-    std::string cell;
-    while (std::getline(cells_text, cell, ',')) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
+  return test_support::csv_rows(read_whole_file(path.string()));
 }
 
 std::size_t column(const std::vector<std::vector<std::string>>& rows, const std::string& name) {
@@ -139,23 +130,8 @@ TEST(Calibrate, KilledAndRestartedGivesTheFilesOfAnUninterruptedRun) {
   for (const char* name : {"history.csv", "candidates.csv", "calibration.csv", "ADMA_calibrated.yaml", "report.md"}) {
     std::string expected = without_comments(whole / name), got = without_comments(killed / name);
     if (std::string(name) == "history.csv") {  // its wall-clock columns differ
-      const auto strip = [](const std::string& text) {
-        std::istringstream lines(text);
-        std::string kept, line;
-        while (std::getline(lines, line)) {
-          std::stringstream cells(line);
-          std::string cell, row;
-          int index = 0;
-          while (std::getline(cells, cell, ',')) {
-            if (index != 6 && index != 7) row += cell + ",";  // evaluations_per_second, wall_seconds
-            ++index;
-          }
-          kept += row + "\n";
-        }
-        return kept;
-      };
-      expected = strip(expected);
-      got = strip(got);
+      expected = history_without_clock(expected);
+      got = history_without_clock(got);
     }
     EXPECT_EQ(got, expected) << name;
   }

@@ -17,9 +17,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/support/csv_rows.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
+
+using forage::test_support::csv_rows;
 
 const std::vector<std::string> kDistributions = {"uniform", "clustered", "powerlaw", "jumble", "mystery"};
 const std::vector<std::string> kAlgorithms = {"ADMA", "CPFA_u", "CPFA_c", "CPFA_p", "CPFA_j", "CPFA_m", "DDSA"};
@@ -32,20 +36,6 @@ std::string read(const fs::path& path) {
   return text.str();
 }
 
-std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream lines(text);
-  std::string line;
-  while (std::getline(lines, line)) {
-    if (line.rfind('#', 0) == 0) continue;  // provenance lines
-    std::vector<std::string> cells;
-    std::istringstream fields(line);
-    std::string cell;
-    while (std::getline(fields, cell, ',')) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
-}
 
 struct Outcome {
   int status = -1;

@@ -22,6 +22,7 @@
 #include "evaluators/cpfa_problem.hpp"
 #include "ga/checkpoint.hpp"
 #include "sim/strategy.hpp"
+#include "tests/support/csv_rows.hpp"
 #include "tests/support/forage_process.hpp"
 
 namespace forage {
@@ -49,22 +50,8 @@ bool wait_for_generation(const fs::path& dir, int generation, double seconds = 6
   return false;
 }
 
-// history.csv without the wall-clock columns (evaluations_per_second, wall_seconds).
 std::string history_without_clock(const fs::path& dir) {
-  std::istringstream lines(read_whole_file((dir / "history.csv").string()));
-  std::string line, out;
-  while (std::getline(lines, line)) {
-    if (line.rfind('#', 0) == 0) continue;  // provenance: the command line differs between sessions
-    std::vector<std::string> cells;
-    std::stringstream cell_stream(line);
-    std::string cell;
-    while (std::getline(cell_stream, cell, ',')) cells.push_back(cell);
-    EXPECT_GE(cells.size(), 8u);
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      if (i != 6 && i != 7) out += cells[i] + ",";
-    out += "\n";
-  }
-  return out;
+  return test_support::history_without_clock(read_whole_file((dir / "history.csv").string()));
 }
 
 sim::CpfaParameters best_parameters(const fs::path& dir) {

@@ -25,6 +25,7 @@
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
 #include "sim/trial.hpp"
+#include "tests/support/csv_rows.hpp"
 #include "tests/support/forage_process.hpp"
 
 namespace forage {
@@ -78,18 +79,7 @@ bool wait_until(const std::function<bool()>& condition, double seconds = 120) {
 }
 
 std::string history_without_clock(const fs::path& dir) {
-  std::istringstream lines(read_whole_file((dir / "history.csv").string()));
-  std::string line, out;
-  while (std::getline(lines, line)) {
-    if (line.rfind('#', 0) == 0) continue;  // provenance: the command differs
-    std::vector<std::string> cells;
-    std::stringstream cell_stream(line);
-    for (std::string cell; std::getline(cell_stream, cell, ',');) cells.push_back(cell);
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      if (i != 6 && i != 7) out += cells[i] + ",";
-    out += "\n";
-  }
-  return out;
+  return test_support::history_without_clock(read_whole_file((dir / "history.csv").string()));
 }
 
 void expect_same_run(const fs::path& reference, const fs::path& other) {

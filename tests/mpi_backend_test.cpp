@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "evaluators/mpi_backend.hpp"
+#include "tests/support/csv_rows.hpp"
 
 namespace {
 
@@ -140,24 +141,8 @@ std::string without_command(std::string json) {
   return json.erase(start, end == std::string::npos ? std::string::npos : end + 1 - start);
 }
 
-// history.csv without its provenance comments (they name the command) and
-// its wall-clock columns.
 std::string history_without_timing(const fs::path& path) {
-  std::istringstream in(read_text(path));
-  std::string line, result;
-  std::vector<bool> keep;
-  while (std::getline(in, line)) {
-    if (line.starts_with("#")) continue;
-    std::vector<std::string> cells;
-    std::stringstream cells_in(line);
-    for (std::string cell; std::getline(cells_in, cell, ',');) cells.push_back(cell);
-    if (keep.empty())
-      for (const auto& cell : cells) keep.push_back(cell != "evaluations_per_second" && cell != "wall_seconds");
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      if (i >= keep.size() || keep[i]) result += cells[i] + ",";
-    result += "\n";
-  }
-  return result;
+  return forage::test_support::history_without_clock(read_text(path));
 }
 
 class MpiBackend : public testing::Test {

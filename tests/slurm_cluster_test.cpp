@@ -44,6 +44,7 @@
 
 #include "core/input_error.hpp"
 #include "ga/checkpoint.hpp"
+#include "tests/support/csv_rows.hpp"
 
 namespace forage {
 namespace {
@@ -105,24 +106,8 @@ ShellResult shell(const std::string& command) {
   return result;
 }
 
-// history.csv without its provenance comments (they name the command) and
-// its wall-clock columns.
 std::string history_without_timing(const fs::path& path) {
-  std::istringstream in(read_text(path));
-  std::string line, result;
-  std::vector<bool> keep;
-  while (std::getline(in, line)) {
-    if (line.starts_with("#")) continue;
-    std::vector<std::string> cells;
-    std::stringstream cells_in(line);
-    for (std::string cell; std::getline(cells_in, cell, ',');) cells.push_back(cell);
-    if (keep.empty())
-      for (const auto& cell : cells) keep.push_back(cell != "evaluations_per_second" && cell != "wall_seconds");
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      if (i >= keep.size() || keep[i]) result += cells[i] + ",";
-    result += "\n";
-  }
-  return result;
+  return test_support::history_without_clock(read_text(path));
 }
 
 int saved_generation(const fs::path& run) {
