@@ -102,6 +102,21 @@ std::string find_by_name(const std::string& name, const std::string& library, co
                                names.empty() ? "no strategy files" : joined(names), sub_libraries_text(library)));
 }
 
+// The sub-library an item of a list names: "evolved" for `evolved` or
+// `evolved/CPFA_u`; "" for a file, a directory or a name at the top level
+// (an existing path comes first, as in find_strategies).
+std::string sub_library_named(const std::string& item, const std::string& library) {
+  std::error_code error;
+  if (fs::exists(item, error) || is_yaml(item)) return {};
+  std::string name = item;
+  while (!name.empty() && name.back() == '/') name.pop_back();
+  if (!sub_library_of(name, library).empty()) return name;
+  const auto slash = name.rfind('/');
+  if (slash != std::string::npos && !sub_library_of(name.substr(0, slash), library).empty())
+    return name.substr(0, slash);
+  return {};
+}
+
 }  // namespace
 
 FoundStrategy load_found_strategy(const std::string& path) {
@@ -168,7 +183,9 @@ std::vector<FoundStrategy> find_strategy_list(const std::string& list, const std
       throw InputError(fmt::format("{} \"{}\": an empty item; give a comma-separated list of strategy names, files "
                                    "or directories",
                                    option, list));
+    const std::string sub_library = sub_library_named(item, library);
     for (auto& found : find_strategies(item, library, option)) {
+      if (!sub_library.empty()) found.file.name = sub_library + "/" + found.file.name;
       const auto same = std::find_if(all.begin(), all.end(),
                                      [&](const FoundStrategy& known) { return known.file.name == found.file.name; });
       if (same != all.end())

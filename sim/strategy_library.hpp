@@ -9,7 +9,10 @@
 // before any name lookup, so `./CPFA_u.yaml` and `runs/x/best.yaml` mean
 // those files. A sub-directory of the library that holds strategy files is a
 // sub-library: `evolved` names all of params/evolved/, `evolved/CPFA_u` a
-// name in it. A strategy is labelled by its file's `name:`.
+// name in it. A strategy is labelled by its file's `name:`; in a list, one
+// found through a sub-library's name is labelled with that name in front
+// (`evolved/CPFA_u`), so the evolved and the published sets, which share
+// their names, can be compared in one run.
 #include <string>
 #include <vector>
 
@@ -40,9 +43,10 @@ std::vector<FoundStrategy> find_strategies(const std::string& spec, const std::s
 // that says the command takes one strategy.
 FoundStrategy find_strategy(const std::string& spec, const std::string& library, const std::string& option);
 
-// Every strategy of a comma-separated list of specs, in order. Two
-// strategies with the same label (`name:`) are an InputError naming both
-// files; so is an empty item.
+// Every strategy of a comma-separated list of specs, in order, each labelled
+// by its `name:`, with the sub-library's name in front when the spec named a
+// sub-library (`evolved`, `evolved/CPFA_u`). Two strategies with the same
+// label are an InputError naming both files; so is an empty item.
 std::vector<FoundStrategy> find_strategy_list(const std::string& list, const std::string& library,
                                               const std::string& option);
 

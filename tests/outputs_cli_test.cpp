@@ -156,6 +156,16 @@ TEST_F(OutputsCli, NamesAreMatchedOneWayAndDuplicatesRefused) {
   EXPECT_NE(outcome.err.find("two strategies are named CPFA_u"), std::string::npos) << outcome.err;
   EXPECT_NE(outcome.err.find(copy.string()), std::string::npos) << outcome.err;
   EXPECT_FALSE(fs::exists(root_ / "never"));
+  // The same label through a sub-library is that label with the sub-library's name in front.
+  fs::copy(kParams, root_ / "lib", fs::copy_options::recursive);
+  renamed_copy("CPFA_c", "CPFA_u", root_ / "lib/evolved");
+  outcome = forage("compare --out beside --runs 2 --distributions uniform --algorithms evolved/CPFA_u,CPFA_u" + kSmall,
+                   "FORAGE_PARAMS=" + (root_ / "lib").string());
+  ASSERT_EQ(outcome.status, 0) << outcome.err;
+  const auto summary = nlohmann::json::parse(read_whole_file((root_ / "beside/summary.json").string()));
+  std::vector<std::string> labels;
+  for (const auto& entry : summary["distributions"][0]["algorithms"]) labels.push_back(entry["algorithm"]);
+  EXPECT_EQ(labels, (std::vector<std::string>{"evolved/CPFA_u", "CPFA_u"}));
   // A directory where one strategy is wanted is refused (render draws one).
   renamed_copy("CPFA_p", "CPFA_p2", root_ / "copies");
   outcome = forage("render copies -d uniform --at 10 --out x.png" + kSmall);

@@ -140,5 +140,29 @@ TEST_F(StrategyLibrary, ListsMixKindsAndRefuseDuplicateLabels) {
   EXPECT_THROW(find_strategy_list("ADMA,adma", kParams, "--algorithms"), InputError);
 }
 
+TEST_F(StrategyLibrary, ListsLabelStrategiesFoundThroughASubLibraryWithItsName) {
+  // As params/ and params/evolved/: the same names at both levels.
+  write("lib/CPFA_u.yaml", cpfa("CPFA_u"));
+  write("lib/CPFA_c.yaml", cpfa("CPFA_c"));
+  write("lib/evolved/CPFA_u.yaml", cpfa("CPFA_u"));
+  write("lib/evolved/CPFA_c.yaml", cpfa("CPFA_c"));
+  const std::string library = (root_ / "lib").string();
+  const auto labels = [&](const std::string& list) {
+    std::vector<std::string> names;
+    for (const auto& found : find_strategy_list(list, library, "--algorithms")) names.push_back(found.file.name);
+    return names;
+  };
+  EXPECT_EQ(labels("evolved,CPFA_u"), (std::vector<std::string>{"evolved/CPFA_c", "evolved/CPFA_u", "CPFA_u"}));
+  EXPECT_EQ(labels("evolved/,cpfa_c"), (std::vector<std::string>{"evolved/CPFA_c", "evolved/CPFA_u", "CPFA_c"}));
+  EXPECT_EQ(labels("evolved/cpfa_u,CPFA_u"), (std::vector<std::string>{"evolved/CPFA_u", "CPFA_u"}));
+  // Given as files, the two keep their names: the same label twice, refused.
+  EXPECT_THROW(find_strategy_list((root_ / "lib/evolved/CPFA_u.yaml").string() + ",CPFA_u", library, "--algorithms"),
+               InputError);
+  // A sub-library named twice is still two strategies with one label.
+  EXPECT_THROW(find_strategy_list("evolved,evolved/CPFA_u", library, "--algorithms"), InputError);
+  // One strategy (evaluate, render, export) keeps its file's name.
+  EXPECT_EQ(find_strategy("evolved/CPFA_u", library, "test").file.name, "CPFA_u");
+}
+
 }  // namespace
 }  // namespace forage::sim

@@ -169,7 +169,8 @@ void add_compare_command(CLI::App& app, Action& action) {
       ->type_name("LIST");
   command->add_option("--algorithms", options->algorithms,
                       "Comma-separated strategies, each a name in the strategy library, a strategy file or a directory "
-                      "(every strategy file in it), mixed freely; labelled by each file's name: (default: "
+                      "(every strategy file in it), mixed freely; labelled by each file's name:, with a sub-library's name "
+                      "in front when found through it (evolved/CPFA_u) (default: "
                       "ADMA,CPFA_u,CPFA_c,CPFA_p,CPFA_j,CPFA_m,DDSA)")
       ->type_name("LIST");
   command->add_option("--runs,-n", options->runs, "Runs per algorithm per distribution")
