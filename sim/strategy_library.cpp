@@ -102,21 +102,6 @@ std::string find_by_name(const std::string& name, const std::string& library, co
                                names.empty() ? "no strategy files" : joined(names), sub_libraries_text(library)));
 }
 
-// The sub-library an item of a list names: "evolved" for `evolved` or
-// `evolved/CPFA_u`; "" for a file, a directory or a name at the top level
-// (an existing path comes first, as in find_strategies).
-std::string sub_library_named(const std::string& item, const std::string& library) {
-  std::error_code error;
-  if (fs::exists(item, error) || is_yaml(item)) return {};
-  std::string name = item;
-  while (!name.empty() && name.back() == '/') name.pop_back();
-  if (!sub_library_of(name, library).empty()) return name;
-  const auto slash = name.rfind('/');
-  if (slash != std::string::npos && !sub_library_of(name.substr(0, slash), library).empty())
-    return name.substr(0, slash);
-  return {};
-}
-
 }  // namespace
 
 FoundStrategy load_found_strategy(const std::string& path) {
@@ -139,8 +124,13 @@ std::vector<std::string> library_names(const std::string& library) {
   return names;
 }
 
-std::vector<FoundStrategy> find_strategies(const std::string& spec, const std::string& library,
-                                           const std::string& option) {
+namespace {
+
+// find_strategies, also telling which sub-library the spec named
+// (`evolved` for `evolved` or `evolved/CPFA_u`; "" for a path or a top-level name).
+std::vector<FoundStrategy> find_strategies_through(const std::string& spec, const std::string& library,
+                                                   const std::string& option, std::string& through) {
+  through.clear();
   std::error_code error;
   if (fs::is_directory(spec, error)) {
     std::vector<FoundStrategy> found;
@@ -153,14 +143,29 @@ std::vector<FoundStrategy> find_strategies(const std::string& spec, const std::s
   }
   if (fs::exists(spec, error) || is_yaml(spec)) return {load_found_strategy(spec)};
   const std::string sub_library = sub_library_of(spec, library);
-  if (!sub_library.empty()) return find_strategies(sub_library, library, option);
+  if (!sub_library.empty()) {
+    std::string directory_names_none;
+    auto found = find_strategies_through(sub_library, library, option, directory_names_none);
+    through = spec.substr(0, spec.find_last_not_of('/') + 1);
+    return found;
+  }
   const auto slash = spec.rfind('/');
   if (slash == std::string::npos) return {load_found_strategy(find_by_name(spec, library, option))};
   // SUB/NAME: a name in one of the library's sub-libraries; anything else
   // with a slash can only be a path, and the loader says what is wrong with it.
   const std::string in_library = sub_library_of(spec.substr(0, slash), library);
   if (in_library.empty()) return {load_found_strategy(spec)};
-  return {load_found_strategy(find_by_name(spec.substr(slash + 1), in_library, option))};
+  auto found = load_found_strategy(find_by_name(spec.substr(slash + 1), in_library, option));
+  through = spec.substr(0, slash);
+  return {found};
+}
+
+}  // namespace
+
+std::vector<FoundStrategy> find_strategies(const std::string& spec, const std::string& library,
+                                           const std::string& option) {
+  std::string through;
+  return find_strategies_through(spec, library, option, through);
 }
 
 FoundStrategy find_strategy(const std::string& spec, const std::string& library, const std::string& option) {
@@ -183,8 +188,8 @@ std::vector<FoundStrategy> find_strategy_list(const std::string& list, const std
       throw InputError(fmt::format("{} \"{}\": an empty item; give a comma-separated list of strategy names, files "
                                    "or directories",
                                    option, list));
-    const std::string sub_library = sub_library_named(item, library);
-    for (auto& found : find_strategies(item, library, option)) {
+    std::string sub_library;
+    for (auto& found : find_strategies_through(item, library, option, sub_library)) {
       if (!sub_library.empty()) found.file.name = sub_library + "/" + found.file.name;
       const auto same = std::find_if(all.begin(), all.end(),
                                      [&](const FoundStrategy& known) { return known.file.name == found.file.name; });
