@@ -2,16 +2,21 @@
 name: CPFA_evolved_clustered
 algorithm: cpfa
 evolved_for: clustered
-probability_of_switching_to_search: 0.8115744505918185  # p_s
-probability_of_returning_to_nest: 0.0002472934388267089  # p_r
-uninformed_search_variation: 0.07617769422429616  # omega
-rate_of_informed_search_decay: 0.10000747454821671  # lambda_id
-rate_of_site_fidelity: 1.9810928507476877  # lambda_sf
-rate_of_laying_pheromone: 5.03412593865816  # lambda_lp
-rate_of_pheromone_decay: 0.03459698889887034  # lambda_pd
+probability_of_switching_to_search: 0.988059026604345  # p_s
+probability_of_returning_to_nest: 0.0005954375108829461  # p_r
+uninformed_search_variation: 0.09672928141355489  # omega
+rate_of_informed_search_decay: 0.07666861799776468  # lambda_id
+rate_of_site_fidelity: 0.16104060254485741  # lambda_sf
+rate_of_laying_pheromone: 3.8385811873615583  # lambda_lp
+rate_of_pheromone_decay: 0.09951565818584392  # lambda_pd
 provenance_distribution: clustered
 provenance_scenario: "default scenario"
 provenance_seed: "1"
-provenance_generation: "13"
-provenance_fitness: "346.575"
-provenance_source: "forage evolve --out /work/scratch/study-paper/evolve/clustered (optimizer ga, 14 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best score of any generation)"
+provenance_generation: "21"
+provenance_fitness: "349.25"
+provenance_source: "forage evolve --out /work/scratch/study-paper/evolve/clustered (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 72 candidates (best of generation 21))"
+provenance_rescored_mean: "343.55"  # resources delivered on fresh seeds
+provenance_rescored_ci95_low: "327.24914757987307"
+provenance_rescored_ci95_high: "359.85085242012696"
+provenance_rescored_trials: "40"
+provenance_rescored_seed: "17079737626245797153"  # trial t: derive_seed(this, t)
