@@ -144,8 +144,7 @@ std::vector<FoundStrategy> find_strategies_through(const std::string& spec, cons
   if (fs::exists(spec, error) || is_yaml(spec)) return {load_found_strategy(spec)};
   const std::string sub_library = sub_library_of(spec, library);
   if (!sub_library.empty()) {
-    std::string directory_names_none;
-    auto found = find_strategies_through(sub_library, library, option, directory_names_none);
+    auto found = find_strategies_through(sub_library, library, option, through);
     through = spec.substr(0, spec.find_last_not_of('/') + 1);
     return found;
   }
