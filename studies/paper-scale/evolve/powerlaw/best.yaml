@@ -2,16 +2,21 @@
 name: CPFA_evolved_powerlaw
 algorithm: cpfa
 evolved_for: powerlaw
-probability_of_switching_to_search: 0.8629537440894058  # p_s
-probability_of_returning_to_nest: 3.575952313920796e-05  # p_r
-uninformed_search_variation: 0.03910184915517027  # omega
-rate_of_informed_search_decay: 0.22017853434206472  # lambda_id
-rate_of_site_fidelity: 4.332320452368724  # lambda_sf
-rate_of_laying_pheromone: 4.643711983067841  # lambda_lp
-rate_of_pheromone_decay: 0.6805821459444091  # lambda_pd
+probability_of_switching_to_search: 0.9283265076198364  # p_s
+probability_of_returning_to_nest: 2.0809084704963272e-05  # p_r
+uninformed_search_variation: 0.034835747665735044  # omega
+rate_of_informed_search_decay: 0.31662380935427115  # lambda_id
+rate_of_site_fidelity: 2.9171735861176495  # lambda_sf
+rate_of_laying_pheromone: 7.570976311874876  # lambda_lp
+rate_of_pheromone_decay: 0.6177217272814555  # lambda_pd
 provenance_distribution: powerlaw
 provenance_scenario: "default scenario"
 provenance_seed: "1"
-provenance_generation: "31"
-provenance_fitness: "388.40625"
-provenance_source: "forage evolve --out /work/scratch/study-paper/evolve/powerlaw (optimizer ga, 31 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best score of any generation)"
+provenance_generation: "97"
+provenance_fitness: "415.375"
+provenance_source: "forage evolve --out /work/scratch/study-paper/evolve/powerlaw (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 78 candidates (best of generation 97))"
+provenance_rescored_mean: "402.35"  # resources delivered on fresh seeds
+provenance_rescored_ci95_low: "390.63240651416766"
+provenance_rescored_ci95_high: "414.0675934858324"
+provenance_rescored_trials: "40"
+provenance_rescored_seed: "17079737626245797153"  # trial t: derive_seed(this, t)
