@@ -2,7 +2,8 @@
 // submitted as they are, to the cluster named by SLURM_CONF (in CI the
 // one-machine cluster of tools/cluster/local_slurm.sh), and must give what an
 // uninterrupted OpenMP run gives:
-//   - an evolution under `srun --mpi=pmix` with 2 ranks;
+//   - an evolution under `srun --mpi=pmix` with 2 ranks, also when an
+//     earlier cluster left its PMIx step directories behind in /tmp;
 //   - a job cancelled with scancel mid-generation, continued by a follow-up job
 //     (--dependency=afterany);
 //   - a job that hits its --time limit without a warning signal: forage stops
@@ -166,6 +167,14 @@ bool wait_until(const std::function<bool()>& condition, double seconds) {
   return condition();
 }
 
+// Whether srun launched the job's tasks. srun of Slurm 22.05 exits 0 when it
+// could not ("task 0 launch failed: Unspecified error"), so such a job ends
+// COMPLETED without forage having run, and only its log tells.
+testing::AssertionResult tasks_launched(const std::string& log) {
+  if (log.find("launch failed") == std::string::npos) return testing::AssertionSuccess();
+  return testing::AssertionFailure() << "srun could not launch the job's tasks and exited 0 all the same:\n" << log;
+}
+
 // Why the cluster tests cannot run here (empty when they can).
 std::string missing_cluster() {
 #ifndef FORAGE_HAVE_MPI
@@ -276,6 +285,7 @@ TEST_F(SlurmCluster, EvolutionUnderSrunPmixWithTwoRanksEqualsTheOpenMpRun) {
   const Job job = wait_for_end(id);
   const std::string log = read_text(where / "evolve.out");
   ASSERT_EQ(job.state(), "COMPLETED") << describe(job) << "\n" << log;
+  ASSERT_TRUE(tasks_launched(log));
   // Really one MPI job of 2 ranks, both running trials (FORAGE_MPI_STATS=1).
   const auto stats = log.find("forage: MPI trials per rank: 0:");
   ASSERT_NE(stats, std::string::npos) << log;
@@ -292,7 +302,44 @@ TEST_F(SlurmCluster, EvolutionUnderSrunPmixWithTwoRanksEqualsTheOpenMpRun) {
   const Job repeated = wait_for_end(again);
   const std::string again_log = read_text(where / "again.out");
   ASSERT_EQ(repeated.state(), "COMPLETED") << describe(repeated) << "\n" << again_log;
+  ASSERT_TRUE(tasks_launched(again_log));
   EXPECT_NE(again_log.find("Resuming run after generation 4 of 4"), std::string::npos) << again_log;
+  expect_same_run(where / "run", expected);
+}
+
+// Slurm's PMIx plugin names a step's directory after its job and step ids,
+// /tmp/spmix_appdir_UID_JOB.STEP unless mpi.conf's PMIxCliTmpDirBase puts it
+// elsewhere, and leaves it behind when the step dies with its daemons. A
+// cluster started again numbers its jobs from 1, so in CI such a leftover of
+// an earlier cluster stopped a later job's launch (and the job ended
+// COMPLETED without forage having run). local_slurm.sh keeps the directories
+// in its own, wiped, directory: leftovers in /tmp named after the next job ids
+// must not matter.
+TEST_F(SlurmCluster, LeftoverPmixDirectoriesInTmpDoNotStopALaunch) {
+  const fs::path expected = reference(kShort);
+  const fs::path where = dir("job");
+  const ShellResult probe = shell("cd " + where.string() + " && sbatch --parsable --output=/dev/null --wrap true");
+  ASSERT_EQ(probe.status, 0) << probe.output;
+  const long probe_id = std::stol(probe.output);
+  jobs_.push_back(std::to_string(probe_id));
+  std::vector<fs::path> planted;
+  for (long id = probe_id + 1; id <= probe_id + 5; ++id) {
+    const fs::path leftover =
+        fs::temp_directory_path() / ("spmix_appdir_" + std::to_string(::getuid()) + "_" + std::to_string(id) + ".0");
+    if (fs::exists(leftover)) continue;  // not ours to remove afterwards
+    fs::create_directories(leftover / "0");
+    planted.push_back(leftover);
+  }
+  const auto remove_planted = [&] {
+    for (const auto& path : planted) fs::remove_all(path);
+  };
+  const std::string id = submit("evolve.sbatch", "--ntasks=2", "run uniform" + kShort, where, "evolve");
+  const Job job = id.empty() ? Job{} : wait_for_end(id);
+  remove_planted();
+  ASSERT_FALSE(id.empty());
+  const std::string log = read_text(where / "evolve.out");
+  ASSERT_EQ(job.state(), "COMPLETED") << describe(job) << "\n" << log;
+  ASSERT_TRUE(tasks_launched(log));
   expect_same_run(where / "run", expected);
 }
 
@@ -323,6 +370,7 @@ TEST_F(SlurmCluster, CancelledJobIsContinuedByAFollowUpJobToTheUninterruptedResu
   const Job follow_up = wait_for_end(second);
   const std::string second_log = read_text(where / "second.out");
   ASSERT_EQ(follow_up.state(), "COMPLETED") << describe(follow_up) << "\n" << second_log;
+  ASSERT_TRUE(tasks_launched(second_log));
   EXPECT_NE(second_log.find("Resuming run after generation " + std::to_string(saved) + " of " + std::to_string(kMediumGenerations)), std::string::npos)
       << second_log;
   expect_same_run(where / "run", expected);
@@ -357,6 +405,7 @@ TEST_F(SlurmCluster, JobAtItsTimeLimitStopsWithinKillWaitAndAFollowUpJobContinue
 
   const Job follow_up = wait_for_end(second, 900);
   ASSERT_EQ(follow_up.state(), "COMPLETED") << describe(follow_up) << "\n" << read_text(where / "second.out");
+  ASSERT_TRUE(tasks_launched(read_text(where / "second.out")));
   const ShellResult uninterrupted = expected.get();
   ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.output;
   expect_same_run(where / "run", root_ / "reference" / "run");
@@ -394,6 +443,7 @@ TEST_F(SlurmCluster, WarningSignalStopsTheJobBeforeItsTimeLimit) {
 
   const Job follow_up = wait_for_end(second, 900);
   ASSERT_EQ(follow_up.state(), "COMPLETED") << describe(follow_up) << "\n" << read_text(where / "second.out");
+  ASSERT_TRUE(tasks_launched(read_text(where / "second.out")));
   const ShellResult uninterrupted = expected.get();
   ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.output;
   expect_same_run(where / "run", root_ / "reference" / "run");
@@ -420,6 +470,7 @@ TEST_F(SlurmCluster, RequeuedJobContinuesFromItsCheckpoint) {
   const Job job = wait_for_end(id);
   const std::string log = read_text(where / "evolve.out");  // both runs: --open-mode=append
   ASSERT_EQ(job.state(), "COMPLETED") << describe(job) << "\n" << log;
+  ASSERT_TRUE(tasks_launched(log));
   EXPECT_EQ(job.fields.at("Restarts"), "1") << describe(job);
   EXPECT_NE(log.find("DUE TO JOB REQUEUE"), std::string::npos) << log;
   EXPECT_NE(log.find("forage: SIGTERM received"), std::string::npos) << log;
@@ -480,6 +531,7 @@ TEST_F(SlurmCluster, LostRankEndsTheJobAndAFollowUpJobContinuesIt) {
   const Job follow_up = wait_for_end(second);
   const std::string second_log = read_text(where / "second.out");
   ASSERT_EQ(follow_up.state(), "COMPLETED") << describe(follow_up) << "\n" << second_log;
+  ASSERT_TRUE(tasks_launched(second_log));
   EXPECT_NE(second_log.find("Resuming run after generation " + std::to_string(saved) + " of " + std::to_string(kMediumGenerations)), std::string::npos)
       << second_log;
   expect_same_run(where / "run", expected);
@@ -509,6 +561,7 @@ TEST_F(SlurmCluster, CompareJobCancelledAndSubmittedAgainWritesTheUninterruptedF
   ASSERT_FALSE(second.empty());
   const Job done = wait_for_end(second);
   ASSERT_EQ(done.state(), "COMPLETED") << describe(done) << "\n" << read_text(where / "second.out");
+  ASSERT_TRUE(tasks_launched(read_text(where / "second.out")));
 
   // The same files, byte for byte.
   std::set<std::string> names;
@@ -560,6 +613,7 @@ TEST_F(SlurmCluster, StudyAsAJobArrayWritesTheOneMachineReport) {
   ASSERT_FALSE(rest.empty());
   const Job done = wait_for_end(rest);
   ASSERT_EQ(done.state(), "COMPLETED") << describe(done) << "\n" << read_text(where / "study.logs" / ("rest-" + rest + ".out"));
+  ASSERT_TRUE(tasks_launched(read_text(where / "study.logs" / ("rest-" + rest + ".out"))));
   // Each array task ran its one evolution, and the dependent job none.
   const char* distributions[] = {"uniform", "clustered", "powerlaw", "jumble", "mystery"};
   for (int task = 0; task < 5; ++task) {

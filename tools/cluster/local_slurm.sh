@@ -117,6 +117,17 @@ InactiveLimit=0
 $node_line State=UNKNOWN NodeAddr=127.0.0.1
 PartitionName=local Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
+  # Slurm's PMIx plugin gives each step a directory named after its job and
+  # step ids, /tmp/spmix_appdir_UID_JOB.STEP by default, and leaves it behind
+  # when the step is killed with its daemons. `start` begins the job ids at 1
+  # again, so a later job of the same id found it, failed to launch its tasks
+  # ("task 0 launch failed: Unspecified error") and, as srun of Slurm 22.05
+  # still exits 0 then, ended COMPLETED without forage having run. Here they
+  # live in the private directory and go with the state.
+  cat > "$dir/mpi.conf" << EOF
+# Written by tools/cluster/local_slurm.sh (see there).
+PMIxCliTmpDirBase=$dir/pmix
+EOF
 }
 
 start_munge() {
@@ -145,8 +156,8 @@ start() {
     return
   fi
   stop_daemons  # whatever is left of an earlier start
-  rm -rf "$dir/state" "$dir/spool"
-  mkdir -p "$dir/state" "$dir/spool" "$dir/log"
+  rm -rf "$dir/state" "$dir/spool" "$dir/pmix"
+  mkdir -p "$dir/state" "$dir/spool" "$dir/pmix" "$dir/log"
   write_configuration
   start_munge
   slurmctld -f "$conf"
