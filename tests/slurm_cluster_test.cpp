@@ -324,8 +324,9 @@ TEST_F(SlurmCluster, LeftoverPmixDirectoriesInTmpDoNotStopALaunch) {
   jobs_.push_back(std::to_string(probe_id));
   std::vector<fs::path> planted;
   for (long id = probe_id + 1; id <= probe_id + 5; ++id) {
+    // /tmp itself, not TMPDIR: the plugin's default is slurm.conf's TmpFS, /tmp.
     const fs::path leftover =
-        fs::temp_directory_path() / ("spmix_appdir_" + std::to_string(::getuid()) + "_" + std::to_string(id) + ".0");
+        fs::path("/tmp") / ("spmix_appdir_" + std::to_string(::getuid()) + "_" + std::to_string(id) + ".0");
     if (fs::exists(leftover)) continue;  // not ours to remove afterwards
     fs::create_directories(leftover / "0");
     planted.push_back(leftover);
