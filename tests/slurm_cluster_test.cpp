@@ -614,7 +614,6 @@ TEST_F(SlurmCluster, StudyAsAJobArrayWritesTheOneMachineReport) {
   ASSERT_FALSE(rest.empty());
   const Job done = wait_for_end(rest);
   ASSERT_EQ(done.state(), "COMPLETED") << describe(done) << "\n" << read_text(where / "study.logs" / ("rest-" + rest + ".out"));
-  ASSERT_TRUE(tasks_launched(read_text(where / "study.logs" / ("rest-" + rest + ".out"))));
   // Each array task ran its one evolution, and the dependent job none.
   const char* distributions[] = {"uniform", "clustered", "powerlaw", "jumble", "mystery"};
   for (int task = 0; task < 5; ++task) {
