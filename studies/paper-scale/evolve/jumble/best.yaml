@@ -2,16 +2,21 @@
 name: CPFA_evolved_jumble
 algorithm: cpfa
 evolved_for: jumble
-probability_of_switching_to_search: 0.6956331232077466  # p_s
-probability_of_returning_to_nest: 0.00012380298836714256  # p_r
-uninformed_search_variation: 0.03148638249839257  # omega
-rate_of_informed_search_decay: 0.22966668106624866  # lambda_id
-rate_of_site_fidelity: 5.047520853716151  # lambda_sf
-rate_of_laying_pheromone: 17.402875785256533  # lambda_lp
-rate_of_pheromone_decay: 3.7883988420760017  # lambda_pd
+probability_of_switching_to_search: 0.7947073775564727  # p_s
+probability_of_returning_to_nest: 5.5115908430867365e-05  # p_r
+uninformed_search_variation: 0.002074680377131807  # omega
+rate_of_informed_search_decay: 0.14214160996259304  # lambda_id
+rate_of_site_fidelity: 6.0033518863336734  # lambda_sf
+rate_of_laying_pheromone: 6.858709838490329  # lambda_lp
+rate_of_pheromone_decay: 3.168411893936546  # lambda_pd
 provenance_distribution: jumble
 provenance_scenario: "default scenario"
 provenance_seed: "1"
-provenance_generation: "65"
-provenance_fitness: "392.5"
-provenance_source: "forage evolve --out /work/scratch/study-paper/evolve/jumble (optimizer ga, 65 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best score of any generation)"
+provenance_generation: "51"
+provenance_fitness: "442.25"
+provenance_source: "forage evolve --out /work/scratch/study-paper/evolve/jumble (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 83 candidates (best of generation 51))"
+provenance_rescored_mean: "420.25"  # resources delivered on fresh seeds
+provenance_rescored_ci95_low: "383.64087393711225"
+provenance_rescored_ci95_high: "456.85912606288775"
+provenance_rescored_trials: "40"
+provenance_rescored_seed: "17079737626245797153"  # trial t: derive_seed(this, t)
