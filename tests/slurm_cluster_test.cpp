@@ -307,14 +307,8 @@ TEST_F(SlurmCluster, EvolutionUnderSrunPmixWithTwoRanksEqualsTheOpenMpRun) {
   expect_same_run(where / "run", expected);
 }
 
-// Slurm's PMIx plugin names a step's directory after its job and step ids,
-// /tmp/spmix_appdir_UID_JOB.STEP unless mpi.conf's PMIxCliTmpDirBase puts it
-// elsewhere, and leaves it behind when the step dies with its daemons. A
-// cluster started again numbers its jobs from 1, so in CI such a leftover of
-// an earlier cluster stopped a later job's launch (and the job ended
-// COMPLETED without forage having run). local_slurm.sh keeps the directories
-// in its own, wiped, directory: leftovers in /tmp named after the next job ids
-// must not matter.
+// PMIx step directories left in /tmp by an earlier cluster, named after the
+// next job ids, must not stop a launch (why: tools/cluster/local_slurm.sh).
 TEST_F(SlurmCluster, LeftoverPmixDirectoriesInTmpDoNotStopALaunch) {
   const fs::path expected = reference(kShort);
   const fs::path where = dir("job");
@@ -331,12 +325,9 @@ TEST_F(SlurmCluster, LeftoverPmixDirectoriesInTmpDoNotStopALaunch) {
     fs::create_directories(leftover / "0");
     planted.push_back(leftover);
   }
-  const auto remove_planted = [&] {
-    for (const auto& path : planted) fs::remove_all(path);
-  };
   const std::string id = submit("evolve.sbatch", "--ntasks=2", "run uniform" + kShort, where, "evolve");
   const Job job = id.empty() ? Job{} : wait_for_end(id);
-  remove_planted();
+  for (const auto& path : planted) fs::remove_all(path);
   ASSERT_FALSE(id.empty());
   const std::string log = read_text(where / "evolve.out");
   ASSERT_EQ(job.state(), "COMPLETED") << describe(job) << "\n" << log;
