@@ -1,5 +1,5 @@
 # CPFA strategy: the 7 parameters of docs/model.md, "CPFA" (omega in radians).
-name: CPFA_evolved_clustered
+name: CPFA_c
 algorithm: cpfa
 evolved_for: clustered
 probability_of_switching_to_search: 0.988059026604345  # p_s
@@ -14,7 +14,7 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "21"
 provenance_fitness: "349.25"
-provenance_source: "forage evolve --out /work/scratch/study-paper/evolve/clustered (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 72 candidates (best of generation 21))"
+provenance_source: "forage export /work/scratch/study-paper/evolve/clustered (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 72 candidates (best of generation 21))"
 provenance_rescored_mean: "343.55"  # resources delivered on fresh seeds
 provenance_rescored_ci95_low: "327.24914757987307"
 provenance_rescored_ci95_high: "359.85085242012696"

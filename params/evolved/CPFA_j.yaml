@@ -1,5 +1,5 @@
 # CPFA strategy: the 7 parameters of docs/model.md, "CPFA" (omega in radians).
-name: CPFA_evolved_jumble
+name: CPFA_j
 algorithm: cpfa
 evolved_for: jumble
 probability_of_switching_to_search: 0.7947073775564727  # p_s
@@ -14,7 +14,7 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "51"
 provenance_fitness: "442.25"
-provenance_source: "forage evolve --out /work/scratch/study-paper/evolve/jumble (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 83 candidates (best of generation 51))"
+provenance_source: "forage export /work/scratch/study-paper/evolve/jumble (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 83 candidates (best of generation 51))"
 provenance_rescored_mean: "420.25"  # resources delivered on fresh seeds
 provenance_rescored_ci95_low: "383.64087393711225"
 provenance_rescored_ci95_high: "456.85912606288775"

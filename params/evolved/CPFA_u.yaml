@@ -1,5 +1,5 @@
 # CPFA strategy: the 7 parameters of docs/model.md, "CPFA" (omega in radians).
-name: CPFA_evolved_uniform
+name: CPFA_u
 algorithm: cpfa
 evolved_for: uniform
 probability_of_switching_to_search: 0.6893135670054116  # p_s
@@ -14,7 +14,7 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "63"
 provenance_fitness: "492.1875"
-provenance_source: "forage evolve --out /work/scratch/study-paper/evolve/uniform (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 87 candidates (best of generation 63))"
+provenance_source: "forage export /work/scratch/study-paper/evolve/uniform (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 87 candidates (best of generation 63))"
 provenance_rescored_mean: "493.325"  # resources delivered on fresh seeds
 provenance_rescored_ci95_low: "489.5020116010178"
 provenance_rescored_ci95_high: "497.1479883989822"

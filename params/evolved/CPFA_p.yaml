@@ -1,5 +1,5 @@
 # CPFA strategy: the 7 parameters of docs/model.md, "CPFA" (omega in radians).
-name: CPFA_evolved_powerlaw
+name: CPFA_p
 algorithm: cpfa
 evolved_for: powerlaw
 probability_of_switching_to_search: 0.9283265076198364  # p_s
@@ -14,7 +14,7 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "97"
 provenance_fitness: "415.375"
-provenance_source: "forage evolve --out /work/scratch/study-paper/evolve/powerlaw (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 78 candidates (best of generation 97))"
+provenance_source: "forage export /work/scratch/study-paper/evolve/powerlaw (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 78 candidates (best of generation 97))"
 provenance_rescored_mean: "402.35"  # resources delivered on fresh seeds
 provenance_rescored_ci95_low: "390.63240651416766"
 provenance_rescored_ci95_high: "414.0675934858324"
