@@ -64,9 +64,12 @@ std::string resolve_beside(const std::string& adma_path, const std::string& name
   if (given.is_absolute()) return name;
   const auto directory = std::filesystem::path(adma_path).parent_path();
   const auto beside = directory / given;
-  if (std::filesystem::exists(beside)) return beside.string();
+  // The non-throwing exists: a name too long for the file system is a name
+  // that is not there, which the caller reports with its file and line.
+  std::error_code error;
+  if (std::filesystem::exists(beside, error)) return beside.string();
   const auto with_extension = directory / (name + ".yaml");
-  if (std::filesystem::exists(with_extension)) return with_extension.string();
+  if (std::filesystem::exists(with_extension, error)) return with_extension.string();
   return beside.string();
 }
 
