@@ -39,10 +39,15 @@ nlohmann::json json_document_of(const std::string& output) {
   return nlohmann::json::parse(output.substr(start));
 }
 
-class EvolvedLibrary : public ::testing::TestWithParam<EvolvedSet> {};
+class EvolvedLibrary : public ::testing::TestWithParam<EvolvedSet> {
+ protected:
+  static sim::StrategyFile shipped_file() {
+    return sim::load_strategy((kEvolved / (std::string(GetParam().name) + ".yaml")).string());
+  }
+};
 
 TEST_P(EvolvedLibrary, IsAPaperScaleEvolutionOnTheDefaultScenario) {
-  const auto file = sim::load_strategy((kEvolved / (std::string(GetParam().name) + ".yaml")).string());
+  const auto file = shipped_file();
   EXPECT_EQ(file.name, GetParam().name);
   EXPECT_EQ(file.evolved_for, GetParam().distribution);
   ASSERT_TRUE(file.provenance.has_value());
@@ -56,7 +61,7 @@ TEST_P(EvolvedLibrary, IsAPaperScaleEvolutionOnTheDefaultScenario) {
 
 TEST_P(EvolvedLibrary, DeliversItsRescoredMeanInTheModelThatShips) {
   const std::string name = GetParam().name;
-  const auto file = sim::load_strategy((kEvolved / (name + ".yaml")).string());
+  const auto file = shipped_file();
   ASSERT_TRUE(file.provenance.has_value());
   const auto& provenance = *file.provenance;
   ASSERT_FALSE(provenance.rescored_seed.empty());
