@@ -66,13 +66,17 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # checkpoint check
 find_package(pugixml REQUIRED)  # ARGoS experiment files (interop/)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)  # render --video
 
-# The directories are the architecture: core (random numbers, input errors,
-# files) <- sim (robots) and ga (genomes) <- evaluators (joins them) <- tools.
+# The directories are the architecture (docs/architecture.md): core (random
+# numbers, input errors, files) <- sim (robots) and ga (genomes) <- evaluators
+# (joins them) <- optimisers, comparison, benchmarks <- experiments <- tools.
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(ga)
 add_subdirectory(analysis)
 add_subdirectory(evaluators)
+add_subdirectory(optimisers)
+add_subdirectory(comparison)
+add_subdirectory(benchmarks)
 add_subdirectory(experiments)
 add_subdirectory(interop)
 add_subdirectory(tools)

@@ -51,6 +51,12 @@ void write_into_special(const std::string& path, std::string_view contents) {
 
 }  // namespace
 
+void check_output_path(const std::string& path, const std::string& option) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent))
+    throw InputError(option + " " + path + ": the directory " + parent.string() + " does not exist");
+}
+
 std::string content_hash(std::string_view bytes) {
   return fmt::format("xxh64:{:016x}", XXH64(bytes.data(), bytes.size(), 0));
 }

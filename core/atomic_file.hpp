@@ -14,6 +14,10 @@ namespace forage {
 // Throws std::runtime_error (naming the path and errno text) on failure.
 void write_file_atomically(const std::string& path, std::string_view contents);
 
+// Refuses (InputError) an output file whose directory does not exist, before
+// any work is done; `option` names the argument in the error.
+void check_output_path(const std::string& path, const std::string& option);
+
 // "xxh64:" and 16 hex digits: the XXH64 hash of `bytes` (recorded beside the
 // strategy files an output was made from).
 std::string content_hash(std::string_view bytes);

@@ -1,8 +1,10 @@
-# Experiments: studies built from the evaluators (ADMA calibration, the whole
-# reproduction). Nothing below (core, sim, ga, analysis, evaluators) includes them.
+# Experiments: studies built from the rooms below (ADMA calibration, the
+# fidelity table against ARGoS, the whole reproduction). Nothing below (core,
+# sim, ga, analysis, evaluators, optimisers, comparison) includes them.
 add_library(forage_experiments STATIC
   adma_calibration.cpp
+  fidelity.cpp
   reproduction.cpp
 )
-target_link_libraries(forage_experiments PUBLIC forage_evaluators forage_analysis forage_sim forage_ga forage_core
-  PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(forage_experiments PUBLIC forage_comparison forage_optimisers forage_evaluators forage_analysis
+  forage_sim forage_ga forage_core PRIVATE nlohmann_json::nlohmann_json)

@@ -12,7 +12,7 @@
 #include "core/random.hpp"
 #include "core/run_lock.hpp"
 #include "evaluators/backend.hpp"
-#include "evaluators/evolution_run.hpp"
+#include "optimisers/evolution_run.hpp"
 #include "ga/checkpoint.hpp"
 #include "ga/history.hpp"
 

@@ -4,7 +4,7 @@
 //   DIR/reproduce.yaml          the study's settings (scale, seed, every stage's
 //                               settings); a second start must match it
 //   DIR/evolve/D/               `forage evolve` of CPFA_x on D, for the five
-//                               distributions (evaluators/evolution_run.hpp)
+//                               distributions (optimisers/evolution_run.hpp)
 //   DIR/library/CPFA_x.yaml     the five evolved sets, exported (re-scored on
 //                               fresh seeds, with provenance) like `forage export`,
 //                               and ADMA.yaml (CPFA_u and CPFA_c of this library,

@@ -11,7 +11,7 @@ pybind11_add_module(forage_python MODULE NO_EXTRAS  # no LTO: the libraries are 
 set_target_properties(forage_python PROPERTIES
   OUTPUT_NAME forage
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(forage_python PRIVATE forage_cli_options forage_evaluators forage_analysis forage_sim forage_ga
+target_link_libraries(forage_python PRIVATE forage_evaluators forage_analysis forage_sim forage_ga
   forage_core fmt::fmt)
 
 set(FORAGE_PYTHON_INSTALL_DIR

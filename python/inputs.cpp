@@ -16,7 +16,7 @@
 #include "ga/algorithm.hpp"
 #include "ga/settings.hpp"
 #include "python/module.hpp"
-#include "tools/common_options.hpp"
+#include "sim/strategy_library.hpp"
 
 namespace py = pybind11;
 
@@ -73,7 +73,7 @@ py::array_t<double> initial_genomes(py::ssize_t count, std::uint64_t seed, const
 }
 
 sim::StrategyFile load_strategy(const std::string& path_or_name) {
-  return tools::find_strategy_option(path_or_name).file;  // names matched as on the command line
+  return sim::find_strategy_option(path_or_name).file;  // names matched as on the command line
 }
 
 sim::StrategyFile cpfa_strategy(const py::array_t<double, py::array::c_style | py::array::forcecast>& genome,
@@ -123,7 +123,7 @@ std::string strategy_yaml(const sim::StrategyFile& file) {
 // Written atomically; an existing file is kept unless `overwrite` (as `forage export`).
 void save_strategy(const sim::StrategyFile& file, const std::string& path, bool overwrite) {
   const std::string text = strategy_yaml(file);
-  tools::check_output_path(path, "path");
+  check_output_path(path, "path");
   if (std::filesystem::exists(path) && !overwrite)
     throw InputError(fmt::format("path {}: the file exists; nothing was written (pass overwrite=True)", path));
   write_file_atomically(path, text);

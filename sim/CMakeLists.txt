@@ -13,6 +13,8 @@ add_library(forage_sim STATIC
   trial.cpp
 )
 target_link_libraries(forage_sim PUBLIC forage_core)
+# Where the strategy library is found by name (sim/strategy_library.hpp).
+target_compile_definitions(forage_sim PRIVATE FORAGE_PARAMS_DIR="${PROJECT_SOURCE_DIR}/params")
 
 # The arena picture needs cairo; the simulator itself does not.
 add_library(forage_sim_picture STATIC arena_picture.cpp)

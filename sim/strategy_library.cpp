@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -202,6 +203,19 @@ std::vector<FoundStrategy> find_strategy_list(const std::string& list, const std
     start = comma + 1;
   }
   return all;
+}
+
+std::string params_directory() {
+  if (const char* environment = std::getenv("FORAGE_PARAMS")) return environment;
+  return FORAGE_PARAMS_DIR;
+}
+
+FoundStrategy find_strategy_option(const std::string& spec, const std::string& option) {
+  return find_strategy(spec, params_directory(), option);
+}
+
+std::vector<FoundStrategy> find_strategies_option(const std::string& spec, const std::string& option) {
+  return find_strategies(spec, params_directory(), option);
 }
 
 }  // namespace forage::sim

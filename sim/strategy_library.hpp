@@ -50,6 +50,16 @@ FoundStrategy find_strategy(const std::string& spec, const std::string& library,
 std::vector<FoundStrategy> find_strategy_list(const std::string& list, const std::string& library,
                                               const std::string& option);
 
+// The strategy library: FORAGE_PARAMS, or the shipped params/ directory.
+std::string params_directory();
+
+// One strategy given as a file, a name in params_directory() or a directory
+// holding exactly one strategy file (find_strategy); `option` names the
+// argument in errors (a command-line option, a Python argument).
+FoundStrategy find_strategy_option(const std::string& spec, const std::string& option = "strategy");
+// Every strategy a file, name or directory stands for (find_strategies).
+std::vector<FoundStrategy> find_strategies_option(const std::string& spec, const std::string& option = "strategy");
+
 // The strategy files in `library` that a name can find (file names without
 // `.yaml`, sorted).
 std::vector<std::string> library_names(const std::string& library);

@@ -5,7 +5,7 @@ file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(source ${test_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE forage_sim_video forage_replay forage_interop forage_experiments forage_evaluators forage_analysis forage_sim forage_ga
+  target_link_libraries(${name} PRIVATE forage_sim_video forage_replay forage_interop forage_experiments forage_benchmarks forage_comparison forage_optimisers forage_evaluators forage_analysis forage_sim forage_ga
     forage_core pugixml::pugixml PkgConfig::LIBAV GTest::gtest GTest::gtest_main)  # LIBAV: the video test decodes what render writes
   target_compile_definitions(${name} PRIVATE
     FORAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

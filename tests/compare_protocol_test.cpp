@@ -1,4 +1,4 @@
-// The comparison protocol as a library (evaluators/comparison.hpp): large slices,
+// The comparison protocol as a library (comparison/comparison.hpp): large slices,
 // paired seeds per run, statistics against ADMA, ADMA's strategy share, and
 // name-list parsing. No pictures are drawn here (see compare_command_test).
 #include <gtest/gtest.h>
@@ -10,9 +10,9 @@
 
 #include "analysis/statistics.hpp"
 #include "core/input_error.hpp"
-#include "evaluators/comparison.hpp"
+#include "comparison/comparison.hpp"
 #include "sim/strategy_library.hpp"
-#include "evaluators/comparison_report.hpp"
+#include "comparison/comparison_report.hpp"
 #include "evaluators/strategy_evaluation.hpp"
 #include "evaluators/trial_runner.hpp"
 

@@ -14,7 +14,7 @@
 #include "core/atomic_file.hpp"
 #include "core/build_info.hpp"
 #include "core/input_error.hpp"
-#include "evaluators/fidelity.hpp"
+#include "experiments/fidelity.hpp"
 #include "evaluators/strategy_evaluation.hpp"
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "evaluators/test_problems.hpp"
+#include "optimisers/test_problems.hpp"
 #include "ga/algorithm.hpp"
 
 namespace forage::ga {

@@ -10,7 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/input_error.hpp"
-#include "evaluators/test_problems.hpp"
+#include "optimisers/test_problems.hpp"
 #include "ga/checkpoint.hpp"
 #include "ga/history.hpp"
 

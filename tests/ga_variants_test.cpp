@@ -9,7 +9,7 @@
 
 #include "core/input_error.hpp"
 #include "evaluators/cpfa_problem.hpp"
-#include "evaluators/test_problems.hpp"
+#include "optimisers/test_problems.hpp"
 #include "ga/algorithm.hpp"
 #include "ga/checkpoint.hpp"
 

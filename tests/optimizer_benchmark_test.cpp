@@ -15,7 +15,7 @@
 #include "core/input_error.hpp"
 #include "evaluators/backend.hpp"
 #include "evaluators/cpfa_problem.hpp"
-#include "evaluators/optimizer_benchmark.hpp"
+#include "benchmarks/optimizer_benchmark.hpp"
 
 namespace forage::evaluators {
 namespace {

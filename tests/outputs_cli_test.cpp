@@ -197,7 +197,7 @@ TEST_F(OutputsCli, EvaluateAndCompareShareOneSchemaWithProvenance) {
   EXPECT_EQ(header_of(runs), evaluators::run_csv_header());
   EXPECT_NE(runs.find("# forage "), std::string::npos);
   // The same trial is the same row in both: compare's uniform base seed
-  // reproduces with evaluate --seed (see evaluators/comparison.hpp).
+  // reproduces with evaluate --seed (see comparison/comparison.hpp).
   const auto summary = nlohmann::json::parse(read_whole_file((root_ / "cmp/summary.json").string()));
   const auto base = summary["distributions"][0]["distribution_seed"].get<std::uint64_t>();
   outcome = forage("evaluate CPFA_u -d uniform --trials 2 --csv - --seed " + std::to_string(base) + kSmall);

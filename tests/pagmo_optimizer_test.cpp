@@ -14,8 +14,8 @@
 
 #include "core/atomic_file.hpp"
 #include "core/input_error.hpp"
-#include "evaluators/pagmo_optimizer.hpp"
-#include "evaluators/test_problems.hpp"
+#include "optimisers/pagmo_optimizer.hpp"
+#include "optimisers/test_problems.hpp"
 #include "ga/algorithm.hpp"
 #include "ga/checkpoint.hpp"
 #include "ga/genome.hpp"

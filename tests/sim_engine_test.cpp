@@ -9,7 +9,7 @@
 #include <cstring>
 #include <string>
 
-#include "evaluators/simulation_benchmark.hpp"
+#include "benchmarks/simulation_benchmark.hpp"
 #include "sim/world.hpp"
 #include "tests/support/run_result_equality.hpp"
 

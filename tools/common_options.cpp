@@ -1,7 +1,6 @@
 #include "tools/common_options.hpp"
 
 #include <charconv>
-#include <filesystem>
 
 #include "core/input_error.hpp"
 #include "evaluators/backend.hpp"
@@ -69,25 +68,4 @@ void check_before_trials(const sim::Scenario& scenario, const std::vector<sim::D
   evaluators::check_memory_budget(scenario, threads);
 }
 
-std::string params_directory() {
-  if (const char* environment = std::getenv("FORAGE_PARAMS")) return environment;
-  return FORAGE_PARAMS_DIR;
-}
-
-sim::FoundStrategy find_strategy_option(const std::string& spec, const std::string& option) {
-  return sim::find_strategy(spec, params_directory(), option);
-}
-
-std::vector<sim::FoundStrategy> find_strategies_option(const std::string& spec, const std::string& option) {
-  return sim::find_strategies(spec, params_directory(), option);
-}
-
-}  // namespace forage::tools
-
-namespace forage::tools {
-void check_output_path(const std::string& path, const std::string& option) {
-  const auto parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty() && !std::filesystem::is_directory(parent))
-    throw InputError(option + " " + path + ": the directory " + parent.string() + " does not exist");
-}
 }  // namespace forage::tools

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/atomic_file.hpp"
 #include "core/yaml_reader.hpp"
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
@@ -48,20 +49,11 @@ StrategyRunInputs load_strategy_run_inputs(const std::string& strategy, const st
 // (evaluators/backend.hpp). InputErrors with the figures.
 void check_before_trials(const sim::Scenario& scenario, const std::vector<sim::Distribution>& distributions, int threads);
 
-// The strategy library: FORAGE_PARAMS, or the shipped params/ directory.
-std::string params_directory();
+// Strategy lookup and output paths live below the command line and the Python
+// module (sim/strategy_library.hpp, core/atomic_file.hpp), so both find alike.
+using sim::find_strategies_option;
+using sim::find_strategy_option;
+using sim::params_directory;
+using forage::check_output_path;
 
-// One strategy given as a file, a name in the library (sim/strategy_library.hpp)
-// or a directory holding exactly one strategy file; `option` names the
-// argument in errors.
-sim::FoundStrategy find_strategy_option(const std::string& spec, const std::string& option = "strategy");
-// Every strategy a file, name or directory stands for.
-std::vector<sim::FoundStrategy> find_strategies_option(const std::string& spec, const std::string& option = "strategy");
-
-}  // namespace forage::tools
-
-namespace forage::tools {
-// Refuses (InputError) an output file whose directory does not exist, before
-// any work is done.
-void check_output_path(const std::string& path, const std::string& option);
 }  // namespace forage::tools

@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 
 #include "core/run_lock.hpp"
-#include "evaluators/evolution_run.hpp"
+#include "optimisers/evolution_run.hpp"
 #include "ga/settings.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"

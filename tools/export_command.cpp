@@ -9,7 +9,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/input_error.hpp"
-#include "evaluators/evolution_run.hpp"
+#include "optimisers/evolution_run.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"
 

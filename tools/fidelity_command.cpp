@@ -10,7 +10,7 @@
 #include "core/input_error.hpp"
 #include "core/progress_bar.hpp"
 #include "evaluators/backend.hpp"
-#include "evaluators/fidelity.hpp"
+#include "experiments/fidelity.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"
 

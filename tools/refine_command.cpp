@@ -7,8 +7,8 @@
 #include "core/input_error.hpp"
 #include "core/progress_bar.hpp"
 #include "evaluators/backend.hpp"
-#include "evaluators/evolution_run.hpp"
-#include "evaluators/local_refinement.hpp"
+#include "optimisers/evolution_run.hpp"
+#include "optimisers/local_refinement.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"
 

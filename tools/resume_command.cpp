@@ -7,7 +7,7 @@
 
 #include "core/input_error.hpp"
 #include "core/run_lock.hpp"
-#include "evaluators/evolution_run.hpp"
+#include "optimisers/evolution_run.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"
 #include "tools/run_report.hpp"

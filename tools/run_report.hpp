@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "evaluators/evolution_run.hpp"
+#include "optimisers/evolution_run.hpp"
 #include "sim/strategy.hpp"
 
 namespace forage::tools {

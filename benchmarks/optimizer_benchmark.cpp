@@ -1,4 +1,5 @@
-#include "evaluators/optimizer_benchmark.hpp"
+// The optimiser benchmark (forage bench --optimizers): every optimiser at the same budget, re-scored on fresh seeds.
+#include "benchmarks/optimizer_benchmark.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +17,7 @@
 #include "core/random.hpp"
 #include "evaluators/backend.hpp"
 #include "evaluators/cpfa_problem.hpp"
-#include "evaluators/evolution_run.hpp"
+#include "optimisers/evolution_run.hpp"
 
 namespace forage::evaluators {
 

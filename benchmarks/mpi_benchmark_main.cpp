@@ -1,7 +1,7 @@
 // forage_mpi_benchmark [--trials N] [--duration S] [--threads T] [--repeats K] [--openmp]
 //   One batch of trials through make_trial_runner (MPI under mpirun with
 //   several ranks), or through OpenMP with --openmp; prints one JSON line.
-//   mpirun --allow-run-as-root --oversubscribe -np 4 build/evaluators/forage_mpi_benchmark --threads 1
+//   mpirun --allow-run-as-root --oversubscribe -np 4 build/benchmarks/forage_mpi_benchmark --threads 1
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -10,7 +10,7 @@
 
 #include "evaluators/backend.hpp"
 #include "evaluators/mpi_backend.hpp"
-#include "evaluators/mpi_benchmark.hpp"
+#include "benchmarks/mpi_benchmark.hpp"
 
 int main(int argc, char** argv) {
   forage::evaluators::MpiSession mpi(argc, argv);

@@ -1,4 +1,5 @@
-#include "evaluators/test_problems.hpp"
+// Analytic GA problems (known optima) that the optimisers are tested and tuned on.
+#include "optimisers/test_problems.hpp"
 
 #include <bit>
 #include <cmath>

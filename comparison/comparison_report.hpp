@@ -22,7 +22,7 @@
 #include <utility>
 #include <vector>
 
-#include "evaluators/comparison.hpp"
+#include "comparison/comparison.hpp"
 #include "evaluators/output_schema.hpp"
 
 namespace forage::evaluators {

@@ -1,4 +1,5 @@
-#include "evaluators/local_refinement.hpp"
+// forage refine: NLopt BOBYQA/Sbplx local refinement of CPFA parameters under fixed trial seeds.
+#include "optimisers/local_refinement.hpp"
 
 #include <algorithm>
 

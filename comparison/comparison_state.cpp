@@ -1,4 +1,5 @@
-#include "evaluators/comparison_state.hpp"
+// The resumable state of an unfinished comparison (forage compare --resume DIR).
+#include "comparison/comparison_state.hpp"
 
 #include <algorithm>
 #include <chrono>

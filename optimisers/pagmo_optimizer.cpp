@@ -1,4 +1,5 @@
-#include "evaluators/pagmo_optimizer.hpp"
+// pagmo2's algorithms as optimisers of a ga::Problem, with their state saved for a bit-identical resume.
+#include "optimisers/pagmo_optimizer.hpp"
 
 #include <algorithm>
 #include <chrono>

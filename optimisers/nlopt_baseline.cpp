@@ -1,4 +1,5 @@
-#include "evaluators/nlopt_baseline.hpp"
+// NLopt's global optimisers (GN_ESCH, GN_CRS2_LM, GN_ISRES) driven generation by generation as GA baselines.
+#include "optimisers/nlopt_baseline.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -1,4 +1,5 @@
-#include "evaluators/comparison.hpp"
+// The comparison protocol: the trial plan (same placements run by run) and its summary statistics.
+#include "comparison/comparison.hpp"
 
 #include <algorithm>
 #include <cctype>

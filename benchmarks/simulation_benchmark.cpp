@@ -1,4 +1,5 @@
-#include "evaluators/simulation_benchmark.hpp"
+// The simulator benchmark of forage bench: whole runs on one core, repeated, median reported.
+#include "benchmarks/simulation_benchmark.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,5 @@
-#include "evaluators/mpi_benchmark.hpp"
+// Timing of the trial back-ends (MPI and OpenMP) for docs/cluster.md's scaling figures.
+#include "benchmarks/mpi_benchmark.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,5 @@
-#include "evaluators/comparison_report.hpp"
+// The files of forage compare --out DIR: tables, pictures and summary.json, each written atomically.
+#include "comparison/comparison_report.hpp"
 
 #include <algorithm>
 #include <cmath>

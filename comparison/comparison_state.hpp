@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "evaluators/comparison.hpp"
-#include "evaluators/comparison_report.hpp"
+#include "comparison/comparison.hpp"
+#include "comparison/comparison_report.hpp"
 
 namespace forage::evaluators {
 

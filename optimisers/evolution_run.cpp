@@ -1,4 +1,5 @@
-#include "evaluators/evolution_run.hpp"
+// The run directory of forage evolve / resume: start, resume, one generation after another, and the files written after each.
+#include "optimisers/evolution_run.hpp"
 
 #include <unistd.h>
 
@@ -22,9 +23,9 @@
 #include "core/run_lock.hpp"
 #include "evaluators/backend.hpp"
 #include "evaluators/cpfa_problem.hpp"
-#include "evaluators/nlopt_baseline.hpp"
+#include "optimisers/nlopt_baseline.hpp"
 #include "evaluators/output_schema.hpp"
-#include "evaluators/pagmo_optimizer.hpp"
+#include "optimisers/pagmo_optimizer.hpp"
 #include "ga/checkpoint.hpp"
 #include "ga/history.hpp"
 

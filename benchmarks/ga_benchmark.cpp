@@ -1,4 +1,5 @@
-#include "evaluators/ga_benchmark.hpp"
+// The GA benchmark of forage bench: CPFA generations at several thread counts and the GA's own overhead.
+#include "benchmarks/ga_benchmark.hpp"
 
 #include <chrono>
 

@@ -1,4 +1,5 @@
-#include "evaluators/fidelity.hpp"
+// forage fidelity: forage against ARGoS cell by cell (strategy x distribution), table and picture.
+#include "experiments/fidelity.hpp"
 
 #include <algorithm>
 #include <charconv>
