@@ -87,13 +87,20 @@ void put_strategy(Writer& writer, const sim::Strategy& strategy) {
   if (const auto* cpfa = std::get_if<sim::CpfaParameters>(&strategy)) {
     put_cpfa(writer, *cpfa);
   } else if (const auto* adma = std::get_if<sim::AdmaSettings>(&strategy)) {
-    [[maybe_unused]] const auto& [a, b, c, d, e, f] = *adma;  // 6 fields, as sent
+    [[maybe_unused]] const auto& [a, b, c, d, e, f, g, h, i, j, k, l, m] = *adma;  // 13 fields, as sent
     put_cpfa(writer, adma->uniform_strategy);
     put_cpfa(writer, adma->clustered_strategy);
     writer.put_string(adma->uniform_strategy_file);
     writer.put_string(adma->clustered_strategy_file);
     writer.put(adma->pickup_threshold);
     writer.put(adma->nest_threshold);
+    writer.put(static_cast<std::uint8_t>(adma->response));
+    writer.put(adma->response_exponent);
+    writer.put(adma->pickup_count);
+    writer.put(adma->nest_count);
+    writer.put(adma->pickup_radius);
+    writer.put(adma->nest_window);
+    writer.put(static_cast<std::uint8_t>(adma->nest_returns_to_uniform));
   }
   // DdsaSettings has no fields.
 }
@@ -109,6 +116,16 @@ sim::Strategy get_strategy(Reader& reader) {
       adma.clustered_strategy_file = reader.get_string();
       adma.pickup_threshold = reader.get<double>();
       adma.nest_threshold = reader.get<double>();
+      const auto response = reader.get<std::uint8_t>();
+      if (response > static_cast<std::uint8_t>(sim::AdmaResponse::gate))
+        throw std::runtime_error("MPI message: unknown ADMA response function");
+      adma.response = static_cast<sim::AdmaResponse>(response);
+      adma.response_exponent = reader.get<double>();
+      adma.pickup_count = reader.get<double>();
+      adma.nest_count = reader.get<double>();
+      adma.pickup_radius = reader.get<double>();
+      adma.nest_window = reader.get<double>();
+      adma.nest_returns_to_uniform = reader.get<std::uint8_t>() != 0;
       return adma;
     }
     case 2: return sim::DdsaSettings{};

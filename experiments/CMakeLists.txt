@@ -3,6 +3,7 @@
 # sim, ga, analysis, evaluators, optimisers, comparison) includes them.
 add_library(forage_experiments STATIC
   adma_calibration.cpp
+  adma_study.cpp
   fidelity.cpp
   reproduction.cpp
 )

@@ -35,14 +35,50 @@ sim::Strategy adma_with(const CalibrationInputs& inputs, const Thresholds& thres
   sim::AdmaSettings settings = std::get<sim::AdmaSettings>(inputs.adma.file.strategy);
   settings.pickup_threshold = thresholds.pickup;
   settings.nest_threshold = thresholds.nest;
+  settings.response_exponent = thresholds.exponent;
+  settings.pickup_radius = thresholds.radius;
+  settings.pickup_count = thresholds.pickup_count;
+  settings.nest_count = thresholds.nest_count;
   return settings;
 }
 
-Thresholds thresholds_of(const Eigen::Ref<const Eigen::VectorXd>& genome) { return {genome(0), genome(1)}; }
+const sim::AdmaSettings& reading_of(const CalibrationInputs& inputs) {
+  return std::get<sim::AdmaSettings>(inputs.adma.file.strategy);
+}
 
 Thresholds starting_thresholds(const CalibrationInputs& inputs) {
-  const auto& settings = std::get<sim::AdmaSettings>(inputs.adma.file.strategy);
-  return {settings.pickup_threshold, settings.nest_threshold};
+  const auto& settings = reading_of(inputs);
+  return {settings.pickup_threshold, settings.nest_threshold, settings.response_exponent,
+          settings.pickup_radius,    settings.pickup_count,   settings.nest_count};
+}
+
+// The gene named as calibration_genome_spec names it, in `thresholds`.
+double& gene_in(Thresholds& thresholds, const std::string& name) {
+  if (name == "theta_1") return thresholds.pickup;
+  if (name == "theta_2") return thresholds.nest;
+  if (name == "n") return thresholds.exponent;
+  if (name == "r") return thresholds.radius;
+  if (name == "c_1") return thresholds.pickup_count;
+  return thresholds.nest_count;  // c_2
+}
+
+Thresholds thresholds_of(const CalibrationInputs& inputs, const Eigen::Ref<const Eigen::VectorXd>& genome) {
+  Thresholds thresholds = starting_thresholds(inputs);
+  const auto names = calibration_genome_spec(reading_of(inputs)).names();
+  for (std::size_t g = 0; g < names.size(); ++g) gene_in(thresholds, names[g]) = genome(static_cast<Eigen::Index>(g));
+  return thresholds;
+}
+
+// The CPFA_u choices and all decisions of each distribution's runs.
+void count_choices(const std::vector<std::vector<sim::RunResult>>& by_distribution, std::vector<std::size_t>& uniform,
+                   std::vector<std::size_t>& decisions) {
+  uniform.assign(by_distribution.size(), 0);
+  decisions.assign(by_distribution.size(), 0);
+  for (std::size_t d = 0; d < by_distribution.size(); ++d)
+    for (const auto& run : by_distribution[d]) {
+      uniform[d] += static_cast<std::size_t>(run.uniform_strategy_choices);
+      decisions[d] += static_cast<std::size_t>(run.uniform_strategy_choices + run.clustered_strategy_choices);
+    }
 }
 
 double ratio_of(double adma_mean, double specialist_mean) {
@@ -116,6 +152,45 @@ const std::vector<sim::Distribution>& validation_distributions() {
   return distributions;
 }
 
+CalibrationObjective parse_calibration_objective(const std::string& text) {
+  if (text == "worst-ratio") return CalibrationObjective::worst_ratio;
+  if (text == "shares") return CalibrationObjective::shares;
+  throw InputError(fmt::format("--objective {}: expected worst-ratio or shares", text));
+}
+
+const char* calibration_objective_name(CalibrationObjective objective) {
+  return objective == CalibrationObjective::shares ? "shares" : "worst-ratio";
+}
+
+double share_misfit(const std::vector<std::size_t>& uniform_choices, const std::vector<std::size_t>& decisions) {
+  const auto logit = [](double p) { return std::log(p / (1.0 - p)); };
+  double misfit = 0.0;
+  for (std::size_t d = 0; d < std::size(kPaperUniformShares); ++d) {
+    const double share = (static_cast<double>(uniform_choices[d]) + 0.5) / (static_cast<double>(decisions[d]) + 1.0);
+    const double residual = logit(share) - logit(kPaperUniformShares[d]);
+    misfit += residual * residual;
+  }
+  return misfit;
+}
+
+ga::GenomeSpec calibration_genome_spec(const sim::AdmaSettings& reading) {
+  if (reading.response == sim::AdmaResponse::hill && reading.response_exponent == 2.0 && reading.pickup_radius == 0.0)
+    return threshold_genome_spec();
+  std::vector<ga::GeneSpec> genes;
+  const bool gate = reading.response == sim::AdmaResponse::gate;
+  genes.push_back({"theta_1", 0.0, gate ? 1.0 : 30.0});
+  genes.push_back({"theta_2", 0.0, gate ? 1.0 : 50.0});
+  if (!gate) genes[0].knee = genes[1].knee = 0.1;
+  if (gate) {
+    genes.push_back({"c_1", 0.0, 10.0});
+    genes.push_back({"c_2", 0.0, 50.0});
+  } else if (reading.response_exponent != 2.0) {
+    genes.push_back({"n", 0.5, 10.0});
+  }
+  if (reading.pickup_radius > 0.0) genes.push_back({"r", 0.05, 3.0});
+  return ga::GenomeSpec(std::move(genes));
+}
+
 const ga::GenomeSpec& threshold_genome_spec() {
   static const ga::GenomeSpec spec = [] {
     ga::GeneSpec pickup{"theta_1", 0.0, 30.0};
@@ -167,7 +242,7 @@ CalibrationInputs calibration_inputs(const sim::FoundStrategy& adma, std::vector
 
 CalibrationProblem::CalibrationProblem(const CalibrationConfig& config, const CalibrationInputs& inputs,
                                        evaluators::TrialRunner& runner)
-    : config_(config), inputs_(inputs), runner_(runner) {}
+    : config_(config), inputs_(inputs), runner_(runner), spec_(calibration_genome_spec(reading_of(inputs))) {}
 
 namespace {
 // Every candidate and specialist, `runs` runs on each of `distributions`.
@@ -176,15 +251,21 @@ std::int64_t block_trials(std::int64_t candidates, std::size_t specialists, std:
 }
 }  // namespace
 
+// The specialists a GA generation runs beside the candidates: none when fitting shares.
+std::size_t specialists_in_ga(const CalibrationConfig& config, std::size_t specialists) {
+  return config.objective == CalibrationObjective::shares ? 0 : specialists;
+}
+
 std::int64_t CalibrationProblem::trials_per_evaluation(std::int64_t individuals, std::int64_t seeds) const {
-  return seeds * block_trials(individuals, inputs_.specialists.size(), objective_distributions().size(), config_.runs);
+  return seeds * block_trials(individuals, specialists_in_ga(config_, inputs_.specialists.size()),
+                              objective_distributions().size(), config_.runs);
 }
 
 std::int64_t calibration_trials_left(const CalibrationConfig& config, std::size_t specialists, int generations_done) {
   const std::int64_t generations_left = std::max(0, config.ga.generations - generations_done);
   const std::int64_t genetic = generations_left * config.ga.trials *
-                               block_trials(config.ga.population, specialists, objective_distributions().size(),
-                                            config.runs);
+                               block_trials(config.ga.population, specialists_in_ga(config, specialists),
+                                            objective_distributions().size(), config.runs);
   const std::int64_t rescoring = block_trials(1 + config.ga.generations + config.finalists, specialists,
                                               objective_distributions().size(), config.validation_runs);
   const std::int64_t validation = block_trials(2, specialists, validation_distributions().size(), config.validation_runs);
@@ -194,12 +275,20 @@ std::int64_t calibration_trials_left(const CalibrationConfig& config, std::size_
 void CalibrationProblem::evaluate(const Eigen::MatrixXd& genomes, std::span<const std::uint64_t> trial_seeds,
                                   Eigen::MatrixXd& trial_scores) {
   std::vector<Thresholds> candidates;
-  for (Eigen::Index i = 0; i < genomes.rows(); ++i) candidates.push_back(thresholds_of(genomes.row(i).transpose()));
+  for (Eigen::Index i = 0; i < genomes.rows(); ++i)
+    candidates.push_back(thresholds_of(inputs_, genomes.row(i).transpose()));
   const auto& distributions = objective_distributions();
+  const bool shares = config_.objective == CalibrationObjective::shares;
+  CalibrationInputs without_specialists{inputs_.adma, {}};
   for (std::size_t t = 0; t < trial_seeds.size(); ++t) {
-    const auto results =
-        run_block(config_, inputs_, runner_, candidates, distributions, trial_seeds[t], config_.runs, on_trial_done_);
-    for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const auto results = run_block(config_, shares ? without_specialists : inputs_, runner_, candidates, distributions,
+                                   trial_seeds[t], config_.runs, on_trial_done_);
+    for (std::size_t c = 0; c < candidates.size() && shares; ++c) {
+      std::vector<std::size_t> uniform, decisions;
+      count_choices(results[c], uniform, decisions);
+      trial_scores(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(t)) = -share_misfit(uniform, decisions);
+    }
+    for (std::size_t c = 0; c < candidates.size() && !shares; ++c) {
       double worst = 0.0;
       for (std::size_t d = 0; d < distributions.size(); ++d) {
         const std::size_t best = best_specialist(results, candidates.size(), d);
@@ -253,11 +342,11 @@ std::vector<CandidateScore> candidates_of(const CalibrationConfig& config, const
   const auto add = [&](std::string source, const Thresholds& thresholds) {
     for (const auto& known : candidates)
       if (known.thresholds == thresholds) return;
-    candidates.push_back({std::move(source), thresholds, {}, 0.0});
+    candidates.push_back({std::move(source), thresholds, {}, 0.0, 0.0, 0.0});
   };
   add("starting thresholds", starting_thresholds(inputs));
   for (const auto& row : state.history)
-    add(fmt::format("best of generation {}", row.generation + 1), thresholds_of(row.best_genome));
+    add(fmt::format("best of generation {}", row.generation + 1), thresholds_of(inputs, row.best_genome));
   std::vector<Eigen::Index> order(static_cast<std::size_t>(state.population.fitness.size()));
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<Eigen::Index>(i);
   std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
@@ -265,7 +354,7 @@ std::vector<CandidateScore> candidates_of(const CalibrationConfig& config, const
   });
   for (std::size_t rank = 0; rank < std::min(order.size(), static_cast<std::size_t>(config.finalists)); ++rank)
     add(fmt::format("final generation rank {}", rank + 1),
-        thresholds_of(state.population.genomes.row(order[rank]).transpose()));
+        thresholds_of(inputs, state.population.genomes.row(order[rank]).transpose()));
   return candidates;
 }
 
@@ -287,8 +376,16 @@ CalibrationResult rescore(const CalibrationConfig& config, const CalibrationInpu
   for (std::size_t c = 0; c < result.candidates.size(); ++c) {
     auto& candidate = result.candidates[c];
     candidate.distributions = std::move(scores[c]);
-    candidate.objective = candidate.distributions.front().ratio;
-    for (const auto& score : candidate.distributions) candidate.objective = std::min(candidate.objective, score.ratio);
+    candidate.worst_ratio = candidate.distributions.front().ratio;
+    std::vector<std::size_t> uniform, decisions;
+    for (const auto& score : candidate.distributions) {
+      candidate.worst_ratio = std::min(candidate.worst_ratio, score.ratio);
+      uniform.push_back(score.uniform_share.successes);
+      decisions.push_back(score.uniform_share.trials);
+    }
+    candidate.share_misfit = share_misfit(uniform, decisions);
+    candidate.objective =
+        config.objective == CalibrationObjective::shares ? -candidate.share_misfit : candidate.worst_ratio;
     // Strictly better only: the starting thresholds (first) win ties.
     if (candidate.objective > result.candidates[result.chosen].objective) result.chosen = c;
   }
@@ -375,25 +472,58 @@ std::string calibration_csv(const CalibrationResult& result) {
 
 std::string candidates_csv(const CalibrationResult& result) {
   std::string csv = "candidate,source,pickup_threshold,nest_threshold,ratio_uniform,ratio_clustered,ratio_powerlaw,"
-                    "objective,chosen\n";
+                    "objective,chosen,response_exponent,pickup_radius,pickup_count,nest_count,uniform_share_uniform,"
+                    "uniform_share_clustered,uniform_share_powerlaw,share_misfit\n";
   for (std::size_t c = 0; c < result.candidates.size(); ++c) {
     const auto& candidate = result.candidates[c];
-    csv += fmt::format("{},{},{},{}", c + 1, candidate.source, candidate.thresholds.pickup, candidate.thresholds.nest);
+    const auto& t = candidate.thresholds;
+    csv += fmt::format("{},{},{},{}", c + 1, candidate.source, t.pickup, t.nest);
     for (std::size_t d = 0; d < objective_distributions().size(); ++d)
       csv += fmt::format(",{}", candidate.distributions[d].ratio);
-    csv += fmt::format(",{},{}\n", candidate.objective, c == result.chosen ? 1 : 0);
+    csv += fmt::format(",{},{},{},{},{},{}", candidate.objective, c == result.chosen ? 1 : 0, t.exponent, t.radius,
+                       t.pickup_count, t.nest_count);
+    for (std::size_t d = 0; d < objective_distributions().size(); ++d)
+      csv += fmt::format(",{}", candidate.distributions[d].uniform_share.share);
+    csv += fmt::format(",{}\n", candidate.share_misfit);
   }
   return csv;
+}
+
+// The fit to Figure 2, said plainly: whether every share is within
+// kShareTolerance of the paper's, and which are not.
+std::string shares_fit_markdown(const CandidateScore& chosen, int runs) {
+  const auto& t = chosen.thresholds;
+  std::string text = fmt::format(
+      "\n## Fit to the paper's Figure 2\n\nChosen settings: theta_1 {:.4g}, theta_2 {:.4g}, n {:.4g}, radius {:.4g} m, "
+      "counts {:.4g} / {:.4g}; misfit (sum of squared logit differences) {:.4f} on {} runs per distribution.\n\n"
+      "| distribution | paper's CPFA_u share | ADMA's [95% CI] | within {:.0f} points |\n| --- | --- | --- | --- |\n",
+      t.pickup, t.nest, t.exponent, t.radius, t.pickup_count, t.nest_count, chosen.share_misfit, runs,
+      100 * kShareTolerance);
+  std::string missed;
+  for (std::size_t d = 0; d < std::size(kPaperUniformShares); ++d) {
+    const auto& share = chosen.distributions[d].uniform_share;
+    const bool within = std::abs(share.share - kPaperUniformShares[d]) <= kShareTolerance;
+    if (!within)
+      missed += fmt::format("{}{} ({:.1f}% against {:.2f}%)", missed.empty() ? "" : ", ",
+                            sim::distribution_name(chosen.distributions[d].distribution), 100 * share.share,
+                            100 * kPaperUniformShares[d]);
+    text += fmt::format("| {} | {:.2f}% | {} | {} |\n", sim::distribution_name(chosen.distributions[d].distribution),
+                        100 * kPaperUniformShares[d], format_share(share), within ? "yes" : "no");
+  }
+  text += missed.empty() ? "\nThis reading reaches the three shares at once.\n"
+                         : "\nThis reading does not reach the three shares at once: the best fit found misses " +
+                               missed + ".\n";
+  return text;
 }
 
 std::string calibration_markdown(const CalibrateRequest& request, const ga::GaState& state,
                                  const CalibrationResult& result, const std::string& calibrated_file) {
   const auto& start = result.candidates[0];
   const auto& chosen = result.candidates[result.chosen];
+  const bool shares = request.config.objective == CalibrationObjective::shares;
   std::string text = fmt::format(
       "# ADMA calibration of {}\n\n"
-      "Objective: the worst over uniform, clustered and powerlaw of ADMA's mean resources delivered divided by the "
-      "best CPFA specialist's mean on that distribution (specialists: {}), every algorithm on the same seeds; jumble "
+      "Objective: {} (specialists: {}), every algorithm on the same seeds; jumble "
       "and mystery are validation only. GA: population {}, {} generations done, {} block(s) of {} runs per "
       "distribution per generation. Candidates re-scored on {} fresh runs per distribution.\n\n"
       "| | theta_1 (pickup) | theta_2 (nest) | objective (re-scored) |\n| --- | --- | --- | --- |\n"
@@ -401,7 +531,13 @@ std::string calibration_markdown(const CalibrateRequest& request, const ga::GaSt
       "Calibrated file: `{}`\n\n"
       "| distribution | role | best specialist | start ratio [95% CI] | calibrated ratio [95% CI] | calibrated CPFA_u "
       "share [95% CI] |\n| --- | --- | --- | --- | --- | --- |\n",
-      request.inputs.adma.file.name, specialist_names(request.inputs), state.settings.population, state.generation,
+      request.inputs.adma.file.name,
+      shares ? "ADMA's CPFA_u shares on uniform, clustered and powerlaw against the paper's Figure 2 (99.7 / 8.96 / "
+               "24.13%): minus the sum of squared differences of their logits (the objective column); the ratios "
+               "to the best specialist are reported beside"
+             : "the worst over uniform, clustered and powerlaw of ADMA's mean resources delivered divided by the "
+               "best CPFA specialist's mean on that distribution",
+      specialist_names(request.inputs), state.settings.population, state.generation,
       state.settings.trials, request.config.runs, request.config.validation_runs, start.source, start.thresholds.pickup,
       start.thresholds.nest, start.objective, chosen.source, chosen.thresholds.pickup, chosen.thresholds.nest,
       chosen.objective, fs::path(calibrated_file).filename().string());
@@ -415,6 +551,7 @@ std::string calibration_markdown(const CalibrateRequest& request, const ga::GaSt
   }
   text += "\nRatios: mean over runs; CIs: bootstrap over runs (ADMA's and the specialist's runs resampled together), "
           "Wilson for the share. `history.csv` has the GA's generations, `candidates.csv` every candidate.\n";
+  if (shares) text += shares_fit_markdown(chosen, request.config.validation_runs);
   return text;
 }
 
@@ -429,14 +566,23 @@ std::string calibrated_yaml(const CalibrateRequest& request, const CalibrationRe
   const auto& settings = std::get<sim::AdmaSettings>(request.inputs.adma.file.strategy);
   const auto& chosen = result.candidates[result.chosen];
   std::string text = evaluators::provenance_comment(provenance_of(request));
-  text += fmt::format(
-      "# calibrated by forage calibrate from {} ({}): objective (worst ratio to the best specialist over uniform, "
-      "clustered, powerlaw) {:.4f} on {} fresh runs per distribution, against {:.4f} for the starting thresholds\n",
-      request.inputs.adma.path, chosen.source, chosen.objective, request.config.validation_runs,
-      result.candidates[0].objective);
+  if (request.config.objective == CalibrationObjective::shares)
+    text += fmt::format(
+        "# calibrated by forage calibrate --objective shares from {} ({}): CPFA_u shares {:.2f} / {:.2f} / {:.2f}% on "
+        "uniform / clustered / powerlaw (the paper: 99.7 / 8.96 / 24.13), logit misfit {:.4f} on {} fresh runs per "
+        "distribution, against {:.4f} for the starting settings\n",
+        request.inputs.adma.path, chosen.source, 100 * chosen.distributions[0].uniform_share.share,
+        100 * chosen.distributions[1].uniform_share.share, 100 * chosen.distributions[2].uniform_share.share,
+        chosen.share_misfit, request.config.validation_runs, result.candidates[0].share_misfit);
+  else
+    text += fmt::format(
+        "# calibrated by forage calibrate from {} ({}): objective (worst ratio to the best specialist over uniform, "
+        "clustered, powerlaw) {:.4f} on {} fresh runs per distribution, against {:.4f} for the starting thresholds\n",
+        request.inputs.adma.path, chosen.source, chosen.objective, request.config.validation_runs,
+        result.candidates[0].objective);
   text += sim::adma_strategy_to_yaml(calibrated_name(request), relative_to(settings.uniform_strategy_file, directory),
-                                     relative_to(settings.clustered_strategy_file, directory), chosen.thresholds.pickup,
-                                     chosen.thresholds.nest);
+                                     relative_to(settings.clustered_strategy_file, directory),
+                                     std::get<sim::AdmaSettings>(adma_with(request.inputs, chosen.thresholds)));
   return text;
 }
 
@@ -452,6 +598,9 @@ std::string calibration_context(const CalibrationConfig& config, const Calibrati
   };
   std::string context = fmt::format("calibration_runs: {}\nvalidation_runs: {}\ncalibration_finalists: {}\n",
                                     config.runs, config.validation_runs, config.finalists);
+  // Only when not the default, so a worst-ratio calibration started before the key existed still resumes.
+  if (config.objective != CalibrationObjective::worst_ratio)
+    context += fmt::format("objective: {}\n", calibration_objective_name(config.objective));
   context += fmt::format("adma: \"{}\"\nadma_hashes: \"{}\"\n", inputs.adma.file.name, joined(inputs.adma.hashes));
   for (std::size_t k = 0; k < inputs.specialists.size(); ++k)
     context += fmt::format("specialist_{}: \"{} {}\"\n", k + 1, inputs.specialists[k].file.name,
@@ -489,8 +638,9 @@ void check_calibration_directory(const CalibrateRequest& request) {
                                  "changed; use another --out",
                                  request.directory, listed));
   }
-  if (state.gene_names.size() > 0 && state.gene_names != threshold_genome_spec().names())
-    throw_input_error(paths.checkpoint, 0, "the checkpoint's genes are not ADMA's two thresholds");
+  if (state.gene_names.size() > 0 &&
+      state.gene_names != calibration_genome_spec(reading_of(request.inputs)).names())
+    throw_input_error(paths.checkpoint, 0, "the checkpoint's genes are not those of the ADMA file's reading");
 }
 
 CalibrateOutcome run_calibration(const CalibrateRequest& request) {
@@ -525,7 +675,9 @@ CalibrateOutcome run_calibration(const CalibrateRequest& request) {
   const auto after_generation = [&](const ga::GaState& state) {
     ga::save_checkpoint(paths.checkpoint, state);
     write_file_atomically(paths.history, head + ga::history_csv(state.history, state.gene_names));
-    progress.set_status(fmt::format("generation {}/{} worst ratio {:.3f}", state.generation, state.settings.generations,
+    progress.set_status(fmt::format("generation {}/{} {} {:.3f}", state.generation, state.settings.generations,
+                                    request.config.objective == CalibrationObjective::shares ? "minus share misfit"
+                                                                                              : "worst ratio",
                                     state.history.back().best));
     return !interrupt_requested();
   };

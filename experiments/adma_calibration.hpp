@@ -16,6 +16,12 @@
 // specialist alike. The fitness of a genome on seed s is the objective on
 // that block; with GA trials = T it is the mean over T blocks.
 //
+// `--objective shares` fits ADMA to the paper's Figure 2 instead: the fitness
+// is -share_misfit() of ADMA's CPFA_u shares pooled over the block's runs
+// (the specialists are not run in the GA; they are in the re-scoring, so the
+// report still gives the ratios), and the genes are those of the file's
+// reading (calibration_genome_spec).
+//
 // When the GA stops, the candidates (the starting thresholds first, the best
 // of every generation, the final generation's `finalists` best) are
 // re-scored on fresh blocks of `validation_runs` runs per objective
@@ -64,18 +70,49 @@ inline constexpr std::uint64_t kValidationStream = 0x43414c49'42524154ULL;  // "
 const std::vector<sim::Distribution>& objective_distributions();
 const std::vector<sim::Distribution>& validation_distributions();
 
+// What the GA maximises (docs/outputs.md, "forage calibrate").
+enum class CalibrationObjective {
+  worst_ratio,  // the worst over uniform, clustered, powerlaw of ADMA's mean / the best specialist's
+  shares,       // minus the squared distance of ADMA's CPFA_u shares from the paper's, on the logit scale
+};
+CalibrationObjective parse_calibration_objective(const std::string& text);  // InputError naming --objective
+const char* calibration_objective_name(CalibrationObjective objective);    // "worst-ratio", "shares"
+
+// The ADMA paper's Figure 2: the share of decisions choosing CPFA_u on
+// uniform, clustered and powerlaw (objective_distributions() order).
+inline constexpr double kPaperUniformShares[] = {0.997, 0.0896, 0.2413};
+// How near a share counts as reaching the paper's (issue 30: 2 percentage points).
+inline constexpr double kShareTolerance = 0.02;
+// (logit(share) - logit(paper's share))^2 summed over the three objective
+// distributions; the shares are (CPFA_u choices + 1/2) / (decisions + 1), so a
+// share of 0 or 1 has a finite logit.
+double share_misfit(const std::vector<std::size_t>& uniform_choices, const std::vector<std::size_t>& decisions);
+
 // theta_1 in [0, 30] (stimulus: resources left near a pickup), theta_2 in
 // [0, 50] (stimulus: active pheromone trails), both searched logarithmically
-// above 0.1 in the GA's scaled encoding.
+// above 0.1 in the GA's scaled encoding: today's reading's genes.
 const ga::GenomeSpec& threshold_genome_spec();
+// The genes of an ADMA file's reading (docs/model.md section 6, "Readings"):
+// theta_1 and theta_2 (each a probability in [0, 1] under a gate, which adds
+// its counts c_1 in [0, 10] and c_2 in [0, 50]), the exponent n in [0.5, 10]
+// when the file's hill is not today's n = 2, and the radius r in [0.05, 3] m
+// when it sets decision point 1's region.
+ga::GenomeSpec calibration_genome_spec(const sim::AdmaSettings& reading);
 
+// The fitted settings of one candidate (those its reading has no gene for
+// keep the ADMA file's values).
 struct Thresholds {
   double pickup = 1.0;  // theta_1
   double nest = 1.0;    // theta_2
+  double exponent = 2.0;
+  double radius = 0.0;
+  double pickup_count = 0.0;
+  double nest_count = 0.0;
   bool operator==(const Thresholds&) const = default;
 };
 
 struct CalibrationConfig {
+  CalibrationObjective objective = CalibrationObjective::worst_ratio;
   ga::GaSettings ga;       // calibration's own defaults: see default_calibration_ga()
   sim::Scenario scenario;
   int runs = 4;              // runs per objective distribution per GA trial seed
@@ -108,7 +145,7 @@ CalibrationInputs calibration_inputs(const sim::FoundStrategy& adma, std::vector
 class CalibrationProblem : public ga::Problem {
  public:
   CalibrationProblem(const CalibrationConfig& config, const CalibrationInputs& inputs, evaluators::TrialRunner& runner);
-  const ga::GenomeSpec& spec() const override { return threshold_genome_spec(); }
+  const ga::GenomeSpec& spec() const override { return spec_; }
   void evaluate(const Eigen::MatrixXd& genomes, std::span<const std::uint64_t> trial_seeds,
                 Eigen::MatrixXd& trial_scores) override;
   std::string name() const override { return "ADMA calibration"; }
@@ -120,6 +157,7 @@ class CalibrationProblem : public ga::Problem {
   const CalibrationConfig& config_;
   const CalibrationInputs& inputs_;
   evaluators::TrialRunner& runner_;
+  ga::GenomeSpec spec_;
   std::function<void()> on_trial_done_;
 };
 
@@ -138,7 +176,9 @@ struct CandidateScore {
   std::string source;  // "starting thresholds", "best of generation 3", "final generation rank 1"
   Thresholds thresholds;
   std::vector<DistributionScore> distributions;  // objective distributions, then (chosen and start only) validation
-  double objective = 0.0;                        // min ratio over the objective distributions
+  double worst_ratio = 0.0;  // min ratio over the objective distributions
+  double share_misfit = 0.0;  // share_misfit() of the objective distributions
+  double objective = 0.0;     // the config's: worst_ratio, or -share_misfit
 };
 
 struct CalibrationResult {

@@ -29,6 +29,7 @@
 #include "comparison/comparison_state.hpp"
 #include "optimisers/evolution_run.hpp"
 #include "experiments/adma_calibration.hpp"
+#include "experiments/adma_study.hpp"
 #include "ga/checkpoint.hpp"
 #include "sim/strategy_library.hpp"
 #include "sim/world.hpp"
@@ -51,6 +52,11 @@ constexpr Specialist kSpecialists[] = {{sim::Distribution::uniform, "CPFA_u"},
                                        {sim::Distribution::mystery, "CPFA_m"}};
 constexpr const char* kCalibratedName = "ADMA_calibrated";
 constexpr const char* kLibraries[] = {"evolved", "published"};
+// ADMA fitted to the paper's Figure 2 (forage calibrate --objective shares):
+// the reading of experiments/adma_study.hpp it uses. Today's until the
+// sensitivity study on the final model names the best faithful one.
+constexpr const char* kPaperName = "ADMA_paper";
+constexpr const char* kPaperReading = "today";
 
 sim::Scenario scenario_with(const std::vector<std::string>& settings) {
   Overrides overrides(settings);
@@ -215,7 +221,7 @@ void library_stage(const ReproduceRequest& request) {
   // Last, so its presence means the library is complete.
   write_file_atomically(path_in(library, "ADMA.yaml"),
                         "# forage reproduce: ADMA over this library's CPFA_u and CPFA_c with the paper's thresholds\n" +
-                            sim::adma_strategy_to_yaml("ADMA", "CPFA_u.yaml", "CPFA_c.yaml", 1.0, 1.0));
+                            sim::adma_strategy_to_yaml("ADMA", "CPFA_u.yaml", "CPFA_c.yaml", sim::AdmaSettings{}));
 }
 
 // The ADMA file and specialists of a library ("evolved" or "published").
@@ -255,6 +261,44 @@ bool calibrate_stage(const ReproduceRequest& request, const ReproductionSettings
     calibrate.library_copy = path_in(library_directory(request.directory), std::string(kCalibratedName) + ".yaml");
   const auto outcome = run_calibration(calibrate);
   return !outcome.interrupted;
+}
+
+std::string paper_directory(const std::string& directory, const std::string& which) {
+  return path_in(directory, "calibrate/paper-" + which);
+}
+
+// The paper reading over the library's CPFA_u and CPFA_c, fitted to Figure 2:
+// calibrate/paper-L/ADMA_paper.yaml, and library/ADMA_paper.yaml for the evolved library.
+bool paper_stage(const ReproduceRequest& request, const ReproductionSettings& settings, const std::string& which) {
+  const std::string library = which == "evolved" ? library_directory(request.directory) : request.published_library;
+  const std::string reading_file = path_in(request.directory, "readings/" + which + "/" + kPaperReading + ".yaml");
+  if (!fs::exists(reading_file)) {
+    fs::create_directories(fs::path(reading_file).parent_path());
+    const auto absolute = [&](const char* name) {
+      return fs::absolute(sim::find_strategy(name, library, "library").path).string();
+    };
+    for (const auto& reading : adma_readings())
+      if (std::string(reading.name) == kPaperReading)
+        write_file_atomically(reading_file, fmt::format("# forage reproduce: ADMA reading '{}' ({})\n", reading.name,
+                                                        reading.description) +
+                                                sim::adma_strategy_to_yaml(kPaperName, absolute("CPFA_u"),
+                                                                           absolute("CPFA_c"), reading.settings));
+  }
+  CalibrateRequest calibrate;
+  calibrate.directory = paper_directory(request.directory, which);
+  calibrate.name = kPaperName;
+  calibrate.threads = request.threads;
+  calibrate.config = calibrate_config(settings);
+  calibrate.config.objective = CalibrationObjective::shares;
+  std::vector<sim::FoundStrategy> specialists;
+  for (const auto& specialist : kSpecialists)
+    specialists.push_back(sim::find_strategy(specialist.name, library, "library"));
+  calibrate.inputs = calibration_inputs(sim::load_found_strategy(reading_file), std::move(specialists));
+  calibrate.provenance.command = command_line();
+  calibrate.provenance.scenario_source = fmt::format("forage reproduce --scale {}", scale_name(request.scale));
+  if (which == "evolved")
+    calibrate.library_copy = path_in(library_directory(request.directory), std::string(kPaperName) + ".yaml");
+  return !run_calibration(calibrate).interrupted;
 }
 
 std::string compare_directory(const std::string& directory, const std::string& which) {
@@ -675,6 +719,20 @@ std::vector<Stage> study_stages(const ReproduceRequest& request, const Reproduct
            return calibration_trials_left(calibration, specialists, generations_saved(checkpoint));
          },
          calibrate_directory(request.directory, name)});
+  }
+  auto paper = calibration;
+  paper.objective = CalibrationObjective::shares;
+  for (const char* which : kLibraries) {
+    const std::string name = which;
+    const std::string checkpoint = path_in(paper_directory(request.directory, name), "checkpoint.bin");
+    stages.push_back(
+        {"fit ADMA_paper to the paper's CPFA_u shares on the " + name + " library",
+         [&request, name] { return fs::exists(path_in(paper_directory(request.directory, name), "report.md")); },
+         [&request, &settings, name] { return paper_stage(request, settings, name); }, checkpoint,
+         calibration_trials_left(paper, specialists, 0), [paper, specialists, checkpoint] {
+           return calibration_trials_left(paper, specialists, generations_saved(checkpoint));
+         },
+         paper_directory(request.directory, name)});
   }
   // ADMA, the five sets and DDSA on every distribution.
   const std::int64_t compare_trials = static_cast<std::int64_t>(specialists + 2) *

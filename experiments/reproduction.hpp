@@ -14,6 +14,11 @@
 //   DIR/calibrate/evolved/      `forage calibrate` of library/ADMA.yaml against
 //                               the evolved five; calibrate/published/ the same for
 //                               the published ADMA and sets
+//   DIR/calibrate/paper-evolved/ `forage calibrate --objective shares` of the
+//                               paper reading (readings/evolved/R.yaml, over
+//                               library/'s CPFA_u and CPFA_c): ADMA_paper.yaml,
+//                               copied to library/; calibrate/paper-published/
+//                               the same over the published sets
 //   DIR/compare/evolved/        `forage compare` of the calibrated ADMA, the five
 //                               CPFA sets and DDSA on all five distributions with
 //                               the evolved library; compare/published/ with the

@@ -58,6 +58,8 @@ class RobotIo {
   // Gripper and survey: picks up a resource within pickup range and returns n,
   // the other resources within the survey radius (-1 when none was in reach).
   int pick_up();
+  // The resource sensor: resources within `radius` metres of the robot.
+  int resources_near(double radius) const;
   bool deliver();  // at the nest with a resource
   void lay_pheromone(double x, double y, double laid_time, double decay_rate);  // at the nest
 

@@ -30,6 +30,14 @@ double response_probability(double stimulus, double threshold) {
   return denominator > 0 ? s2 / denominator : 0.0;
 }
 
+double reading_probability(AdmaResponse response, double exponent, double stimulus, double threshold, double count) {
+  if (response == AdmaResponse::gate) return stimulus > count ? threshold : 0.0;
+  if (exponent == 2.0) return response_probability(stimulus, threshold);  // today's arithmetic, bit for bit
+  const double s = std::pow(stimulus, exponent);
+  const double denominator = s + std::pow(threshold, exponent);
+  return denominator > 0 ? s / denominator : 0.0;
+}
+
 CpfaController::CpfaController(const CpfaParameters& parameters, int robots, const CpfaSettings& settings)
     : uniform_(parameters),
       clustered_(parameters),
@@ -42,8 +50,7 @@ CpfaController::CpfaController(const AdmaSettings& adma, int robots, const CpfaS
     : uniform_(adma.uniform_strategy),
       clustered_(adma.clustered_strategy),
       adaptive_(true),
-      pickup_threshold_(adma.pickup_threshold),
-      nest_threshold_(adma.nest_threshold),
+      adma_(adma),
       settings_(settings),
       navigation_(settings.navigation),
       robots_(static_cast<std::size_t>(robots)) {}
@@ -120,9 +127,11 @@ void CpfaController::search(Robot& robot, RobotIo& io) {
 void CpfaController::pick_up(Robot& robot, RobotIo& io, int others) {
   if (adaptive_) {
     // Decision point 1: resources left near the pickup suggest a cluster.
-    const bool clustered = io.random().uniform() < response_probability(others, pickup_threshold_);
+    const int stimulus = adma_.pickup_radius > 0.0 ? io.resources_near(adma_.pickup_radius) : others;
+    const bool clustered = io.random().uniform() < reading_probability(adma_.response, adma_.response_exponent, stimulus,
+                                                                       adma_.pickup_threshold, adma_.pickup_count);
     robot.strategy = clustered ? StrategyChoice::clustered : StrategyChoice::uniform;
-    io.record_decision(DecisionPoint::pickup, others, robot.strategy);
+    io.record_decision(DecisionPoint::pickup, stimulus, robot.strategy);
   }
   robot.state = State::surveying;
   robot.sensed = others + 1;
@@ -156,16 +165,29 @@ void CpfaController::go_home(Robot& robot, RobotIo& io) {
   decide_at_nest(robot, io);
 }
 
+// The trails the nest reports: every active one, or those laid within the
+// reading's window (a pheromone's laid time is part of what the nest holds).
+int CpfaController::nest_stimulus(const PheromoneBoard& board, RobotIo& io) const {
+  if (adma_.nest_window <= 0.0) return board.active();
+  const double since = static_cast<double>(io.tick()) / io.ticks_per_second() - adma_.nest_window;
+  int recent = 0;
+  for (const Pheromone& pheromone : board.pheromones()) recent += pheromone.laid_time >= since;
+  return recent;
+}
+
 void CpfaController::decide_at_nest(Robot& robot, RobotIo& io) {
   const PheromoneBoard& board = io.nest_pheromones();
-  if (adaptive_ && robot.strategy == StrategyChoice::uniform) {
-    // Decision point 2: many active trails suggest clustered resources.
-    const int trails = board.active();
-    const bool clustered = io.random().uniform() < response_probability(trails, nest_threshold_);
-    if (clustered) robot.strategy = StrategyChoice::clustered;
+  const bool decides = robot.strategy == StrategyChoice::uniform || adma_.nest_returns_to_uniform;
+  if (adaptive_ && decides) {
+    // Decision point 2: many trails suggest clustered resources. In today's
+    // reading only a robot on CPFA_u draws (CPFA_c keeps CPFA_c).
+    const int trails = nest_stimulus(board, io);
+    const bool clustered = io.random().uniform() < reading_probability(adma_.response, adma_.response_exponent, trails,
+                                                                       adma_.nest_threshold, adma_.nest_count);
+    robot.strategy = clustered ? StrategyChoice::clustered : StrategyChoice::uniform;
     io.record_decision(DecisionPoint::nest, trails, robot.strategy);
   } else if (adaptive_) {
-    io.record_decision(DecisionPoint::nest, board.active(), robot.strategy);  // CPFA_c keeps CPFA_c
+    io.record_decision(DecisionPoint::nest, nest_stimulus(board, io), robot.strategy);  // CPFA_c keeps CPFA_c
   }
   const CpfaParameters& p = parameters(robot);
   const double lay_probability = poisson_cdf(robot.sensed, p.rate_of_laying_pheromone);

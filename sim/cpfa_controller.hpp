@@ -21,6 +21,10 @@ namespace forage::sim {
 double informed_search_sigma(double omega, double rate_of_informed_search_decay, int step);
 // Response threshold: P = s^2 / (s^2 + theta^2) (0 when s = theta = 0).
 double response_probability(double stimulus, double threshold);
+// The probability of taking CPFA_c under an ADMA reading (docs/model.md
+// section 6, "Readings"): hill s^n / (s^n + theta^n) (0 when s = theta = 0;
+// n = 2 is response_probability), or gate: theta when s > count, else 0.
+double reading_probability(AdmaResponse response, double exponent, double stimulus, double threshold, double count);
 
 struct CpfaSettings {
   NavigationSettings navigation;
@@ -57,14 +61,14 @@ class CpfaController {
   void go_home(Robot& robot, RobotIo& io);
   void pick_up(Robot& robot, RobotIo& io, int others);
   void decide_at_nest(Robot& robot, RobotIo& io);
+  int nest_stimulus(const PheromoneBoard& board, RobotIo& io) const;
   void set_search_target(Robot& robot, RobotIo& io, double turn);
   void set_random_wall_target(Robot& robot, RobotIo& io);
 
   CpfaParameters uniform_;
   CpfaParameters clustered_;
   bool adaptive_;  // ADMA: switch strategies at the decision points
-  double pickup_threshold_ = 1.0;
-  double nest_threshold_ = 1.0;
+  AdmaSettings adma_;  // the thresholds and the reading (its CPFA sets are uniform_ and clustered_)
   CpfaSettings settings_;
   Navigation navigation_;
   std::vector<Robot> robots_;

@@ -92,13 +92,13 @@ void ResourceField::remove(int index) {
 }
 
 template <typename Visit>
-void ResourceField::visit_near(double x, double y, Visit&& visit) const {
+void ResourceField::visit_near(double x, double y, Visit&& visit, std::int64_t reach) const {
   const std::int64_t column = column_of(x);
   const std::int64_t row = column_of(y);
-  const std::int64_t row_end = std::min(row + 1, cells_per_side_ - 1);
-  const std::int64_t column_end = std::min(column + 1, cells_per_side_ - 1);
-  for (std::int64_t r = std::max<std::int64_t>(row - 1, 0); r <= row_end; ++r)
-    for (std::int64_t c = std::max<std::int64_t>(column - 1, 0); c <= column_end; ++c) {
+  const std::int64_t row_end = std::min(row + reach, cells_per_side_ - 1);
+  const std::int64_t column_end = std::min(column + reach, cells_per_side_ - 1);
+  for (std::int64_t r = std::max<std::int64_t>(row - reach, 0); r <= row_end; ++r)
+    for (std::int64_t c = std::max<std::int64_t>(column - reach, 0); c <= column_end; ++c) {
       const std::int64_t key = cell_key(c, r);
       for (int index = bucket_head_[bucket_of(c, r)]; index >= 0; index = next_[static_cast<std::size_t>(index)])
         if (direct_ || cell_[static_cast<std::size_t>(index)] == key) visit(index);
@@ -123,11 +123,13 @@ int ResourceField::find_within(double x, double y, double radius, double* neares
 int ResourceField::count_within(double x, double y, double radius, int excluded) const {
   int count = 0;
   const double radius_squared = radius * radius;
+  // A radius wider than a cell (an ADMA reading's region) looks further out.
+  const auto reach = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(radius / cell_size_)));
   visit_near(x, y, [&](int index) {
     const double dx = x_[static_cast<std::size_t>(index)] - x;
     const double dy = y_[static_cast<std::size_t>(index)] - y;
     if (index != excluded && dx * dx + dy * dy <= radius_squared) ++count;
-  });
+  }, reach);
   return count;
 }
 

@@ -18,7 +18,8 @@ namespace forage::sim {
 
 class ResourceField {
  public:
-  // `half_size`: half the arena side (metres); `cell_size` >= every query radius.
+  // `half_size`: half the arena side (metres); `cell_size` >= every query radius
+  // but count_within's.
   void configure(double half_size, double cell_size, int capacity);
   void clear();
 
@@ -30,7 +31,8 @@ class ResourceField {
   // `nearest`, also the distance of the nearest present resource in the
   // surrounding cells when it is closer than *nearest.
   int find_within(double x, double y, double radius, double* nearest = nullptr) const;
-  // Present resources within `radius` of (x, y), not counting `excluded`.
+  // Present resources within `radius` of (x, y), not counting `excluded` (any
+  // radius: one wider than a cell looks at more cells).
   int count_within(double x, double y, double radius, int excluded = -1) const;
 
   int remaining() const { return remaining_; }
@@ -56,7 +58,7 @@ class ResourceField {
   static std::int64_t cells_per_side(double half_size, double cell_size);
   static std::uint32_t bucket_count(double half_size, double cell_size, int capacity);
   template <typename Visit>
-  void visit_near(double x, double y, Visit&& visit) const;
+  void visit_near(double x, double y, Visit&& visit, std::int64_t reach = 1) const;  // reach: cells each way
 
   double half_size_ = 0.0;
   double cell_size_ = 1.0;

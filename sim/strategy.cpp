@@ -110,6 +110,46 @@ CpfaParameters load_cpfa_set(YamlReader& reader, const std::string& key, std::st
   return std::get<CpfaParameters>(file.strategy);
 }
 
+// A key that only one choice of `setting` reads, given with another: refused
+// at its line rather than silently ignored.
+void refuse_unless(YamlReader& reader, bool applies, const std::string& key, const std::string& needs) {
+  if (!applies && reader.given(key)) reader.fail(key, fmt::format("'{}' is only read with {}", key, needs));
+}
+
+// The thresholds and the reading of ADMA's decision model (docs/model.md section 6, "Readings").
+void read_adma_reading(YamlReader& reader, AdmaSettings& settings) {
+  const std::string response = reader.choice("response", {"hill", "gate"}, "hill");
+  const bool gate = response == "gate";
+  settings.response = gate ? AdmaResponse::gate : AdmaResponse::hill;
+  // A gate's threshold is the probability a draw falls below.
+  const double high = gate ? 1.0 : 1.0e6;
+  for (const char* key : {"pickup_threshold", "nest_threshold"})
+    if (gate && reader.given(key) && reader.real(key, 0.0, 1.0e6, 0.0) > 1.0)
+      reader.fail(key, fmt::format("'{}' with response: gate is the probability of the 'yes' path; expected a "
+                                   "number in [0, 1]",
+                                   key));
+  settings.pickup_threshold = reader.real("pickup_threshold", 0.0, high, settings.pickup_threshold);
+  settings.nest_threshold = reader.real("nest_threshold", 0.0, high, settings.nest_threshold);
+  refuse_unless(reader, !gate, "response_exponent", "response: hill");
+  settings.response_exponent = reader.real("response_exponent", 0.1, 20.0, settings.response_exponent);
+  for (const char* key : {"pickup_count", "nest_count"}) refuse_unless(reader, gate, key, "response: gate");
+  settings.pickup_count = reader.real("pickup_count", 0.0, 1.0e6, settings.pickup_count);
+  settings.nest_count = reader.real("nest_count", 0.0, 1.0e6, settings.nest_count);
+
+  const bool radius = reader.choice("pickup_region", {"survey", "radius"}, "survey") == "radius";
+  refuse_unless(reader, radius, "pickup_radius", "pickup_region: radius");
+  if (radius && !reader.given("pickup_radius"))
+    reader.fail("pickup_region", "'pickup_region: radius' needs 'pickup_radius' (metres around the pickup)");
+  settings.pickup_radius = reader.real("pickup_radius", 0.01, 10.0, settings.pickup_radius);
+
+  const bool recent = reader.choice("nest_stimulus", {"active", "recent"}, "active") == "recent";
+  refuse_unless(reader, recent, "nest_window", "nest_stimulus: recent");
+  if (recent && !reader.given("nest_window"))
+    reader.fail("nest_stimulus", "'nest_stimulus: recent' needs 'nest_window' (seconds since a trail was laid)");
+  settings.nest_window = reader.real("nest_window", 1.0, 1.0e6, settings.nest_window);
+  settings.nest_returns_to_uniform = reader.flag("nest_returns_to_uniform", settings.nest_returns_to_uniform);
+}
+
 StrategyFile load_strategy_file(const std::string& path, std::vector<std::string>& chain) {
   std::error_code error;
   chain.push_back(std::filesystem::weakly_canonical(path, error).string());
@@ -127,8 +167,7 @@ StrategyFile load_strategy_file(const std::string& path, std::vector<std::string
     settings.uniform_strategy = load_cpfa_set(reader, "uniform_strategy", settings.uniform_strategy_file, chain);
     settings.clustered_strategy =
         load_cpfa_set(reader, "clustered_strategy", settings.clustered_strategy_file, chain);
-    settings.pickup_threshold = reader.real("pickup_threshold", 0.0, 1.0e6, settings.pickup_threshold);
-    settings.nest_threshold = reader.real("nest_threshold", 0.0, 1.0e6, settings.nest_threshold);
+    read_adma_reading(reader, settings);
     file.strategy = settings;
   } else {
     DdsaSettings settings;
@@ -192,14 +231,32 @@ std::string cpfa_strategy_to_yaml(const std::string& name, const std::string& ev
   return text;
 }
 
+std::string adma_reading_yaml(const AdmaSettings& settings) {
+  const AdmaSettings today;
+  std::string text;
+  if (settings.response == AdmaResponse::gate) {
+    text += "response: gate  # P = theta when the stimulus is above the count, else 0\n";
+    text += fmt::format("pickup_count: {}\nnest_count: {}\n", settings.pickup_count, settings.nest_count);
+  } else if (settings.response_exponent != today.response_exponent) {
+    text += fmt::format("response_exponent: {}  # n in s^n / (s^n + theta^n)\n", settings.response_exponent);
+  }
+  if (settings.pickup_radius > 0.0)
+    text += fmt::format("pickup_region: radius\npickup_radius: {}  # m\n", settings.pickup_radius);
+  if (settings.nest_window > 0.0)
+    text += fmt::format("nest_stimulus: recent\nnest_window: {}  # s\n", settings.nest_window);
+  if (settings.nest_returns_to_uniform) text += "nest_returns_to_uniform: true\n";
+  return text;
+}
+
 std::string adma_strategy_to_yaml(const std::string& name, const std::string& uniform_strategy_file,
-                                  const std::string& clustered_strategy_file, double pickup_threshold,
-                                  double nest_threshold) {
+                                  const std::string& clustered_strategy_file, const AdmaSettings& settings) {
   return fmt::format(
-      "# ADMA: every robot starts on the uniform strategy and re-decides by response thresholds.\n"
-      "name: {}\nalgorithm: adma\nuniform_strategy: \"{}\"  # relative to this file\n"
-      "clustered_strategy: \"{}\"\npickup_threshold: {}  # theta_1\nnest_threshold: {}  # theta_2\n",
-      name, uniform_strategy_file, clustered_strategy_file, pickup_threshold, nest_threshold);
+             "# ADMA: every robot starts on the uniform strategy and re-decides by response thresholds.\n"
+             "name: {}\nalgorithm: adma\nuniform_strategy: \"{}\"  # relative to this file\n"
+             "clustered_strategy: \"{}\"\npickup_threshold: {}  # theta_1\nnest_threshold: {}  # theta_2\n",
+             name, uniform_strategy_file, clustered_strategy_file, settings.pickup_threshold,
+             settings.nest_threshold) +
+         adma_reading_yaml(settings);
 }
 
 const char* algorithm_name(const Strategy& strategy) {

@@ -2,6 +2,7 @@
 // Strategy files: what a swarm runs. A CPFA parameter set, the ADMA settings
 // (two CPFA sets and two thresholds) or the DDSA settings, each a YAML file
 // in `params/` whose `algorithm:` key says which.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <variant>
@@ -33,7 +34,14 @@ const std::vector<CpfaParameterInfo>& cpfa_parameter_info();
 std::vector<double> to_vector(const CpfaParameters& parameters);
 CpfaParameters cpfa_from_vector(const std::vector<double>& values);
 
-// ADMA (docs/model.md, "ADMA").
+// How a stimulus s and a threshold theta give the probability of taking
+// CPFA_c (docs/model.md section 6, "Readings").
+enum class AdmaResponse : std::uint8_t {
+  hill,  // s^n / (s^n + theta^n), n = response_exponent (today's reading: n = 2)
+  gate,  // theta when s is above the decision point's count, else 0
+};
+
+// ADMA (docs/model.md, "ADMA"). The defaults are today's reading.
 struct AdmaSettings {
   CpfaParameters uniform_strategy;    // CPFA_u, every robot starts on it
   CpfaParameters clustered_strategy;  // CPFA_c
@@ -41,7 +49,17 @@ struct AdmaSettings {
   std::string clustered_strategy_file;
   double pickup_threshold = 1.0;  // theta_1, stimulus: resources left near the pickup
   double nest_threshold = 1.0;    // theta_2, stimulus: active pheromone trails
+  AdmaResponse response = AdmaResponse::hill;
+  double response_exponent = 2.0;  // n (hill)
+  double pickup_count = 0.0;       // gate: decision point 1 needs more resources than this
+  double nest_count = 0.0;         // gate: decision point 2 needs more trails than this
+  double pickup_radius = 0.0;      // m, decision point 1's region; 0: the survey's reach (survey_radius)
+  double nest_window = 0.0;        // s, decision point 2 counts trails laid this recently; 0: every active trail
+  bool nest_returns_to_uniform = false;  // decision point 2 may send a robot on CPFA_c back to CPFA_u
 };
+// The reading's settings as ADMA-file lines, only those that differ from
+// today's reading (empty for today's), each ending in a newline.
+std::string adma_reading_yaml(const AdmaSettings& settings);
 
 // DDSA, with the motion settings of DDSA-ARGoS's experiments (docs/model.md, "DDSA").
 struct DdsaSettings {
@@ -84,9 +102,9 @@ std::string cpfa_strategy_to_yaml(const std::string& name, const std::string& ev
                                   const CpfaParameters& parameters, const std::optional<Provenance>& provenance);
 // The YAML text of an ADMA strategy file naming its two CPFA files (paths as
 // given: relative ones are read relative to the ADMA file).
+// An ADMA file of `settings`' thresholds and reading (its CPFA sets named by the given paths).
 std::string adma_strategy_to_yaml(const std::string& name, const std::string& uniform_strategy_file,
-                                  const std::string& clustered_strategy_file, double pickup_threshold,
-                                  double nest_threshold);
+                                  const std::string& clustered_strategy_file, const AdmaSettings& settings);
 const char* algorithm_name(const Strategy& strategy);  // "cpfa", "adma" or "ddsa"
 
 }  // namespace forage::sim

@@ -179,6 +179,8 @@ int RobotIo::pick_up() {
   return world_.resources_.count_within(x(), y(), world_.scenario_.survey_radius);
 }
 
+int RobotIo::resources_near(double radius) const { return world_.resources_.count_within(x(), y(), radius); }
+
 bool RobotIo::deliver() {
   const auto i = static_cast<std::size_t>(robot_);
   if (!world_.carrying_[i] || !at_nest()) return false;

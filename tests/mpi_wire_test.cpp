@@ -34,6 +34,13 @@ TEST(MpiWire, StrategiesRoundTrip) {
   adma.clustered_strategy_file = "";
   adma.pickup_threshold = 3.25;
   adma.nest_threshold = 1.0 / 7.0;
+  adma.response = sim::AdmaResponse::gate;  // every reading setting away from its default
+  adma.response_exponent = 3.5;
+  adma.pickup_count = 2.5;
+  adma.nest_count = 11;
+  adma.pickup_radius = 0.75;
+  adma.nest_window = 90;
+  adma.nest_returns_to_uniform = true;
   const std::vector<sim::Strategy> strategies = {some_cpfa(0.0), adma, sim::DdsaSettings{}};
 
   wire::Writer writer;
@@ -54,6 +61,13 @@ TEST(MpiWire, StrategiesRoundTrip) {
   EXPECT_EQ(a.clustered_strategy_file, adma.clustered_strategy_file);
   EXPECT_EQ(a.pickup_threshold, adma.pickup_threshold);
   EXPECT_EQ(a.nest_threshold, adma.nest_threshold);
+  EXPECT_EQ(a.response, adma.response);
+  EXPECT_EQ(a.response_exponent, adma.response_exponent);
+  EXPECT_EQ(a.pickup_count, adma.pickup_count);
+  EXPECT_EQ(a.nest_count, adma.nest_count);
+  EXPECT_EQ(a.pickup_radius, adma.pickup_radius);
+  EXPECT_EQ(a.nest_window, adma.nest_window);
+  EXPECT_EQ(a.nest_returns_to_uniform, adma.nest_returns_to_uniform);
   EXPECT_TRUE(std::holds_alternative<sim::DdsaSettings>(ddsa));
 }
 

@@ -117,7 +117,7 @@ TEST_F(ReadmeExamples, EveryHelpRuns) {
   ASSERT_EQ(run("--help", output), 0) << output;
   for (const auto* command :
        {"evaluate", "render", "record", "view", "bench", "evolve", "resume", "export", "refine", "compare",
-        "calibrate", "reproduce"}) {
+        "calibrate", "reproduce", "adma-study"}) {
     EXPECT_EQ(run(std::string(command) + " --help", output), 0) << command << "\n" << output;
     // The example every --set help gives must work as written.
     if (output.find("--set robots=48 --set duration=600") != std::string::npos) {

@@ -1,5 +1,6 @@
 // forage calibrate ADMA_FILE --out DIR: ADMA's two thresholds tuned by the GA
 // (experiments/adma_calibration.hpp has the objective, seeds and files).
+#include <cmath>
 #include <optional>
 
 #include <fmt/format.h>
@@ -20,6 +21,7 @@ struct CalibrateOptions {
   std::string out;
   std::string name;
   std::string specialists;
+  std::string objective = "worst-ratio";
   ScenarioOptions scenario;
   std::uint64_t seed = 1;
   int threads = 0;
@@ -41,6 +43,7 @@ int run_calibrate(const CalibrateOptions& options) {
   config.ga = ga::load_ga_settings_text(ga::canonical_settings_text(experiments::default_calibration_ga()),
                                         "calibration's GA defaults", &overrides);
   config.ga.seed = options.seed;
+  config.objective = experiments::parse_calibration_objective(options.objective);
   config.scenario = load_scenario_options(options.scenario, overrides);
   experiments::take_calibration_settings(overrides, config);
   std::vector<std::string> known = ga::ga_setting_keys();
@@ -75,6 +78,26 @@ int run_calibrate(const CalibrateOptions& options) {
   const auto& start = result.candidates[0];
   const auto& chosen = result.candidates[result.chosen];
   if (outcome.resumed_at > 0) fmt::print("Resumed after generation {}\n", outcome.resumed_at);
+  if (request.config.objective == experiments::CalibrationObjective::shares) {
+    const auto& t = chosen.thresholds;
+    fmt::print("Fitted to the paper's CPFA_u shares after {} generations: theta_1 {} theta_2 {} n {} radius {} counts "
+               "{} / {} ({}), logit misfit {:.4f} on {} fresh runs per distribution (starting settings: {:.4f})\n",
+               outcome.state.generation, t.pickup, t.nest, t.exponent, t.radius, t.pickup_count, t.nest_count,
+               chosen.source, chosen.share_misfit, request.config.validation_runs, start.share_misfit);
+    bool reached = true;
+    for (std::size_t d = 0; d < experiments::objective_distributions().size(); ++d) {
+      const auto& share = chosen.distributions[d].uniform_share;
+      const double paper = experiments::kPaperUniformShares[d];
+      reached = reached && std::abs(share.share - paper) <= experiments::kShareTolerance;
+      fmt::print("  {:<10} CPFA_u share {:.1f}% [{:.1f}, {:.1f}]  paper {:.2f}%\n",
+                 sim::distribution_name(chosen.distributions[d].distribution), 100 * share.share,
+                 100 * share.ci95_low, 100 * share.ci95_high, 100 * paper);
+    }
+    fmt::print("{}\n", reached ? "This reading reaches the three shares at once (each within 2 points)."
+                               : "This reading does not reach the three shares at once (see report.md).");
+    fmt::print("Calibrated file: {}\nReport:          {}/report.md\n", outcome.calibrated_file, options.out);
+    return 0;
+  }
   fmt::print("Calibrated after {} generations: theta_1 {} theta_2 {} ({}), worst ratio to the best specialist {:.3f} "
              "on {} fresh runs per distribution (starting thresholds {} / {}: {:.3f})\n",
              outcome.state.generation, chosen.thresholds.pickup, chosen.thresholds.nest, chosen.source,
@@ -108,6 +131,12 @@ void add_calibrate_command(CLI::App& app, Action& action) {
   command->add_option("--seed", options->seed, "GA random seed (same seed, same calibration)")
       ->capture_default_str()
       ->check(seed_validator());
+  command->add_option("--objective", options->objective,
+                      "worst-ratio: maximise ADMA's worst ratio to the best specialist; shares: fit ADMA's CPFA_u "
+                      "shares to the paper's Figure 2 (99.7 / 8.96 / 24.13% on uniform / clustered / powerlaw), "
+                      "fitting the reading's exponent or radius too where it has one")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"worst-ratio", "shares"}));
   add_threads_option(*command, options->threads);
   add_scenario_options(*command, options->scenario);
   command->footer(

@@ -25,5 +25,6 @@ void add_record_command(CLI::App& app, Action& action);
 void add_view_command(CLI::App& app, Action& action);
 void add_calibrate_command(CLI::App& app, Action& action);
 void add_reproduce_command(CLI::App& app, Action& action);
+void add_adma_study_command(CLI::App& app, Action& action);
 
 }  // namespace forage::tools

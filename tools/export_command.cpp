@@ -79,10 +79,13 @@ int run_export(const ExportOptions& options) {
     const std::string exported = relative_to_file(result.path, adma->path);
     const std::string partner = relative_to_file(adma->partner_path, adma->path);
     const std::string adma_name = "ADMA_" + options.name;
-    write_file_atomically(adma->path, sim::adma_strategy_to_yaml(
-                                          adma_name, adma->exported_is_uniform ? exported : partner,
-                                          adma->exported_is_uniform ? partner : exported, options.pickup_threshold,
-                                          options.nest_threshold));
+    sim::AdmaSettings thresholds;
+    thresholds.pickup_threshold = options.pickup_threshold;
+    thresholds.nest_threshold = options.nest_threshold;
+    write_file_atomically(adma->path, sim::adma_strategy_to_yaml(adma_name,
+                                                                 adma->exported_is_uniform ? exported : partner,
+                                                                 adma->exported_is_uniform ? partner : exported,
+                                                                 thresholds));
     fmt::print("Wrote {} ({}: {} as the {} strategy, {} as the {} one)\n", adma->path, adma_name, options.name,
                adma->exported_is_uniform ? "uniform" : "clustered", adma->partner_path,
                adma->exported_is_uniform ? "clustered" : "uniform");

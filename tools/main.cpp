@@ -34,6 +34,7 @@ static int run_command(int argc, char** argv) {
   forage::tools::add_view_command(app, action);
   forage::tools::add_calibrate_command(app, action);
   forage::tools::add_reproduce_command(app, action);
+  forage::tools::add_adma_study_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
