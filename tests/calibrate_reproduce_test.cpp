@@ -192,19 +192,26 @@ TEST(Reproduce, RunsEndToEndAndResumesAfterKillMinus9ToTheSameReport) {
   const std::string arguments = " --scale tiny --seed 3 --threads 2";
   const Result run = forage("reproduce --out " + whole.string() + arguments);
   ASSERT_EQ(run.status, 0) << run.output;
-  EXPECT_NE(run.output.find("stage 1/11: evolve CPFA_u on uniform"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("stage 1/13: evolve CPFA_u on uniform"), std::string::npos) << run.output;
   // Each stage's announcement gives the whole study's share done and its ETA.
   const StudyProgress fresh = first_study_progress(run.output);
   EXPECT_EQ(fresh.percent, 0) << run.output;
   EXPECT_GT(fresh.trials, 0) << run.output;
-  EXPECT_NE(run.output.find(fmt::format("stage 11/11: write report.md (study: 100% of {} trials done, ETA 0 s)",
+  EXPECT_NE(run.output.find(fmt::format("stage 13/13: write report.md (study: 100% of {} trials done, ETA 0 s)",
                                         fresh.trials)),
             std::string::npos)
       << run.output;
   for (const char* name : {"library/CPFA_u.yaml", "library/CPFA_m.yaml", "library/ADMA.yaml",
                            "calibrate/evolved/ADMA_calibrated.yaml", "calibrate/published/ADMA_calibrated.yaml",
-                           "compare/evolved/summary.json", "compare/published/summary.json", "report.md"})
+                           "compare/evolved/summary.json", "compare/published/summary.json", "report.md",
+                           "calibrate/paper-evolved/ADMA_paper.yaml", "calibrate/paper-published/ADMA_paper.yaml",
+                           "library/ADMA_paper.yaml"})
     EXPECT_TRUE(fs::exists(whole / name)) << name;
+  // ADMA_paper is fitted to the paper's shares, over the library's own CPFA_u and CPFA_c.
+  EXPECT_NE(read_whole_file((whole / "calibrate/paper-evolved/report.md").string()).find("Fit to the paper's Figure 2"),
+            std::string::npos);
+  const auto paper = std::get<sim::AdmaSettings>(sim::load_strategy((whole / "library/ADMA_paper.yaml").string()).strategy);
+  EXPECT_EQ(fs::canonical(paper.uniform_strategy_file), fs::canonical(whole / "library/CPFA_u.yaml"));
   // library/ is the whole evolved library: the calibrated ADMA beside the sets it runs.
   const auto calibrated = sim::load_strategy((whole / "library/ADMA_calibrated.yaml").string());
   const auto& calibrated_adma = std::get<sim::AdmaSettings>(calibrated.strategy);
@@ -263,9 +270,10 @@ TEST(Reproduce, RunsEndToEndAndResumesAfterKillMinus9ToTheSameReport) {
   for (const char* line : {R"(\n +1  evolve CPFA_u on uniform +done: generation 2/2, GA clock [0-9])",
                            R"(\n +6  export the evolved library +done\n)",
                            R"(\n +8  calibrate ADMA on the published library +done: generation 2/2)",
-                           R"(\n +9  compare every algorithm with the evolved library +in progress\n)",
-                           R"(\n +10  compare every algorithm with the published library +not started\n)",
-                           R"(\n +11  write report.md +not started\n)"})
+                           R"(\n +10  fit ADMA_paper to the paper's CPFA_u shares on the published library +done: generation 2/2)",
+                           R"(\n +11  compare every algorithm with the evolved library +in progress\n)",
+                           R"(\n +12  compare every algorithm with the published library +not started\n)",
+                           R"(\n +13  write report.md +not started\n)"})
     EXPECT_TRUE(std::regex_search(status.output, std::regex(line))) << line << "\n" << status.output;
   std::smatch share;
   ASSERT_TRUE(std::regex_search(status.output, share, std::regex(R"(Trials: [0-9,]+ of ([0-9,]+) done \(([0-9]+)%\))")))
@@ -309,7 +317,7 @@ TEST(Reproduce, RunsEndToEndAndResumesAfterKillMinus9ToTheSameReport) {
   EXPECT_NE(finished.output.find(fmt::format("Trials: {} of {} done (100%)\n", fresh.trials, fresh.trials)),
             std::string::npos)
       << finished.output;
-  EXPECT_NE(again.output.find("0 stages run, 10 finished before"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("0 stages run, 12 finished before"), std::string::npos) << again.output;
   EXPECT_EQ(report_numbers(killed), report);
 
   // Other settings in the same directory are refused, nothing changed.
@@ -352,7 +360,7 @@ TEST(Reproduce, EvolutionsRunAtOnceAsSeparateProcessesThenTheRestGiveTheSameRepo
   EXPECT_FALSE(fs::exists(split / "library")) << "an evolution task went on to the next stage";
   const Result rest = forage("reproduce --out " + split.string() + arguments);
   ASSERT_EQ(rest.status, 0) << rest.output;
-  EXPECT_NE(rest.output.find("5 stages run, 5 finished before"), std::string::npos) << rest.output;
+  EXPECT_NE(rest.output.find("7 stages run, 5 finished before"), std::string::npos) << rest.output;
   EXPECT_EQ(report_numbers(split), report_numbers(whole));
   // Every evolution's time is in stages.csv, none lost to another task's write.
   const std::string stages = read_whole_file((split / "stages.csv").string());
