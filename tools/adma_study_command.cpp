@@ -1,6 +1,8 @@
 // forage adma-study --out DIR: every ADMA reading, calibrated by both
 // objectives on both libraries, compared on all five distributions
 // (experiments/adma_study.hpp has the stages and files).
+#include <cstdio>
+
 #include <fmt/format.h>
 
 #include "core/build_info.hpp"
@@ -18,6 +20,8 @@ namespace {
 struct AdmaStudyOptions {
   std::string out;
   std::string readings = "today,steep,gate,radius,recent";
+  std::string libraries = "published,evolved";
+  std::string objectives = "worst-ratio,shares";
   std::string published;
   std::string evolved;
   int runs = 100;
@@ -37,8 +41,14 @@ int run_adma_study(const AdmaStudyOptions& options) {
   for (const auto& reading : experiments::adma_readings()) known.push_back(reading.name);
   request.readings = evaluators::parse_name_list(options.readings, known, "--readings");
   const std::string params = params_directory();
-  request.libraries = {{"published", options.published.empty() ? params : options.published},
-                       {"evolved", options.evolved.empty() ? params + "/evolved" : options.evolved}};
+  request.libraries.clear();
+  for (const auto& library : evaluators::parse_name_list(options.libraries, {"published", "evolved"}, "--libraries"))
+    request.libraries.push_back(
+        {library, library == "published" ? (options.published.empty() ? params : options.published)
+                                         : (options.evolved.empty() ? params + "/evolved" : options.evolved)});
+  request.objectives.clear();
+  for (const auto& objective : evaluators::parse_name_list(options.objectives, {"worst-ratio", "shares"}, "--objectives"))
+    request.objectives.push_back(experiments::parse_calibration_objective(objective));
   request.ddsa = sim::find_strategy("DDSA", params, "library").path;
   Overrides overrides(options.scenario.settings);
   auto& calibration = request.calibration;
@@ -59,10 +69,11 @@ int run_adma_study(const AdmaStudyOptions& options) {
                        sim::Distribution::jumble, sim::Distribution::mystery},
                       options.threads);
   const auto trials = experiments::adma_study_trials_left(request);
-  fmt::print("ADMA study: {} readings x {} libraries x 2 objectives; at most {} trials left ({:.0f} simulated hours; "
+  fmt::print("ADMA study: {} readings x {} libraries x {} objectives; at most {} trials left ({:.0f} simulated hours; "
              "`forage bench` gives this machine's pace)\n",
-             request.readings.size(), request.libraries.size(), trials,
+             request.readings.size(), request.libraries.size(), request.objectives.size(), trials,
              static_cast<double>(trials) * calibration.scenario.duration / 3600.0);
+  std::fflush(stdout);  // before the stages' progress on stderr
   const auto outcome = experiments::run_adma_study(request);
   if (outcome.interrupted) {
     fmt::print(stderr, "forage: interrupted; every finished stage and the state of the one in progress are saved.\n"
@@ -84,6 +95,9 @@ void add_adma_study_command(CLI::App& app, Action& action) {
   command->add_option("--out,-o", options->out, "Study directory (created; the same command again continues it)")
       ->required();
   command->add_option("--readings", options->readings, "Comma-separated readings (docs/model.md section 6)")
+      ->capture_default_str();
+  command->add_option("--libraries", options->libraries, "Comma-separated: published, evolved")->capture_default_str();
+  command->add_option("--objectives", options->objectives, "Comma-separated calibration objectives: worst-ratio, shares")
       ->capture_default_str();
   command->add_option("--published", options->published, "The published library (default: params/)");
   command->add_option("--evolved", options->evolved, "The evolved library (default: params/evolved/)");
