@@ -14,6 +14,7 @@
 #include "core/csv.hpp"
 #include "core/input_error.hpp"
 #include "core/run_lock.hpp"
+#include "evaluators/output_schema.hpp"
 #include "sim/strategy_library.hpp"
 #include "sim/world.hpp"
 
@@ -194,6 +195,23 @@ std::string calibration_lines(const AdmaStudyRequest& request) {
   return text;
 }
 
+// What made the study's own files: the version and commit, command, scenario
+// and seeds ('#' lines); every stage's own files name their strategies and hashes.
+std::string provenance_of(const AdmaStudyRequest& request) {
+  evaluators::OutputProvenance provenance;
+  provenance.command = request.command;
+  provenance.scenario_source = "forage adma-study";
+  provenance.scenario = request.calibration.scenario;
+  provenance.seeds = fmt::format(
+      "calibrations: GA seed {} (forage calibrate); comparisons: forage compare --seed {}; ratio CIs: bootstrap "
+      "seed derive_seed({}, distribution index in the comparison)",
+      request.calibration.ga.seed, request.seed, request.seed);
+  for (const auto& library : request.libraries)
+    for (const char* name : kSpecialists)
+      provenance.strategies.push_back(evaluators::record_of(sim::find_strategy(name, library.directory, "library")));
+  return evaluators::provenance_comment(provenance);
+}
+
 }  // namespace
 
 const std::vector<AdmaReading>& adma_readings() {
@@ -363,8 +381,9 @@ AdmaStudyOutcome run_adma_study(const AdmaStudyRequest& request) {
     const std::string runs = path_in(compare_directory(request, library), "runs.csv");
     for (auto& row : adma_study_rows(read_text(runs), runs, library.name, request.seed)) rows.push_back(row);
   }
-  write_file_atomically(path_in(request.directory, "table.csv"), table_csv(rows));
-  write_file_atomically(path_in(request.directory, "table.md"), table_markdown(rows));
+  const std::string provenance = provenance_of(request);
+  write_file_atomically(path_in(request.directory, "table.csv"), provenance + table_csv(rows));
+  write_file_atomically(path_in(request.directory, "table.md"), provenance + "\n" + table_markdown(rows));
   const auto pictures = draw_ratios(request, rows);
   std::string report = fmt::format("# Does ADMA's flexibility hold? (forage adma-study)\n\nCommand: `{}`\n\n",
                                    request.command);
@@ -377,6 +396,7 @@ AdmaStudyOutcome run_adma_study(const AdmaStudyRequest& request) {
   report += table_markdown(rows) + "\n";
   for (const auto& picture : pictures) report += fmt::format("![{0}]({0}.png)\n\n", picture);
   report += "## Calibrations\n\n" + calibration_lines(request);
+  report += "\n## Provenance\n\n```\n" + provenance + "```\n";
   outcome.report = path_in(request.directory, "report.md");
   write_file_atomically(outcome.report, report);
   return outcome;

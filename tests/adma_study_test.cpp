@@ -131,6 +131,8 @@ TEST(AdmaStudy, RunsEveryReadingAndResumesToTheSameTable) {
     EXPECT_GE(std::stod(rows[r][column(rows, "wilcoxon_p_holm")]), std::stod(rows[r][column(rows, "wilcoxon_p")]));
   }
   EXPECT_TRUE(fs::exists(dir / "ratio_to_best_published_shares.png"));
+  EXPECT_EQ(read_whole_file((dir / "table.csv").string()).rfind("# forage ", 0), 0u) << "no provenance";
+  EXPECT_NE(read_whole_file((dir / "report.md").string()).find("# command: forage adma-study"), std::string::npos);
   const std::string table = read_whole_file((dir / "table.csv").string());
   // Finished: again, nothing changes; other settings are refused.
   const Result again = forage(command);
