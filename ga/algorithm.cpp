@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numeric>
+#include <span>
 
 #include <fmt/format.h>
 
@@ -76,8 +79,8 @@ void GeneticAlgorithm::make_child(const GenomeSpec& spec, const GenomeSpec& sear
   const Population& parents = state_.population;
   Random& random = state_.random;
   const bool scaled = settings.encoding == Encoding::scaled;
-  const Eigen::Index a = tournament_select(parents.fitness, settings.tournament, random);
-  const Eigen::Index b = tournament_select(parents.fitness, settings.tournament, random);
+  const Eigen::Index a = pool_[static_cast<std::size_t>(tournament_select(pool_fitness_, settings.tournament, random))];
+  const Eigen::Index b = pool_[static_cast<std::size_t>(tournament_select(pool_fitness_, settings.tournament, random))];
   for (Eigen::Index g = 0; g < spec.size(); ++g) {
     parent_a_(g) = scaled ? spec.to_unit(g, parents.genomes(a, g)) : parents.genomes(a, g);
     parent_b_(g) = scaled ? spec.to_unit(g, parents.genomes(b, g)) : parents.genomes(b, g);
@@ -110,12 +113,19 @@ void GeneticAlgorithm::breed(const GenomeSpec& spec) {
   parent_a_.resize(spec.size());
   parent_b_.resize(spec.size());
   child_.resize(spec.size());
-  fittest_first(parents.fitness, order_);
-  const auto elites = std::min<Eigen::Index>(settings.elites, parents.size());
+  // The parent pool: the individuals that finished the last generation's race
+  // (all of them without adaptive trials), in row order.
+  pool_.clear();
+  for (Eigen::Index i = 0; i < parents.size(); ++i)
+    if (parents.fully_evaluated(i)) pool_.push_back(i);
+  pool_fitness_.resize(static_cast<Eigen::Index>(pool_.size()));
+  for (std::size_t p = 0; p < pool_.size(); ++p) pool_fitness_(static_cast<Eigen::Index>(p)) = parents.fitness(pool_[p]);
+  fittest_first(pool_fitness_, order_);
+  const auto elites = std::min<Eigen::Index>(settings.elites, pool_fitness_.size());
   carried_fitness_.resize(elites);
   carried_counts_.resize(elites);
   for (Eigen::Index i = 0; i < elites; ++i) {
-    const Eigen::Index parent = order_[static_cast<std::size_t>(i)];
+    const Eigen::Index parent = pool_[static_cast<std::size_t>(order_[static_cast<std::size_t>(i)])];
     next_genomes_.row(i) = parents.genomes.row(parent);
     next_step_sizes_(i) = step_size_of(parents, parent, settings.mutation_sigma);
     carried_fitness_(i) = parents.fitness(parent);
@@ -133,17 +143,90 @@ void GeneticAlgorithm::breed(const GenomeSpec& spec) {
   }
 }
 
-// With elite_scores: accumulate, an elite's fitness becomes the mean of all
-// its trials: its earlier ones (carried) and this generation's.
-void GeneticAlgorithm::merge_elite_scores() {
+namespace {
+
+// The racers kept after a round of `racing`: the fitter half, at least max(elites, 2).
+std::size_t survivors_of(std::size_t racing, const GaSettings& settings) {
+  return std::min(racing, std::max((racing + 1) / 2, static_cast<std::size_t>(std::max(settings.elites, 2))));
+}
+
+}  // namespace
+
+// Fitness of the `racers` after their first `trials_run` trials: the mean of
+// those (summed in trial order); with elite_scores: accumulate an elite's is the
+// mean of all its trials, its earlier ones (carried) and this generation's.
+void GeneticAlgorithm::score_racers(Eigen::Index trials_run) {
   Population& population = state_.population;
-  const auto trials = static_cast<double>(population.trial_scores.cols());
-  population.trial_counts.setConstant(population.size(), trials);
-  if (state_.settings.elite_scores != EliteScores::accumulate) return;
-  for (Eigen::Index i = 0; i < carried_counts_.size(); ++i) {
-    const double count = carried_counts_(i) + trials;
-    population.fitness(i) = (carried_fitness_(i) * carried_counts_(i) + population.fitness(i) * trials) / count;
-    population.trial_counts(i) = count;
+  const bool accumulate = state_.settings.elite_scores == EliteScores::accumulate;
+  const auto run = static_cast<double>(trials_run);
+  for (const Eigen::Index i : racers_) {
+    double sum = 0.0;
+    for (Eigen::Index t = 0; t < trials_run; ++t) sum += population.trial_scores(i, t);
+    population.fitness(i) = sum / run;
+    population.trial_counts(i) = run;
+    if (accumulate && i < carried_counts_.size()) {
+      const double count = carried_counts_(i) + run;
+      population.fitness(i) = (carried_fitness_(i) * carried_counts_(i) + population.fitness(i) * run) / count;
+      population.trial_counts(i) = count;
+    }
+  }
+}
+
+// Keeps the fitter half of the racers (at least max(elites, 2); fitness, then
+// row, decides), in row order.
+void GeneticAlgorithm::halve_racers() {
+  const std::size_t keep = survivors_of(racers_.size(), state_.settings);
+  if (keep >= racers_.size()) return;
+  const Eigen::VectorXd& fitness = state_.population.fitness;
+  std::stable_sort(racers_.begin(), racers_.end(),
+                   [&](Eigen::Index a, Eigen::Index b) { return fitness(a) > fitness(b); });
+  racers_.resize(keep);
+  std::sort(racers_.begin(), racers_.end());
+}
+
+std::int64_t evaluations_per_generation(const GaSettings& settings) {
+  auto racing = static_cast<std::size_t>(settings.population);
+  std::int64_t done = 0, next = settings.adaptive_trials > 0 ? settings.adaptive_trials : settings.trials, total = 0;
+  for (;;) {
+    total += static_cast<std::int64_t>(racing) * (next - done);
+    done = next;
+    if (done >= settings.trials) return total;
+    racing = survivors_of(racing, settings);
+    next = std::min<std::int64_t>(settings.trials, 2 * done);
+  }
+}
+
+// Runs the generation's race (see GaSettings::adaptive_trials): every genome
+// on the first seeds, then the fitter half on twice as many, until every
+// racer left has run every seed. Without adaptive trials: one round, every
+// genome on every seed. Seeds are always taken in order, so every genome's
+// trials are a prefix of the same common seeds.
+void GeneticAlgorithm::race(Problem& problem) {
+  Population& population = state_.population;
+  const Eigen::Index size = population.size();
+  const auto trials = static_cast<Eigen::Index>(state_.trial_seeds.size());
+  population.trial_scores.setConstant(size, trials, std::numeric_limits<double>::quiet_NaN());
+  population.fitness.setZero(size);
+  population.trial_counts.setZero(size);
+  racers_.resize(static_cast<std::size_t>(size));
+  std::iota(racers_.begin(), racers_.end(), Eigen::Index{0});
+  const int first = state_.settings.adaptive_trials;
+  Eigen::Index done = 0;
+  Eigen::Index next = first > 0 ? first : trials;
+  for (;;) {
+    const auto count = static_cast<Eigen::Index>(racers_.size());
+    round_genomes_.resize(count, population.genomes.cols());
+    for (Eigen::Index r = 0; r < count; ++r) round_genomes_.row(r) = population.genomes.row(racers_[static_cast<std::size_t>(r)]);
+    const std::span<const std::uint64_t> seeds(state_.trial_seeds.data() + done, static_cast<std::size_t>(next - done));
+    evaluate_checked(problem, round_genomes_, seeds, round_scores_);
+    for (Eigen::Index r = 0; r < count; ++r)
+      population.trial_scores.block(racers_[static_cast<std::size_t>(r)], done, 1, next - done) = round_scores_.row(r);
+    state_.evaluations += count * (next - done);
+    done = next;
+    score_racers(done);
+    if (done == trials) return;
+    halve_racers();
+    next = std::min(trials, 2 * done);
   }
 }
 
@@ -174,10 +257,7 @@ void GeneticAlgorithm::step(Problem& problem) {
   state_.trial_seeds.resize(static_cast<std::size_t>(state_.settings.trials));
   for (auto& seed : state_.trial_seeds) seed = state_.random.next();
 
-  evaluate_checked(problem, state_.population.genomes, state_.trial_seeds, state_.population.trial_scores);
-  mean_fitness(state_.population.trial_scores, state_.population.fitness);
-  merge_elite_scores();
-  state_.evaluations += state_.population.size() * static_cast<std::int64_t>(state_.trial_seeds.size());
+  race(problem);
 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   record_generation(state_, spec, seconds);
@@ -187,12 +267,15 @@ HistoryRow population_statistics(const Population& population, const GenomeSpec&
   const Eigen::Index size = population.size();
   const Eigen::VectorXd& fitness = population.fitness;
   HistoryRow row;
-  Eigen::Index best = 0;
+  // The best is among the individuals run on every trial (with adaptive
+  // trials a dropped one's short mean can be lucky); the mean and SD are over all.
+  Eigen::Index best = -1;
   double sum = 0.0;
   for (Eigen::Index i = 0; i < size; ++i) {
     sum += fitness(i);
-    if (fitness(i) > fitness(best)) best = i;
+    if (population.fully_evaluated(i) && (best < 0 || fitness(i) > fitness(best))) best = i;
   }
+  if (best < 0) best = 0;
   row.best = fitness(best);
   row.mean = sum / static_cast<double>(size);
   double squares = 0.0;
@@ -218,18 +301,20 @@ HistoryRow population_statistics(const Population& population, const GenomeSpec&
 namespace {
 
 // The champion (elite_scores: accumulate): the fittest among the individuals
-// scored in more than one generation, or the fittest when there are none yet.
+// run on every trial of this generation and scored in an earlier one too, or
+// the fittest of those run on every trial when there are none yet.
 Eigen::Index champion_of(const Population& population) {
   const auto trials = static_cast<double>(population.trial_scores.cols());
-  Eigen::Index champion = -1;
-  for (Eigen::Index i = 0; i < population.size(); ++i)
-    if (population.trial_counts(i) > trials && (champion < 0 || population.fitness(i) > population.fitness(champion)))
-      champion = i;
-  if (champion >= 0) return champion;
-  champion = 0;
-  for (Eigen::Index i = 1; i < population.size(); ++i)
-    if (population.fitness(i) > population.fitness(champion)) champion = i;
-  return champion;
+  const auto fittest = [&](bool earlier_scores) {
+    Eigen::Index champion = -1;
+    for (Eigen::Index i = 0; i < population.size(); ++i)
+      if (population.fully_evaluated(i) && (!earlier_scores || population.trial_counts(i) > trials) &&
+          (champion < 0 || population.fitness(i) > population.fitness(champion)))
+        champion = i;
+    return champion;
+  };
+  const Eigen::Index champion = fittest(true);
+  return champion >= 0 ? champion : fittest(false);
 }
 
 }  // namespace
@@ -241,7 +326,8 @@ void record_generation(GaState& state, const GenomeSpec& spec, double step_secon
   row.generation = state.generation;
 
   row.evaluations = state.evaluations;
-  const double generation_evaluations = static_cast<double>(size) * static_cast<double>(state.trial_seeds.size());
+  const double generation_evaluations =
+      static_cast<double>(state.evaluations - (state.history.empty() ? 0 : state.history.back().evaluations));
   row.evaluations_per_second = step_seconds > 0.0 ? generation_evaluations / step_seconds : 0.0;
   state.wall_seconds += step_seconds;
   row.wall_seconds = state.wall_seconds;

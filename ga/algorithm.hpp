@@ -11,7 +11,9 @@
 //   2. draw this generation's trial seeds from the GA's Random (fresh every
 //      generation, shared by every genome: common random numbers);
 //   3. evaluate every genome on every seed, elites included, so a lucky score
-//      does not outlive its generation;
+//      does not outlive its generation; with adaptive trials, race them instead
+//      (every genome on the first seeds, the fitter half on more, until the
+//      survivors have run every seed; only survivors become parents or elites);
 //   4. record the history row and update the best so far.
 // Given the same settings (seed included), the sequence of populations, seeds,
 // scores and history (except its wall-clock columns) is bit-identical.
@@ -96,6 +98,11 @@ void draw_initial(const GenomeSpec& spec, Encoding encoding, Random& random, Eig
 void draw_initial_coordinates(const GenomeSpec& spec, Encoding encoding, Random& random,
                               Eigen::Ref<Genome> coordinates);
 
+// The (genome, trial) evaluations of one GA generation: population x trials,
+// or with adaptive trials the sum over the race's rounds (the same every
+// generation: the round sizes depend only on the settings).
+std::int64_t evaluations_per_generation(const GaSettings& settings);
+
 // Appends the history row of the just-evaluated state.population (its
 // statistics, counters and times), updates the best-so-far record and counts
 // the generation. Shared by the GA and random search.
@@ -130,7 +137,9 @@ class GeneticAlgorithm {
  private:
   void breed(const GenomeSpec& spec);
   void make_child(const GenomeSpec& spec, const GenomeSpec& search_spec, Eigen::Index row);
-  void merge_elite_scores();
+  void race(Problem& problem);
+  void score_racers(Eigen::Index trials_run);
+  void halve_racers();
 
   GaState state_;
   std::chrono::steady_clock::time_point session_start_;
@@ -139,6 +148,10 @@ class GeneticAlgorithm {
   Eigen::VectorXd next_step_sizes_;
   Eigen::VectorXd carried_fitness_, carried_counts_;  // the elites' accumulated scores, rows 0..elites-1
   std::vector<Eigen::Index> order_;
+  std::vector<Eigen::Index> pool_;    // the parents' rows that finished their race
+  Eigen::VectorXd pool_fitness_;      // their fitness, in pool_ order
+  std::vector<Eigen::Index> racers_;  // the rows still in this generation's race
+  Eigen::MatrixXd round_genomes_, round_scores_;
   Genome parent_a_, parent_b_, child_;
 };
 

@@ -139,17 +139,29 @@ void check_consistent(const GaState& state, Reader& reader) {
       population.trial_scores.cols() != static_cast<Eigen::Index>(state.trial_seeds.size()) ||
       state.trial_seeds.empty())
     reader.fail("fitness, trial scores and trial seeds do not match the population");
-  if (!all_finite(population.genomes) || !all_finite(population.fitness) || !all_finite(population.trial_scores))
+  if (!all_finite(population.genomes) || !all_finite(population.fitness))
     reader.fail("a genome value or score is not a finite number");
+  // Trial scores: finite, except that with adaptive trials a genome dropped
+  // from the race has NaN (not run) after its first trials.
+  for (Eigen::Index i = 0; i < population.size(); ++i) {
+    const Eigen::Index run = population.trials_run(i);
+    const bool short_allowed = state.settings.adaptive_trials > 0 && run >= state.settings.adaptive_trials;
+    if (run < population.trial_scores.cols() && !short_allowed)
+      reader.fail(fmt::format("individual {} has a trial score that is not a number", i));
+    if (!all_finite(population.trial_scores.row(i).head(run)) ||
+        !population.trial_scores.row(i).tail(population.trial_scores.cols() - run).array().isNaN().all())
+      reader.fail(fmt::format("individual {} has a trial score that is not a finite number", i));
+  }
   for (const Eigen::VectorXd* per_individual : {&population.step_sizes, &population.trial_counts})
     if (per_individual->size() != 0 && per_individual->size() != population.size())
       reader.fail("step sizes or trial counts do not match the population");
   if (!all_finite(population.step_sizes) || (population.step_sizes.size() > 0 && population.step_sizes.minCoeff() < 0.0))
     reader.fail("a step size is negative or not a finite number");
-  if (!all_finite(population.trial_counts) ||
-      (population.trial_counts.size() > 0 &&
-       population.trial_counts.minCoeff() < static_cast<double>(population.trial_scores.cols())))
-    reader.fail("a trial count is below the trials of a generation");
+  if (!all_finite(population.trial_counts))
+    reader.fail("a trial count is not a finite number");
+  for (Eigen::Index i = 0; i < population.trial_counts.size(); ++i)
+    if (population.trial_counts(i) < static_cast<double>(population.trials_run(i)))
+      reader.fail("a trial count is below the trials of a generation");
   if (state.best_generation < 0 || state.best_generation >= state.generation || state.best_genome.size() != genes ||
       !std::isfinite(state.best_fitness))
     reader.fail("the best-so-far record is inconsistent");

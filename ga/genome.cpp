@@ -90,4 +90,10 @@ double reflect_into_bounds(double value, double low, double high) {
   return result < low ? low : (result > high ? high : result);
 }
 
+Eigen::Index Population::trials_run(Eigen::Index index) const {
+  Eigen::Index run = 0;
+  while (run < trial_scores.cols() && !std::isnan(trial_scores(index, run))) ++run;
+  return run;
+}
+
 }  // namespace forage::ga

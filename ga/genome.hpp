@@ -73,7 +73,9 @@ double reflect_into_bounds(double value, double low, double high);
 // A population: one row per individual. `fitness` and `trial_scores` belong to
 // `genomes` (fitness(i) = mean of trial_scores.row(i), or of every trial the
 // individual has had when elite scores accumulate); both are empty until the
-// population has been evaluated.
+// population has been evaluated. With adaptive trials (GaSettings::adaptive_trials)
+// a genome dropped from the generation's race was run on the first trials only:
+// the rest of its trial_scores row is NaN (not run).
 struct Population {
   Eigen::MatrixXd genomes;       // individuals x genes
   Eigen::VectorXd fitness;       // individuals, maximised
@@ -86,6 +88,11 @@ struct Population {
   Eigen::VectorXd trial_counts;
 
   Eigen::Index size() const { return genomes.rows(); }
+  // How many of this generation's trials individual `index` was run on: the
+  // leading entries of its trial_scores row that are not NaN.
+  Eigen::Index trials_run(Eigen::Index index) const;
+  // Whether it was run on every trial of the generation (it finished the race).
+  bool fully_evaluated(Eigen::Index index) const { return trials_run(index) == trial_scores.cols(); }
 };
 
 }  // namespace forage::ga

@@ -11,7 +11,7 @@ namespace forage::ga {
 
 const std::vector<std::string>& ga_setting_keys() {
   static const std::vector<std::string> keys{
-      "population", "generations", "trials",    "tournament", "crossover",      "crossover_rate",
+      "population", "generations", "trials", "adaptive_trials", "tournament", "crossover",      "crossover_rate",
       "mutation_rate", "mutation_sigma", "elites", "blx_alpha",  "sbx_eta",        "target_fitness",
       "stall_generations", "wall_time_limit", "seed", "encoding", "mutation", "elite_scores", "immigrants"};
   return keys;
@@ -41,6 +41,7 @@ GaSettings::GaSettings()
     : population(100),
       generations(100),
       trials(8),
+      adaptive_trials(0),
       tournament(2),
       crossover(Crossover::uniform),
       crossover_rate(1.0),
@@ -80,6 +81,8 @@ GaSettings read_ga_settings(YamlReader& reader) {
   settings.population = static_cast<int>(reader.whole("population", 2, 1000000, defaults.population));
   settings.generations = static_cast<int>(reader.whole("generations", 1, 100000000, defaults.generations));
   settings.trials = static_cast<int>(reader.whole("trials", 1, 1000000, defaults.trials));
+  settings.adaptive_trials =
+      static_cast<int>(reader.whole("adaptive_trials", 0, settings.trials - 1, defaults.adaptive_trials));
   settings.tournament = static_cast<int>(reader.whole("tournament", 1, settings.population, defaults.tournament));
   std::vector<std::string> names(crossover_names.begin(), crossover_names.end());
   settings.crossover =
@@ -128,6 +131,7 @@ std::vector<std::pair<std::string, std::string>> settings_entries(const GaSettin
       {"population", fmt::format("{}", settings.population)},
       {"generations", fmt::format("{}", settings.generations)},
       {"trials", fmt::format("{}", settings.trials)},
+      {"adaptive_trials", fmt::format("{}", settings.adaptive_trials)},
       {"tournament", fmt::format("{}", settings.tournament)},
       {"crossover", std::string(to_string(settings.crossover))},
       {"crossover_rate", fmt::format("{}", settings.crossover_rate)},

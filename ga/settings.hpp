@@ -42,6 +42,13 @@ struct GaSettings {
   int population;                       // individuals per generation
   int generations;                      // generations to run (the count stop criterion)
   int trials;                           // trial seeds per generation; fitness = mean over them
+  // Adaptive trials (successive halving within a generation); 0: off, every
+  // genome runs every trial. Otherwise every genome starts on the first
+  // adaptive_trials of the generation's seeds; after each round the fitter half
+  // (at least max(elites, 2)) goes on to twice as many seeds, until `trials`.
+  // Only those that finish the race can be elites or parents, so every parent
+  // has been scored on all `trials` seeds, while the generation runs far fewer.
+  int adaptive_trials;
   int tournament;                       // tournament size k
   Crossover crossover;
   double crossover_rate;                // probability a child is a crossover (else a copy of parent a)

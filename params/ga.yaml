@@ -12,6 +12,7 @@
 population: 100          # individuals per generation, >= 2
 generations: 100         # generations to run
 trials: 8                # trial seeds per generation (the same for every genome); fitness = mean
+adaptive_trials: 0       # 0: off; else every genome starts on this many of the seeds, the fitter half goes on to twice as many until `trials` (successive halving); only those that finish can be parents or elites
 tournament: 2            # tournament selection size k, in [1, population]
 crossover: uniform       # uniform | blx_alpha | sbx
 crossover_rate: 1        # probability a child is made by crossover (else a copy of one parent)
