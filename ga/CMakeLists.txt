@@ -12,6 +12,7 @@ add_library(forage_ga STATIC
   operators.cpp
   settings.cpp
   algorithm.cpp
+  uh_cmaes.cpp
   checkpoint.cpp
   history.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_settings.cpp
