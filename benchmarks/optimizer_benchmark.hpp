@@ -15,8 +15,18 @@
 // maximum of the generation best against genome-trial evaluations) are
 // summarised by median and quartiles over seeds on the grid of generations.
 //
+// Equal cost: every run may spend the budget's population x generations x
+// trials genome-trial evaluations (its simulated hours: evaluations x the
+// scenario's duration). An optimiser whose generation costs fewer (the GA
+// with adaptive trials; uh-cmaes when the noise lets it) runs more
+// generations until it has spent them, and its best is re-scored twice: at
+// the budget's generation count (equal genome counts) and at the end (equal
+// simulated hours). For the others the two are the same result.
+//
 // Each run is a pure function of (entry, distribution, seed, scenario,
-// budget): results are bit-identical at any thread count.
+// budget): results are bit-identical at any thread count. A benchmark with an
+// output directory keeps every finished run there (completed_runs.json), so a
+// kill loses at most the run in progress and the same command continues.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <functional>
@@ -79,11 +89,14 @@ struct OptimizerBenchmarkSettings {
 
 struct OptimizerRun {
   std::string label;
+  std::string definition;  // the entry as OPTIMIZER:key=value,... (a finished run is reused only for the same)
   sim::Distribution distribution = sim::Distribution::uniform;
   std::uint64_t seed = 0;
   double believed = 0.0;   // the optimiser's own fitness of its result
   double rescored = 0.0;   // its result's mean over the fresh trials
   std::int64_t evaluations = 0;
+  int generations = 0;                 // generations it ran
+  double rescored_at_generations = 0;  // re-scored best after the budget's generation count (equal genomes)
   std::vector<double> genome;
   std::vector<double> curve;  // best so far after each generation (NaN after an early stop: carried)
 };
@@ -94,6 +107,9 @@ struct OptimizerSummary {
   double mean = 0.0, sd = 0.0;  // of the re-scored bests
   double believed_mean = 0.0;
   analysis::MannWhitneyResult against_reference;  // U of this entry's re-scored bests vs the reference's
+  double at_generations_mean = 0.0, at_generations_sd = 0.0;  // of the re-scored bests at equal genome counts
+  analysis::MannWhitneyResult at_generations_against_reference;
+  double simulated_hours = 0.0;  // mean per run
   std::vector<double> curve_median, curve_q1, curve_q3;
 };
 
@@ -113,10 +129,44 @@ struct OptimizerBenchmarkResult {
 // The rescoring seeds of a distribution (the same for every optimiser and run).
 std::vector<std::uint64_t> benchmark_rescore_seeds(sim::Distribution distribution, int count);
 
-// Runs everything (expensive: see the README for the cost). `on_run` is called
-// after each run, for progress. Throws InputError for a bad entry setting.
+// The genome-trial evaluations one run may spend: the budget's population x
+// generations x trials (after --set overrides).
+std::int64_t run_evaluation_budget(const OptimizerBenchmarkSettings& settings);
+
+// The trials the benchmark will run, an upper bound: every run's budget and
+// re-scoring (twice for the optimisers that can stretch), and the shipped
+// strategies' re-scoring; the runs in `completed` are not counted again.
+std::int64_t optimizer_benchmark_trials(const OptimizerBenchmarkSettings& settings,
+                                        const std::vector<OptimizerRun>& completed = {});
+// Refuses (InputError naming the entry) bad entry settings, populations
+// pagmo cannot run and adaptive trials outside the GA: before any trial.
+void check_optimizer_benchmark(const OptimizerBenchmarkSettings& settings);
+// The number of runs: distributions x entries x seeds.
+int optimizer_benchmark_runs(const OptimizerBenchmarkSettings& settings);
+
+// The shipped strategies' scores on the re-scoring trials (run first: they
+// also time the machine for the wall-time estimate).
+std::vector<ReferenceScore> score_references(const OptimizerBenchmarkSettings& settings);
+
+// Runs everything (expensive: see the README for the cost). Runs found in
+// `completed` (same label, distribution and seed) are taken as they are and
+// not run again. `on_run` is called after each new run, for progress and the
+// journal. Throws InputError for a bad entry setting.
 OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkSettings& settings,
-                                                 const std::function<void(const OptimizerRun&)>& on_run = {});
+                                                 const std::function<void(const OptimizerRun&)>& on_run = {},
+                                                 const std::vector<OptimizerRun>& completed = {},
+                                                 std::vector<ReferenceScore> references = {});
+
+// The journal of a benchmark directory: the configuration text (every
+// setting that decides a run's result, and the forage commit) and the finished
+// runs, written atomically after each run.
+std::string optimizer_benchmark_config_text(const OptimizerBenchmarkSettings& settings);
+void write_completed_runs(const std::string& path, const std::string& config_text,
+                          const std::vector<OptimizerRun>& runs);
+// Reads DIR/completed_runs.json; throws InputError naming the file when it is
+// unreadable or when its configuration differs from `config_text` (naming the
+// first line that differs).
+std::vector<OptimizerRun> read_completed_runs(const std::string& path, const std::string& config_text);
 
 // The results table as Markdown: one row per optimiser, a column pair per distribution.
 std::string optimizer_table_markdown(const OptimizerBenchmarkSettings& settings,

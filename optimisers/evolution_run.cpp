@@ -28,6 +28,7 @@
 #include "optimisers/pagmo_optimizer.hpp"
 #include "ga/checkpoint.hpp"
 #include "ga/history.hpp"
+#include "ga/uh_cmaes.hpp"
 
 namespace forage::evaluators {
 
@@ -45,7 +46,7 @@ bool is_pagmo(const std::string& optimizer) { return optimizer.rfind("pagmo:", 0
 
 const std::vector<std::string>& optimizer_names() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> all{"ga", "random", "nlopt:GN_ESCH", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES"};
+    std::vector<std::string> all{"ga", "uh-cmaes", "random", "nlopt:GN_ESCH", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES"};
     for (const auto& algorithm : pagmo_algorithm_names()) all.push_back("pagmo:" + algorithm);
     return all;
   }();
@@ -70,14 +71,28 @@ void take_rescore_settings(Overrides& overrides, RunConfig& config) {
   overrides.take_whole_number("rescore_finalists", 1, 100000, config.rescore_finalists);
 }
 
+std::int64_t optimizer_evaluations_per_generation(const std::string& optimizer, const ga::GaSettings& settings) {
+  if (optimizer == "ga") return ga::evaluations_per_generation(settings);
+  // uh-cmaes: its first generation's (lambda + lambda_r) x trials; later ones vary with the noise.
+  if (optimizer == "uh-cmaes")
+    return static_cast<std::int64_t>(settings.population + std::max(2, static_cast<int>(std::lround(settings.population / 10.0)))) *
+           settings.trials;
+  return static_cast<std::int64_t>(settings.population) * settings.trials;
+}
+
 ga::StopReason run_optimizer(const std::string& optimizer, ga::Problem& problem, ga::GaState& state,
                              const std::function<bool(const ga::GaState&)>& after_generation) {
+  if (optimizer != "ga" && state.settings.adaptive_trials > 0)
+    throw InputError(fmt::format("adaptive_trials={}: only the GA (--optimizer ga) races its genomes; {} runs every "
+                                 "genome on every trial (set adaptive_trials=0)",
+                                 state.settings.adaptive_trials, optimizer));
   if (optimizer == "ga") {
     ga::GeneticAlgorithm algorithm(std::move(state));
     const ga::StopReason reason = algorithm.run(problem, after_generation);
     state = algorithm.state();
     return reason;
   }
+  if (optimizer == "uh-cmaes") return ga::run_uh_cmaes(problem, state, after_generation);
   if (optimizer == "random") {
     ga::RandomSearch search(std::move(state));
     const ga::StopReason reason = search.run(problem, after_generation);
@@ -231,6 +246,24 @@ std::vector<RescoredCandidate> candidates_of(const RunConfig& config, const ga::
   return candidates;
 }
 
+double simulated_hours(std::int64_t evaluations, double trial_seconds) {
+  return static_cast<double>(evaluations) * trial_seconds / 3600.0;
+}
+
+// history.csv's cost columns: the simulated hours of the generation's trials
+// and of the run so far, so that runs (with or without adaptive trials, or
+// other optimisers) can be compared at equal simulated time.
+std::vector<ga::ExtraColumn> history_cost_columns(const ga::GaState& state, double trial_seconds) {
+  std::vector<ga::ExtraColumn> columns = {{"generation_simulated_hours", {}}, {"simulated_hours", {}}};
+  std::int64_t before = 0;
+  for (const auto& row : state.history) {
+    columns[0].cells.push_back(fmt::format("{}", simulated_hours(row.evaluations - before, trial_seconds)));
+    columns[1].cells.push_back(fmt::format("{}", simulated_hours(row.evaluations, trial_seconds)));
+    before = row.evaluations;
+  }
+  return columns;
+}
+
 // history.csv's re-scored columns: each generation's best genome's re-scored
 // mean and 95% CI (empty before the run stops).
 std::vector<ga::ExtraColumn> history_rescored_columns(const ga::GaState& state, const Rescoring* rescoring) {
@@ -357,7 +390,7 @@ std::int64_t evolution_trials_left(const RunConfig& config, int generations_done
   const std::int64_t generations_left = std::max(0, config.ga.generations - generations_done);
   const std::int64_t rescoring =
       static_cast<std::int64_t>(config.ga.generations + config.rescore_finalists) * config.rescore_trials;
-  return generations_left * config.ga.population * config.ga.trials + rescoring;
+  return generations_left * optimizer_evaluations_per_generation(config.optimizer, config.ga) + rescoring;
 }
 
 std::string describe_rescored(const analysis::Summary& rescored) {
@@ -563,8 +596,9 @@ void EvolutionRun::write_outputs(const ga::GaState& state, const Rescoring* resc
   save_checkpoint(paths_.checkpoint, state);  // first: the one file a resume needs
   if (state.generation == 0) return;
   const std::string head = provenance_comment(evolution_provenance(config_));
-  write_file_atomically(paths_.history,
-                        head + ga::history_csv(state.history, state.gene_names, history_rescored_columns(state, rescoring)));
+  std::vector<ga::ExtraColumn> columns = history_cost_columns(state, config_.scenario.duration);
+  for (auto& column : history_rescored_columns(state, rescoring)) columns.push_back(std::move(column));
+  write_file_atomically(paths_.history, head + ga::history_csv(state.history, state.gene_names, columns));
   if (rescoring) write_file_atomically(paths_.rescored, head + rescoring_csv(*rescoring, state.gene_names));
   write_file_atomically(paths_.best,
                         best_strategy_yaml(fmt::format("CPFA_evolved_{}", sim::distribution_name(config_.distribution)),
@@ -600,9 +634,8 @@ RunOutcome EvolutionRun::execute() {
   const auto runner = make_trial_runner(threads_);
   CpfaProblem problem(config_.scenario, config_.distribution, *runner);
   const ga::GaSettings& settings = state_.settings;
-  const std::int64_t remaining =
-      static_cast<std::int64_t>(std::max(0, settings.generations - state_.generation)) * settings.population *
-      settings.trials;
+  const std::int64_t remaining = static_cast<std::int64_t>(std::max(0, settings.generations - state_.generation)) *
+                                 optimizer_evaluations_per_generation(config_.optimizer, settings);
   set_interrupt_hint(fmt::format("forage: the last completed generation is saved. Continue with: forage resume {}\n",
                                  paths_.directory));
   ProgressBar progress(fmt::format("evolve {} on {}", config_.optimizer, sim::distribution_name(config_.distribution)),

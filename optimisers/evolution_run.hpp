@@ -69,9 +69,14 @@ void check_optimizer(const std::string& optimizer, const std::string& where);
 // `population` CPFA genomes (its own limits: CMA-ES needs 5, SADE 7, ...).
 void check_optimizer_population(const std::string& optimizer, int population, const std::string& where);
 
+// (genome, trial) evaluations one generation of `optimizer` costs: the GA's
+// race with adaptive trials, population x trials otherwise.
+std::int64_t optimizer_evaluations_per_generation(const std::string& optimizer, const ga::GaSettings& settings);
+
 // Runs `optimizer` ("ga", "random", "nlopt:NAME" or "pagmo:NAME") on `problem` from `state`
 // (a fresh or loaded one) until its stop criterion; `state` leaves holding the
-// result. `after_generation` as ga::GeneticAlgorithm::run.
+// result. `after_generation` as ga::GeneticAlgorithm::run. Adaptive trials
+// with another optimiser than the GA are refused (InputError).
 ga::StopReason run_optimizer(const std::string& optimizer, ga::Problem& problem, ga::GaState& state,
                              const std::function<bool(const ga::GaState&)>& after_generation = {});
 

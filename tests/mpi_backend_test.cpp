@@ -221,6 +221,27 @@ TEST_F(MpiBackend, EvolveMatchesOpenMpAndResumesExactly) {
   EXPECT_EQ(read_text(root_ / "resumed/run/best.yaml"), read_text(root_ / "openmp/run/best.yaml"));
 }
 
+// Adaptive trials race genomes in rounds of uneven batches (8 genomes on the
+// first seed, the fitter 4 on the second): the history, its simulated hours
+// and the best are the same at 1 and 2 threads and at 3 ranks.
+TEST_F(MpiBackend, AdaptiveTrialsMatchAtAnyThreadAndRankCount) {
+  const std::string args =
+      " evolve -d uniform --out run --seed 7" + kScenario + kGa + " --set adaptive_trials=1 --set generations=3";
+  const auto reference = run(plain() + args + " --threads 1", dir("one"));
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+  const std::string history = history_without_timing(root_ / "one/run/history.csv");
+  // 8 x 1 + 4 x 1 evaluations a generation: 36 after 3, and 36 x 120 s = 1.2 simulated hours.
+  ASSERT_NE(history.find("\n3,"), std::string::npos) << history;
+  EXPECT_NE(history.find(",36,0.4,1.2,"), std::string::npos) << history;
+  const auto two_threads = run(plain() + args + " --threads 2", dir("two"));
+  ASSERT_EQ(two_threads.exit_code, 0) << two_threads.err;
+  EXPECT_EQ(history_without_timing(root_ / "two/run/history.csv"), history);
+  const auto mpi = run(mpirun(3, "FORAGE_MPI_ROOT_THREADS=0") + args, dir("mpi"));
+  ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
+  EXPECT_EQ(history_without_timing(root_ / "mpi/run/history.csv"), history);
+  EXPECT_EQ(read_text(root_ / "mpi/run/best.yaml"), read_text(root_ / "one/run/best.yaml"));
+}
+
 TEST_F(MpiBackend, CompareMatchesOpenMp) {
   const std::string args = " compare --out out --distributions uniform,jumble --algorithms ADMA,CPFA_u,DDSA -n 4" + kScenario;
   const auto reference = run(plain() + args, dir("openmp"));

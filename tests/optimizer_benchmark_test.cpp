@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
 #include "core/input_error.hpp"
@@ -113,6 +114,45 @@ TEST(OptimizerBenchmark, EveryRunReScoredOnTheCommonSeedsAtAnyThreadCount) {
     EXPECT_NE(table.find(name), std::string::npos) << name << "\n" << table;
 }
 
+// Equal simulated hours: the GA with adaptive trials runs more (cheaper)
+// generations and uh-cmaes runs until it has spent the budget's evaluations;
+// both are also re-scored at the budget's generation count.
+TEST(OptimizerBenchmark, CheaperGenerationsRunOnToTheBudgetsEvaluations) {
+  OptimizerBenchmarkSettings settings = tiny_settings(2);
+  settings.ga.generations = 4;
+  settings.ga.trials = 2;  // budget: 6 x 4 x 2 = 48 evaluations a run
+  settings.seeds = 2;
+  settings.entries.clear();
+  for (const std::string text : {"ga", "race=ga:adaptive_trials=1", "uh-cmaes"})
+    settings.entries.push_back(parse_optimizer_entry(text, "test"));
+  EXPECT_EQ(run_evaluation_budget(settings), 48);
+  const OptimizerBenchmarkResult result = run_optimizer_benchmark(settings);
+  ASSERT_EQ(result.runs.size(), 6u);
+  for (const auto& run : result.runs) {
+    if (run.label == "ga") {
+      EXPECT_EQ(run.evaluations, 48);
+      EXPECT_EQ(run.generations, 4);
+      EXPECT_EQ(run.rescored_at_generations, run.rescored);  // the same genome
+    } else if (run.label == "race") {
+      // 6 on 1 trial, the fitter 3 on the second: 9 a generation, 5 generations.
+      EXPECT_EQ(run.evaluations, 45);
+      EXPECT_EQ(run.generations, 5);
+    } else {
+      // (6 + 2 re-evaluated) x n a generation, until 48 are spent.
+      EXPECT_GE(run.evaluations, 48);
+      EXPECT_LT(run.evaluations, 48 + 8 * 8);
+    }
+  }
+  const std::string table = optimizer_table_markdown(settings, result);
+  EXPECT_NE(table.find("at 4 gen."), std::string::npos) << table;
+  EXPECT_NE(table.find("Pairwise two-sided Mann-Whitney p on uniform"), std::string::npos) << table;
+  // Runs taken from a journal are not run again, and give the same summaries.
+  const OptimizerBenchmarkResult again =
+      run_optimizer_benchmark(settings, [](const OptimizerRun&) { FAIL() << "a finished run ran again"; }, result.runs,
+                              result.references);
+  EXPECT_EQ(optimizer_table_markdown(settings, again), table);
+}
+
 TEST(OptimizerBenchmark, ABadEntrySettingIsRefusedBeforeAnyRun) {
   OptimizerBenchmarkSettings settings = tiny_settings(1);
   settings.entries.push_back(parse_optimizer_entry("odd=ga:no_such_key=1", "test"));
@@ -172,6 +212,52 @@ TEST(OptimizerBenchmark, CommandWritesItsReportAndRefusesBadInput) {
   EXPECT_NE(read_whole_file((base / "log2").string()).find("unknown optimizer 'hillclimb'"), std::string::npos);
   EXPECT_FALSE(fs::exists(refused));
   EXPECT_EQ(forage_status("bench --optimizers --budget huge" + tiny, base / "log3"), 2);
+  fs::remove_all(base);
+}
+
+// Kill-safe: the journal keeps every finished run; the same command
+// continues (here after the journal lost its last runs, as a kill in the
+// middle of a run leaves it) and ends with the same results; other settings
+// are refused by name.
+TEST(OptimizerBenchmark, TheSameCommandContinuesAnInterruptedBenchmark) {
+  const fs::path base = fs::temp_directory_path() / ("forage_optimizer_resume_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const std::string command =
+      "bench --optimizers --optimizer ga --optimizer race=ga:adaptive_trials=1 --seeds 2 --rescore-trials 2 "
+      "--distributions uniform --set duration=30 --set population=6 --set generations=2 --set trials=2 --threads 2";
+  ASSERT_EQ(forage_status(command + " --out " + (base / "straight").string(), base / "log1"), 0)
+      << read_whole_file((base / "log1").string());
+  const std::string first_log = read_whole_file((base / "log1").string());
+  EXPECT_NE(first_log.find("Cost: 4 runs (0 already done"), std::string::npos) << first_log;
+  EXPECT_NE(first_log.find("simulated hours"), std::string::npos) << first_log;
+  EXPECT_NE(first_log.find("Estimated wall time"), std::string::npos) << first_log;
+
+  // The interrupted directory: the journal with its first run only.
+  const fs::path interrupted = base / "interrupted";
+  fs::create_directories(interrupted);
+  nlohmann::json journal = nlohmann::json::parse(read_whole_file((base / "straight" / "completed_runs.json").string()));
+  ASSERT_EQ(journal["runs"].size(), 4u);
+  auto& kept_runs = journal["runs"];
+  kept_runs.erase(kept_runs.begin() + 1, kept_runs.end());
+  write_file_atomically((interrupted / "completed_runs.json").string(), journal.dump());
+  ASSERT_EQ(forage_status(command + " --out " + interrupted.string(), base / "log2"), 0)
+      << read_whole_file((base / "log2").string());
+  const std::string second_log = read_whole_file((base / "log2").string());
+  EXPECT_NE(second_log.find("(1 already done"), std::string::npos) << second_log;
+  const auto body = [](const fs::path& path) {  // without the # provenance lines (the command differs)
+    const std::string text = read_whole_file(path.string());
+    return text.substr(text.find("\ndistribution,"));
+  };
+  EXPECT_EQ(body(interrupted / "runs.csv"), body(base / "straight" / "runs.csv"));
+
+  // Other settings: refused, nothing run, the journal untouched.
+  const std::string before = read_whole_file((interrupted / "completed_runs.json").string());
+  EXPECT_EQ(forage_status(command + " --set mutation_rate=0.5 --out " + interrupted.string(), base / "log3"), 2);
+  const std::string refusal = read_whole_file((base / "log3").string());
+  EXPECT_NE(refusal.find("started with other settings"), std::string::npos) << refusal;
+  EXPECT_NE(refusal.find("mutation_rate: 0.5"), std::string::npos) << refusal;
+  EXPECT_EQ(read_whole_file((interrupted / "completed_runs.json").string()), before);
   fs::remove_all(base);
 }
 

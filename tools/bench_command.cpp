@@ -1,5 +1,6 @@
 // forage bench: the simulator benchmark (one core, medians).
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <tuple>
@@ -10,6 +11,7 @@
 
 #include "core/build_info.hpp"
 #include "core/input_error.hpp"
+#include "core/interruption.hpp"
 #include "core/progress_bar.hpp"
 #include "benchmarks/ga_benchmark.hpp"
 #include "benchmarks/optimizer_benchmark.hpp"
@@ -25,12 +27,17 @@ namespace {
 // The optimisers `forage bench --optimizers` compares when no --optimizer is given.
 const std::vector<std::string>& default_benchmark_entries() {
   // ga: params/ga.yaml as shipped; ga-classic: the GA first shipped (docs/model.md section 7);
+  // ga-adaptive1/2: the GA with adaptive trials starting at 1 or 2 trials (more generations for the same simulated hours);
+  // uh-cmaes: forage's CMA-ES with uncertainty handling;
   // random: random search with the GA's initial draw (scaled), random-natural with the natural one of docs/model.md section 4;
   // pagmo's CMA-ES in both encodings, SADE and PSO in the GA's (scaled); NLopt in the genes' own values.
   static const std::vector<std::string> entries{
       "ga",
       "ga-classic=ga:encoding=natural,mutation=fixed,mutation_rate=0.1,mutation_sigma=0.05,elites=1,"
       "elite_scores=replace,immigrants=0",
+      "ga-adaptive1=ga:adaptive_trials=1",
+      "ga-adaptive2=ga:adaptive_trials=2",
+      "uh-cmaes",
       "random",
       "random-natural=random:encoding=natural",
       "pagmo:cmaes",
@@ -86,8 +93,19 @@ int run_optimizer_bench(const BenchOptions& options, const std::string& command_
   overrides.reject_unused(known);
   settings.distributions.clear();
   for (const auto& name : options.distributions) settings.distributions.push_back(sim::parse_distribution(name));
-  for (const auto& text : options.entries.empty() ? default_benchmark_entries() : options.entries)
-    settings.entries.push_back(evaluators::parse_optimizer_entry(text, "--optimizer"));
+  for (const auto& text : options.entries.empty() ? default_benchmark_entries() : options.entries) {
+    evaluators::OptimizerEntry entry = evaluators::parse_optimizer_entry(text, "--optimizer");
+    // A default entry with adaptive trials needs a budget of more trials than it starts on.
+    const std::string adaptive = "adaptive_trials=";
+    if (options.entries.empty())
+      for (const auto& setting : entry.settings)
+        if (setting.rfind(adaptive, 0) == 0 && std::stoi(setting.substr(adaptive.size())) >= settings.ga.trials) {
+          fmt::print(stderr, "forage: {} left out: it starts on {} trials and the budget has {}\n", entry.label,
+                     setting.substr(adaptive.size()), settings.ga.trials);
+          entry.label.clear();
+        }
+    if (!entry.label.empty()) settings.entries.push_back(std::move(entry));
+  }
   for (const std::string name : {"CPFA_c", "CPFA_u"}) {
     const sim::FoundStrategy found = find_strategy_option(name, "the reference strategy");
     settings.references.push_back({name, found.file.strategy, evaluators::record_of(found)});
@@ -97,24 +115,73 @@ int run_optimizer_bench(const BenchOptions& options, const std::string& command_
   settings.seeds = options.seeds;
   settings.rescore_trials = options.rescore_trials;
   settings.threads = options.threads;
+  // With --out the benchmark keeps every finished run in DIR/completed_runs.json:
+  // the same command continues it (other settings are refused by name).
+  const std::string journal = options.out.empty() ? "" : (std::filesystem::path(options.out) / "completed_runs.json").string();
+  const std::string config_text = evaluators::optimizer_benchmark_config_text(settings);
+  std::vector<evaluators::OptimizerRun> completed;
   if (!options.out.empty()) {
     check_output_path(options.out, "--out");
     std::error_code error;
-    if (std::filesystem::exists(options.out, error) && !std::filesystem::is_empty(options.out, error))
-      throw InputError(fmt::format("--out {}: exists and is not empty; nothing was run (choose another directory)",
+    if (std::filesystem::exists(journal, error))
+      completed = evaluators::read_completed_runs(journal, config_text);
+    else if (std::filesystem::exists(options.out, error) && !std::filesystem::is_empty(options.out, error))
+      throw InputError(fmt::format("--out {}: exists, is not empty and holds no benchmark journal "
+                                   "(completed_runs.json); nothing was run (choose another directory)",
                                    options.out));
   }
+  evaluators::check_optimizer_benchmark(settings);
 
-  if (!options.json)
-    fmt::print("Optimiser benchmark, budget {}: population {} x {} generations x {} trials, {} s scenario, {} "
-               "seed(s), bests re-scored on {} fresh trials\n",
-               settings.budget.name, settings.ga.population, settings.ga.generations, settings.ga.trials,
-               settings.scenario.duration, settings.seeds, settings.rescore_trials);
-  const auto result = evaluators::run_optimizer_benchmark(settings, [&](const evaluators::OptimizerRun& run) {
-    if (!options.json)
-      fmt::print(stderr, "  {} on {}, seed {}: believed {:.1f}, re-scored {:.1f}\n", run.label,
-                 sim::distribution_name(run.distribution), run.seed, run.believed, run.rescored);
-  });
+  const int runs = evaluators::optimizer_benchmark_runs(settings);
+  const std::int64_t trials = evaluators::optimizer_benchmark_trials(settings, completed);
+  int kept = 0;
+  for (const auto& run : completed)
+    for (const auto& entry : settings.entries)
+      if (run.label == entry.label && run.seed <= static_cast<std::uint64_t>(settings.seeds) &&
+          std::find(settings.distributions.begin(), settings.distributions.end(), run.distribution) !=
+              settings.distributions.end())
+        ++kept;
+  const auto say = [&](const std::string& text) { fmt::print(options.json ? stderr : stdout, "{}", text); };
+  say(fmt::format("Optimiser benchmark, budget {}: population {} x {} generations x {} trials, {} s scenario, {} "
+                  "seed(s), bests re-scored on {} fresh trials\n",
+                  settings.budget.name, settings.ga.population, settings.ga.generations, settings.ga.trials,
+                  settings.scenario.duration, settings.seeds, settings.rescore_trials));
+  say(fmt::format("Cost: {} runs ({} already done in {}), at most {} trials of {} s left = {:.0f} simulated hours\n",
+                  runs, kept, options.out.empty() ? "no directory" : options.out, trials, settings.scenario.duration,
+                  static_cast<double>(trials) * settings.scenario.duration / 3600.0));
+  std::fflush(stdout);
+  if (!options.out.empty()) std::filesystem::create_directories(options.out);
+  // The shipped strategies first: their trials time this machine for the estimate.
+  const auto timing_start = std::chrono::steady_clock::now();
+  std::vector<evaluators::ReferenceScore> references = evaluators::score_references(settings);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - timing_start).count();
+  const std::int64_t reference_trials =
+      static_cast<std::int64_t>(settings.references.size() * settings.distributions.size()) * settings.rescore_trials;
+  if (reference_trials > 0 && seconds > 0.0)
+    say(fmt::format("Estimated wall time: {:.1f} h ({} trials of the shipped strategies took {:.1f} s here; evolved "
+                    "genomes can cost more or less)\n",
+                    static_cast<double>(trials - reference_trials) * seconds / static_cast<double>(reference_trials) / 3600.0,
+                    reference_trials, seconds));
+  std::fflush(stdout);
+  if (!options.out.empty())
+    set_interrupt_hint(fmt::format("forage: the finished runs are kept in {}; the same command continues the "
+                                   "benchmark\n",
+                                   journal));
+
+  std::vector<evaluators::OptimizerRun> journal_runs = completed;
+  const auto result = evaluators::run_optimizer_benchmark(
+      settings,
+      [&](const evaluators::OptimizerRun& run) {
+        if (!journal.empty()) {
+          journal_runs.push_back(run);
+          evaluators::write_completed_runs(journal, config_text, journal_runs);
+        }
+        if (!options.json)
+          fmt::print(stderr, "  {} on {}, seed {}: believed {:.1f}, re-scored {:.1f} ({} generations, {:.1f} simulated h)\n",
+                     run.label, sim::distribution_name(run.distribution), run.seed, run.believed, run.rescored,
+                     run.generations, static_cast<double>(run.evaluations) * settings.scenario.duration / 3600.0);
+      },
+      completed, std::move(references));
   if (!options.out.empty()) evaluators::write_optimizer_benchmark(options.out, command_line, settings, result);
   if (options.json) {
     const nlohmann::json json = evaluators::optimizer_results_json(result);
@@ -123,7 +190,9 @@ int run_optimizer_bench(const BenchOptions& options, const std::string& command_
   }
   fmt::print("\n{}", evaluators::optimizer_table_markdown(settings, result));
   if (!options.out.empty())
-    fmt::print("\nWritten: {0}/report.md, {0}/runs.csv, {0}/summary.json, {0}/best_so_far_*.png\n", options.out);
+    fmt::print("\nWritten: {0}/report.md, {0}/runs.csv, {0}/summary.json, {0}/best_so_far_*.png, "
+               "{0}/completed_runs.json\n",
+               options.out);
   return 0;
 }
 
@@ -290,7 +359,8 @@ void add_bench_command(CLI::App& app, Action& action) {
   command->add_option("--optimizer", options->entries,
                       "With --optimizers (repeatable): NAME (ga, random, nlopt:GN_ESCH, pagmo:cmaes, ...) or "
                       "LABEL=NAME:key=value,... for a variant (GA settings, encoding included); the first is the "
-                      "reference of the rank tests (default: ga, ga-classic, random, random-natural, pagmo:cmaes, "
+                      "reference of the rank tests (default: ga, ga-classic, ga-adaptive1, ga-adaptive2, uh-cmaes, random, "
+                      "random-natural, pagmo:cmaes, "
                       "cmaes-natural, pagmo:sade, pagmo:pso_gen and the NLopt methods)");
   command->add_option("--distributions", options->distributions, "With --optimizers: distributions")
       ->delimiter(',')
@@ -301,7 +371,9 @@ void add_bench_command(CLI::App& app, Action& action) {
   command->add_option("--rescore-trials", options->rescore_trials, "With --optimizers: fresh trials per re-scoring")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  command->add_option("--out", options->out, "With --optimizers: write report.md, runs.csv, summary.json and plots here");
+  command->add_option("--out", options->out,
+                      "With --optimizers: write report.md, runs.csv, summary.json and plots here, and keep every "
+                      "finished run in completed_runs.json: the same command continues an interrupted benchmark");
   add_scenario_options(*command, options->scenario);
   add_threads_option(*command, options->threads);
   command->callback([options, &action] { action = [options] { return run_bench(*options, command_line()); }; });

@@ -82,8 +82,8 @@ void add_evolve_command(CLI::App& app, Action& action) {
   for (const auto& name : evaluators::optimizer_names()) optimizers += (optimizers.empty() ? "" : ", ") + name;
   command
       ->add_option("--optimizer", options->optimizer,
-                   "forage's GA, random search, or another optimiser at the same evaluation budget (NLopt baselines cannot be "
-                   "resumed; pagmo runs can): " + optimizers)
+                   "forage's GA, its CMA-ES with uncertainty handling (uh-cmaes), random search, or another optimiser at the "
+                   "same evaluation budget (NLopt baselines cannot be resumed; the others can): " + optimizers)
       ->capture_default_str();
   command->callback([options, &action] { action = [options] { return run_evolve(*options); }; });
 }
