@@ -18,6 +18,7 @@
 #include "evaluators/backend.hpp"
 #include "evaluators/cpfa_problem.hpp"
 #include "optimisers/evolution_run.hpp"
+#include "ga/uh_cmaes.hpp"
 
 namespace forage::evaluators {
 
@@ -159,6 +160,14 @@ std::string definition_of(const OptimizerEntry& entry) {
   return entry.settings.empty() ? entry.optimizer : fmt::format("{}:{}", entry.optimizer, fmt::join(entry.settings, ","));
 }
 
+// The evaluations the next generation of a stretching optimiser will cost.
+std::int64_t next_generation_cost(const OptimizerEntry& entry, const ga::GaState& state) {
+  if (entry.optimizer == "uh-cmaes")
+    return static_cast<std::int64_t>(state.settings.population + ga::uh_cmaes_reevaluated(state.settings.population)) *
+           static_cast<std::int64_t>(std::ceil(ga::uh_cmaes_evaluations_per_candidate(state) - 1e-9));
+  return ga::evaluations_per_generation(state.settings);
+}
+
 const OptimizerRun* find_run(const std::vector<OptimizerRun>& runs, const OptimizerEntry& entry,
                              sim::Distribution distribution, std::uint64_t seed) {
   for (const auto& run : runs)
@@ -258,7 +267,8 @@ OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkSetting
         ga::Genome at_generations;
         run_optimizer(entry.optimizer, problem, state, [&](const ga::GaState& current) {
           if (current.generation == genome_generations) at_generations = current.best_genome;
-          return !(stretches(entry.optimizer) && current.evaluations >= budget);
+          // Stop before a generation that would spend more than the budget.
+          return !(stretches(entry.optimizer) && current.evaluations + next_generation_cost(entry, current) > budget);
         });
         if (at_generations.size() == 0) at_generations = state.best_genome;
         OptimizerRun run;

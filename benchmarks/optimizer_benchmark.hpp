@@ -19,8 +19,9 @@
 // trials genome-trial evaluations (its simulated hours: evaluations x the
 // scenario's duration). An optimiser whose generation costs fewer (the GA
 // with adaptive trials; uh-cmaes when the noise lets it) runs more
-// generations until it has spent them, and its best is re-scored twice: at
-// the budget's generation count (equal genome counts) and at the end (equal
+// generations, stopping before one that would spend more than the budget, and its best is re-scored twice: at
+// the budget's generation count (equal genome counts; its last generation
+// when it stops before: uh-cmaes raising its trials) and at the end (equal
 // simulated hours). For the others the two are the same result.
 //
 // Each run is a pure function of (entry, distribution, seed, scenario,

@@ -139,6 +139,10 @@ double uh_cmaes_noise_measure(const std::vector<double>& first, const std::vecto
   return sum / static_cast<double>(again.size());
 }
 
+int uh_cmaes_reevaluated(int population) {
+  return std::min(population, std::max(2, static_cast<int>(std::lround(population / 10.0))));
+}
+
 double uh_cmaes_evaluations_per_candidate(const GaState& state) {
   if (state.optimizer_state.empty()) return state.settings.trials;
   return parse(state.optimizer_state, static_cast<Eigen::Index>(state.gene_names.size())).evaluations_per_candidate;
@@ -163,7 +167,7 @@ class UhCmaes {
     c_1_ = 2.0 / ((n + 1.3) * (n + 1.3) + mu_eff_);
     c_mu_ = std::min(1.0 - c_1_, 2.0 * (mu_eff_ - 2.0 + 1.0 / mu_eff_) / ((n + 2.0) * (n + 2.0) + mu_eff_));
     chi_n_ = std::sqrt(n) * (1.0 - 1.0 / (4.0 * n) + 1.0 / (21.0 * n * n));
-    reevaluated_ = std::min(lambda_, std::max(2, static_cast<int>(std::lround(lambda_ / 10.0))));
+    reevaluated_ = uh_cmaes_reevaluated(lambda_);
     largest_evaluations_ = 4.0 * state_.settings.trials;
     step_growth_ = 1.0 + 2.0 / (n + 10.0);
   }

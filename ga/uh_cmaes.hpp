@@ -46,6 +46,9 @@ StopReason run_uh_cmaes(Problem& problem, GaState& state,
 // would at the theta quantile, noise decides; negative: the ranking stands.
 double uh_cmaes_noise_measure(const std::vector<double>& first, const std::vector<double>& again);
 
+// lambda_r: how many candidates of a population of `population` are re-evaluated each generation.
+int uh_cmaes_reevaluated(int population);
+
 // The candidate evaluations per genome the next generation will use (n above),
 // read from a uh-cmaes state; the GA's trials before the first generation.
 double uh_cmaes_evaluations_per_candidate(const GaState& state);

@@ -75,7 +75,7 @@ std::int64_t optimizer_evaluations_per_generation(const std::string& optimizer, 
   if (optimizer == "ga") return ga::evaluations_per_generation(settings);
   // uh-cmaes: its first generation's (lambda + lambda_r) x trials; later ones vary with the noise.
   if (optimizer == "uh-cmaes")
-    return static_cast<std::int64_t>(settings.population + std::max(2, static_cast<int>(std::lround(settings.population / 10.0)))) *
+    return static_cast<std::int64_t>(settings.population + ga::uh_cmaes_reevaluated(settings.population)) *
            settings.trials;
   return static_cast<std::int64_t>(settings.population) * settings.trials;
 }

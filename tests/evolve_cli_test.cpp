@@ -125,6 +125,29 @@ TEST(EvolveCli, ThreeThenResumeToSixEqualsSixStraight) {
   expect_same_run(reference_run(), dir);
 }
 
+// The GA with adaptive trials and uh-cmaes through the command line: 2
+// generations then a resume to 4 (on another thread count) equal 4 straight;
+// the history has its simulated hours (adaptive trials: 8 x 1 + 4 x 1 trials
+// of 120 s a generation = 0.4 h).
+TEST(EvolveCli, AdaptiveTrialsAndUhCmaesResumeToTheUninterruptedResult) {
+  for (const std::string variant : {" --set adaptive_trials=1", " --optimizer uh-cmaes"}) {
+    const fs::path straight = scratch("straight" + std::to_string(variant.size()));
+    const fs::path resumed = scratch("resumed" + std::to_string(variant.size()));
+    Result result = forage("evolve -d uniform --out " + straight.string() + kSettings + variant + " --set generations=4");
+    ASSERT_EQ(result.status, 0) << variant << "\n" << result.output;
+    ASSERT_EQ(forage("evolve -d uniform --out " + resumed.string() + kSettings + variant + " --set generations=2").status, 0);
+    result = forage("resume " + resumed.string() + " --generations 4 --threads 1");
+    ASSERT_EQ(result.status, 0) << variant << "\n" << result.output;
+    EXPECT_EQ(history_without_clock(straight), history_without_clock(resumed)) << variant;
+    expect_same_parameters(best_parameters(straight), best_parameters(resumed));
+    const std::string history = read_whole_file((straight / "history.csv").string());
+    EXPECT_NE(history.find(",generation_simulated_hours,simulated_hours,"), std::string::npos) << history;
+    if (variant.find("adaptive") != std::string::npos) {
+      EXPECT_NE(history.find(",0.4,1.6,"), std::string::npos) << history;  // generation 4: 48 trials so far
+    }
+  }
+}
+
 TEST(EvolveCli, EvolveResumeFlagContinuesARun) {
   const fs::path dir = scratch("evolve_resume");
   ASSERT_EQ(forage("evolve -d uniform --out " + dir.string() + kSettings + " --set generations=6").status, 0);

@@ -138,9 +138,10 @@ TEST(OptimizerBenchmark, CheaperGenerationsRunOnToTheBudgetsEvaluations) {
       EXPECT_EQ(run.evaluations, 45);
       EXPECT_EQ(run.generations, 5);
     } else {
-      // (6 + 2 re-evaluated) x n a generation, until 48 are spent.
-      EXPECT_GE(run.evaluations, 48);
-      EXPECT_LT(run.evaluations, 48 + 8 * 8);
+      // (6 + 2 re-evaluated) x n a generation, never more than 48 in all, and
+      // within a generation's cost of them.
+      EXPECT_LE(run.evaluations, 48);
+      EXPECT_GE(run.evaluations, 48 - 8 * 8);
     }
   }
   const std::string table = optimizer_table_markdown(settings, result);
