@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "core/input_error.hpp"
-#include "evaluators/test_problems.hpp"
+#include "optimisers/test_problems.hpp"
 #include "ga/algorithm.hpp"
 #include "ga/checkpoint.hpp"
 

@@ -3,7 +3,7 @@
 // bit-for-bit resume through the checkpoint.
 #include <gtest/gtest.h>
 
-#include "evaluators/test_problems.hpp"
+#include "optimisers/test_problems.hpp"
 #include "ga/checkpoint.hpp"
 #include "ga/uh_cmaes.hpp"
 
