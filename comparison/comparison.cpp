@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/input_error.hpp"
+#include "core/interruption.hpp"
 #include "core/random.hpp"
 #include "evaluators/strategy_evaluation.hpp"
 
@@ -110,11 +111,15 @@ ComparisonResults comparison_trials(const ComparisonPlan& plan) {
     throw std::invalid_argument("run_comparison: no distributions or no algorithms");
   if (plan.runs < 2) throw std::invalid_argument("run_comparison: at least 2 runs are needed for the statistics");
   ComparisonResults results;
+  results.runs.reserve(plan.distributions.size() * plan.algorithms.size() * static_cast<std::size_t>(plan.runs));
   for (const auto distribution : plan.distributions) {
     const auto seeds = trial_seeds(distribution_seed(plan.seed, distribution), plan.runs);
     for (std::size_t algorithm = 0; algorithm < plan.algorithms.size(); ++algorithm)
-      for (int run = 0; run < plan.runs; ++run)
+      for (int run = 0; run < plan.runs; ++run) {
+        // A plan of millions takes seconds to lay out: a signal must not wait for it.
+        if (run % 16384 == 0) throw_if_interrupted();
         results.runs.push_back({distribution, algorithm, run, seeds[static_cast<std::size_t>(run)], {}});
+      }
   }
   return results;
 }
@@ -134,6 +139,7 @@ ComparisonResults run_comparison(const sim::Scenario& scenario, const Comparison
     so_far.results.assign(total, {});
     so_far.done.assign(total, 0);
   }
+  throw_if_interrupted();
   std::vector<std::size_t> pending;
   for (std::size_t i = 0; i < total; ++i)
     if (!so_far.done[i]) pending.push_back(i);

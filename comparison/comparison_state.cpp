@@ -2,8 +2,9 @@
 #include "comparison/comparison_state.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <charconv>
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -17,6 +18,7 @@
 #include "core/interruption.hpp"
 #include "core/progress_bar.hpp"
 #include "evaluators/backend.hpp"
+#include "evaluators/strategy_evaluation.hpp"
 #include "sim/placement.hpp"
 #include "sim/strategy_library.hpp"
 
@@ -141,30 +143,83 @@ bool parse_number(const std::string& text, Number& value) {
   return error == std::errc() && last == text.data() + text.size();
 }
 
+// The seed of every trial of `plan` by its index, without building the plan's
+// runs (a plan of millions of trials is saved on a signal: it must be quick).
+class TrialSeeds {
+ public:
+  explicit TrialSeeds(const ComparisonPlan& plan)
+      : runs_(static_cast<std::size_t>(plan.runs)), algorithms_(plan.algorithms.size()) {
+    for (const auto distribution : plan.distributions)
+      seeds_.push_back(trial_seeds(distribution_seed(plan.seed, distribution), plan.runs));
+  }
+  std::size_t count() const { return seeds_.size() * algorithms_ * runs_; }
+  std::uint64_t operator[](std::size_t index) const { return seeds_[index / (algorithms_ * runs_)][index % runs_]; }
+
+ private:
+  std::size_t runs_, algorithms_;
+  std::vector<std::vector<std::uint64_t>> seeds_;
+};
+
 }  // namespace
 
 std::string finished_trials_csv(const ComparisonPlan& plan, const FinishedTrials& finished) {
-  const ComparisonResults trials = comparison_trials(plan);
+  const TrialSeeds seeds(plan);
   std::string text = std::string(kTrialsHeader) + "\n";
   for (std::size_t i = 0; i < finished.done.size(); ++i) {
     if (!finished.done[i]) continue;
     const sim::RunResult& r = finished.results[i];
     // "{}" of a double is the shortest text that reads back to the same bits.
     // The cumulative deliveries minute by minute, space-separated.
-    text += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", i, trials.runs[i].seed, r.resources_delivered,
+    text += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", i, seeds[i], r.resources_delivered,
                         r.deliveries_per_minute, r.collisions, r.pheromones_laid, r.site_fidelity_returns,
                         r.distance_driven, r.uniform_strategy_choices, r.clustered_strategy_choices,
                         r.initially_isolated_resources, r.initial_resources, r.placed_distribution, r.delivery_hash,
                         fmt::join(r.delivered_by_minute, " "));
   }
-  return text;
+  // Only forage writes this file: the hash of the lines above it makes an
+  // edit (or a damaged block) refused on --resume instead of reported.
+  return with_rows_hash(text);
 }
 
-FinishedTrials parse_finished_trials(const std::string& text, const std::string& source, const ComparisonPlan& plan) {
-  const ComparisonResults trials = comparison_trials(plan);
+// What is wrong with a finished trial's numbers (empty when nothing): forage
+// writes them, so anything out of range means the file was damaged.
+static std::string implausible_result(const sim::RunResult& r) {
+  if (r.initial_resources < 0 || r.resources_delivered < 0 || r.resources_delivered > r.initial_resources)
+    return "resources_delivered must be from 0 to initial_resources";
+  if (r.initially_isolated_resources < 0 || r.initially_isolated_resources > r.initial_resources)
+    return "initially_isolated_resources must be from 0 to initial_resources";
+  if (r.collisions < 0 || r.pheromones_laid < 0 || r.site_fidelity_returns < 0 || r.uniform_strategy_choices < 0 ||
+      r.clustered_strategy_choices < 0)
+    return "a count is negative";
+  if (!std::isfinite(r.deliveries_per_minute) || r.deliveries_per_minute < 0 ||
+      (r.deliveries_per_minute == 0) != (r.resources_delivered == 0))
+    return "deliveries_per_minute must be finite, >= 0, and 0 exactly when nothing was delivered";
+  if (!std::isfinite(r.distance_driven) || r.distance_driven < 0) return "distance_driven must be finite and >= 0";
+  if (r.delivered_by_minute.empty()) return "delivered_by_minute is empty (a trial records at least one minute)";
+  for (std::size_t m = 0; m < r.delivered_by_minute.size(); ++m)
+    if (r.delivered_by_minute[m] < (m == 0 ? 0 : r.delivered_by_minute[m - 1]))
+      return "delivered_by_minute must be cumulative: whole numbers from 0 that never decrease";
+  if (r.delivered_by_minute.back() != r.resources_delivered)
+    return fmt::format("delivered_by_minute ends at {}, not at resources_delivered = {}", r.delivered_by_minute.back(),
+                       r.resources_delivered);
+  return "";
+}
+
+FinishedTrials parse_finished_trials(const std::string& whole_text, const std::string& source,
+                                     const ComparisonPlan& plan) {
+  std::string text;
+  const RowsHash hash = check_rows_hash(whole_text, &text);
+  if (hash != RowsHash::matches)
+    throw_input_error(source, static_cast<int>(std::count(text.begin(), text.end(), '\n')) + 1,
+                      hash == RowsHash::missing
+                          ? "no '# rows xxh64:...' line at its end: the file is cut short, edited or older than this "
+                            "forage; nothing was changed (start the comparison over with forage compare --force)"
+                          : "the rows do not match their hash: the file was edited or damaged; nothing was changed "
+                            "(start the comparison over with forage compare --force)");
+  const TrialSeeds seeds(plan);
   FinishedTrials finished;
-  finished.results.assign(trials.runs.size(), {});
-  finished.done.assign(trials.runs.size(), 0);
+  finished.results.assign(seeds.count(), {});
+  finished.done.assign(seeds.count(), 0);
   std::istringstream lines(text);
   std::string line;
   int number = 1;
@@ -178,8 +233,8 @@ FinishedTrials parse_finished_trials(const std::string& text, const std::string&
     std::size_t index = 0;
     std::uint64_t seed = 0;
     sim::RunResult r;
-    if (!parse_number(fields[0], index) || index >= trials.runs.size()) bad("the trial index is not a trial of the plan");
-    if (!parse_number(fields[1], seed) || seed != trials.runs[index].seed) bad("the seed is not the plan's seed for this trial");
+    if (!parse_number(fields[0], index) || index >= seeds.count()) bad("the trial index is not a trial of the plan");
+    if (!parse_number(fields[1], seed) || seed != seeds[index]) bad("the seed is not the plan's seed for this trial");
     if (finished.done[index]) bad("the trial is listed twice");
     const bool numbers = parse_number(fields[2], r.resources_delivered) && parse_number(fields[3], r.deliveries_per_minute) &&
                          parse_number(fields[4], r.collisions) && parse_number(fields[5], r.pheromones_laid) &&
@@ -199,6 +254,7 @@ FinishedTrials parse_finished_trials(const std::string& text, const std::string&
     for (const auto basic : {sim::BasicDistribution::uniform, sim::BasicDistribution::clustered, sim::BasicDistribution::powerlaw})
       if (fields[12] == sim::basic_distribution_name(basic)) r.placed_distribution = sim::basic_distribution_name(basic);
     if (!r.placed_distribution) bad("placed_distribution must be uniform, clustered or powerlaw");
+    if (const std::string problem = implausible_result(r); !problem.empty()) bad(problem);
     finished.results[index] = r;
     finished.done[index] = 1;
   }

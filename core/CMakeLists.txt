@@ -14,6 +14,8 @@ add_library(forage_core STATIC
   command_line.cpp
   interruption.cpp
   run_lock.cpp
+  run_directory.cpp
+  names.cpp
   csv.cpp
   ${FORAGE_BUILD_INFO}
 )

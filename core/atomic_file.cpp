@@ -6,6 +6,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
+#include <cstdlib>
+#include <utility>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -49,6 +52,28 @@ void write_into_special(const std::string& path, std::string_view contents) {
   ::close(descriptor);
 }
 
+// The fault-injection hook of the run-directory tests (docs/outputs.md, "Run
+// directory states"): FORAGE_FAIL_AT_CREATE=N makes the Nth file this process
+// writes fail after its temporary file is written and before it is renamed
+// into place: by SIGKILL (a kill -9 at that point), or with ":full" appended
+// as a full disk does (ENOSPC, the temporary file removed).
+enum class Fault { none, kill, full };
+
+Fault fault_for_this_write() {
+  static const std::pair<long, Fault> setting = [] {
+    const char* text = std::getenv("FORAGE_FAIL_AT_CREATE");
+    if (text == nullptr || *text == '\0') return std::pair<long, Fault>{0, Fault::none};
+    char* end = nullptr;
+    const long n = std::strtol(text, &end, 10);
+    const std::string rest = end;
+    if (n <= 0 || (rest != "" && rest != ":full"))
+      throw std::runtime_error(fmt::format("FORAGE_FAIL_AT_CREATE={}: expected N or N:full with N >= 1", text));
+    return std::pair<long, Fault>{n, rest.empty() ? Fault::kill : Fault::full};
+  }();
+  static long writes = 0;
+  return setting.second != Fault::none && ++writes == setting.first ? setting.second : Fault::none;
+}
+
 }  // namespace
 
 void check_output_path(const std::string& path, const std::string& option) {
@@ -85,6 +110,12 @@ void write_file_atomically(const std::string& given_path, std::string_view conte
   if (descriptor < 0) throw system_error("cannot create", temporary);
   try {
     write_all(descriptor, contents, temporary);
+    const Fault fault = fault_for_this_write();
+    if (fault == Fault::kill) ::raise(SIGKILL);
+    if (fault == Fault::full) {
+      errno = ENOSPC;
+      throw system_error("cannot write", temporary);
+    }
   } catch (...) {
     ::close(descriptor);
     ::unlink(temporary.c_str());

@@ -13,6 +13,8 @@ const char* forage_commit();
 // The command line this process was started with, words joined by spaces
 // (quoted where a shell would need it); set once by main().
 void set_command_line(int argc, char** argv);
+// `word` as one shell word: unchanged when it is safe, else in single quotes.
+std::string shell_quoted(const std::string& word);
 const std::string& command_line();
 
 }  // namespace forage

@@ -9,14 +9,14 @@ std::string& stored() {
   return text;
 }
 
+}  // namespace
+
 std::string shell_quoted(const std::string& word) {
   if (!word.empty() && word.find_first_of(" \t\n'\"\\$`*?;&|<>(){}[]#~!") == std::string::npos) return word;
   std::string text = "'";
   for (const char c : word) text += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return text + "'";
 }
-
-}  // namespace
 
 void set_command_line(int argc, char** argv) {
   std::string text;

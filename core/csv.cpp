@@ -1,5 +1,7 @@
 #include "core/csv.hpp"
 
+#include "core/atomic_file.hpp"
+
 namespace forage {
 
 std::vector<std::string> csv_fields(std::string_view line) {
@@ -23,6 +25,27 @@ std::vector<std::string> csv_lines(std::string_view text) {
     start = end == std::string_view::npos ? text.size() : end + 1;
   }
   return lines;
+}
+
+namespace {
+constexpr std::string_view kRowsHashMark = "# rows ";
+}  // namespace
+
+std::string with_rows_hash(const std::string& text) {
+  return text + std::string(kRowsHashMark) + content_hash(text) + "\n";
+}
+
+RowsHash check_rows_hash(const std::string& text, std::string* body) {
+  if (body) *body = text;
+  std::string line_start(1, '\n');
+  line_start += kRowsHashMark;
+  const std::size_t mark = text.rfind(line_start);
+  if (mark == std::string::npos || text.back() != '\n' || text.find('\n', mark + 1) != text.size() - 1)
+    return RowsHash::missing;
+  const std::string rows = text.substr(0, mark + 1);
+  const std::string recorded = text.substr(mark + 1 + kRowsHashMark.size());
+  if (body) *body = rows;
+  return recorded == content_hash(rows) + "\n" ? RowsHash::matches : RowsHash::differs;
 }
 
 }  // namespace forage

@@ -1,9 +1,12 @@
 #include "core/progress_bar.hpp"
 
+#include "core/input_error.hpp"
+
 #include <unistd.h>
 
 #include <cstdio>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include <fmt/format.h>
@@ -79,12 +82,13 @@ std::string with_whole(const std::string& status) {
 bool ProgressBar::enabled() { return ::isatty(STDERR_FILENO) == 1; }
 
 double ProgressBar::log_interval() {
-  if (const char* text = std::getenv("FORAGE_PROGRESS_SECONDS")) {
-    char* end = nullptr;
-    const double seconds = std::strtod(text, &end);
-    if (end != text && seconds >= 0) return seconds;
-  }
-  return 5.0;
+  const char* text = std::getenv("FORAGE_PROGRESS_SECONDS");
+  if (text == nullptr) return 5.0;
+  char* end = nullptr;
+  const double seconds = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !std::isfinite(seconds) || seconds < 0 || seconds > 1.0e6)
+    throw InputError(fmt::format("FORAGE_PROGRESS_SECONDS={}: expected a number of seconds from 0 to 1e6", text));
+  return seconds;
 }
 
 ProgressBar::ProgressBar(std::string label, std::int64_t total)

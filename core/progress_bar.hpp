@@ -58,7 +58,8 @@ class ProgressBar {
   void set_status(const std::string& status);
   void finish();
   static bool enabled();  // stderr is a terminal
-  // Seconds between lines when stderr is not a terminal.
+  // Seconds between lines when stderr is not a terminal: FORAGE_PROGRESS_SECONDS
+  // (0 to 1e6; InputError otherwise), 5 without it.
   static double log_interval();
 
  private:

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -12,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "core/input_error.hpp"
+#include "core/run_directory.hpp"
 
 namespace forage {
 
@@ -37,14 +39,30 @@ std::string host_name() {
 RunLock::RunLock(const std::string& directory, const std::string& command, bool create) {
   namespace fs = std::filesystem;
   std::error_code error;
-  if (create) fs::create_directories(directory, error);
+  if (create && !fs::is_directory(directory, error)) {
+    fs::create_directories(directory, error);
+    if (error && !fs::is_directory(directory))  // say why: permission, a read-only file system, a file in the way
+      throw InputError(fmt::format("{}: cannot create the directory ({})", directory, error.message()));
+  }
   if (!fs::is_directory(directory, error))
     throw InputError(fmt::format("{}: {}", directory, fs::exists(directory, error) ? "exists and is not a directory"
                                                                                    : "no such directory"));
   const std::string path = (fs::path(directory) / kRunLockFile).string();
-  descriptor_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // Never through a link: a link planted where the lock belongs would have
+  // its target truncated. O_EXCL does not fit: the file outlives its holders.
+  descriptor_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
+  if (descriptor_ < 0 && errno == ELOOP)
+    throw InputError(fmt::format("{}: is a symbolic link, not forage's lock file; nothing was changed (remove the "
+                                 "link)",
+                                 path));
   if (descriptor_ < 0)
     throw std::runtime_error(fmt::format("{}: cannot create the lock file: {}", path, std::strerror(errno)));
+  struct stat status {};
+  if (::fstat(descriptor_, &status) != 0 || !S_ISREG(status.st_mode)) {
+    ::close(descriptor_);
+    descriptor_ = -1;
+    throw InputError(fmt::format("{}: is not a regular file, not forage's lock file; nothing was changed", path));
+  }
   if (::flock(descriptor_, LOCK_EX | LOCK_NB) != 0) {
     const int reason = errno;
     const std::string holder = read_descriptor(descriptor_);
@@ -62,6 +80,7 @@ RunLock::RunLock(const std::string& directory, const std::string& command, bool 
   const std::string me = fmt::format("pid {} on host {} ({})\n", ::getpid(), host_name(), command);
   if (::ftruncate(descriptor_, 0) != 0 || ::pwrite(descriptor_, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size()))
     throw std::runtime_error(fmt::format("{}: cannot write the lock file: {}", path, std::strerror(errno)));
+  remove_stale_temporary_files(directory);  // left by a kill or a full disk; only this holder writes here now
 }
 
 RunLock::~RunLock() {

@@ -46,7 +46,12 @@ YamlReader::YamlReader(YAML::Node root, std::string source, Overrides* overrides
 YAML::Node parse_yaml_mapping(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    // A second document ('---') would otherwise be dropped without a word.
+    if (documents.size() > 1)
+      throw_input_error(source, documents[1].Mark().line + 1,
+                        "a second YAML document (after '---'); a forage file holds one mapping of key: value lines");
+    if (!documents.empty()) root = documents.front();
   } catch (const YAML::Exception& error) {
     throw_input_error(source, error.mark.line + 1, "malformed YAML: " + error.msg);
   }

@@ -3,6 +3,8 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <cmath>
+
 #include <charconv>
 #include <cstdlib>
 #include <string>
@@ -45,17 +47,35 @@ std::int64_t memory_limit_bytes() {
   return static_cast<std::int64_t>(0.8 * static_cast<double>(pages) * static_cast<double>(page));
 }
 
-void check_memory_budget(const sim::Scenario& scenario, int threads) {
+// The bytes one stored trial result costs a comparison.
+static std::int64_t stored_result_bytes(const sim::Scenario& scenario) {
+  const auto minutes = static_cast<std::int64_t>(std::ceil(scenario.duration / 60.0)) + 1;
+  const std::int64_t result = static_cast<std::int64_t>(sizeof(sim::RunResult)) + minutes * std::int64_t{sizeof(int)};
+  // Held four times (the finished trials, the comparison's runs with their
+  // plan, the slice in progress, the report's columns) and twice as a row of
+  // finished_trials.csv (the text and its copy as written: 120 bytes and 4 a
+  // minute). An estimate on the safe side: a plan it lets through fits.
+  return 4 * result + 64 + 2 * (120 + 4 * minutes);
+}
+
+void check_memory_budget(const sim::Scenario& scenario, int threads, std::int64_t stored_results) {
   const std::int64_t workers = threads > 0 ? threads : omp_get_num_procs();
   const std::int64_t per_trial = sim::trial_memory_bytes(scenario);
   const std::int64_t limit = memory_limit_bytes();
-  if (per_trial > limit / workers)
+  const std::int64_t per_result = stored_result_bytes(scenario);
+  const double needed = static_cast<double>(per_trial) * static_cast<double>(workers) +
+                        static_cast<double>(per_result) * static_cast<double>(stored_results);
+  if (needed > static_cast<double>(limit))
     throw InputError(fmt::format(
-        "the scenario needs about {} of memory ({} a trial x {} worker thread(s), robots = {}, resources = {}), more "
-        "than the limit of {} (FORAGE_MEMORY_LIMIT; unset: 80% of this machine's memory); lower robots, resources or "
-        "--threads, or raise FORAGE_MEMORY_LIMIT",
-        gigabytes(per_trial * workers), gigabytes(per_trial), workers, scenario.robots, scenario.resources,
-        gigabytes(limit)));
+        "the {} needs about {} of memory ({} a trial x {} worker thread(s), robots = {}, resources = {}{}), more "
+        "than the limit of {} (FORAGE_MEMORY_LIMIT; unset: 80% of this machine's memory); lower {}robots, resources "
+        "or --threads, or raise FORAGE_MEMORY_LIMIT; nothing was written",
+        stored_results > 0 ? "plan" : "scenario", gigabytes(static_cast<std::int64_t>(needed)), gigabytes(per_trial),
+        workers, scenario.robots, scenario.resources,
+        stored_results > 0 ? fmt::format(", and {} for each of its {} stored trial results", gigabytes(per_result),
+                                         stored_results)
+                           : "",
+        gigabytes(limit), stored_results > 0 ? "--runs, the algorithms or distributions, " : ""));
 }
 
 }  // namespace forage::evaluators

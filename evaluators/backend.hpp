@@ -17,7 +17,9 @@ std::unique_ptr<TrialRunner> make_trial_runner(int threads);
 std::int64_t memory_limit_bytes();
 // Refuses (InputError, exit 2, with the figures) a scenario whose trials, one
 // per worker thread of this process, would need more than the limit; called
-// before any trial allocates.
-void check_memory_budget(const sim::Scenario& scenario, int threads);
+// before any trial allocates. A comparison also counts the `stored_results`
+// it keeps (its plan's trials), so a huge --runs is refused before its plan is
+// written.
+void check_memory_budget(const sim::Scenario& scenario, int threads, std::int64_t stored_results = 0);
 
 }  // namespace forage::evaluators

@@ -43,20 +43,37 @@ StrategyRecord record_of(const sim::FoundStrategy& found) {
   return {found.file.name, sim::algorithm_name(found.file.strategy), found.files, found.hashes};
 }
 
+namespace {
+
+// `content` as one comment line: a control character (a newline in a path or
+// a command) is written as an escape, so no value can start a line of its own.
+std::string comment_line(const std::string& content) {
+  std::string line = "# ";
+  for (const char c : content) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte == '\n') line += "\\n";
+    else if (byte < 0x20 || byte == 0x7f) line += fmt::format("\\x{:02x}", byte);
+    else line += c;
+  }
+  return line + "\n";
+}
+
+}  // namespace
+
 std::string provenance_comment(const OutputProvenance& provenance) {
-  std::string text = fmt::format("# forage {} commit {}\n", forage_version(), forage_commit());
-  if (!provenance.command.empty()) text += "# command: " + provenance.command + "\n";
+  std::string text = comment_line(fmt::format("forage {} commit {}", forage_version(), forage_commit()));
+  if (!provenance.command.empty()) text += comment_line("command: " + provenance.command);
   std::string overrides;
   for (const auto& [key, value] : provenance.overrides) overrides += fmt::format("; --set {}={}", key, value);
-  text += fmt::format("# scenario ({}{}):", provenance.scenario_source, overrides);
-  for (const auto& [key, value] : scenario_entries(provenance.scenario)) text += fmt::format(" {}={}", key, value);
-  text += "\n";
-  if (!provenance.seeds.empty()) text += "# seeds: " + provenance.seeds + "\n";
+  std::string scenario = fmt::format("scenario ({}{}):", provenance.scenario_source, overrides);
+  for (const auto& [key, value] : scenario_entries(provenance.scenario)) scenario += fmt::format(" {}={}", key, value);
+  text += comment_line(scenario);
+  if (!provenance.seeds.empty()) text += comment_line("seeds: " + provenance.seeds);
   for (const auto& strategy : provenance.strategies) {
-    text += fmt::format("# strategy {} ({}):", strategy.name, strategy.algorithm);
+    std::string line = fmt::format("strategy {} ({}):", strategy.name, strategy.algorithm);
     for (std::size_t i = 0; i < strategy.files.size(); ++i)
-      text += fmt::format(" {} {}", strategy.files[i], i < strategy.hashes.size() ? strategy.hashes[i] : "");
-    text += "\n";
+      line += fmt::format(" {} {}", strategy.files[i], i < strategy.hashes.size() ? strategy.hashes[i] : "");
+    text += comment_line(line);
   }
   return text;
 }

@@ -10,6 +10,7 @@
 #include "core/interruption.hpp"
 #include "core/progress_bar.hpp"
 #include "core/random.hpp"
+#include "core/run_directory.hpp"
 #include "core/run_lock.hpp"
 #include "evaluators/backend.hpp"
 #include "optimisers/evolution_run.hpp"
@@ -621,8 +622,8 @@ void check_calibration_directory(const CalibrateRequest& request) {
     throw InputError(fmt::format("--out {}: exists and is not a directory", request.directory));
   const CalibrationPaths paths(request.directory, calibrated_name(request));
   if (!fs::exists(paths.checkpoint)) {
-    for (const auto& entry : fs::directory_iterator(request.directory, error))
-      if (entry.path().filename() != kRunLockFile)
+    // Killed (or out of disk space) before its first checkpoint: started afresh.
+    if (!holds_only_startup_files(request.directory, {"config.yaml"}))
         throw InputError(fmt::format("--out {}: the directory is not empty and holds no calibration; nothing was "
                                      "changed (use another --out)",
                                      request.directory));

@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -16,6 +17,7 @@
 
 #include <fmt/chrono.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
@@ -24,6 +26,7 @@
 #include "core/input_error.hpp"
 #include "core/interruption.hpp"
 #include "core/progress_bar.hpp"
+#include "core/run_directory.hpp"
 #include "core/run_lock.hpp"
 #include "comparison/comparison.hpp"
 #include "comparison/comparison_state.hpp"
@@ -112,27 +115,55 @@ class SetupLock {
   int descriptor_ = -1;
 };
 
+constexpr const char* kStagesHeader = "stage,wall_seconds";
+constexpr const char* kSessionsHeader = "started_utc,forage,commit,scope,first_stage,first_stage_state";
+
+// The data rows of one of the study's own record files (stages.csv,
+// sessions.csv: no header quoting, no comma in a cell), split into cells and
+// checked: only forage writes them, so an edit, a damaged block or a cell a
+// report table cannot hold is refused with the file and line. A file of an
+// older forage (no rows hash) is read if every cell passes.
+std::vector<std::vector<std::string>> record_rows(const std::string& path, const std::string& header) {
+  std::vector<std::vector<std::string>> rows;
+  if (!fs::exists(path)) return rows;
+  std::string body;
+  const RowsHash hash = check_rows_hash(read_whole_file(path), &body);
+  if (hash == RowsHash::differs)
+    throw_input_error(path, static_cast<int>(std::count(body.begin(), body.end(), '\n')) + 1,
+                      "the study's records do not match their hash: the file was edited or damaged (remove it to "
+                      "go on without its records)");
+  const auto lines = csv_lines(body);
+  if (lines.empty() || lines.front() != header)
+    throw_input_error(path, 1, fmt::format("expected the header '{}'", header));
+  const std::size_t columns = csv_fields(header).size();
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    auto cells = csv_fields(lines[i]);
+    const auto printable = [](const std::string& cell) {
+      return std::all_of(cell.begin(), cell.end(), [](char c) { return c >= 0x20 && c < 0x7f && c != '|'; });
+    };
+    if (cells.size() != columns || !std::all_of(cells.begin(), cells.end(), printable))
+      throw_input_error(path, static_cast<int>(i) + 1,
+                        fmt::format("expected {} cells of printable characters (no '|'): the file was edited or "
+                                    "damaged (remove it to go on without its records)",
+                                    columns));
+    rows.push_back(std::move(cells));
+  }
+  return rows;
+}
+
 // Adds `row` to DIR/`file` (written with `header` when new), under the lock
 // the job array's tasks share.
 void append_row(const std::string& directory, const std::string& file, const std::string& header,
                 const std::string& row) {
   const SetupLock lock(directory);
   const std::string path = path_in(directory, file);
-  std::string text = fs::exists(path) ? read_whole_file(path) : header + "\n";
-  write_file_atomically(path, text + row + "\n");
-}
-
-// The data rows of one of the study's own CSV files (no header, no quoting), split into cells.
-std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
-  std::vector<std::vector<std::string>> rows;
-  if (!fs::exists(path)) return rows;
-  const auto lines = csv_lines(read_whole_file(path));
-  for (std::size_t i = 1; i < lines.size(); ++i) rows.push_back(csv_fields(lines[i]));
-  return rows;
+  std::string text = header + "\n";
+  for (const auto& cells : record_rows(path, header)) text += fmt::format("{}\n", fmt::join(cells, ","));
+  write_file_atomically(path, with_rows_hash(text + row + "\n"));
 }
 
 void record_stage_time(const std::string& directory, const std::string& stage, double seconds) {
-  append_row(directory, "stages.csv", "stage,wall_seconds", fmt::format("{},{:.1f}", stage, seconds));
+  append_row(directory, "stages.csv", kStagesHeader, fmt::format("{},{:.1f}", stage, seconds));
 }
 
 // A study at paper scale runs over many sessions, perhaps by several builds:
@@ -141,7 +172,7 @@ void record_stage_time(const std::string& directory, const std::string& stage, d
 void record_session(const std::string& directory, const std::string& scope, const std::string& first_stage,
                     const std::string& first_stage_state) {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  append_row(directory, "sessions.csv", "started_utc,forage,commit,scope,first_stage,first_stage_state",
+  append_row(directory, "sessions.csv", kSessionsHeader,
              fmt::format("{:%Y-%m-%dT%H:%M:%SZ},{},{},{},{},{}", fmt::gmtime(now), forage_version(), forage_commit(),
                          scope, first_stage, first_stage_state));
 }
@@ -192,10 +223,6 @@ bool evolve_stage(const ReproduceRequest& request, const ReproductionSettings& s
   const RunLock lock(directory, fmt::format("forage reproduce --out {} (stage evolve/{})", request.directory,
                                             sim::distribution_name(specialist.distribution)),
                      true);
-  // Killed between creating the directory and its first checkpoint: nothing to keep.
-  if (!fs::exists(evaluators::RunPaths(directory).checkpoint))
-    for (const auto& entry : fs::directory_iterator(directory))
-      if (entry.path().filename() != kRunLockFile) fs::remove_all(entry.path());
   auto run = evaluators::EvolutionRun::prepare_evolve(evolve);
   const auto outcome = run.execute();
   return !outcome.interrupted;
@@ -325,7 +352,7 @@ bool compare_stage(const ReproduceRequest& request, const ReproductionSettings& 
     plan.seed = request.seed;
     record.scenario = settings.scenario;
     record.scenario_source = "";
-    record.command = fmt::format("forage reproduce --out {} --scale {} --seed {} (stage compare/{})", request.directory,
+    record.command = fmt::format("forage reproduce --out {} --scale {} --seed {} (stage compare/{})", shell_quoted(request.directory),
                                  scale_name(request.scale), request.seed, which);
     for (const auto& algorithm : plan.algorithms)
       sim::check_motion(record.scenario, algorithm.strategy, algorithm.strategy_file);
@@ -526,7 +553,7 @@ std::string cost_section(const ReproduceRequest& request, const std::vector<Stag
       "an interruption counts only its last session) and, for the evolutions and calibrations, the GA's own clock: "
       "its generations' wall seconds over every session (from its checkpoint; re-scoring and exporting not "
       "included):\n\n| stage | wall seconds, last session | GA wall seconds, all sessions |\n| --- | --- | --- |\n";
-  for (const auto& row : csv_rows(path_in(request.directory, "stages.csv")))
+  for (const auto& row : record_rows(path_in(request.directory, "stages.csv"), kStagesHeader))
     text += fmt::format("| {} | {} | {} |\n", row[0], row.size() > 1 ? row[1] : "", ga_seconds_of_stage(stages, row[0]));
   return text + "\n";
 }
@@ -536,7 +563,7 @@ std::string sessions_section(const ReproduceRequest& request) {
       "## Sessions\n\nEvery session that ran part of the study (`sessions.csv`): when it started (UTC), the forage "
       "build that ran it and the stage it started from.\n\n| started (UTC) | forage | commit | scope | first stage | "
       "its state then |\n| --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& row : csv_rows(path_in(request.directory, "sessions.csv"))) {
+  for (const auto& row : record_rows(path_in(request.directory, "sessions.csv"), kSessionsHeader)) {
     text += "|";
     for (const auto& cell : row) text += fmt::format(" {} |", cell);
     text += "\n";
@@ -649,6 +676,26 @@ std::string reproduction_settings_text(Scale scale, std::uint64_t seed) {
 
 namespace {
 
+// DIR/reproduce.yaml as written: comment lines and `key: value` lines of
+// printable characters; InputError with the line otherwise (its bytes would
+// otherwise be echoed as settings).
+std::string read_study_settings(const std::string& path) {
+  const std::string text = read_whole_file(path, kMaxYamlFileBytes);
+  int number = 0;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    ++number;
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string_view line(text.data() + start, end - start);
+    const bool printable = std::all_of(line.begin(), line.end(), [](char c) { return c >= 0x20 && c < 0x7f; });
+    if (!printable || (!line.empty() && line.front() != '#' && line.find(": ") == std::string_view::npos))
+      throw_input_error(path, number, "expected a comment or a 'key: value' line of the study's settings (the file "
+                                      "was edited or damaged)");
+    start = end + 1;
+  }
+  return text;
+}
+
 // Checks DIR holds this study (or nothing) and writes its settings file when
 // it is new; InputError, nothing written, otherwise.
 void check_or_start_study(const ReproduceRequest& request) {
@@ -660,7 +707,7 @@ void check_or_start_study(const ReproduceRequest& request) {
   const SetupLock lock(request.directory);
   {
     if (fs::exists(settings_path)) {
-      const std::string saved = read_whole_file(settings_path);
+      const std::string saved = read_study_settings(settings_path);
       const std::string body = saved.substr(saved.find("\nscale:") + 1);
       if (body != settings_text) {
         std::string listed;
@@ -671,8 +718,7 @@ void check_or_start_study(const ReproduceRequest& request) {
                                      request.directory, listed));
       }
     } else {
-      for (const auto& entry : fs::directory_iterator(request.directory, error))
-        if (entry.path().filename() != kRunLockFile)
+      if (!holds_only_startup_files(request.directory, {}))
           throw InputError(fmt::format("--out {}: the directory is not empty and holds no study (no reproduce.yaml); "
                                        "nothing was changed (use another --out)",
                                        request.directory));
@@ -781,7 +827,7 @@ ReproduceRequest saved_study(const std::string& directory, const std::string& pu
   if (!fs::exists(path))
     throw InputError(fmt::format("--out {}: holds no study (no reproduce.yaml); start one with forage reproduce --out {}",
                                  directory, directory));
-  const std::string text = read_whole_file(path);
+  const std::string text = read_study_settings(path);
   const auto value = [&](const std::string& key) {
     const std::size_t at = text.find("\n" + key + ": ");
     if (at == std::string::npos) throw InputError(fmt::format("{}: no '{}:' line (expected the study's settings)", path, key));
@@ -846,11 +892,13 @@ ReproduceOutcome run_reproduction(const ReproduceRequest& request) {
       if (kSpecialists[i].distribution == *request.evolve_only) selected.push_back(i);
   } else {
     lock.emplace(request.directory, "forage reproduce --out " + request.directory, true);
+    // The library has no lock of its own: the study's covers it.
+    if (fs::is_directory(library_directory(request.directory))) remove_stale_temporary_files(library_directory(request.directory));
     for (std::size_t i = 0; i < stages.size(); ++i) selected.push_back(i);
   }
   set_interrupt_hint(fmt::format("forage: finished stages and the stage in progress are saved. Continue with: "
                                  "forage reproduce --out {} --scale {} --seed {}\n",
-                                 request.directory, scale_name(request.scale), request.seed));
+                                 shell_quoted(request.directory), scale_name(request.scale), request.seed));
 
   ReproduceOutcome outcome;
   const int count = static_cast<int>(stages.size()) + 1;

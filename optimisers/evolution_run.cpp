@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
-#include <regex>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -20,6 +19,8 @@
 #include "core/interruption.hpp"
 #include "core/progress_bar.hpp"
 #include "core/random.hpp"
+#include "core/names.hpp"
+#include "core/run_directory.hpp"
 #include "core/run_lock.hpp"
 #include "evaluators/backend.hpp"
 #include "evaluators/cpfa_problem.hpp"
@@ -200,9 +201,11 @@ std::string describe_scenario(const sim::Scenario& scenario) {
   return changed.empty() ? "default scenario" : "default scenario with " + changed;
 }
 
+constexpr const char* kConfigFile = "config.yaml";  // written before the first checkpoint
+
 RunPaths::RunPaths(const std::string& directory_path)
     : directory(directory_path),
-      config((fs::path(directory_path) / "config.yaml").string()),
+      config((fs::path(directory_path) / kConfigFile).string()),
       checkpoint((fs::path(directory_path) / "checkpoint.bin").string()),
       history((fs::path(directory_path) / "history.csv").string()),
       best((fs::path(directory_path) / "best.yaml").string()),
@@ -356,6 +359,9 @@ std::optional<Rescoring> recorded_rescoring(const RunConfig& config, const ga::G
   rescoring.trials = config.rescore_trials;
   rescoring.candidates = candidates_of(config, state);
   const std::string header = rescoring_csv(Rescoring{}, state.gene_names);
+  // Only forage writes it: an edited or damaged file is not believed (the
+  // re-scoring, deterministic, is then done again).
+  if (check_rows_hash(csv) != RowsHash::matches) return std::nullopt;
   const std::vector<std::string> rows = csv_lines(csv);
   if (rows.empty() || rows.front() + "\n" != header || rows.size() != rescoring.candidates.size() + 1) return std::nullopt;
   const std::size_t columns = csv_fields(rows.front()).size();
@@ -399,16 +405,6 @@ std::string describe_rescored(const analysis::Summary& rescored) {
 }
 
 namespace {
-
-bool directory_has_entries(const std::string& directory) {
-  std::error_code error;
-  if (!fs::exists(directory, error)) return false;
-  if (!fs::is_directory(directory, error))
-    throw InputError(fmt::format("--out {}: exists and is not a directory", directory));
-  for (const auto& entry : fs::directory_iterator(directory, error))
-    if (entry.path().filename() != kRunLockFile) return true;  // the lock alone is no run
-  return false;
-}
 
 std::string describe_changes(const std::vector<ga::ConfigChange>& changes) {
   std::string text;
@@ -471,7 +467,9 @@ EvolutionRun EvolutionRun::prepare_evolve(const EvolveRequest& request) {
   const RunConfig& config = request.config;
   check_optimizer_population(config.optimizer, config.ga.population, "--optimizer");
   ga::GaState fresh_state = ga::GaState::start(config.ga, run_context(config));
-  if (!directory_has_entries(request.directory))
+  // Not started, or killed (or out of disk space) before its first checkpoint:
+  // the same command starts it afresh; nothing of a generation is lost.
+  if (holds_only_startup_files(request.directory, {kConfigFile}))
     return EvolutionRun(paths, config, std::move(fresh_state), request.threads, true, false);
 
   if (!request.resume) {
@@ -479,7 +477,11 @@ EvolutionRun EvolutionRun::prepare_evolve(const EvolveRequest& request) {
     std::string what = "holds files";
     if (fs::exists(paths.checkpoint)) {
       try {
-        what = fmt::format("holds a run with {} generations done", ga::load_checkpoint(paths.checkpoint).generation);
+        const ga::GaState saved = ga::load_checkpoint(paths.checkpoint);
+        // The same command again (after a kill, a full disk, a signal) continues the run it started.
+        if (ga::changed_config_keys(ga::config_text(saved), run_config_text(config)).empty())
+          return prepare_evolve({request.directory, config, request.threads, true, false});
+        what = fmt::format("holds a run of another configuration with {} generations done", saved.generation);
       } catch (const InputError&) {
         what = "holds a run (its checkpoint is unreadable)";
       }
@@ -504,7 +506,7 @@ EvolutionRun EvolutionRun::prepare_evolve(const EvolveRequest& request) {
           "--resume {}: the configuration differs from the run's checkpoint in {} (checkpoint -> now):{}\nnothing was "
           "changed; pass --force to continue with the new configuration (the result will then differ from an "
           "uninterrupted run), or use `forage resume {} --generations G` to run more generations",
-          request.directory, changed_key_list(changes), describe_changes(changes), request.directory));
+          request.directory, changed_key_list(changes), describe_changes(changes), shell_quoted(request.directory)));
     if (config.optimizer != saved.optimizer)
       throw InputError(fmt::format("--optimizer {}: the run used --optimizer {}; the optimizer of a run cannot be changed",
                                    config.optimizer, saved.optimizer));
@@ -520,6 +522,17 @@ EvolutionRun EvolutionRun::prepare_resume(const ResumeRequest& request) {
   RunPaths paths(request.directory);
   if (!fs::is_directory(request.directory))
     throw InputError(fmt::format("forage resume {}: no such run directory", request.directory));
+  if (!fs::exists(paths.checkpoint) && fs::exists(paths.config) && holds_only_startup_files(request.directory, {kConfigFile})) {
+    // Stopped before its first checkpoint: config.yaml says what to start.
+    const RunConfig config = parse_run_config(read_whole_file(paths.config, kMaxYamlFileBytes), paths.config);
+    check_optimizer_population(config.optimizer, config.ga.population, paths.config);
+    EvolutionRun run(paths, config, ga::GaState::start(config.ga, run_context(config)), request.threads, true, false);
+    if (request.generations) {
+      run.state_.settings.generations = *request.generations;
+      run.config_.ga.generations = *request.generations;
+    }
+    return run;
+  }
   if (!fs::exists(paths.checkpoint))
     throw InputError(fmt::format("forage resume {}: no checkpoint.bin in it (not a forage evolve run directory?)",
                                  request.directory));
@@ -599,10 +612,10 @@ void EvolutionRun::write_outputs(const ga::GaState& state, const Rescoring* resc
   std::vector<ga::ExtraColumn> columns = history_cost_columns(state, config_.scenario.duration);
   for (auto& column : history_rescored_columns(state, rescoring)) columns.push_back(std::move(column));
   write_file_atomically(paths_.history, head + ga::history_csv(state.history, state.gene_names, columns));
-  if (rescoring) write_file_atomically(paths_.rescored, head + rescoring_csv(*rescoring, state.gene_names));
+  if (rescoring) write_file_atomically(paths_.rescored, with_rows_hash(head + rescoring_csv(*rescoring, state.gene_names)));
   write_file_atomically(paths_.best,
                         best_strategy_yaml(fmt::format("CPFA_evolved_{}", sim::distribution_name(config_.distribution)),
-                                           config_, state, fmt::format("forage evolve --out {}", paths_.directory),
+                                           config_, state, fmt::format("forage evolve --out {}", shell_quoted(paths_.directory)),
                                            rescoring));
   std::vector<double> x, best, mean, best_so_far;
   double running = 0.0;
@@ -637,7 +650,7 @@ RunOutcome EvolutionRun::execute() {
   const std::int64_t remaining = static_cast<std::int64_t>(std::max(0, settings.generations - state_.generation)) *
                                  optimizer_evaluations_per_generation(config_.optimizer, settings);
   set_interrupt_hint(fmt::format("forage: the last completed generation is saved. Continue with: forage resume {}\n",
-                                 paths_.directory));
+                                 shell_quoted(paths_.directory)));
   ProgressBar progress(fmt::format("evolve {} on {}", config_.optimizer, sim::distribution_name(config_.distribution)),
                        remaining);
   problem.set_on_trial_done([&progress] { progress.advance(); });
@@ -697,11 +710,8 @@ std::string exported_distribution(const std::string& directory) {
 
 ExportResult export_best(const std::string& directory, const std::string& name, const std::string& to, bool force,
                          int threads) {
-  static const std::regex valid_name("[A-Za-z0-9_.+-]+");
-  if (!std::regex_match(name, valid_name))
-    throw InputError(fmt::format("--name '{}': use letters, digits and _ . + - only (it becomes a YAML value and "
-                                 "usually a file name)",
-                                 name));
+  if (const std::string problem = file_name_problem(name); !problem.empty())
+    throw InputError(fmt::format("--name {}: {}", shell_quoted(name), problem));
   const RunPaths paths(directory);
   exported_distribution(directory);  // the directory checks
   const ga::GaState state = ga::load_checkpoint(paths.checkpoint);

@@ -137,7 +137,8 @@ std::string rescoring_csv(const Rescoring& rescoring, const std::vector<std::str
 // `state`'s: the same candidates in order (source, generation, score during
 // evolution, genome to the bit), trials, seed and choice. Each candidate's
 // count, mean, sd and 95% CI are read back (every digit is written); its other
-// summary figures are NaN. nullopt for anything else (re-score instead).
+// summary figures are NaN. nullopt for anything else, a rows hash (core/csv.hpp)
+// that is missing or does not match included (re-score instead).
 std::optional<Rescoring> recorded_rescoring(const RunConfig& config, const ga::GaState& state, const std::string& csv);
 // "re-scored 312.4 [305.1, 319.7] (95% CI) over 40 fresh trials"
 std::string describe_rescored(const analysis::Summary& rescored);

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/input_error.hpp"
+#include "core/names.hpp"
 #include "sim/scenario.hpp"
 
 namespace forage::sim {
@@ -156,6 +157,7 @@ StrategyFile load_strategy_file(const std::string& path, std::vector<std::string
   YamlReader reader = YamlReader::load_file(path);
   StrategyFile file;
   file.name = reader.text("name", std::filesystem::path(path).stem().string());
+  if (const std::string problem = name_problem(file.name); !problem.empty()) reader.fail("name", problem);
   file.evolved_for = reader.text("evolved_for", "");
   if (!file.evolved_for.empty()) parse_distribution(file.evolved_for, path + ": evolved_for");
   const std::string algorithm = reader.choice("algorithm", {"cpfa", "adma", "ddsa"}, "cpfa");

@@ -7,6 +7,7 @@
 
 #include "core/build_info.hpp"
 #include "core/input_error.hpp"
+#include "core/names.hpp"
 #include "experiments/adma_calibration.hpp"
 #include "ga/settings.hpp"
 #include "tools/commands.hpp"
@@ -50,9 +51,9 @@ int run_calibrate(const CalibrateOptions& options) {
   for (const char* key : {"calibration_runs", "validation_runs", "calibration_finalists"}) known.push_back(key);
   for (const auto& key : sim::scenario_keys()) known.push_back(key);
   overrides.reject_unused(known);
-  if (!options.name.empty() && options.name.find_first_of("/\\: \t") != std::string::npos)
-    throw InputError(fmt::format("--name '{}': use letters, digits and _ . + - only (it becomes a file name)",
-                                 options.name));
+  if (!options.name.empty())
+    if (const std::string problem = file_name_problem(options.name); !problem.empty())
+      throw InputError(fmt::format("--name {}: {}", shell_quoted(options.name), problem));
   check_before_trials(config.scenario, {sim::Distribution::uniform, sim::Distribution::clustered,
                                         sim::Distribution::powerlaw, sim::Distribution::jumble,
                                         sim::Distribution::mystery},

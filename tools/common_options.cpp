@@ -63,9 +63,9 @@ StrategyRunInputs load_strategy_run_inputs(const std::string& strategy, const st
 }
 
 void check_before_trials(const sim::Scenario& scenario, const std::vector<sim::Distribution>& distributions,
-                         int threads) {
+                         int threads, std::int64_t stored_results) {
   for (const auto distribution : distributions) sim::check_placement_feasible(scenario, distribution);
-  evaluators::check_memory_budget(scenario, threads);
+  evaluators::check_memory_budget(scenario, threads, stored_results);
 }
 
 }  // namespace forage::tools

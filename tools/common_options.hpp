@@ -46,8 +46,10 @@ StrategyRunInputs load_strategy_run_inputs(const std::string& strategy, const st
 // Feasibility and memory, before any trial allocates: resources that the
 // spacing rules cannot place on any of `distributions` (sim/placement.hpp),
 // and trials (one per thread) that would need more memory than the limit
-// (evaluators/backend.hpp). InputErrors with the figures.
-void check_before_trials(const sim::Scenario& scenario, const std::vector<sim::Distribution>& distributions, int threads);
+// (evaluators/backend.hpp), with `stored_results` results kept in memory.
+// InputErrors with the figures.
+void check_before_trials(const sim::Scenario& scenario, const std::vector<sim::Distribution>& distributions, int threads,
+                         std::int64_t stored_results = 0);
 
 // Strategy lookup and output paths live below the command line and the Python
 // module (sim/strategy_library.hpp, core/atomic_file.hpp), so both find alike.

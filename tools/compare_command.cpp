@@ -7,8 +7,10 @@
 
 #include <fmt/format.h>
 
+#include "core/build_info.hpp"
 #include "core/input_error.hpp"
 #include "core/interruption.hpp"
+#include "core/run_directory.hpp"
 #include "core/run_lock.hpp"
 #include "comparison/comparison.hpp"
 #include "comparison/comparison_report.hpp"
@@ -39,20 +41,6 @@ std::string joined(const std::vector<std::string>& names) {
   return text;
 }
 
-std::string quoted(const std::string& word) {
-  if (!word.empty() && word.find_first_of(" \t'\"\\$`*?;&|<>()") == std::string::npos) return word;
-  std::string text = "'";
-  for (const char c : word) text += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return text + "'";
-}
-
-// Whether `directory` holds anything but its lock file.
-bool has_entries(const std::filesystem::path& directory) {
-  std::error_code error;
-  for (const auto& entry : std::filesystem::directory_iterator(directory, error))
-    if (entry.path().filename() != kRunLockFile) return true;
-  return false;
-}
 
 // Refuses an output directory that cannot be used, before any work is done.
 void check_output_directory(const std::string& out, bool force) {
@@ -63,8 +51,8 @@ void check_output_directory(const std::string& out, bool force) {
     if (!fs::is_directory(path, error)) throw InputError("--out " + out + ": exists and is not a directory");
     if (!force && fs::exists(path / evaluators::kComparisonPlanFile, error))
       throw InputError("--out " + out + ": holds an unfinished comparison; finish it with forage compare --resume " +
-                       quoted(out) + " (or give --force to start over)");
-    if (!force && has_entries(path))
+                       shell_quoted(out) + " (or give --force to start over)");
+    if (!force && !holds_only_startup_files(out, {}))
       throw InputError("--out " + out + ": the directory exists and is not empty (give --force to overwrite the "
                        "comparison files in it)");
     return;
@@ -105,15 +93,16 @@ void plan_from_options(const CompareOptions& options, evaluators::ComparisonPlan
   record.settings = overrides.entries();
   record.scenario = scenario;
   record.command = fmt::format("forage compare --out {} --distributions {} --algorithms {} --runs {} --seed {}",
-                               quoted(options.out), joined(chosen_distributions), joined(chosen_algorithms),
+                               shell_quoted(options.out), joined(chosen_distributions), joined(chosen_algorithms),
                                plan.runs, plan.seed);
-  if (!options.scenario.scenario_file.empty()) record.command += " --scenario " + quoted(options.scenario.scenario_file);
-  for (const auto& setting : options.scenario.settings) record.command += " --set " + quoted(setting);
+  if (!options.scenario.scenario_file.empty()) record.command += " --scenario " + shell_quoted(options.scenario.scenario_file);
+  for (const auto& setting : options.scenario.settings) record.command += " --set " + shell_quoted(setting);
 }
 
 // Placement, memory and every algorithm's motion settings, before any trial.
 void check_plan_before_trials(const sim::Scenario& scenario, const evaluators::ComparisonPlan& plan, int threads) {
-  check_before_trials(scenario, plan.distributions, threads);
+  check_before_trials(scenario, plan.distributions, threads,
+                      static_cast<std::int64_t>(plan.distributions.size() * plan.algorithms.size()) * plan.runs);
   for (const auto& algorithm : plan.algorithms) sim::check_motion(scenario, algorithm.strategy, algorithm.strategy_file);
 }
 
@@ -133,7 +122,7 @@ int run_compare(const CompareOptions& options) {
     throw InputError("--resume " + out + ": no such directory");
   }
   const RunLock lock(out, "forage compare " + std::string(resuming ? "--resume " : "--out ") + out, !resuming);
-  set_interrupt_hint("forage: the finished trials are saved. Continue with: forage compare --resume " + quoted(out) + "\n");
+  set_interrupt_hint("forage: the finished trials are saved. Continue with: forage compare --resume " + shell_quoted(out) + "\n");
   const auto outcome = evaluators::run_comparison_directory(
       out, plan, record, resuming, options.threads,
       [&](const evaluators::ComparisonPlan& read, const evaluators::ComparisonRecord& read_record) {
@@ -142,7 +131,7 @@ int run_compare(const CompareOptions& options) {
   if (outcome.interrupted) {
     fmt::print(stderr, "forage: interrupted; {} of {} trials are saved in {}.\nContinue with: forage compare --resume {}\n",
                outcome.finished_trials, outcome.trials,
-               (fs::path(out) / evaluators::kFinishedTrialsFile).string(), quoted(out));
+               (fs::path(out) / evaluators::kFinishedTrialsFile).string(), shell_quoted(out));
     return 130;
   }
   fmt::print("{}\n", evaluators::comparison_tables(plan, outcome.statistics, outcome.share));

@@ -69,7 +69,7 @@ void add_evolve_command(CLI::App& app, Action& action) {
   auto* command = app.add_subcommand(
       "evolve", "Evolve CPFA parameters for a distribution into a run directory (checkpointed every generation)");
   add_distribution_option(*command, options->distribution);
-  command->add_option("--out,-o", options->out, "Run directory (created; refused if it is not empty)")->required();
+  command->add_option("--out,-o", options->out, "Run directory (created; the same command again continues the run in it; refused if it holds anything else)")->required();
   command->add_option("--ga", options->ga_file, "GA settings YAML file (default: the built-in params/ga.yaml)");
   add_scenario_options(*command, options->scenario);
   command->add_option("--seed", options->seed, "GA random seed (overrides the GA file's seed; same seed, same run)")

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
 #include "core/input_error.hpp"
 #include "optimisers/evolution_run.hpp"
 #include "tools/commands.hpp"

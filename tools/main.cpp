@@ -2,7 +2,12 @@
 //
 // Exit status: 0 success, 1 failure while running, 2 bad input (nothing was
 // written), 130 interrupted (state saved where the command keeps state).
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <string>
 #include <exception>
 
 #include <CLI/CLI.hpp>
@@ -11,8 +16,31 @@
 #include "core/build_info.hpp"
 #include "core/input_error.hpp"
 #include "core/interruption.hpp"
+#include "core/progress_bar.hpp"
 #include "evaluators/mpi_backend.hpp"
 #include "tools/commands.hpp"
+
+// Writes `text` to standard error and never throws: the error path must not
+// fail again when standard error is itself unwritable (2>/dev/full).
+static void tell(const std::string& text) noexcept {
+  std::fflush(stderr);
+  std::size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t count = ::write(STDERR_FILENO, text.data() + written, text.size() - written);
+    if (count < 0 && errno == EINTR) continue;
+    if (count <= 0) return;
+    written += static_cast<std::size_t>(count);
+  }
+}
+
+// Standard output written in full, or exit 1 (>/dev/full, a full disk): the
+// output is the result of some commands (--csv -, argos-xml, --status).
+static int check_standard_output(int code) noexcept {
+  if (std::fflush(stdout) == 0 && !std::ferror(stdout)) return code;
+  const int reason = errno;
+  tell(fmt::format("forage: error: cannot write the standard output ({})\n", std::strerror(reason)));
+  return code == 0 ? 1 : code;
+}
 
 static int run_command(int argc, char** argv) {
   forage::set_command_line(argc, argv);
@@ -39,25 +67,26 @@ static int run_command(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     const int code = app.exit(error);
-    return code == 0 ? 0 : 2;
+    return code == 0 ? check_standard_output(0) : 2;  // --help, --version
   }
   forage::install_interrupt_handlers();  // again: MPI's start-up may have set its own
   // A command that keeps its work registered a hint saying what it keeps.
   const auto report_interrupted = [] {
     const std::string hint = forage::interrupt_hint();
-    fmt::print(stderr, "forage: interrupted. {}", hint.empty() ? "Nothing of this command was saved.\n" : hint);
+    tell("forage: interrupted. " + (hint.empty() ? std::string("Nothing of this command was saved.\n") : hint));
     return 130;
   };
   try {
-    return action ? action() : 2;
+    forage::ProgressBar::log_interval();  // FORAGE_PROGRESS_SECONDS checked before any work
+    return check_standard_output(action ? action() : 2);
   } catch (const forage::Interrupted&) {
     return report_interrupted();
   } catch (const forage::InputError& error) {
-    fmt::print(stderr, "forage: error: {}\n", error.what());
+    tell(std::string("forage: error: ") + error.what() + "\n");
     return 2;
   } catch (const std::exception& error) {
     if (forage::interrupt_requested()) return report_interrupted();  // a library rethrew it as its own error
-    fmt::print(stderr, "forage: error: {}\n", error.what());
+    tell(std::string("forage: error: ") + error.what() + "\n");
     return 1;
   }
 }

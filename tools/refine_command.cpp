@@ -4,7 +4,9 @@
 
 #include "analysis/statistics.hpp"
 #include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
 #include "core/input_error.hpp"
+#include "core/names.hpp"
 #include "core/progress_bar.hpp"
 #include "evaluators/backend.hpp"
 #include "optimisers/evolution_run.hpp"
@@ -27,6 +29,10 @@ struct RefineOptions {
   bool force = false;
 };
 
+std::string refined_name(const RefineOptions& options, const std::string& original) {
+  return options.name.empty() ? original + "_refined" : options.name;
+}
+
 int run_refine(const RefineOptions& options) {
   // Everything is read and checked before any trial runs or any file is written.
   const auto found = find_strategy_option(options.strategy);
@@ -40,6 +46,8 @@ int run_refine(const RefineOptions& options) {
   const auto scenario = load_scenario_options(options.scenario, overrides);
   overrides.reject_unused(sim::scenario_keys());
   if (!options.out.empty()) {
+    if (const std::string problem = name_problem(refined_name(options, file.name)); !problem.empty())
+      throw InputError(fmt::format("--name {}: {}", shell_quoted(refined_name(options, file.name)), problem));
     check_output_path(options.out, "--out");
     if (std::filesystem::exists(options.out) && !options.force)
       throw InputError(fmt::format("--out {}: the file exists; nothing was done (pass --force to overwrite it)",
@@ -91,7 +99,7 @@ int run_refine(const RefineOptions& options) {
                                     "fresh seeds; original {})",
                                     path, settings.algorithm, settings.budget, settings.trials,
                                     settings.report_trials, result.original_summary.mean);
-    const std::string name = options.name.empty() ? file.name + "_refined" : options.name;
+    const std::string name = refined_name(options, file.name);
     write_file_atomically(options.out, sim::cpfa_strategy_to_yaml(name, options.distribution, result.refined, provenance));
     fmt::print("Refined set written to {}\n", options.out);
   }

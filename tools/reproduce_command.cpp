@@ -2,6 +2,7 @@
 // (experiments/reproduction.hpp has the stages and files).
 #include <fmt/format.h>
 
+#include "core/build_info.hpp"
 #include "experiments/reproduction.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"
@@ -40,12 +41,12 @@ int run_reproduce(const ReproduceOptions& options) {
   if (outcome.interrupted) {
     fmt::print(stderr, "forage: interrupted; every finished stage and the state of the one in progress are saved.\n"
                "Continue with: forage reproduce --out {} --scale {} --seed {}\n",
-               options.out, options.scale, options.seed);
+               shell_quoted(options.out), options.scale, options.seed);
     return 130;
   }
   if (request.evolve_only) {
     fmt::print("evolve/{} {}; the rest of the study: forage reproduce --out {} --scale {} --seed {}\n",
-               options.evolve_only, outcome.stages_run > 0 ? "done" : "was finished before", options.out,
+               options.evolve_only, outcome.stages_run > 0 ? "done" : "was finished before", shell_quoted(options.out),
                options.scale, options.seed);
     return 0;
   }

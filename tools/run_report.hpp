@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "core/build_info.hpp"
 #include "optimisers/evolution_run.hpp"
 #include "sim/strategy.hpp"
 
@@ -19,7 +20,8 @@ inline int report_run(const evaluators::RunOutcome& outcome) {
     fmt::print(stderr,
                "forage: interrupted after generation {} of {}; the checkpoint is saved in {}.\n"
                "Continue with: forage resume {}\n",
-               state.generation, state.settings.generations, outcome.paths.checkpoint, outcome.paths.directory);
+               state.generation, state.settings.generations, outcome.paths.checkpoint,
+               shell_quoted(outcome.paths.directory));
   } else {
     fmt::print("Stopped after {} generations: {}\n", state.generation, ga::describe(outcome.stop_reason));
   }
