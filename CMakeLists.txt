@@ -34,7 +34,7 @@ endif()
 
 option(FORAGE_FUZZ "Build only the libFuzzer targets (clang; see tools/fuzz.sh)" OFF)
 if(FORAGE_FUZZ)
-  # Only what the readers need: the fuzz targets reach core, sim and ga.
+  # Only what the readers need: the fuzz targets reach core, sim (and its replay reader) and ga.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -44,6 +44,7 @@ if(FORAGE_FUZZ)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
   pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+  find_package(nlohmann_json 3 REQUIRED)
   add_subdirectory(core)
   add_subdirectory(sim)
   add_subdirectory(ga)

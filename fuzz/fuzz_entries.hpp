@@ -16,10 +16,12 @@
 #include <string>
 #include <string_view>
 
+#include "core/atomic_file.hpp"
 #include "core/input_error.hpp"
 #include "core/yaml_reader.hpp"
 #include "ga/checkpoint.hpp"
 #include "ga/settings.hpp"
+#include "sim/replay.hpp"
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
 
@@ -86,6 +88,26 @@ inline void checkpoint(const std::uint8_t* data, std::size_t size) {
     // What was accepted must survive a round trip unchanged.
     if (ga::serialise_state(state) != ga::serialise_state(ga::parse_state(ga::serialise_state(state), "again")))
       __builtin_trap();
+  } catch (const InputError&) {
+  }
+}
+
+// The bytes as a replay file, and (first byte odd) with a correct checksum
+// written over their last 24 bytes but 8, so mutations reach the header and
+// record checks instead of stopping at the checksum.
+inline void replay(const std::uint8_t* data, std::size_t size) {
+  std::string bytes(reinterpret_cast<const char*>(data), size);
+  if (size > 25 && (data[0] & 1) != 0) {
+    bytes.erase(0, 1);
+    const std::size_t checksum_at = bytes.size() - 24;
+    bytes.replace(checksum_at, 16, content_hash(std::string_view(bytes).substr(0, checksum_at)).substr(6));
+  }
+  try {
+    const sim::Replay replay = sim::parse_replay(bytes, "fuzz input");
+    // What was accepted agrees with its header.
+    if (replay.frames.size() != replay.header["frames"].get<std::size_t>()) __builtin_trap();
+    for (const auto& frame : replay.frames)
+      if (frame.robots.size() != replay.header["world"]["robots"].get<std::size_t>()) __builtin_trap();
   } catch (const InputError&) {
   }
 }

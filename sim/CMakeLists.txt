@@ -20,14 +20,14 @@ target_compile_definitions(forage_sim PRIVATE FORAGE_PARAMS_DIR="${PROJECT_SOURC
 add_library(forage_sim_picture STATIC arena_picture.cpp)
 target_link_libraries(forage_sim_picture PUBLIC forage_sim PkgConfig::CAIRO)
 
-# The fuzz build (FORAGE_FUZZ) reaches the readers only: no replays, no videos.
-if(FORAGE_FUZZ)
-  return()
-endif()
-
 # Replay files (recorded runs for the browser viewer and videos).
 add_library(forage_replay STATIC replay.cpp)
 target_link_libraries(forage_replay PUBLIC forage_sim nlohmann_json::nlohmann_json fmt::fmt)
+
+# The fuzz build (FORAGE_FUZZ) reaches the readers only: no videos.
+if(FORAGE_FUZZ)
+  return()
+endif()
 
 # Videos: the picture's frames encoded with Debian's FFmpeg libraries.
 add_library(forage_sim_video STATIC arena_video.cpp)

@@ -291,16 +291,55 @@ std::string replay_file(const Recording& recording, const nlohmann::json& descri
   writer.put<std::uint32_t>(static_cast<std::uint32_t>(text.size()));
   writer.put_text(text.data(), text.size());
   out += recording.body;
+  const std::string checksum = content_hash(out).substr(std::string("xxh64:").size());  // 16 hex digits
+  writer.put_text(checksum.data(), checksum.size());
   writer.put_text(kEndMagic, 8);
   return out;
 }
+
+namespace {
+
+// The header's keys a reader relies on, checked one by one (a string where a
+// number belongs, a negative arena, an infinite duration): InputError naming
+// the key.
+struct HeaderChecker {
+  const nlohmann::json& header;
+  const std::string& where;
+  [[noreturn]] void fail(const std::string& key, const std::string& expected) const {
+    throw InputError(fmt::format("{}: not a valid forage replay: header key '{}': expected {}", where, key, expected));
+  }
+  const nlohmann::json& at(const nlohmann::json& object, const std::string& key, const std::string& name) const {
+    if (!object.is_object() || !object.contains(key)) fail(name, "it to be there");
+    return object[key];
+  }
+  double number(const nlohmann::json& object, const std::string& key, const std::string& name, double low,
+                double high) const {
+    const auto& value = at(object, key, name);
+    const std::string expected = fmt::format("a number from {} to {}", low, high);
+    if (!value.is_number()) fail(name, expected);
+    const double x = value.get<double>();
+    if (!std::isfinite(x) || x < low || x > high) fail(name, expected);
+    return x;
+  }
+  std::int64_t whole(const nlohmann::json& object, const std::string& key, const std::string& name, std::int64_t low,
+                     std::int64_t high) const {
+    const auto& value = at(object, key, name);
+    const std::string expected = fmt::format("a whole number from {} to {}", low, high);
+    if (!value.is_number_integer()) fail(name, expected);
+    const auto x = value.get<std::int64_t>();
+    if (x < low || x > high) fail(name, expected);
+    return x;
+  }
+};
+
+}  // namespace
 
 Replay parse_replay(const std::string& bytes, const std::string& where) {
   ByteReader reader(bytes, where);
   if (reader.get_text(8, "magic") != kMagic) reader.fail("it does not start with FORAGERP");
   const auto version = reader.get<std::uint32_t>("format version");
-  if (version != kReplayFormatVersion)
-    reader.fail(fmt::format("format version {}, this forage reads version {}", version, kReplayFormatVersion));
+  if (version != 1 && version != kReplayFormatVersion)
+    reader.fail(fmt::format("format version {}, this forage reads versions 1 and {}", version, kReplayFormatVersion));
   Replay replay;
   const auto header_bytes = reader.get_count(1, "header");
   try {
@@ -308,10 +347,24 @@ Replay parse_replay(const std::string& bytes, const std::string& where) {
   } catch (const nlohmann::json::exception& error) {
     reader.fail(std::string("the header is not JSON: ") + error.what());
   }
-  if (!replay.header.contains("world") || !replay.header["world"].contains("robots"))
-    reader.fail("the header has no world.robots");
-  const int robots = replay.header["world"]["robots"].get<int>();
-  const double half = replay.header["world"]["arena_size"].get<double>() / 2;
+  const HeaderChecker check{replay.header, where};
+  if (!replay.header.is_object() || check.at(replay.header, "format", "format") != "forage replay")
+    check.fail("format", "\"forage replay\"");
+  if (check.whole(replay.header, "format_version", "format_version", 1, 99) != version)
+    check.fail("format_version", fmt::format("{}, the version in the file's first bytes", version));
+  const auto& world = check.at(replay.header, "world", "world");
+  const int robots = static_cast<int>(check.whole(world, "robots", "world.robots", 1, 1000000));
+  check.whole(world, "resources", "world.resources", 0, 100000000);
+  const double ticks_per_second = check.number(world, "ticks_per_second", "world.ticks_per_second", 1e-3, 1e6);
+  const double duration = check.number(world, "duration", "world.duration", 1e-3, 1e9);
+  const double half = check.number(world, "arena_size", "world.arena_size", 1e-3, 1e7) / 2;
+  for (const char* key : {"nest_radius", "robot_radius", "resource_radius"})
+    check.number(world, key, std::string("world.") + key, 0, 2 * half);
+  check.whole(replay.header, "frame_every_ticks", "frame_every_ticks", 1, 1LL << 32);
+  const auto last_tick = static_cast<std::int64_t>(std::ceil(duration * ticks_per_second)) + 1;
+  const auto counted = [&](const char* key) { return check.whole(replay.header, key, key, 0, 1LL << 32); };
+  const std::int64_t frames_said = counted("frames"), events_said = counted("events"),
+                     placements_said = counted("placements");
   const auto placements = reader.get_count(8, "placements");
   for (std::uint32_t p = 0; p < placements; ++p) {
     ReplayPlacement placement;
@@ -321,21 +374,36 @@ Replay parse_replay(const std::string& bytes, const std::string& where) {
       placement.x.push_back(reader.get<float>("placement"));
       placement.y.push_back(reader.get<float>("placement"));
     }
+    if (placement.tick > last_tick || (p > 0 && placement.tick < replay.placements.back().tick))
+      reader.fail("a placement's tick is out of order or after the run's end");
+    for (std::size_t r = 0; r < placement.x.size(); ++r)
+      if (!(std::abs(placement.x[r]) <= half * 1.01) || !(std::abs(placement.y[r]) <= half * 1.01))
+        reader.fail("a placed resource lies outside the arena");
     replay.placements.push_back(std::move(placement));
   }
+  if (placements != placements_said) reader.fail("the placement count differs from the header's 'placements'");
+  if (placements == 0 || replay.placements.front().tick != 0) reader.fail("no placement at tick 0");
   const auto events = reader.get_count(12, "events");
   for (std::uint32_t e = 0; e < events; ++e) {
     ReplayEvent event;
     event.tick = reader.get<std::uint32_t>("events");
     event.robot = static_cast<int>(reader.get<std::uint32_t>("events"));
     event.resource = reader.get<std::int32_t>("events");
+    if (event.robot >= robots) reader.fail(fmt::format("an event names robot {} of {}", event.robot, robots));
+    if (event.tick > last_tick || (e > 0 && event.tick < replay.events.back().tick))
+      reader.fail("an event's tick is out of order or after the run's end");
+    if (event.resource < -1) reader.fail("an event's resource is below -1");
     replay.events.push_back(event);
   }
+  if (events != events_said) reader.fail("the event count differs from the header's 'events'");
   const auto frames = reader.get_count(12, "frames");
   for (std::uint32_t f = 0; f < frames; ++f) {
     ReplayFrame frame;
     frame.tick = reader.get<std::uint32_t>("frames");
     frame.delivered = static_cast<int>(reader.get<std::uint32_t>("frames"));
+    if (frame.tick > last_tick || (f > 0 && (frame.tick < replay.frames.back().tick ||
+                                             frame.delivered < replay.frames.back().delivered)))
+      reader.fail("a frame's tick or delivered count is out of order, or after the run's end");
     const auto pheromones = reader.get<std::uint32_t>("frames");
     for (int robot = 0; robot < robots; ++robot) {
       ReplayRobot sample;
@@ -359,8 +427,21 @@ Replay parse_replay(const std::string& bytes, const std::string& where) {
     }
     replay.frames.push_back(std::move(frame));
   }
+  if (frames != frames_said) reader.fail("the frame count differs from the header's 'frames'");
+  if (version >= 2) reader.get_text(16, "checksum");  // checked above
   if (reader.get_text(8, "end marker") != kEndMagic) reader.fail("it does not end with FORAGEND");
   if (reader.left() != 0) reader.fail("bytes after the end marker");
+  // Version 2: the checksum of every byte before it; a damaged byte that
+  // still reads as a possible value is refused here.
+  if (version >= 2) {
+    constexpr std::size_t kChecksum = 16, kEnd = 8;
+    const std::string recorded = bytes.substr(bytes.size() - kEnd - kChecksum, kChecksum);
+    const std::string computed =
+        content_hash(std::string_view(bytes).substr(0, bytes.size() - kEnd - kChecksum)).substr(6);
+    if (recorded != computed)
+      reader.fail(fmt::format("the checksum does not match (recorded {}, computed {}): the file was damaged or edited",
+                              recorded, computed));
+  }
   return replay;
 }
 

@@ -29,7 +29,9 @@
 
 namespace forage::sim {
 
-constexpr std::uint32_t kReplayFormatVersion = 1;
+// Version 2 adds the checksum before the end marker; version 1 files (no
+// checksum) are still read.
+constexpr std::uint32_t kReplayFormatVersion = 2;
 
 struct ReplayPlacement {
   std::int64_t tick = 0;  // 0, then every jumble re-placement

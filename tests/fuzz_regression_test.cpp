@@ -55,5 +55,19 @@ TEST(FuzzRegressions, TheCheckpointSeedIsARealCheckpoint) {
   EXPECT_GE(ga::parse_state(bytes, "seed").generation, 1);
 }
 
+TEST(FuzzRegressions, ReplayReaderTakesEverySeedAndEveryKeptCrash) {
+  auto files = files_in(FORAGE_SOURCE_DIR "/fuzz/corpus/replay");
+  const auto kept = files_in(FORAGE_SOURCE_DIR "/fuzz/regressions/replay");
+  files.insert(files.end(), kept.begin(), kept.end());
+  ASSERT_GE(files.size(), 1u);
+  replay(files, fuzz::replay);
+}
+
+TEST(FuzzRegressions, TheReplaySeedIsARealReplay) {
+  // The seed must reach the record checks, or the fuzzer explores only the checksum.
+  const std::string bytes = read_whole_file(FORAGE_SOURCE_DIR "/fuzz/corpus/replay/short.replay");
+  EXPECT_GE(sim::parse_replay(bytes, "seed").frames.size(), 2u);
+}
+
 }  // namespace
 }  // namespace forage

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -198,6 +199,49 @@ TEST(Replay, DamagedFilesAreRefused) {
   future[8] = 9;
   expect_refused(future, "format version 9");
   expect_refused(bytes + "x", "after the end marker");
+}
+
+// Issue 32, group 5: every header key a reader relies on is checked, with
+// its name, and a byte changed anywhere is refused by the checksum.
+TEST(Replay, TheHeaderIsCheckedKeyByKeyAndEveryByteByTheChecksum) {
+  const Recording recording = record_replay(short_scenario(60), shipped("CPFA_u"), Distribution::uniform, 1, 16);
+  const nlohmann::json world = recording.header["world"];
+  const auto with_world = [&](const std::string& key, const nlohmann::json& value) {
+    nlohmann::json changed = world;
+    changed[key] = value;
+    return replay_file(recording, {{"world", changed}});
+  };
+  expect_refused(with_world("arena_size", "thirty"), "header key 'world.arena_size'");
+  expect_refused(with_world("arena_size", -8.0), "header key 'world.arena_size'");
+  expect_refused(with_world("duration", std::numeric_limits<double>::infinity()), "header key 'world.duration'");
+  expect_refused(with_world("robots", 2.5), "header key 'world.robots'");
+  expect_refused(with_world("robots", 0), "header key 'world.robots'");
+  expect_refused(replay_file(recording, {{"format_version", 99}}), "header key 'format_version'");
+  expect_refused(replay_file(recording, {{"frames", 3}}), "frame count");
+  expect_refused(replay_file(recording, {{"format", "something else"}}), "header key 'format'");
+  std::string future = replay_file(recording, {});
+  future[8] = 99;
+  expect_refused(future, "format version 99");
+  // Every 97th byte after the header changed: each is refused.
+  const std::string bytes = replay_file(recording, {});
+  const std::size_t body = 16 + recording.header.dump().size();
+  int tried = 0;
+  for (std::size_t at = body; at + 8 < bytes.size(); at += 97, ++tried) {
+    std::string damaged = bytes;
+    damaged[at] = static_cast<char>(damaged[at] ^ 0x21);
+    EXPECT_THROW(parse_replay(damaged, "damaged.replay"), InputError) << "byte " << at << " of " << bytes.size();
+  }
+  EXPECT_GT(tried, 20);
+}
+
+// A version 1 file (no checksum) is still read.
+TEST(Replay, AVersionOneFileIsStillRead) {
+  const Recording recording = record_replay(short_scenario(60), shipped("CPFA_u"), Distribution::uniform, 1, 16);
+  std::string bytes = replay_file(recording, {{"format_version", 1}});
+  bytes[8] = 1;
+  bytes.erase(bytes.size() - 24, 16);  // the checksum
+  const Replay replay = parse_replay(bytes, "old.replay");
+  EXPECT_EQ(replay.frames.size(), static_cast<std::size_t>(recording.frames));
 }
 
 // --- through the forage binary ---

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzzes the YAML readers and the checkpoint reader with libFuzzer (clang from
+# Fuzzes the YAML readers, the checkpoint reader and the replay reader with libFuzzer (clang from
 # Debian, ASan + UBSan) for SECONDS per target (default 60). The corpus starts
 # from params/*.yaml and fuzz/corpus/; it grows in build-fuzz/corpus/ between
 # runs. A crash, hang or sanitizer report fails the script and is kept in
@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 
 packages=(clang libclang-rt-14-dev ninja-build cmake pkg-config libeigen3-dev libyaml-cpp-dev libfmt-dev
-          libcairo2-dev libxxhash-dev)
+          libcairo2-dev libxxhash-dev nlohmann-json3-dev)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
@@ -51,11 +51,11 @@ recheck_slow_units() {
 }
 
 status=0
-for target in yaml_inputs checkpoint; do
+for target in yaml_inputs checkpoint replay; do
   corpus="$build/corpus/$target"
   crashes="$build/crashes/$target"
   mkdir -p "$corpus" "$crashes"
-  if [[ $target == yaml_inputs ]]; then cp params/*.yaml "$corpus/"; else cp fuzz/corpus/checkpoint/* "$corpus/"; fi
+  if [[ $target == yaml_inputs ]]; then cp params/*.yaml "$corpus/"; else cp fuzz/corpus/"$target"/* "$corpus/"; fi
   cp fuzz/regressions/"$target"/* "$corpus/" 2>/dev/null || true
   echo "=== fuzzing $target for $seconds s ==="
   if ! "$build/fuzz/${target}_fuzzer" -max_total_time="$seconds" -timeout=10 -report_slow_units=10 -rss_limit_mb=2048 -max_len=16384 \
