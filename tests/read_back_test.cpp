@@ -77,7 +77,9 @@ TEST(ReadBack, AnEditedOrImpossibleFinishedTrialIsRefusedWithItsFileAndLine) {
       ++tried;
       write_file_atomically(trials.string(), edited(original, change.field, change.value, rehash));
       const Result resumed = forage("compare --resume " + dir.string() + " --threads 2");
-      const bool named = resumed.output.find("finished_trials.csv:3") != std::string::npos;
+      // A re-hashed edit is refused on its own line; a kept hash is refused on the hash line.
+      const bool named =
+          resumed.output.find(rehash ? "finished_trials.csv:3:" : "finished_trials.csv:") != std::string::npos;
       EXPECT_EQ(resumed.status, 2) << change.field << "=" << change.value << " rehash " << rehash << ": "
                                    << resumed.output;
       EXPECT_TRUE(named) << resumed.output;
@@ -148,8 +150,8 @@ TEST(ReadBack, AnEditedRescoringIsNotBelievedByExport) {
   std::string text = read_whole_file(rescored.string());
   std::string body;
   ASSERT_EQ(check_rows_hash(text, &body), RowsHash::matches);
-  // The first candidate's mean (field 5) raised by 100, the hash line kept.
-  const std::size_t header = body.find('\n', body.find("\nindex") + 1) + 1;
+  // The first candidate's rescored_mean (field 5) raised by 100, the hash line kept.
+  const std::size_t header = body.find('\n', body.find("\ncandidate,") + 1) + 1;
   std::vector<std::string> fields = csv_fields(body.substr(header, body.find('\n', header) - header));
   fields.at(4) = std::to_string(std::stod(fields.at(4)) + 100);
   std::string row;

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 
 #include <filesystem>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,8 @@ int fail_at_every_creation(const std::string& command, const fs::path& dir, cons
     EXPECT_EQ(temporary_files(dir), std::vector<std::string>{}) << "point " << n;
     if (::testing::Test::HasFailure()) break;  // one point's failure says enough
   }
+  std::cout << command.substr(0, command.find(' ')) << (fault.empty() ? " killed" : " on a full disk") << " at "
+            << points << " file creation points, each continued\n";
   return points;
 }
 
@@ -150,6 +153,7 @@ TEST(RunDirectoryStates, ReproduceKilledAtFileCreationsAlongTheWholeStudyFinishe
   }
   EXPECT_EQ(last.status, 0) << last.output;
   EXPECT_GT(kills, 20);
+  std::cout << "reproduce killed " << kills << " times at file creations, then finished\n";
   EXPECT_EQ(numbers(killed), numbers(whole));
   EXPECT_EQ(temporary_files(killed), std::vector<std::string>{});
 }
