@@ -16,13 +16,16 @@
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/input_error.hpp"
+#include "core/yaml_reader.hpp"
 #include "evaluators/strategy_evaluation.hpp"
 
 namespace forage::evaluators {
 
 namespace {
 
-constexpr const char* kArgosHeader = "cell,algorithm,distribution,seed,resources_delivered,argos_seconds";
+constexpr const char* kArgosHeader = "cell,algorithm,distribution,scenario,seed,resources_delivered,argos_seconds";
+constexpr const char* kHeaderWithoutScenario = "cell,algorithm,distribution,seed,resources_delivered,argos_seconds";
+constexpr const char* kDefaultScenario = "default";
 
 double parse_number(const std::string& text, const std::string& path, int line, const char* column) {
   double value = 0.0;
@@ -53,19 +56,64 @@ std::vector<std::string> provenance_lines(const FidelityProvenance& p) {
   return {
       fmt::format("forage {} (commit {})", p.forage_version, p.forage_commit),
       fmt::format("ARGoS scores: {}", p.argos_csv),
-      fmt::format("Scenario: {}", p.scenario_name),
+      "Scenarios: each cell's, from the CSV's scenario column (default: params/scenario.yaml; otherwise its "
+      "settings on top of it)",
       fmt::format("forage: {} trials per cell, seeds derive_seed({}, 0..{}) as forage evaluate --seed {}",
                   p.forage_trials, p.forage_seed, p.forage_trials - 1, p.forage_seed),
   };
 }
 
+// Orders scenarios: the default first, then by swarm size, duration and column text.
+std::tuple<bool, int, double, std::string> scenario_rank(const ArgosCell& cell) {
+  return {cell.scenario_column != kDefaultScenario, cell.scenario.robots, cell.scenario.duration, cell.scenario_column};
+}
+
+// The scenario column's settings, checked for what a CSV field and forage can hold.
+std::vector<std::string> scenario_settings(const std::string& column, const std::string& where) {
+  std::vector<std::string> settings;
+  std::istringstream words(column);
+  for (std::string word; words >> word;) {
+    if (word.find('=') == std::string::npos || word.front() == '=')
+      throw InputError(fmt::format("{}: scenario '{}': '{}' is not KEY=VALUE (expected 'default' or settings such as "
+                                   "'robots=48 duration=1800')",
+                                   where, column, word));
+    settings.push_back(word);
+  }
+  if (settings.empty())
+    throw InputError(fmt::format("{}: the scenario column is empty (expected 'default' or settings such as "
+                                 "'robots=48 duration=1800')",
+                                 where));
+  return settings;
+}
+
 }  // namespace
+
+sim::Scenario scenario_of_column(const std::string& column, const std::string& where) {
+  if (column == kDefaultScenario) return sim::default_scenario();
+  std::string file;
+  std::vector<std::string> settings;
+  for (auto& setting : scenario_settings(column, where)) {
+    if (setting.rfind("scenario=", 0) == 0)
+      file = setting.substr(9);
+    else
+      settings.push_back(std::move(setting));
+  }
+  try {
+    Overrides overrides(settings);
+    auto scenario = sim::load_scenario(file, &overrides);
+    overrides.reject_unused(sim::scenario_keys());
+    return scenario;
+  } catch (const InputError& error) {
+    throw InputError(fmt::format("{}: scenario '{}': {}", where, column, error.what()));
+  }
+}
 
 std::vector<ArgosRun> read_argos_runs(const std::string& path) {
   std::istringstream text(read_whole_file(path));
   std::vector<ArgosRun> runs;
-  std::set<std::pair<std::string, std::uint64_t>> seen;
+  std::set<std::tuple<std::string, std::string, std::uint64_t>> seen;
   std::map<std::string, std::pair<std::string, std::string>> cell_kind;
+  std::map<std::string, int> scenarios_checked;  // column -> line of its first run
   std::string line;
   int number = 0;
   bool header = false;
@@ -74,26 +122,36 @@ std::vector<ArgosRun> read_argos_runs(const std::string& path) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     if (!header) {
+      if (line == kHeaderWithoutScenario)
+        throw_input_error(path, number,
+                          fmt::format("this CSV has no scenario column, so its runs cannot be matched to the scenario "
+                                      "they ran; expected the header '{}' (add the column after distribution: "
+                                      "'default' for runs of the default scenario, otherwise the --set settings "
+                                      "run_cells.py was given, e.g. 'robots=48 duration=1800')",
+                                      kArgosHeader));
       if (line != kArgosHeader) throw_input_error(path, number, fmt::format("expected the header '{}'", kArgosHeader));
       header = true;
       continue;
     }
     const auto fields = csv_fields(line);
-    if (fields.size() != 6)
-      throw_input_error(path, number, fmt::format("expected 6 comma-separated columns ({}), got {}", kArgosHeader,
+    if (fields.size() != 7)
+      throw_input_error(path, number, fmt::format("expected 7 comma-separated columns ({}), got {}", kArgosHeader,
                                                   fields.size()));
-    for (int column = 0; column < 3; ++column)
+    for (int column = 0; column < 4; ++column)
       if (fields[static_cast<std::size_t>(column)].empty())
         throw_input_error(path, number, fmt::format("column {} is empty", column + 1));
-    ArgosRun run{fields[0], fields[1], fields[2], parse_seed(fields[3], path, number),
-                 parse_number(fields[4], path, number, "resources_delivered"),
-                 parse_number(fields[5], path, number, "argos_seconds")};
+    ArgosRun run{fields[0], fields[1], fields[2], fields[3], parse_seed(fields[4], path, number),
+                 parse_number(fields[5], path, number, "resources_delivered"),
+                 parse_number(fields[6], path, number, "argos_seconds")};
+    if (scenarios_checked.emplace(run.scenario, number).second)
+      scenario_of_column(run.scenario, fmt::format("{}:{}", path, number));
     const auto kind = cell_kind.emplace(run.cell, std::make_pair(run.algorithm, run.distribution)).first->second;
     if (kind != std::make_pair(run.algorithm, run.distribution))
       throw_input_error(path, number, fmt::format("cell '{}' was {} on {} above, here {} on {}", run.cell, kind.first,
                                                   kind.second, run.algorithm, run.distribution));
-    if (!seen.emplace(run.cell, run.seed).second)
-      throw_input_error(path, number, fmt::format("cell '{}' has seed {} twice", run.cell, run.seed));
+    if (!seen.emplace(run.scenario, run.cell, run.seed).second)
+      throw_input_error(path, number,
+                        fmt::format("cell '{}' has seed {} twice in scenario '{}'", run.cell, run.seed, run.scenario));
     runs.push_back(std::move(run));
   }
   if (!header) throw_input_error(path, 0, fmt::format("empty: expected the header '{}' and one row per run", kArgosHeader));
@@ -101,12 +159,14 @@ std::vector<ArgosRun> read_argos_runs(const std::string& path) {
   return runs;
 }
 
-std::vector<ArgosCell> group_cells(const std::vector<ArgosRun>& runs) {
+std::vector<ArgosCell> group_cells(const std::vector<ArgosRun>& runs, const std::string& path) {
   std::vector<ArgosCell> cells;
-  std::map<std::string, std::size_t> index;
+  std::map<std::pair<std::string, std::string>, std::size_t> index;  // (scenario, cell)
   for (const auto& run : runs) {
-    auto [it, added] = index.emplace(run.cell, cells.size());
-    if (added) cells.push_back({run.cell, run.algorithm, run.distribution, {}, {}});
+    auto [it, added] = index.emplace(std::make_pair(run.scenario, run.cell), cells.size());
+    if (added)
+      cells.push_back({run.cell, run.algorithm, run.distribution, run.scenario,
+                       scenario_of_column(run.scenario, path), {}, {}});
     auto& cell = cells[it->second];
     cell.seeds.push_back(run.seed);
     cell.delivered.push_back(run.resources_delivered);
@@ -114,23 +174,26 @@ std::vector<ArgosCell> group_cells(const std::vector<ArgosRun>& runs) {
   const auto& names = sim::distribution_names();
   const auto rank = [&](const ArgosCell& cell) {
     const auto at = std::find(names.begin(), names.end(), cell.distribution);
-    return std::make_tuple(at - names.begin(), cell.algorithm, cell.cell);
+    return std::make_tuple(scenario_rank(cell), at - names.begin(), cell.algorithm, cell.cell);
   };
   std::stable_sort(cells.begin(), cells.end(), [&](const ArgosCell& a, const ArgosCell& b) { return rank(a) < rank(b); });
   return cells;
 }
 
-std::vector<FidelityCell> compare_with_argos(const sim::Scenario& scenario, const std::vector<FidelityInput>& inputs,
-                                             int trials, std::uint64_t seed, TrialRunner& runner,
+std::vector<FidelityCell> compare_with_argos(const std::vector<FidelityInput>& inputs, int trials,
+                                             std::uint64_t seed, TrialRunner& runner,
                                              const std::function<void()>& on_trial_done) {
   std::vector<FidelityCell> cells;
   for (const auto& input : inputs) {
-    const auto results = evaluate_strategy(scenario, input.strategy.strategy, input.distribution, trials, seed, runner,
-                                           on_trial_done);
+    const auto results = evaluate_strategy(input.argos.scenario, input.strategy.strategy, input.distribution, trials,
+                                           seed, runner, on_trial_done);
     FidelityCell cell;
     cell.cell = input.argos.cell;
     cell.strategy = input.strategy.name;
     cell.distribution = sim::distribution_name(input.distribution);
+    cell.scenario = input.argos.scenario_column;
+    cell.robots = input.argos.scenario.robots;
+    cell.duration = input.argos.scenario.duration;
     cell.argos_seeds = input.argos.seeds;
     cell.argos = input.argos.delivered;
     for (const auto& result : results) cell.forage.push_back(static_cast<double>(result.resources_delivered));
@@ -150,13 +213,14 @@ std::string fidelity_csv(const std::vector<FidelityCell>& cells, const FidelityP
   std::string csv;
   for (const auto& line : provenance_lines(provenance)) csv += "# " + line + "\n";
   csv +=
-      "cell,strategy,distribution,argos_n,argos_mean,argos_sd,argos_ci95_low,argos_ci95_high,argos_seeds,"
-      "forage_n,forage_mean,forage_sd,forage_ci95_low,forage_ci95_high,ratio,welch_p,within_10_percent\n";
+      "cell,strategy,distribution,scenario,robots,duration,argos_n,argos_mean,argos_sd,argos_ci95_low,"
+      "argos_ci95_high,argos_seeds,forage_n,forage_mean,forage_sd,forage_ci95_low,forage_ci95_high,ratio,welch_p,"
+      "within_10_percent\n";
   for (const auto& c : cells) {
     const auto& a = c.argos_summary;
     const auto& f = c.forage_summary;
-    csv += fmt::format("{},{},{},{},{:.4f},{},{},{},{},{},{:.4f},{},{},{},{:.4f},{},{}\n", c.cell, c.strategy,
-                       c.distribution, a.count, a.mean, format_number(a.sd, 4), format_number(a.ci95_low, 4),
+    csv += fmt::format("{},{},{},{},{},{:g},{},{:.4f},{},{},{},{},{},{:.4f},{},{},{},{:.4f},{},{}\n", c.cell,
+                       c.strategy, c.distribution, c.scenario, c.robots, c.duration, a.count, a.mean, format_number(a.sd, 4), format_number(a.ci95_low, 4),
                        format_number(a.ci95_high, 4), describe_seeds(c.argos_seeds), f.count, f.mean,
                        format_number(f.sd, 4), format_number(f.ci95_low, 4), format_number(f.ci95_high, 4), c.ratio,
                        std::isnan(c.welch_p) ? std::string("n/a") : fmt::format("{:.6g}", c.welch_p),
@@ -169,31 +233,86 @@ std::string fidelity_markdown(const std::vector<FidelityCell>& cells, const Fide
   std::string md = "# forage against ARGoS\n\n";
   for (const auto& line : provenance_lines(provenance)) md += "- " + line + "\n";
   md += "\nResources delivered per run: mean (SD, 95% CI of the mean, runs). Within +-10%: |forage / ARGoS - 1| <= 0.10.\n\n";
-  md += "| cell | ARGoS | ARGoS seeds | forage | forage / ARGoS | Welch p | within +-10% |\n";
-  md += "| --- | --- | --- | --- | --- | --- | --- |\n";
   int within = 0;
-  for (const auto& c : cells) {
+  std::string scenario;
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const auto& c = cells[k];
+    if (k == 0 || c.scenario != scenario) {
+      scenario = c.scenario;
+      md += fmt::format("\n### Scenario: {} ({} robots, {:g} s)\n\n", scenario, c.robots, c.duration);
+      md += "| cell | ARGoS | ARGoS seeds | forage | forage / ARGoS | Welch p | within +-10% |\n";
+      md += "| --- | --- | --- | --- | --- | --- | --- |\n";
+    }
     within += c.within_tolerance ? 1 : 0;
     md += fmt::format("| {} | {} | {} | {} | {:.2f} | {} | {} |\n", c.cell, mean_sd_ci(c.argos_summary),
                       describe_seeds(c.argos_seeds), mean_sd_ci(c.forage_summary), c.ratio,
                       analysis::format_p_value(c.welch_p), c.within_tolerance ? "yes" : "no");
   }
   md += fmt::format("\n{} of {} cells within +-10%.\n", within, cells.size());
-  md += "\nThe scenario forage ran:\n\n```yaml\n" + provenance.scenario_yaml + "```\n";
+  md += "\nThe default scenario (other scenarios are their settings on top of it):\n\n```yaml\n" +
+        provenance.default_scenario_yaml + "```\n";
   return md;
 }
 
 void fidelity_plot(const std::vector<FidelityCell>& cells, const FidelityProvenance& provenance,
                    const std::string& path_png) {
   std::vector<analysis::BoxGroup> groups;
+  const bool one_scenario =
+      std::all_of(cells.begin(), cells.end(), [&](const FidelityCell& c) { return c.scenario == cells.front().scenario; });
   for (const auto& c : cells) {
-    groups.push_back({c.cell + " ARGoS", c.argos});
-    groups.push_back({c.cell + " forage", c.forage});
+    const std::string label = one_scenario ? c.cell : fmt::format("{} [{}]", c.cell, c.scenario);
+    groups.push_back({label + " ARGoS", c.argos});
+    groups.push_back({label + " forage", c.forage});
   }
   const int width = std::clamp(static_cast<int>(groups.size()) * 110 + 200, 1000, 20000);
   analysis::box_plot(fmt::format("Resources delivered: ARGoS against forage {} ({})", provenance.forage_version,
                                  provenance.forage_commit.substr(0, 12)),
                      "resources delivered per run", groups, path_png, {}, {width, 800});
+}
+
+bool fidelity_swarm_size_plot(const std::vector<FidelityCell>& cells, const FidelityProvenance& provenance,
+                              const std::string& path_png) {
+  // Scenarios of the default arena: only robots and duration set.
+  const auto swarm_only = [](const std::string& column) {
+    if (column == kDefaultScenario) return true;
+    std::istringstream words(column);
+    for (std::string word; words >> word;)
+      if (word.rfind("robots=", 0) != 0 && word.rfind("duration=", 0) != 0) return false;
+    return true;
+  };
+  std::set<int> sizes;
+  std::vector<std::string> names;  // cells, in table order
+  for (const auto& c : cells) {
+    if (!swarm_only(c.scenario)) continue;
+    sizes.insert(c.robots);
+    if (std::find(names.begin(), names.end(), c.cell) == names.end()) names.push_back(c.cell);
+  }
+  if (sizes.size() < 2) return false;
+  const std::vector<int> robots(sizes.begin(), sizes.end());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<analysis::Series> series;
+  for (const auto& name : names) {
+    analysis::Series line{name, std::vector<double>(robots.size(), nan), std::vector<double>(robots.size(), nan),
+                          std::vector<double>(robots.size(), nan)};
+    for (const auto& c : cells) {
+      if (c.cell != name || !swarm_only(c.scenario)) continue;
+      const auto at = static_cast<std::size_t>(std::find(robots.begin(), robots.end(), c.robots) - robots.begin());
+      // The ratio, and its range over ARGoS's 95% CI of the mean (the wider side).
+      line.values[at] = c.ratio;
+      line.band_low[at] = c.forage_summary.mean / c.argos_summary.ci95_high;
+      line.band_high[at] = c.forage_summary.mean / c.argos_summary.ci95_low;
+      if (!std::isfinite(line.band_low[at]) || !std::isfinite(line.band_high[at]) || c.argos_summary.ci95_low <= 0)
+        line.band_low[at] = line.band_high[at] = c.ratio;
+    }
+    series.push_back(std::move(line));
+  }
+  series.push_back({"-10%", std::vector<double>(robots.size(), 1 - kFidelityTolerance)});
+  series.push_back({"+10%", std::vector<double>(robots.size(), 1 + kFidelityTolerance)});
+  analysis::line_plot(fmt::format("forage / ARGoS by swarm size (forage {}, {})", provenance.forage_version,
+                                  provenance.forage_commit.substr(0, 12)),
+                      "robots", "forage / ARGoS (mean resources delivered; band: over ARGoS's 95% CI)",
+                      std::vector<double>(robots.begin(), robots.end()), series, path_png, {}, {1100, 700});
+  return true;
 }
 
 std::string describe_seeds(std::vector<std::uint64_t> seeds) {

@@ -1,8 +1,9 @@
 #pragma once
 // `forage fidelity`: forage against ARGoS, cell by cell. A cell is one
-// strategy on one distribution; ARGoS's scores come from the CSV that
-// tools/argos/run_cells.py writes, forage's from its own trials on the same
-// scenario. Per cell: both means, SDs, 95% CIs and sample sizes, the ratio
+// strategy on one distribution in one scenario; ARGoS's scores come from the
+// CSV that tools/argos/run_cells.py writes, each row with the scenario it ran,
+// forage's from its own trials on that scenario. Runs of different scenarios
+// are never pooled. Per cell: both means, SDs, 95% CIs and sample sizes, the ratio
 // forage / ARGoS, Welch's p and whether forage is within +-10% of ARGoS
 // (docs/fidelity.md).
 #include <cstdint>
@@ -18,12 +19,15 @@
 namespace forage::evaluators {
 
 // One ARGoS run: a row of the CSV
-//   cell,algorithm,distribution,seed,resources_delivered,argos_seconds
-// (algorithm is a strategy name such as CPFA_u or ddsa).
+//   cell,algorithm,distribution,scenario,seed,resources_delivered,argos_seconds
+// (algorithm is a strategy name such as CPFA_u or ddsa; scenario is "default"
+// or the scenario's settings as KEY=VALUE separated by spaces, with
+// scenario=FILE for a scenario file, as run_cells.py was given them).
 struct ArgosRun {
   std::string cell;
   std::string algorithm;
   std::string distribution;
+  std::string scenario;
   std::uint64_t seed = 0;
   double resources_delivered = 0.0;
   double argos_seconds = 0.0;
@@ -31,20 +35,28 @@ struct ArgosRun {
 
 // Reads the CSV; every malformed line is an InputError naming the file and line
 // (a missing column, a non-number, a cell whose algorithm or distribution
-// changes, the same seed twice in a cell). Lines starting with '#' are comments.
+// changes, the same seed twice in a cell of one scenario, a scenario setting
+// forage does not know). Lines starting with '#' are comments.
 std::vector<ArgosRun> read_argos_runs(const std::string& path);
 
-// Each cell's ARGoS runs (in CSV order). Cells are ordered by distribution
-// (uniform, clustered, powerlaw, jumble, mystery, then any other name), then by
-// algorithm and cell name, whatever order the runs finished in.
+// The forage scenario of a CSV scenario column ("default", or KEY=VALUE
+// settings with an optional scenario=FILE); InputError naming `where`.
+sim::Scenario scenario_of_column(const std::string& column, const std::string& where);
+
+// Each cell's ARGoS runs of one scenario (in CSV order). Cells are ordered by
+// scenario (the default first, then by swarm size, duration and name), then by
+// distribution (uniform, clustered, powerlaw, jumble, mystery, then any other
+// name), then by algorithm and cell name, whatever order the runs finished in.
 struct ArgosCell {
   std::string cell;
   std::string algorithm;
   std::string distribution;
+  std::string scenario_column;
+  sim::Scenario scenario;
   std::vector<std::uint64_t> seeds;
   std::vector<double> delivered;
 };
-std::vector<ArgosCell> group_cells(const std::vector<ArgosRun>& runs);
+std::vector<ArgosCell> group_cells(const std::vector<ArgosRun>& runs, const std::string& path);
 
 // What forage runs for a cell.
 struct FidelityInput {
@@ -57,6 +69,9 @@ struct FidelityCell {
   std::string cell;
   std::string strategy;
   std::string distribution;
+  std::string scenario;  // the CSV's scenario column
+  int robots = 0;
+  double duration = 0.0;  // seconds
   std::vector<std::uint64_t> argos_seeds;
   std::vector<double> argos;   // ARGoS's resources delivered, one per seed
   std::vector<double> forage;  // forage's, one per trial
@@ -69,10 +84,11 @@ struct FidelityCell {
 
 inline constexpr double kFidelityTolerance = 0.10;
 
-// Runs `trials` forage trials per cell (seeds derive_seed(seed, t), as forage
-// evaluate) and compares. Same inputs, same results at any thread count.
-std::vector<FidelityCell> compare_with_argos(const sim::Scenario& scenario, const std::vector<FidelityInput>& inputs,
-                                             int trials, std::uint64_t seed, TrialRunner& runner,
+// Runs `trials` forage trials per cell on its scenario (seeds derive_seed(seed,
+// t), as forage evaluate) and compares. Same inputs, same results at any
+// thread count.
+std::vector<FidelityCell> compare_with_argos(const std::vector<FidelityInput>& inputs, int trials,
+                                             std::uint64_t seed, TrialRunner& runner,
                                              const std::function<void()>& on_trial_done = {});
 
 // What made the comparison, written into every output.
@@ -80,8 +96,7 @@ struct FidelityProvenance {
   std::string forage_version;
   std::string forage_commit;
   std::string argos_csv;      // path of ARGoS's scores
-  std::string scenario_yaml;  // the scenario forage ran (scenario_to_yaml)
-  std::string scenario_name;  // e.g. "default" or a file and its --set overrides
+  std::string default_scenario_yaml;  // what "default" means (scenario_to_yaml)
   int forage_trials = 0;
   std::uint64_t forage_seed = 0;
 };
@@ -93,6 +108,12 @@ std::string fidelity_markdown(const std::vector<FidelityCell>& cells, const Fide
 // fidelity.png: per cell, ARGoS's and forage's box side by side.
 void fidelity_plot(const std::vector<FidelityCell>& cells, const FidelityProvenance& provenance,
                    const std::string& path_png);
+// fidelity-by-swarm-size.png: forage / ARGoS against the number of robots, a
+// line per strategy and distribution, over the cells whose scenarios differ
+// from the default in robots and duration only; false (nothing written) when
+// fewer than two swarm sizes are there.
+bool fidelity_swarm_size_plot(const std::vector<FidelityCell>& cells, const FidelityProvenance& provenance,
+                              const std::string& path_png);
 
 // "1-20", "1-5 8 10-12": a sorted seed list, runs of consecutive seeds joined.
 std::string describe_seeds(std::vector<std::uint64_t> seeds);

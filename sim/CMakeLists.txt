@@ -1,4 +1,5 @@
 add_library(forage_sim STATIC
+  body_contacts.cpp
   scenario.cpp
   strategy.cpp
   strategy_library.cpp

@@ -1,5 +1,7 @@
 #include "sim/world.hpp"
 
+#include "sim/proximity_sensor.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <chrono>
@@ -95,20 +97,6 @@ class Stopwatch {
   bool on_;
   std::chrono::steady_clock::time_point start_;
 };
-
-// Distance along a ray (origin, unit direction) to a disc, or infinity when
-// the ray misses it; 0 when the origin is inside.
-double ray_to_disc(double origin_x, double origin_y, double direction_x, double direction_y, double centre_x,
-                   double centre_y, double radius) {
-  const double wx = origin_x - centre_x, wy = origin_y - centre_y;
-  const double c = wx * wx + wy * wy - radius * radius;
-  if (c <= 0) return 0.0;
-  const double b = wx * direction_x + wy * direction_y;
-  if (b >= 0) return std::numeric_limits<double>::infinity();  // pointing away
-  const double discriminant = b * b - c;
-  if (discriminant < 0) return std::numeric_limits<double>::infinity();
-  return -b - std::sqrt(discriminant);
-}
 
 // atan2(y, x) within 0.002 rad, without a libm call (octant reduction and a
 // cubic for atan on [0, 1]): only used to choose which sensors to test.
@@ -233,12 +221,14 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
     sensor_cos_[static_cast<std::size_t>(k)] = sensor_directions_[static_cast<std::size_t>(k)][0];
     sensor_sin_[static_cast<std::size_t>(k)] = sensor_directions_[static_cast<std::size_t>(k)][1];
   }
-  neighbours_.assign(robots * kNeighbourCapacity, -1);
-  neighbour_count_.assign(robots, 0);
-  neighbours_tick_.assign(robots, -1);
   wheels_.assign(robots, Wheels::stopped);
   previous_wheels_.assign(robots, Wheels::stopped);
-  blocked_.reserve(robots);
+  for (auto* array : {&velocity_x_, &velocity_y_, &body_velocity_x_, &body_velocity_y_, &target_x_, &target_y_,
+                      &spin_, &turn_})
+    array->assign(robots, 0.0);
+  in_contact_.assign(robots, 0);
+  crowd_.reserve(robots);
+  contacts_.reserve(8 * robots);
   activity_.assign(robots, Activity::departing);
   carrying_.assign(robots, 0);
   robot_clear_until_.assign(robots, -1);
@@ -248,10 +238,10 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   turn_per_tick_ = 2 * scenario_.rotation_speed / scenario_.wheel_base / scenario_.ticks_per_second;
   body_limit_ = scenario_.half_size() - scenario_.robot_radius;
   sensing_reach_ = 2 * scenario_.robot_radius + scenario_.obstacle_range;
-  // A drive moves a body at most step_per_tick_ (a slide less), so a body the
-  // next physics phase can touch is within 2 radii + 2 steps at the last look;
-  // the margins dwarf rounding.
-  reuse_neighbours_ = 2 * scenario_.robot_radius + 2 * step_per_tick_ * (1 + 1e-6) + 1e-9 < sensing_reach_;
+  ContactSettings contact;
+  contact.radius = scenario_.robot_radius;
+  contact.tick_seconds = 1.0 / scenario_.ticks_per_second;
+  contact_solver_.configure(contact, scenario_.robots);
   decision_ticks_ = decision_ticks(scenario_);
   const double neighbourhood = sensing_reach_ + 2 * step_per_tick_;
   robot_index_.configure(scenario_.robots, neighbourhood * 1.05);
@@ -272,7 +262,9 @@ void World::place_start_grid() {
   for (int i = 0; i < s.robots; ++i) {
     const int column = i % s.start_columns;
     const int row = i / s.start_columns;
-    x_[static_cast<std::size_t>(i)] = (column - (s.start_columns - 1) / 2.0) * s.start_spacing;
+    // ARGoS's grid places entity 0 at the +x, +y corner and fills each row
+    // towards -x, so a partial last row sits at the +x end.
+    x_[static_cast<std::size_t>(i)] = ((s.start_columns - 1) / 2.0 - column) * s.start_spacing;
     y_[static_cast<std::size_t>(i)] = ((s.start_rows - 1) / 2.0 - row) * s.start_spacing;
     heading_[static_cast<std::size_t>(i)] = 0.0;  // all facing +x (direction (1, 0))
   }
@@ -334,40 +326,112 @@ double World::turn_per_tick(Wheels wheels) const {
 }
 
 void World::apply_physics() {
-  // Bodies move at once in ARGoS; here they move in index order, and a robot
-  // blocked by one that moves away later in the same tick tries once more.
-  blocked_.clear();
+  // Bodies move at once, as in ARGoS: every robot's motion is planned from
+  // the tick's start; a robot provably alone moves as commanded at once, the
+  // others' contacts are solved together (sim/body_contacts.hpp).
+  crowd_.clear();
   for (int robot = 0; robot < scenario_.robots; ++robot) {
     if (!profiling_) {
-      move_robot(robot);
+      plan_motion(robot);
       continue;
     }
     const bool alone = tick_ <= robot_clear_until_[static_cast<std::size_t>(robot)];
     const auto start = std::chrono::steady_clock::now();
-    move_robot(robot);
+    plan_motion(robot);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     (alone ? profile_.lone_seconds : profile_.crowd_seconds) += std::max(0.0, seconds - clock_cost_);
   }
-  for (const auto& [robot, distance] : blocked_) drive(robot, distance);
+  if (crowd_.empty()) return;
+  Stopwatch stopwatch(profiling_);
+  move_crowd();
+  stopwatch.lap(profile_.crowd_seconds);
 }
 
-void World::move_robot(int robot) {
+// This tick's wheel command, taken up one tenth of a tick late: the planned
+// velocity and turn. A robot that no other can touch this tick moves now.
+void World::plan_motion(int robot) {
   const auto i = static_cast<std::size_t>(robot);
   const Wheels now = wheels_[i], before = previous_wheels_[i];
   previous_wheels_[i] = now;
-  if (now == before) {  // the common case: the same command as the last tick
-    if (now == Wheels::stopped) return;
-    const double distance = drive_per_tick(now);
-    if (distance == 0.0)
-      rotate(robot, turn_per_tick(now));
-    else if (!drive(robot, distance))
-      blocked_.push_back({robot, distance});
+  double distance = drive_per_tick(now), angle = turn_per_tick(now);
+  if (now != before) {
+    distance = kCommandLag * drive_per_tick(before) + (1 - kCommandLag) * distance;
+    angle = kCommandLag * turn_per_tick(before) + (1 - kCommandLag) * angle;
+  }
+  refresh_direction(i);
+  const double per_second = scenario_.ticks_per_second;
+  velocity_x_[i] = distance * per_second * direction_x_[i];
+  velocity_y_[i] = distance * per_second * direction_y_[i];
+  turn_[i] = angle;
+  const bool alone = proximity_shortcuts_ && tick_ <= robot_clear_until_[i];
+  if (!alone) {
+    target_x_[i] = velocity_x_[i], target_y_[i] = velocity_y_[i];
+    spin_[i] = angle * per_second;
+    crowd_.push_back(robot);
     return;
   }
-  const double distance = kCommandLag * drive_per_tick(before) + (1 - kCommandLag) * drive_per_tick(now);
-  if (distance != 0.0 && !drive(robot, distance)) blocked_.push_back({robot, distance});
-  const double angle = kCommandLag * turn_per_tick(before) + (1 - kCommandLag) * turn_per_tick(now);
+  if (distance != 0.0) drive(robot, distance);
   if (angle != 0.0) rotate(robot, angle);
+}
+
+// The robots that may touch another this tick: their contacts are solved from
+// the velocities they had at the end of the last tick (a pushed body keeps
+// its momentum), the rest drive as commanded.
+void World::move_crowd() {
+  find_contacts();
+  for (const int robot : crowd_) in_contact_[static_cast<std::size_t>(robot)] = 0;
+  for (const auto& contact : contacts_) {
+    in_contact_[static_cast<std::size_t>(contact.first)] = 1;
+    in_contact_[static_cast<std::size_t>(contact.second)] = 1;
+  }
+  for (const int robot : crowd_) {
+    const auto i = static_cast<std::size_t>(robot);
+    if (in_contact_[i]) velocity_x_[i] = body_velocity_x_[i], velocity_y_[i] = body_velocity_y_[i];
+  }
+  contact_solver_.solve(contacts_, target_x_.data(), target_y_.data(), spin_.data(), velocity_x_.data(),
+                        velocity_y_.data());
+  const double seconds = 1.0 / scenario_.ticks_per_second;
+  const double top_speed = step_per_tick_ * scenario_.ticks_per_second;
+  for (const int robot : crowd_) {
+    const auto i = static_cast<std::size_t>(robot);
+    // No body moves faster than a robot drives: what the clearance bounds
+    // rest on (solver rounding could otherwise exceed it by a hair).
+    const double speed = std::hypot(velocity_x_[i], velocity_y_[i]);
+    if (speed > top_speed) velocity_x_[i] *= top_speed / speed, velocity_y_[i] *= top_speed / speed;
+    const double x = x_[i] + velocity_x_[i] * seconds, y = y_[i] + velocity_y_[i] * seconds;
+    if (std::abs(x) > body_limit_ || std::abs(y) > body_limit_)
+      velocity_x_[i] = velocity_y_[i] = 0.0;
+    else if (velocity_x_[i] != 0.0 || velocity_y_[i] != 0.0)
+      place(robot, x, y, std::min(speed, top_speed) * seconds);
+    if (turn_[i] != 0.0) rotate(robot, turn_[i]);
+  }
+  for (const int robot : crowd_) {
+    const auto i = static_cast<std::size_t>(robot);
+    body_velocity_x_[i] = velocity_x_[i], body_velocity_y_[i] = velocity_y_[i];
+  }
+}
+
+// Pairs of crowd robots whose bodies can meet within the tick (their rims
+// closer than two drive steps), in robot order.
+void World::find_contacts() {
+  contacts_.clear();
+  const double radius = scenario_.robot_radius;
+  const double reach = 2 * radius + 2 * step_per_tick_ * (1 + 1e-6) + 1e-9;
+  for (const int robot : crowd_) {
+    const auto i = static_cast<std::size_t>(robot);
+    robot_index_.visit_near(x_[i], y_[i], [&](int other) {
+      if (other <= robot) return;
+      const auto j = static_cast<std::size_t>(other);
+      const double dx = x_[j] - x_[i], dy = y_[j] - y_[i];
+      const double distance_squared = dx * dx + dy * dy;
+      if (distance_squared >= reach * reach || distance_squared == 0) return;
+      const double distance = std::sqrt(distance_squared);
+      contacts_.push_back({robot, other, dx / distance, dy / distance, distance - 2 * radius});
+    });
+  }
+  std::sort(contacts_.begin(), contacts_.end(), [](const BodyContact& a, const BodyContact& b) {
+    return a.first != b.first ? a.first < b.first : a.second < b.second;
+  });
 }
 
 void World::enable_profiling(bool on) {
@@ -395,21 +459,18 @@ void World::refresh_direction(std::size_t robot) {
   direction_stale_[robot] = 0;
 }
 
-bool World::drive(int robot, double distance) {
+// A robot that no other body can reach this tick drives as commanded (the
+// arena's edge stops it).
+void World::drive(int robot, double distance) {
   const auto i = static_cast<std::size_t>(robot);
-  refresh_direction(i);
   const double x = x_[i] + direction_x_[i] * distance;
   const double y = y_[i] + direction_y_[i] * distance;
-  // A body that would leave the arena, or touch another robot head-on, does
-  // not move this tick (ARGoS's bodies push against each other with equal force).
-  if (std::abs(x) > body_limit_ || std::abs(y) > body_limit_) return true;
-  const bool alone = proximity_shortcuts_ && tick_ <= robot_clear_until_[i];
-  if (!alone) {
-    const int blocker = blocker_at(robot, x, y);
-    if (blocker >= 0) return slide(robot, distance, blocker);
+  if (std::abs(x) > body_limit_ || std::abs(y) > body_limit_) {
+    velocity_x_[i] = velocity_y_[i] = 0.0;
+  } else {
+    place(robot, x, y, std::abs(distance));
   }
-  place(robot, x, y, std::abs(distance));
-  return true;
+  body_velocity_x_[i] = velocity_x_[i], body_velocity_y_[i] = velocity_y_[i];
 }
 
 void World::place(int robot, double x, double y, double distance) {
@@ -419,78 +480,6 @@ void World::place(int robot, double x, double y, double distance) {
   robot_index_.update(robot, x, y);
   coarse_robot_index_.update(robot, x, y);
   distance_driven_ += distance;
-}
-
-// Against another body a drive keeps only its part along the contact, and
-// only when the contact is oblique enough for the bodies to slip past each
-// other (friction coefficient 0.7 between foot-bots, as in ARGoS's
-// dynamics2d); head-on, the two bodies push with equal force and neither moves.
-bool World::slide(int robot, double distance, int blocker) {
-  constexpr double kFriction = 0.7;
-  const auto i = static_cast<std::size_t>(robot), j = static_cast<std::size_t>(blocker);
-  const double dx = direction_x_[i] * distance, dy = direction_y_[i] * distance;
-  double nx = x_[j] - x_[i], ny = y_[j] - y_[i];
-  const double length = std::hypot(nx, ny);
-  if (length == 0) return false;
-  nx /= length, ny /= length;
-  const double normal = dx * nx + dy * ny;
-  const double tx = dx - normal * nx, ty = dy - normal * ny;
-  const double tangential = std::hypot(tx, ty);
-  if (normal <= 0 || tangential <= kFriction * normal) return false;
-  const double x = x_[i] + tx, y = y_[i] + ty;
-  if (std::abs(x) > body_limit_ || std::abs(y) > body_limit_) return false;
-  if (blocker_at(robot, x, y) >= 0) return false;
-  place(robot, x, y, tangential);
-  return true;
-}
-
-int World::body_blocker(int robot, double x, double y) const {
-  const double minimum = 2 * scenario_.robot_radius;
-  int blocker = -1;
-  double closest = minimum * minimum;
-  robot_index_.visit_near(x, y, [&](int other) {
-    if (other == robot) return;
-    const double dx = x_[static_cast<std::size_t>(other)] - x;
-    const double dy = y_[static_cast<std::size_t>(other)] - y;
-    const double distance_squared = dx * dx + dy * dy;
-    if (distance_squared < closest) {
-      closest = distance_squared;
-      blocker = other;
-    }
-  });
-  return blocker;
-}
-
-int World::blocker_at(int robot, double x, double y) const {
-  return fast() ? body_blocker_from_neighbours(robot, x, y) : body_blocker(robot, x, y);
-}
-
-// body_blocker over the robot's neighbours from its last look instead of the
-// index's nine cells: the same robots within touching distance, so the same
-// nearest one, except when two are exactly as near (body_blocker keeps the
-// first it visits, in the index's order): then it asks body_blocker.
-int World::body_blocker_from_neighbours(int robot, double x, double y) const {
-  const auto i = static_cast<std::size_t>(robot);
-  if (!reuse_neighbours_ || neighbours_tick_[i] != tick_ - 1) return body_blocker(robot, x, y);
-  const double minimum = 2 * scenario_.robot_radius;
-  int blocker = -1;
-  bool tie = false;
-  double closest = minimum * minimum;
-  const int* neighbours = &neighbours_[i * kNeighbourCapacity];
-  for (int n = 0; n < neighbour_count_[i]; ++n) {
-    const int other = neighbours[n];
-    const double dx = x_[static_cast<std::size_t>(other)] - x;
-    const double dy = y_[static_cast<std::size_t>(other)] - y;
-    const double distance_squared = dx * dx + dy * dy;
-    if (distance_squared < closest) {
-      closest = distance_squared;
-      blocker = other;
-      tie = false;
-    } else if (distance_squared == closest && blocker >= 0) {
-      tie = true;
-    }
-  }
-  return tie ? body_blocker(robot, x, y) : blocker;
 }
 
 ProximityVector World::sense_proximity(int robot) {
@@ -536,14 +525,13 @@ std::uint32_t World::sensors_possibly_hit(double dx, double dy, double ux, doubl
 // the neighbours found are kept for the next physics phase.
 ProximityVector World::sense_proximity_fast(int robot) {
   const auto i = static_cast<std::size_t>(robot);
-  neighbours_tick_[i] = -1;
   ProximityVector reading;
   if (tick_ <= robot_clear_until_[i]) return reading;
   refresh_direction(i);
   const double x = x_[i], y = y_[i], ux0 = direction_x_[i], uy0 = direction_y_[i];
   const double reach_squared = sensing_reach_ * sensing_reach_;
   double closest_squared = std::numeric_limits<double>::infinity();
-  int* neighbours = &neighbours_[i * kNeighbourCapacity];
+  std::array<int, kNeighbourCapacity> neighbours;
   int count = 0;
   bool overflow = false;
   robot_index_.visit_near(x, y, [&](int other) {
@@ -553,19 +541,18 @@ ProximityVector World::sense_proximity_fast(int robot) {
     closest_squared = std::min(closest_squared, distance_squared);
     if (distance_squared >= reach_squared) return;
     if (count < kNeighbourCapacity)
-      neighbours[count++] = other;
+      neighbours[static_cast<std::size_t>(count++)] = other;
     else
       overflow = true;
   });
   if (overflow) return sense_proximity_reference(robot);
-  neighbour_count_[i] = count;
-  neighbours_tick_[i] = tick_;
   // Each ray keeps its nearest hit: a minimum, the same in any order.
   std::array<double, kProximitySensors> hit;
   hit.fill(std::numeric_limits<double>::infinity());
   bool seen = false;
   for (int n = 0; n < count; ++n) {
-    const double ox = x_[static_cast<std::size_t>(neighbours[n])], oy = y_[static_cast<std::size_t>(neighbours[n])];
+    const auto j = static_cast<std::size_t>(neighbours[static_cast<std::size_t>(n)]);
+    const double ox = x_[j], oy = y_[j];
     const double distance_squared = (ox - x) * (ox - x) + (oy - y) * (oy - y);
     for (std::uint32_t mask = sensors_possibly_hit(ox - x, oy - y, ux0, uy0, distance_squared); mask != 0;
          mask &= mask - 1) {
@@ -599,7 +586,7 @@ ProximityVector World::reading_of(const std::array<double, kProximitySensors>& h
   for (int k = 0; k < kProximitySensors; ++k) {
     const double along = hit[static_cast<std::size_t>(k)];
     if (along > scenario_.obstacle_range) continue;
-    const double value = std::exp(-along);  // ARGoS's proximity reading
+    const double value = footbot_proximity_reading(along);
     reading.x += value * sensor_directions_[static_cast<std::size_t>(k)][0];
     reading.y += value * sensor_directions_[static_cast<std::size_t>(k)][1];
   }

@@ -5,8 +5,9 @@
 // (docs/model.md, "The tick"):
 //   1. clock       the tick count grows by one (the first step is tick 1)
 //   2. physics     every robot's wheel command from the last control step is
-//                  applied: a turn in place, or a drive that stops short of
-//                  another robot's body or the arena's edge
+//                  applied at once: bodies that meet push and slide as
+//                  dynamics2d's do (sim/body_contacts.hpp); the arena's edge
+//                  stops them
 //   3. loop        experiment logic: pheromone decay every decision period,
 //                  jumble re-placement
 //   4. control     each robot, in index order, senses and runs its
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "core/random.hpp"
+#include "sim/body_contacts.hpp"
 #include "sim/controller.hpp"
 #include "sim/cpfa_controller.hpp"
 #include "sim/ddsa_controller.hpp"
@@ -123,22 +125,20 @@ class World {
   void place_start_grid();
   void place_initial_resources(Distribution distribution);
   void apply_physics();
-  void move_robot(int robot);  // this tick's physics for one robot
+  void plan_motion(int robot);  // this tick's command as a velocity and a turn; moves a lone robot
+  void move_crowd();            // the robots that may touch: contacts solved, then moved
+  void find_contacts();
   double clock_cost_ = 0.0;    // seconds one clock reading pair costs (profiling)
   void run_loop_functions();
   void run_controllers();
 
   double drive_per_tick(Wheels wheels) const;
   double turn_per_tick(Wheels wheels) const;
-  bool drive(int robot, double distance);  // false: blocked by another body
-  int body_blocker(int robot, double x, double y) const;  // the nearest robot the body would overlap, or -1
-  bool slide(int robot, double distance, int blocker);
+  void drive(int robot, double distance);  // a lone robot's drive (the arena's edge stops it)
   void place(int robot, double x, double y, double distance);
   void rotate(int robot, double angle);
   void refresh_direction(std::size_t robot);
   bool fast() const { return engine_ == Engine::fast && proximity_shortcuts_; }
-  int blocker_at(int robot, double x, double y) const;  // body_blocker, by the engine's way
-  int body_blocker_from_neighbours(int robot, double x, double y) const;
   ProximityVector sense_proximity(int robot);
   ProximityVector sense_proximity_reference(int robot);
   bool cast_ray(int k, double x, double y, double ux0, double uy0, double ox, double oy,
@@ -159,11 +159,6 @@ class World {
   std::vector<double> x_, y_, heading_;
   std::vector<double> direction_x_, direction_y_;  // unit vector of the heading, when not stale
   std::vector<std::uint8_t> direction_stale_;
-  struct BlockedDrive {
-    int robot;
-    double distance;
-  };
-  std::vector<BlockedDrive> blocked_;  // drives to try again at the end of the physics phase
   std::vector<Wheels> wheels_, previous_wheels_;  // the command for this tick's physics, and the last tick's
   std::vector<Activity> activity_;
   std::vector<std::uint8_t> carrying_;
@@ -172,16 +167,17 @@ class World {
   // through which no resource can be within pickup range: exact bounds from
   // the last look, since bodies move at most one drive step a tick.
   std::vector<std::int64_t> robot_clear_until_, resource_clear_until_;
-  // Fast engine: the robots within sensing reach at each robot's last full
-  // look (kNeighbourCapacity slots a robot) and the tick of that look (-1:
-  // none, or more neighbours than slots). A body the next physics phase could
-  // touch is among them (reuse_neighbours_: bodies close in by at most two
-  // drive steps a tick, and that stays inside the sensing reach).
+  // Bodies (sim/body_contacts.hpp): the velocity each had at the end of the
+  // last tick, and this tick's planned velocity, commanded velocity, turning
+  // rate and turn (radians) by robot.
+  std::vector<double> body_velocity_x_, body_velocity_y_;
+  std::vector<double> velocity_x_, velocity_y_, target_x_, target_y_, spin_, turn_;
+  std::vector<std::uint8_t> in_contact_;
+  std::vector<int> crowd_;  // this tick's robots not provably alone, in index order
+  std::vector<BodyContact> contacts_;
+  ContactSolver contact_solver_;
+  // The fast engine keeps at most this many neighbours a look (more: the reference's look).
   static constexpr int kNeighbourCapacity = 16;
-  std::vector<int> neighbours_;
-  std::vector<int> neighbour_count_;
-  std::vector<std::int64_t> neighbours_tick_;
-  bool reuse_neighbours_ = false;
 
   ResourceField resources_;
   PheromoneBoard pheromones_;

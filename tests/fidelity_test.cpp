@@ -1,5 +1,6 @@
 // forage fidelity: ARGoS's scores read from the run_cells.py CSV, forage's
 // trials on the same scenario, the per-cell comparison and its three files.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -24,7 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kHeader = "cell,algorithm,distribution,seed,resources_delivered,argos_seconds\n";
+constexpr const char* kHeader = "cell,algorithm,distribution,scenario,seed,resources_delivered,argos_seconds\n";
 
 class Fidelity : public ::testing::Test {
  protected:
@@ -61,15 +62,15 @@ sim::StrategyFile shipped(const std::string& name) {
 
 TEST_F(Fidelity, ReadsRunsAndGroupsCellsByDistributionThenAlgorithm) {
   const auto path = write("argos.csv", std::string("# made by run_cells.py\n") + kHeader +
-                                           "ddsa/clustered,ddsa,clustered,1,374,70\n"
-                                           "ddsa/uniform,ddsa,uniform,1,456,40.5\n"
-                                           "CPFA_u/uniform,CPFA_u,uniform,1,500,30\n"
-                                           "ddsa/uniform,ddsa,uniform,2,470,41\n");
+                                           "ddsa/clustered,ddsa,clustered,default,1,374,70\n"
+                                           "ddsa/uniform,ddsa,uniform,default,1,456,40.5\n"
+                                           "CPFA_u/uniform,CPFA_u,uniform,default,1,500,30\n"
+                                           "ddsa/uniform,ddsa,uniform,default,2,470,41\n");
   const auto runs = evaluators::read_argos_runs(path);
   ASSERT_EQ(runs.size(), 4u);
   EXPECT_EQ(runs[3].seed, 2u);
   EXPECT_DOUBLE_EQ(runs[1].argos_seconds, 40.5);
-  const auto cells = evaluators::group_cells(runs);
+  const auto cells = evaluators::group_cells(runs, path);
   ASSERT_EQ(cells.size(), 3u);
   EXPECT_EQ(cells[0].cell, "CPFA_u/uniform");
   EXPECT_EQ(cells[1].cell, "ddsa/uniform");
@@ -80,12 +81,40 @@ TEST_F(Fidelity, ReadsRunsAndGroupsCellsByDistributionThenAlgorithm) {
 
 TEST_F(Fidelity, BadCsvNamesFileAndLine) {
   expect_refused("cell,seed\n", "1: expected the header");
-  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,1,500\n", "2: expected 6 comma-separated columns");
-  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,1,lots,3\n", "2: column resources_delivered");
-  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,x,5,3\n", "2: column seed");
-  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,1,5,3\na,CPFA_u,uniform,1,6,3\n", "3: cell 'a' has seed 1 twice");
-  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,1,5,3\na,CPFA_c,uniform,2,6,3\n", "3: cell 'a' was CPFA_u");
+  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,default,1,500\n", "2: expected 7 comma-separated columns");
+  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,default,1,lots,3\n", "2: column resources_delivered");
+  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,default,x,5,3\n", "2: column seed");
+  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,default,1,5,3\na,CPFA_u,uniform,default,1,6,3\n",
+                 "3: cell 'a' has seed 1 twice in scenario 'default'");
+  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,default,1,5,3\na,CPFA_c,uniform,default,2,6,3\n",
+                 "3: cell 'a' was CPFA_u");
   expect_refused(kHeader, " no runs after the header");
+}
+
+// The scenario of every run is in the file, so no run of one scenario is read as another's.
+TEST_F(Fidelity, RunsWithoutTheirScenarioOrOfAnUnknownOneAreRefused) {
+  expect_refused("cell,algorithm,distribution,seed,resources_delivered,argos_seconds\na,CPFA_u,uniform,1,5,3\n",
+                 "1: this CSV has no scenario column");
+  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,robots=48 wings=2,1,5,3\n", "2: scenario 'robots=48 wings=2'");
+  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,robots48,1,5,3\n", "2: scenario 'robots48': 'robots48' is not KEY=VALUE");
+  expect_refused(std::string(kHeader) + "a,CPFA_u,uniform,,1,5,3\n", "2: column 4 is empty");
+}
+
+TEST_F(Fidelity, RunsOfDifferentScenariosAreNeverPooled) {
+  const auto path = write("argos.csv", std::string(kHeader) +
+                                           "CPFA_u/uniform,CPFA_u,uniform,robots=48 duration=1800,1,300,25\n"
+                                           "CPFA_u/uniform,CPFA_u,uniform,default,1,500,30\n"
+                                           "CPFA_u/uniform,CPFA_u,uniform,robots=48 duration=1800,2,310,25\n"
+                                           "CPFA_u/uniform,CPFA_u,uniform,robots=12,1,200,10\n");
+  const auto cells = evaluators::group_cells(evaluators::read_argos_runs(path), path);
+  ASSERT_EQ(cells.size(), 3u) << "one cell per scenario, even with the same seeds";
+  EXPECT_EQ(cells[0].scenario_column, "default");
+  EXPECT_EQ(cells[0].delivered, (std::vector<double>{500}));
+  EXPECT_EQ(cells[1].scenario_column, "robots=12") << "then by swarm size";
+  EXPECT_EQ(cells[2].delivered, (std::vector<double>{300, 310}));
+  EXPECT_EQ(cells[2].scenario.robots, 48);
+  EXPECT_EQ(cells[2].scenario.duration, 1800);
+  EXPECT_EQ(cells[0].scenario.robots, sim::default_scenario().robots);
 }
 
 TEST_F(Fidelity, ComparesMeansAndToleranceAgainstForagesOwnTrials) {
@@ -99,11 +128,12 @@ TEST_F(Fidelity, ComparesMeansAndToleranceAgainstForagesOwnTrials) {
 
   // ARGoS's mean 5% below forage's (inside +-10%), and 20% below (outside).
   auto cell = [&](const char* name, double argos_mean) {
-    evaluators::ArgosCell argos{name, "CPFA_u", "uniform", {1, 2, 3}, {argos_mean - 1, argos_mean, argos_mean + 1}};
+    evaluators::ArgosCell argos{name, "CPFA_u", "uniform", "tiny", scenario, {1, 2, 3},
+                                {argos_mean - 1, argos_mean, argos_mean + 1}};
     return evaluators::FidelityInput{argos, strategy, sim::Distribution::uniform};
   };
-  const auto cells = evaluators::compare_with_argos(
-      scenario, {cell("close", forage_mean / 1.05), cell("far", forage_mean / 1.2)}, 12, 5, runner);
+  const auto cells =
+      evaluators::compare_with_argos({cell("close", forage_mean / 1.05), cell("far", forage_mean / 1.2)}, 12, 5, runner);
   ASSERT_EQ(cells.size(), 2u);
   EXPECT_NEAR(cells[0].ratio, 1.05, 1e-9);
   EXPECT_TRUE(cells[0].within_tolerance);
@@ -115,17 +145,17 @@ TEST_F(Fidelity, ComparesMeansAndToleranceAgainstForagesOwnTrials) {
   EXPECT_LT(cells[1].welch_p, cells[0].welch_p) << "further apart, smaller p";
 
   evaluators::OpenMpTrialRunner two(2);
-  const auto again = evaluators::compare_with_argos(scenario, {cell("close", forage_mean / 1.05)}, 12, 5, two);
+  const auto again = evaluators::compare_with_argos({cell("close", forage_mean / 1.05)}, 12, 5, two);
   EXPECT_EQ(again[0].forage, cells[0].forage) << "same seed, same trials at any thread count";
 }
 
 TEST_F(Fidelity, OneArgosRunHasNoSpreadAndNoTest) {
   evaluators::OpenMpTrialRunner runner(1);
-  evaluators::ArgosCell argos{"one", "CPFA_u", "uniform", {4}, {10}};
+  evaluators::ArgosCell argos{"one", "CPFA_u", "uniform", "tiny", tiny_scenario(), {4}, {10}};
   const auto cells =
-      evaluators::compare_with_argos(tiny_scenario(), {{argos, shipped("CPFA_u"), sim::Distribution::uniform}}, 4, 1, runner);
+      evaluators::compare_with_argos({{argos, shipped("CPFA_u"), sim::Distribution::uniform}}, 4, 1, runner);
   EXPECT_TRUE(std::isnan(cells[0].welch_p));
-  evaluators::FidelityProvenance provenance{"0.1.0", "abc", "argos.csv", "robots: 6\n", "tiny", 4, 1};
+  evaluators::FidelityProvenance provenance{"0.1.0", "abc", "argos.csv", "robots: 24\n", 4, 1};
   const auto md = evaluators::fidelity_markdown(cells, provenance);
   EXPECT_NE(md.find("| one | 10.0 (n 1) | 4 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| n/a |"), std::string::npos) << md;
@@ -154,9 +184,9 @@ Outcome run_forage(const std::string& arguments, const fs::path& directory) {
 }
 
 TEST_F(Fidelity, HelpExampleWritesTableCsvAndPicture) {
-  write("reference.csv", std::string(kHeader) + "CPFA_u/uniform,CPFA_u,uniform,1,500,30\n"
-                                                "CPFA_u/uniform,CPFA_u,uniform,2,510,31\n"
-                                                "CPFA_u/uniform,CPFA_u,uniform,3,505,29\n");
+  write("reference.csv", std::string(kHeader) + "CPFA_u/uniform,CPFA_u,uniform,default,1,500,30\n"
+                                                "CPFA_u/uniform,CPFA_u,uniform,default,2,510,31\n"
+                                                "CPFA_u/uniform,CPFA_u,uniform,default,3,505,29\n");
   const auto help = run_forage("fidelity --help", directory_);
   const std::string example = "forage fidelity --argos reference.csv --out fidelity --forage-trials 10";
   ASSERT_NE(help.output.find(example), std::string::npos) << help.output;
@@ -174,9 +204,10 @@ TEST_F(Fidelity, HelpExampleWritesTableCsvAndPicture) {
   while (std::getline(csv, line))
     if (line.rfind("#", 0) != 0) (header.empty() ? header : row) = line;
   EXPECT_EQ(header.substr(0, 30), "cell,strategy,distribution,arg");
-  EXPECT_EQ(row.rfind("CPFA_u/uniform,CPFA_u,uniform,3,505.0000,5.0000,", 0), 0u) << row;
+  EXPECT_EQ(row.rfind("CPFA_u/uniform,CPFA_u,uniform,default,24,3600,3,505.0000,5.0000,", 0), 0u) << row;
   EXPECT_NE(row.find(",1-3,10,"), std::string::npos) << row;
   EXPECT_GT(fs::file_size(directory_ / "fidelity" / "fidelity.png"), 1000u);
+  EXPECT_FALSE(fs::exists(directory_ / "fidelity" / "fidelity-by-swarm-size.png")) << "one swarm size: no such picture";
 
   // A second run refuses to replace the result unless told to.
   const auto before = read_whole_file((directory_ / "fidelity" / "fidelity.md").string());
@@ -188,11 +219,31 @@ TEST_F(Fidelity, HelpExampleWritesTableCsvAndPicture) {
 }
 
 TEST_F(Fidelity, UnknownStrategyOrDistributionIsRefusedBeforeAnyTrial) {
-  write("bad.csv", std::string(kHeader) + "x,CPFA_u,sideways,1,500,30\nx,CPFA_u,sideways,2,500,30\n");
+  write("bad.csv", std::string(kHeader) + "x,CPFA_u,sideways,default,1,500,30\nx,CPFA_u,sideways,default,2,500,30\n");
   const auto outcome = run_forage("fidelity --argos bad.csv --out out", directory_);
   EXPECT_EQ(outcome.status, 2) << outcome.output;
   EXPECT_NE(outcome.output.find("bad.csv: cell 'x'"), std::string::npos) << outcome.output;
   EXPECT_FALSE(fs::exists(directory_ / "out"));
+}
+
+TEST_F(Fidelity, SeveralSwarmSizesGetTheirOwnTablesAndAPictureAgainstSwarmSize) {
+  std::string csv = kHeader;
+  for (int seed = 1; seed <= 3; ++seed) {
+    csv += fmt::format("CPFA_u/uniform,CPFA_u,uniform,robots=6 duration=120,{},{},1\n", seed, 20 + seed);
+    csv += fmt::format("CPFA_u/uniform,CPFA_u,uniform,robots=12 duration=120,{},{},1\n", seed, 40 + seed);
+  }
+  write("sizes.csv", csv);
+  const auto outcome = run_forage("fidelity --argos sizes.csv --out sizes --forage-trials 3", directory_);
+  ASSERT_EQ(outcome.status, 0) << outcome.output;
+  const auto md = read_whole_file((directory_ / "sizes" / "fidelity.md").string());
+  EXPECT_NE(md.find("### Scenario: robots=6 duration=120 (6 robots, 120 s)"), std::string::npos) << md;
+  EXPECT_NE(md.find("### Scenario: robots=12 duration=120 (12 robots, 120 s)"), std::string::npos) << md;
+  EXPECT_LT(md.find("robots=6 duration"), md.find("robots=12 duration")) << "smaller swarms first";
+  EXPECT_GT(fs::file_size(directory_ / "sizes" / "fidelity-by-swarm-size.png"), 1000u);
+  // There is no --set: the CSV says each run's scenario.
+  const auto with_set = run_forage("fidelity --argos sizes.csv --out other --set robots=6", directory_);
+  EXPECT_NE(with_set.status, 0);
+  EXPECT_FALSE(fs::exists(directory_ / "other"));
 }
 
 }  // namespace

@@ -23,20 +23,13 @@ namespace fs = std::filesystem;
 struct FidelityOptions {
   std::string argos_csv;
   std::string out;
-  ScenarioOptions scenario;
   int trials = 100;
   std::uint64_t seed = 1;
   int threads = 0;
   bool force = false;
 };
 
-const char* kOutputs[] = {"fidelity.csv", "fidelity.md", "fidelity.png"};
-
-std::string scenario_name(const ScenarioOptions& options) {
-  std::string name = options.scenario_file.empty() ? "the default scenario (params/scenario.yaml)" : options.scenario_file;
-  for (const auto& setting : options.settings) name += " --set " + setting;
-  return name;
-}
+const char* kOutputs[] = {"fidelity.csv", "fidelity.md", "fidelity.png", "fidelity-by-swarm-size.png"};
 
 // Each cell's strategy and distribution, checked before any trial runs.
 std::vector<evaluators::FidelityInput> fidelity_inputs(const std::string& csv,
@@ -64,21 +57,18 @@ void check_output_directory(const FidelityOptions& options) {
 
 int run_fidelity(const FidelityOptions& options) {
   // Everything is read and checked before any trial runs or any file is written.
-  const auto cells = evaluators::group_cells(evaluators::read_argos_runs(options.argos_csv));
+  const auto cells = evaluators::group_cells(evaluators::read_argos_runs(options.argos_csv), options.argos_csv);
   const auto inputs = fidelity_inputs(options.argos_csv, cells);
-  Overrides overrides(options.scenario.settings);
-  const auto scenario = load_scenario_options(options.scenario, overrides);
-  overrides.reject_unused(sim::scenario_keys());
   check_output_directory(options);
 
-  const evaluators::FidelityProvenance provenance{forage_version(), forage_commit(),   options.argos_csv,
-                                                  sim::scenario_to_yaml(scenario),
-                                                  scenario_name(options.scenario), options.trials, options.seed};
+  const evaluators::FidelityProvenance provenance{forage_version(), forage_commit(), options.argos_csv,
+                                                  sim::scenario_to_yaml(sim::default_scenario()), options.trials,
+                                                  options.seed};
   const auto runner = evaluators::make_trial_runner(options.threads);
   ProgressBar progress(fmt::format("forage on {} cells", inputs.size()),
                        static_cast<std::int64_t>(inputs.size()) * options.trials);
   const auto compared =
-      evaluators::compare_with_argos(scenario, inputs, options.trials, options.seed, *runner, [&] { progress.advance(); });
+      evaluators::compare_with_argos(inputs, options.trials, options.seed, *runner, [&] { progress.advance(); });
   progress.finish();
 
   const fs::path directory(options.out);
@@ -87,8 +77,12 @@ int run_fidelity(const FidelityOptions& options) {
   const auto markdown = evaluators::fidelity_markdown(compared, provenance);
   write_file_atomically((directory / "fidelity.md").string(), markdown);
   evaluators::fidelity_plot(compared, provenance, (directory / "fidelity.png").string());
+  const fs::path by_size = directory / "fidelity-by-swarm-size.png";
+  const bool sizes = evaluators::fidelity_swarm_size_plot(compared, provenance, by_size.string());
+  if (!sizes) fs::remove(by_size);  // an earlier comparison's, replaced by --force
   fmt::print("{}", markdown);
-  fmt::print("Written: {0}/fidelity.csv, {0}/fidelity.md, {0}/fidelity.png\n", options.out);
+  fmt::print("Written: {0}/fidelity.csv, {0}/fidelity.md, {0}/fidelity.png{1}\n", options.out,
+             sizes ? fmt::format(", {}/fidelity-by-swarm-size.png", options.out) : std::string());
   return 0;
 }
 
@@ -99,17 +93,23 @@ void add_fidelity_command(CLI::App& app, Action& action) {
   auto* command = app.add_subcommand(
       "fidelity", "Compare forage with ARGoS cell by cell (ARGoS scores from tools/argos/run_cells.py)");
   command->add_option("--argos", options->argos_csv,
-                      "ARGoS scores: CSV cell,algorithm,distribution,seed,resources_delivered,argos_seconds")
+                      "ARGoS scores: CSV cell,algorithm,distribution,scenario,seed,resources_delivered,argos_seconds "
+                      "(each run's scenario: 'default' or settings such as 'robots=48 duration=1800')")
       ->required();
-  command->add_option("--out", options->out, "Directory for fidelity.csv, fidelity.md and fidelity.png")->required();
-  add_scenario_options(*command, options->scenario);
+  command->add_option("--out", options->out,
+                      "Directory for fidelity.csv, fidelity.md, fidelity.png (and fidelity-by-swarm-size.png when "
+                      "the CSV has several swarm sizes)")
+      ->required();
   command->add_option("--forage-trials", options->trials, "forage trials per cell")
       ->capture_default_str()
       ->check(CLI::Range(2, 1000000));
   add_seed_option(*command, options->seed);
   add_threads_option(*command, options->threads);
   command->add_flag("--force", options->force, "Replace the files of an earlier comparison in --out");
-  command->footer("Example: forage fidelity --argos reference.csv --out fidelity --forage-trials 10");
+  command->footer(
+      "forage runs each cell on the scenario its ARGoS runs record (there is no --scenario or --set: runs of "
+      "different scenarios are never pooled).\n"
+      "Example: forage fidelity --argos reference.csv --out fidelity --forage-trials 10");
   command->callback([options, &action] { action = [options] { return run_fidelity(*options); }; });
 }
 

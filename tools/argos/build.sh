@@ -3,7 +3,10 @@
 # into WORK/prefix, then builds the CPFA-ARGoS and DDSA-ARGoS plugins against it.
 # Nothing is written inside the source directories or the forage repository.
 #
-#   tools/argos/build.sh --argos-src DIR --cpfa-src DIR --ddsa-src DIR [--work DIR] [--jobs N]
+#   tools/argos/build.sh --argos-src DIR --cpfa-src DIR --ddsa-src DIR [--work DIR] [--jobs N] [--trace]
+#
+# --trace also builds the crowd-tracing loop functions of tools/argos/trace/
+# (docs/fidelity.md, "Where the crowd diverges"; run them with tools/argos/trace.sh).
 #
 # Each --*-src may also be a git URL (cloned into WORK/src/NAME when the machine
 # can reach it). The CPFA/DDSA sources are copied to WORK/src/NAME-patched and
@@ -15,7 +18,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 argos_src="" cpfa_src="" ddsa_src=""
 work="$HOME/argos-work"
 jobs=2
-usage() { sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; }
+trace=0
+usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --argos-src) argos_src=$2; shift 2 ;;
@@ -23,6 +27,7 @@ while [ $# -gt 0 ]; do
     --ddsa-src) ddsa_src=$2; shift 2 ;;
     --work) work=$2; shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
+    --trace) trace=1; shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "build.sh: unknown option '$1'" >&2; usage >&2; exit 2 ;;
   esac
@@ -49,6 +54,14 @@ argos_src=$(source_dir "$argos_src" argos3)
 cpfa_src=$(source_dir "$cpfa_src" CPFA-ARGoS)
 ddsa_src=$(source_dir "$ddsa_src" DDSA-ARGoS)
 [ -f "$argos_src/src/CMakeLists.txt" ] || { echo "build.sh: $argos_src/src/CMakeLists.txt not found (not an ARGoS 3 source tree)" >&2; exit 2; }
+# ARGoS's headers are included as <argos3/...> through the symbolic link
+# src/argos3 -> . ; a snapshot extracted file by file turns it into a plain file
+# and the build fails much later (argos3/core/utility/math/general.h: No such file).
+if [ ! -L "$argos_src/src/argos3" ]; then
+  echo "build.sh: $argos_src/src/argos3 is not a symbolic link to '.' (an ARGoS tree extracted file by file?)." >&2
+  echo "  Extract the snapshot whole, keeping links: git --git-dir=REPO archive HEAD -- . ':(exclude)PATH-OF-A-MISSING-BLOB' | tar -x -C DIR" >&2
+  exit 2
+fi
 [ -f "$cpfa_src/source/CPFA/CPFA_controller.cpp" ] || { echo "build.sh: $cpfa_src is not a CPFA-ARGoS tree" >&2; exit 2; }
 [ -f "$ddsa_src/source/DSA/DSA_controller.cpp" ] || { echo "build.sh: $ddsa_src is not a DDSA-ARGoS tree" >&2; exit 2; }
 
@@ -72,7 +85,11 @@ argos_targets="argos3 argos3core_simulator argos3plugin_simulator_entities argos
 argos_parent_dirs=". plugins plugins/simulator plugins/simulator/physics_engines plugins/robots"
 argos_built_dirs="core plugins/simulator/entities plugins/simulator/media plugins/simulator/physics_engines/dynamics2d
   plugins/simulator/physics_engines/pointmass3d plugins/robots/generic plugins/robots/foot-bot"
-if [ ! -x "$prefix/bin/argos3" ]; then
+# Written only after a complete build and install: a build that failed or was
+# cut is started again from scratch, never reused.
+argos_stamp=$prefix/.forage-argos-built
+if [ ! -f "$argos_stamp" ] || [ "$(cat "$argos_stamp")" != "$argos_src" ]; then
+  rm -rf "$work/build/argos3" "$prefix"
   mkdir -p "$work/build/argos3"
   cd "$work/build/argos3"
   nice -n 10 cmake "$argos_src/src" \
@@ -87,6 +104,8 @@ if [ ! -x "$prefix/bin/argos3" ]; then
   nice -n 10 make -j"$jobs" $argos_targets
   for dir in $argos_parent_dirs; do cmake -DCMAKE_INSTALL_LOCAL_ONLY=ON -P "$dir/cmake_install.cmake" >/dev/null; done
   for dir in $argos_built_dirs; do cmake -P "$dir/cmake_install.cmake" >/dev/null; done
+  [ -x "$prefix/bin/argos3" ] || { echo "build.sh: the ARGoS install left no $prefix/bin/argos3" >&2; exit 1; }
+  echo "$argos_src" > "$argos_stamp"
   cd - >/dev/null
 fi
 export LD_LIBRARY_PATH="$prefix/lib/argos3${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
@@ -108,6 +127,16 @@ build_plugin() {
 build_plugin CPFA-ARGoS "$cpfa_src" "$here/patches/cpfa-argos.patch"
 build_plugin DDSA-ARGoS "$ddsa_src" "$here/patches/ddsa-argos.patch"
 
+# The crowd tracer: CPFA-ARGoS's loop functions plus a line per robot per tick.
+if [ "$trace" = 1 ]; then
+  mkdir -p "$work/build/trace"
+  nice -n 10 g++ -O2 -std=c++17 -shared -fPIC -o "$work/build/trace/libforage_crowd_trace.so" \
+    "$here/trace/crowd_trace_loop_functions.cpp" -I"$prefix/include" -I"$work/src/CPFA-ARGoS-patched" \
+    -L"$work/build/CPFA-ARGoS/source/CPFA" -lCPFA_loop_functions -lCPFA_controller \
+    -L"$prefix/lib/argos3" -largos3core_simulator -largos3plugin_simulator_footbot \
+    -largos3plugin_simulator_entities -largos3plugin_simulator_genericrobot
+fi
+
 # What run_cells.py needs to know.
 cat > "$work/env.sh" <<ENV
 # Written by tools/argos/build.sh: source before running argos3.
@@ -116,5 +145,6 @@ export LD_LIBRARY_PATH="$prefix/lib/argos3:$work/build/CPFA-ARGoS/source/CPFA:$w
 export ARGOS_PLUGIN_PATH="$prefix/lib/argos3"
 export FORAGE_ARGOS_CPFA_LIB="$work/build/CPFA-ARGoS/source/CPFA"
 export FORAGE_ARGOS_DDSA_LIB="$work/build/DDSA-ARGoS/source/DSA"
+export FORAGE_ARGOS_TRACE_LIB="$work/build/trace"
 ENV
 echo "Built: $prefix/bin/argos3; plugins in $work/build/{CPFA-ARGoS,DDSA-ARGoS}; environment: $work/env.sh"

@@ -3,17 +3,21 @@
 N seeds per cell and appends each run's score to a CSV that
 `forage fidelity --argos CSV` reads:
 
-    cell,algorithm,distribution,seed,resources_delivered,argos_seconds
+    cell,algorithm,distribution,scenario,seed,resources_delivered,argos_seconds
 
 A cell is STRATEGY/DISTRIBUTION (e.g. CPFA_u/uniform, ddsa/powerlaw). The
 experiment file of every run is written by `forage argos-xml`, so ARGoS runs
-the same scenario as forage (give the same --scenario/--set to both).
+the same scenario as forage. The scenario column says which: "default", or
+the --set overrides as KEY=VALUE separated by spaces, in the order given
+(with --scenario FILE first as scenario=FILE); `forage fidelity` runs forage
+on each row's scenario and never pools runs of different scenarios.
 
 Seeds are run in batches across all cells (every cell gets seeds 1-5, then
 6-10, ...) so a partial CSV is already usable. Each run has its own directory
-WORK/runs/CELL/seed-S (experiment.argos, stdout.txt, stderr.txt, result.txt);
-runs already in the CSV are skipped, so an interrupted sweep resumes where it
-stopped. argos_seconds is the CPU time (user + system) of the argos3 process.
+WORK/runs/SCENARIO/CELL/seed-S (experiment.argos, stdout.txt, stderr.txt,
+result.txt, scenario.txt); runs of this scenario already in the CSV are
+skipped, so an interrupted sweep resumes where it stopped, and a run
+directory whose scenario.txt is not this scenario is never read. argos_seconds is the CPU time (user + system) of the argos3 process.
 
 Python standard library only.
 """
@@ -26,7 +30,7 @@ import sys
 import threading
 import time
 
-HEADER = "cell,algorithm,distribution,seed,resources_delivered,argos_seconds"
+HEADER = "cell,algorithm,distribution,scenario,seed,resources_delivered,argos_seconds"
 DEFAULT_CELLS = [f"{s}/{d}" for s in ("CPFA_u", "CPFA_c", "ddsa") for d in ("uniform", "clustered", "powerlaw")]
 # Both plugins print "<simulated seconds>, <resources collected>" when the
 # experiment ends (PrintFinalScore="1"); the last such line is the score.
@@ -65,9 +69,9 @@ def read_done(csv_path):
             if not line or line.startswith("#") or line == HEADER:
                 continue
             fields = line.split(",")
-            if len(fields) != 6:
-                sys.exit(f"run_cells: {csv_path}:{number}: expected 6 columns ({HEADER})")
-            done.add((fields[0], int(fields[3])))
+            if len(fields) != 7:
+                sys.exit(f"run_cells: {csv_path}:{number}: expected 7 columns ({HEADER})")
+            done.add((fields[0], fields[3], int(fields[4])))
     return done
 
 
@@ -106,10 +110,38 @@ def library_directory(work, strategy):
     return os.path.join(work, "build", "CPFA-ARGoS", "source", "CPFA")
 
 
+def scenario_key(args):
+    """The scenario column: what forage needs to run the same scenario."""
+    parts = ([f"scenario={args.scenario}"] if args.scenario else []) + list(args.set or [])
+    for part in parts:
+        if "," in part or "\n" in part:
+            sys.exit(f"run_cells: '{part}': a scenario setting may not hold a comma or a line break")
+    return " ".join(parts) if parts else "default"
+
+
+def scenario_directory(scenario):
+    """A file-system name for a scenario column."""
+    return "default" if scenario == "default" else re.sub(r"[^A-Za-z0-9_.=-]+", "_", scenario)
+
+
 def run_one(args, env, argos3, cell, seed):
     strategy, distribution = cell.split("/", 1)
-    directory = os.path.join(args.work, "runs", cell.replace("/", "_"), f"seed-{seed}")
+    scenario = scenario_key(args)
+    directory = os.path.join(args.work, "runs", scenario_directory(scenario), cell.replace("/", "_"), f"seed-{seed}")
     os.makedirs(os.path.join(directory, "results"), exist_ok=True)
+    scenario_path = os.path.join(directory, "scenario.txt")
+    if os.path.exists(scenario_path):
+        with open(scenario_path) as stream:
+            recorded = stream.read().strip()
+        if recorded != scenario:
+            return (cell, strategy, distribution, seed, None, None,
+                    f"{directory} holds a run of scenario '{recorded}', not '{scenario}'")
+    else:
+        for stale in ("result.txt", "stdout.txt"):  # of a run that did not record its scenario
+            if os.path.exists(os.path.join(directory, stale)):
+                os.remove(os.path.join(directory, stale))
+        with open(scenario_path, "w") as stream:
+            stream.write(scenario + "\n")
     result_path = os.path.join(directory, "result.txt")
     if os.path.exists(result_path):  # finished before the CSV row was written
         with open(result_path) as stream:
@@ -145,7 +177,7 @@ def run_one(args, env, argos3, cell, seed):
 
 def write_status(path, csv_path, cells, seeds, failures, finished):
     counts = {cell: 0 for cell in cells}
-    for cell, _ in read_done(csv_path):
+    for cell, _, _ in read_done(csv_path):
         counts[cell] = counts.get(cell, 0) + 1
     lines = [f"# ARGoS runs: {csv_path}", "",
              f"{'finished' if finished else 'running'}, updated {time.strftime('%Y-%m-%d %H:%M:%S UTC', time.gmtime())}; "
@@ -187,10 +219,11 @@ def main():
 
     csv = Csv(args.out)
     done = read_done(args.out)
+    scenario = scenario_key(args)
     order = []  # every cell's first batch of seeds (seed by seed across the cells), then the next batch, ...
     for start in range(0, len(seeds), args.batch):
         for seed in seeds[start:start + args.batch]:
-            order += [(cell, seed) for cell in cells if (cell, seed) not in done]
+            order += [(cell, seed) for cell in cells if (cell, scenario, seed) not in done]
     print(f"run_cells: {len(order)} runs to do ({len(done)} already in {args.out}), {args.jobs} at a time", flush=True)
     failures = []
     if args.status:
@@ -203,7 +236,7 @@ def main():
                 failures.append(f"{cell} seed {seed}: {error}")
                 print(f"run_cells: FAILED {cell} seed {seed}: {error}", file=sys.stderr, flush=True)
             else:
-                csv.append(f"{cell},{strategy},{distribution},{seed},{score:g},{seconds:.2f}")
+                csv.append(f"{cell},{strategy},{distribution},{scenario},{seed},{score:g},{seconds:.2f}")
                 print(f"run_cells: {cell} seed {seed}: {score:g} resources ({seconds:.1f} s CPU)", flush=True)
             if args.status:
                 write_status(args.status, args.out, cells, seeds, failures, False)

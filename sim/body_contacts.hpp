@@ -1,0 +1,63 @@
+#pragma once
+// Contacts between foot-bot bodies in one tick, solved as ARGoS's dynamics2d
+// solves them (docs/model.md, "Bodies"): each body is a disc of mass 1.6 kg
+// whose wheels pull it towards its commanded velocity with at most 15 N; two
+// bodies in contact cannot close in, and slip past each other against a
+// friction of 0.7; nothing bounces. So a driving robot that runs into a
+// stopped one pushes it (at half its speed: the two wheel forces cancel and
+// the impact shares the momentum), two pushing together move a third, and a
+// robot turning in place drags what presses on it.
+//
+// Sequential impulses, like chipmunk (the engine inside dynamics2d), on
+// plain arrays: velocities in and out, no allocation after configure().
+// Rotation is not solved: the foot-bot's wheels turn it with up to 150 N m,
+// far more than any contact's friction can resist, so each body turns as
+// commanded and its rim's speed enters the friction.
+#include <cstdint>
+#include <vector>
+
+namespace forage::sim {
+
+struct ContactSettings {
+  double radius = 0.085;        // m, every body's
+  double mass = 1.6;            // kg (dynamics2d's foot-bot)
+  double wheel_force = 15.0;    // N, the most the wheels pull with (dynamics2d's foot-bot)
+  double friction = 0.7;        // between two foot-bots (dynamics2d's foot-bot)
+  double tick_seconds = 1.0 / 16;
+  int iterations = 10;          // per tick (dynamics2d's default)
+};
+
+// Two bodies that may touch during the tick: `gap` is the distance between
+// their rims at its start (negative: they overlap), (normal_x, normal_y) the
+// unit vector from `first` to `second`.
+struct BodyContact {
+  int first, second;
+  double normal_x, normal_y, gap;
+};
+
+class ContactSolver {
+ public:
+  void configure(const ContactSettings& settings, int robots);
+  const ContactSettings& settings() const { return settings_; }
+
+  // Solves the tick's velocities of the bodies in `contacts` (m/s, world
+  // frame, indexed by robot): velocity_x/y hold each body's velocity at the
+  // end of the last tick and receive this tick's. target_x/y is the velocity
+  // its wheels command, spin its commanded turning rate (rad/s).
+  void solve(const std::vector<BodyContact>& contacts, const double* target_x, const double* target_y,
+             const double* spin, double* velocity_x, double* velocity_y);
+
+ private:
+  void apply_contact(const BodyContact& contact, std::size_t index, const double* spin, double* velocity_x,
+                     double* velocity_y);
+  void apply_wheels(int robot, const double* target_x, const double* target_y, double* velocity_x,
+                    double* velocity_y);
+
+  ContactSettings settings_;
+  std::vector<int> bodies_;                              // the robots in some contact, once each
+  std::vector<std::uint8_t> listed_;                     // by robot: in bodies_
+  std::vector<double> wheel_impulse_x_, wheel_impulse_y_;  // by robot, accumulated this tick
+  std::vector<double> normal_impulse_, friction_impulse_;  // by contact, accumulated this tick
+};
+
+}  // namespace forage::sim

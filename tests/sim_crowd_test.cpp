@@ -1,0 +1,151 @@
+// What foot-bots do in a crowd (docs/model.md, "Bodies" and "Sensing"): their
+// bodies in contact, one tick at a time (sim/body_contacts.*), and what a
+// proximity sensor reads of a neighbour (sim/proximity_sensor.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "sim/body_contacts.hpp"
+#include "sim/proximity_sensor.hpp"
+
+namespace forage::sim {
+namespace {
+
+constexpr double kRadius = 0.085;
+constexpr double kSpeed = 0.16;  // m/s, a foot-bot driving
+
+// Bodies on the x axis (or anywhere), their velocities, commands and turns.
+struct Bodies {
+  std::vector<double> x, y, velocity_x, velocity_y, target_x, target_y, spin;
+
+  int add(double at_x, double at_y, double moving_x, double commanded_x, double commanded_y = 0.0) {
+    x.push_back(at_x), y.push_back(at_y);
+    velocity_x.push_back(moving_x), velocity_y.push_back(0.0);
+    target_x.push_back(commanded_x), target_y.push_back(commanded_y);
+    spin.push_back(0.0);
+    return static_cast<int>(x.size()) - 1;
+  }
+  BodyContact contact(int first, int second) const {
+    const auto a = static_cast<std::size_t>(first), b = static_cast<std::size_t>(second);
+    const double dx = x[b] - x[a], dy = y[b] - y[a], distance = std::hypot(dx, dy);
+    return {first, second, dx / distance, dy / distance, distance - 2 * kRadius};
+  }
+  // One tick with the given contacts; the velocities become the tick's.
+  void solve(const std::vector<BodyContact>& contacts) {
+    ContactSolver solver;
+    ContactSettings settings;
+    settings.radius = kRadius;
+    solver.configure(settings, static_cast<int>(x.size()));
+    solver.solve(contacts, target_x.data(), target_y.data(), spin.data(), velocity_x.data(), velocity_y.data());
+  }
+};
+
+TEST(BodyContacts, ADrivingRobotPushesAStoppedOneAtHalfItsSpeed) {
+  Bodies bodies;
+  const int driver = bodies.add(0.0, 0.0, kSpeed, kSpeed);
+  const int stopped = bodies.add(2 * kRadius, 0.0, 0.0, 0.0);
+  bodies.solve({bodies.contact(driver, stopped)});
+  // The impact shares the momentum; the two wheel forces (15 N each) then cancel.
+  EXPECT_NEAR(bodies.velocity_x[0], kSpeed / 2, 1e-9);
+  EXPECT_NEAR(bodies.velocity_x[1], kSpeed / 2, 1e-9);
+  // And the pair keeps moving while the driver drives: the next tick starts from there.
+  bodies.solve({bodies.contact(driver, stopped)});
+  EXPECT_NEAR(bodies.velocity_x[1], kSpeed / 2, 1e-9);
+}
+
+TEST(BodyContacts, TwoDrivingHeadOnStopEachOther) {
+  Bodies bodies;
+  const int left = bodies.add(0.0, 0.0, kSpeed, kSpeed);
+  const int right = bodies.add(2 * kRadius, 0.0, -kSpeed, -kSpeed);
+  bodies.solve({bodies.contact(left, right)});
+  EXPECT_NEAR(bodies.velocity_x[0], 0.0, 1e-9);
+  EXPECT_NEAR(bodies.velocity_x[1], 0.0, 1e-9);
+}
+
+TEST(BodyContacts, OneRobotCannotPushTwoButTwoPushOne) {
+  Bodies line;
+  const int driver = line.add(0.0, 0.0, kSpeed, kSpeed);
+  const int middle = line.add(2 * kRadius, 0.0, 0.0, 0.0);
+  const int last = line.add(4 * kRadius, 0.0, 0.0, 0.0);
+  line.solve({line.contact(driver, middle), line.contact(middle, last)});
+  EXPECT_NEAR(line.velocity_x[2], 0.0, 1e-9) << "15 N cannot move two bodies each held by 15 N";
+  EXPECT_NEAR(line.velocity_x[0], 0.0, 1e-9);
+
+  Bodies pair;
+  const int back = pair.add(0.0, 0.0, kSpeed, kSpeed);
+  const int front = pair.add(2 * kRadius, 0.0, kSpeed, kSpeed);
+  const int stopped = pair.add(4 * kRadius, 0.0, 0.0, 0.0);
+  pair.solve({pair.contact(back, front), pair.contact(front, stopped)});
+  EXPECT_GT(pair.velocity_x[2], 0.05) << "30 N against 15 N moves it";
+}
+
+TEST(BodyContacts, AGlancingDriveSlidesAlongTheOtherBody) {
+  Bodies bodies;
+  // The other body's centre 80 degrees off the driving direction.
+  const double angle = 80.0 * std::acos(-1.0) / 180.0;
+  const int driver = bodies.add(0.0, 0.0, kSpeed, kSpeed);
+  const int other = bodies.add(2 * kRadius * std::cos(angle), 2 * kRadius * std::sin(angle), 0.0, 0.0);
+  bodies.solve({bodies.contact(driver, other)});
+  // Along the contact's tangent the driver keeps most of its speed.
+  const double tangent_x = std::sin(angle), tangent_y = -std::cos(angle);
+  const double along = bodies.velocity_x[0] * tangent_x + bodies.velocity_y[0] * tangent_y;
+  EXPECT_GT(along, 0.9 * kSpeed * std::sin(angle));
+  const double normal = bodies.velocity_x[0] * std::cos(angle) + bodies.velocity_y[0] * std::sin(angle);
+  const double other_normal = bodies.velocity_x[1] * std::cos(angle) + bodies.velocity_y[1] * std::sin(angle);
+  EXPECT_LE(normal, other_normal + 1e-12) << "it does not drive into the other body";
+}
+
+TEST(BodyContacts, ARobotTurningInPlaceDragsOneThatPressesOnIt) {
+  Bodies bodies;
+  const int turning = bodies.add(0.0, 0.0, 0.0, 0.0);
+  const int pusher = bodies.add(2 * kRadius, 0.0, -kSpeed, -kSpeed);
+  bodies.spin[0] = 1.143;  // rad/s, turning left: its rim at the contact moves towards +y
+  bodies.solve({bodies.contact(turning, pusher)});
+  EXPECT_GT(bodies.velocity_y[1], 0.0) << "friction carries the pressing body along the turning rim";
+  Bodies unpressed;
+  const int still = unpressed.add(0.0, 0.0, 0.0, 0.0);
+  const int beside = unpressed.add(2 * kRadius, 0.0, 0.0, 0.0);
+  unpressed.spin[0] = 1.143;
+  unpressed.solve({unpressed.contact(still, beside)});
+  EXPECT_EQ(unpressed.velocity_y[1], 0.0) << "without a normal force there is no friction";
+}
+
+TEST(BodyContacts, BodiesCloseTheGapButDoNotOverlap) {
+  Bodies bodies;
+  const double gap = 0.004;  // m, less than the 0.01 m a tick's drive covers
+  const int driver = bodies.add(0.0, 0.0, kSpeed, kSpeed);
+  const int stopped = bodies.add(2 * kRadius + gap, 0.0, 0.0, 0.0);
+  bodies.solve({bodies.contact(driver, stopped)});
+  const double tick = 1.0 / 16;
+  const double closing = (bodies.velocity_x[0] - bodies.velocity_x[1]) * tick;
+  EXPECT_NEAR(closing, gap, 1e-12) << "the rims meet within the tick, no farther";
+  // A contact that will not close within the tick changes nothing.
+  Bodies apart;
+  const int far = apart.add(0.0, 0.0, kSpeed, kSpeed);
+  const int ahead = apart.add(2 * kRadius + 0.02, 0.0, 0.0, 0.0);
+  apart.solve({apart.contact(far, ahead)});
+  EXPECT_EQ(apart.velocity_x[0], kSpeed);
+  EXPECT_EQ(apart.velocity_x[1], 0.0);
+}
+
+TEST(ProximitySensor, ReadsTheFootBotsResponseNotTheGenericExponential) {
+  EXPECT_EQ(footbot_proximity_reading(0.0), 1.0);
+  EXPECT_EQ(footbot_proximity_reading(0.009), 1.0);  // saturated within about a centimetre
+  EXPECT_NEAR(footbot_proximity_reading(0.05), 0.0100527 / 0.050163144, 1e-15);
+  EXPECT_NEAR(footbot_proximity_reading(0.1), 0.1003, 1e-4);  // exp(-0.1) would be 0.905
+  // The nearer of two obstacles dominates a sum of readings (1 / d).
+  EXPECT_GT(footbot_proximity_reading(0.02) / footbot_proximity_reading(0.08), 3.9);
+}
+
+TEST(ProximitySensor, ARayStartingInsideABodyDoesNotSeeIt) {
+  // A disc of radius 0.085 at the origin; rays along +x.
+  EXPECT_NEAR(ray_to_disc(-0.1, 0.0, 1.0, 0.0, 0.0, 0.0, kRadius), 0.015, 1e-15);
+  EXPECT_EQ(ray_to_disc(-0.08, 0.0, 1.0, 0.0, 0.0, 0.0, kRadius), INFINITY) << "origin inside: no hit";
+  EXPECT_EQ(ray_to_disc(-0.085, 0.0, 1.0, 0.0, 0.0, 0.0, kRadius), 0.0) << "origin on the rim, entering: a hit at 0";
+  EXPECT_EQ(ray_to_disc(-0.1, 0.0, -1.0, 0.0, 0.0, 0.0, kRadius), INFINITY) << "pointing away";
+  EXPECT_EQ(ray_to_disc(-0.1, 0.09, 1.0, 0.0, 0.0, 0.0, kRadius), INFINITY) << "passing beside";
+}
+
+}  // namespace
+}  // namespace forage::sim

@@ -1,0 +1,44 @@
+#!/usr/bin/env python3
+"""forage's side of a crowd trace: one trial sampled every tick, written in the
+columns of the ARGoS tracing loop functions (tools/argos/trace/), so
+tools/argos/crowd_metrics.py reads both. The move column is -1 (forage's trace
+does not expose the wheel command).
+
+  PYTHONPATH=build/python forage_trace.py STRATEGY DISTRIBUTION SEED OUT.csv [--set key=value ...] [--seconds 600]
+"""
+import argparse
+import csv
+
+import forage
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("strategy")
+    parser.add_argument("distribution")
+    parser.add_argument("seed", type=int, help="the trial's own seed (forage.trace's)")
+    parser.add_argument("out")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    parser.add_argument("--seconds", type=float, default=600)
+    options = parser.parse_args()
+    scenario = {}
+    for item in options.set:
+        key, value = item.split("=", 1)
+        scenario[key] = int(value) if value.isdigit() else float(value)
+    scenario["duration"] = options.seconds
+    ticks_per_second = scenario.get("ticks_per_second", 16)
+    trace = forage.trace(options.strategy, options.distribution, seed=options.seed,
+                         interval=1.0 / ticks_per_second, scenario=scenario)
+    with open(options.out, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["tick", "robot", "x", "y", "heading", "carrying", "move"])
+        for sample, time in enumerate(trace["time"]):
+            tick = round(time * ticks_per_second)
+            for robot in range(trace["x"].shape[1]):
+                writer.writerow([tick, robot, f"{trace['x'][sample, robot]:.6f}", f"{trace['y'][sample, robot]:.6f}",
+                                 f"{trace['heading'][sample, robot]:.6f}",
+                                 1 if trace["state"][sample, robot] == 2 else 0, -1])
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# One ARGoS run of a CPFA cell with the crowd tracer (docs/fidelity.md, "Where
+# the crowd diverges"): a line per robot per tick for the first SECONDS.
+#
+#   tools/argos/trace.sh --forage build/tools/forage --work ~/argos-work --out trace.csv \
+#       [--strategy CPFA_u] [--distribution uniform] [--seed 1] [--seconds 600] [--set key=value ...]
+#
+# Needs tools/argos/build.sh ... --trace first. The experiment is forage's own
+# (forage argos-xml) with the loop functions swapped for the tracer, which
+# runs CPFA-ARGoS's unchanged.
+set -euo pipefail
+forage="" work="$HOME/argos-work" out="" strategy=CPFA_u distribution=uniform seed=1 seconds=600
+sets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --forage) forage=$2; shift 2 ;;
+    --work) work=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --strategy) strategy=$2; shift 2 ;;
+    --distribution) distribution=$2; shift 2 ;;
+    --seed) seed=$2; shift 2 ;;
+    --seconds) seconds=$2; shift 2 ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
+    -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "trace.sh: unknown option '$1'" >&2; exit 2 ;;
+  esac
+done
+[ -n "$forage" ] && [ -n "$out" ] || { echo "trace.sh: --forage and --out are required" >&2; exit 2; }
+[ -f "$work/env.sh" ] || { echo "trace.sh: $work/env.sh not found: run tools/argos/build.sh first" >&2; exit 2; }
+# shellcheck disable=SC1091
+source "$work/env.sh"
+[ -f "$FORAGE_ARGOS_TRACE_LIB/libforage_crowd_trace.so" ] ||
+  { echo "trace.sh: no tracer in $FORAGE_ARGOS_TRACE_LIB: run tools/argos/build.sh with --trace" >&2; exit 2; }
+run=$(mktemp -d "${TMPDIR:-/tmp}/forage-trace.XXXXXX")
+trap 'rm -rf "$run"' EXIT
+"$forage" argos-xml "$strategy" -d "$distribution" --seed "$seed" "${sets[@]}" \
+  --set duration="$seconds" --out "$run/experiment.argos" >/dev/null
+sed -i -e "s|library=\"[^\"]*libCPFA_loop_functions[^\"]*\"|library=\"$FORAGE_ARGOS_TRACE_LIB/libforage_crowd_trace.so\"|" \
+  -e 's|label="CPFA_loop_functions"|label="forage_crowd_trace_loop_functions"|' "$run/experiment.argos"
+grep -q forage_crowd_trace_loop_functions "$run/experiment.argos" ||
+  { echo "trace.sh: $strategy is not a CPFA strategy (the tracer wraps CPFA-ARGoS's loop functions)" >&2; exit 2; }
+ticks=$(awk -v s="$seconds" 'BEGIN { printf "%d", s * 16 }')
+(cd "$run" && FORAGE_TRACE_FILE="$run/trace.csv" FORAGE_TRACE_TICKS="$ticks" argos3 -n -z -c experiment.argos > argos.log 2>&1) ||
+  { echo "trace.sh: argos3 failed:" >&2; tail -20 "$run/argos.log" >&2; exit 1; }
+mv "$run/trace.csv" "$out"
+echo "trace.sh: wrote $out ($(($(wc -l < "$out") - 1)) robot-ticks)"

@@ -1,0 +1,72 @@
+// forage's tracing loop functions for the ARGoS reference (docs/fidelity.md,
+// "Where the crowd diverges"): CPFA-ARGoS's loop functions, unchanged, plus a
+// line per robot per traced tick with what its body did. Built by
+// tools/argos/build.sh --trace; selected by tools/argos/trace.sh.
+//
+// Environment: FORAGE_TRACE_FILE (the CSV to write), FORAGE_TRACE_TICKS (the
+// last tick traced, default 9600 = 10 minutes at 16 ticks/s).
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include <argos3/core/simulator/simulator.h>
+#include <argos3/core/simulator/space/space.h>
+#include <argos3/plugins/robots/foot-bot/control_interface/ci_footbot_proximity_sensor.h>
+#include <argos3/plugins/robots/foot-bot/simulator/footbot_entity.h>
+
+#include <source/CPFA/CPFA_loop_functions.h>
+
+class CrowdTraceLoopFunctions : public CPFA_loop_functions {
+ public:
+  void Init(argos::TConfigurationNode& tree) override {
+    CPFA_loop_functions::Init(tree);
+    const char* path = std::getenv("FORAGE_TRACE_FILE");
+    const char* ticks = std::getenv("FORAGE_TRACE_TICKS");
+    last_tick_ = ticks ? std::strtoul(ticks, nullptr, 10) : 9600;
+    file_ = std::fopen(path ? path : "trace.csv", "w");
+    if (file_) std::fputs("tick,robot,x,y,heading,carrying,move,proximity_x,proximity_y,sensors_hit\n", file_);
+  }
+
+  void PostStep() override {
+    CPFA_loop_functions::PostStep();
+    const argos::UInt32 tick = GetSpace().GetSimulationClock();
+    if (!file_ || tick > last_tick_) return;
+    for (auto& [id, entity] : GetSpace().GetEntitiesByType("foot-bot")) {
+      auto& footbot = *argos::any_cast<argos::CFootBotEntity*>(entity);
+      write_robot(tick, footbot);
+    }
+    if (tick == last_tick_) std::fflush(file_);
+  }
+
+  void PostExperiment() override {
+    CPFA_loop_functions::PostExperiment();
+    if (file_) std::fclose(file_);
+    file_ = nullptr;
+  }
+
+ private:
+  void write_robot(argos::UInt32 tick, argos::CFootBotEntity& footbot) {
+    const auto& anchor = footbot.GetEmbodiedEntity().GetOriginAnchor();
+    argos::CRadians yaw, pitch, roll;
+    anchor.Orientation.ToEulerAngles(yaw, pitch, roll);
+    auto& controller = dynamic_cast<CPFA_controller&>(footbot.GetControllableEntity().GetController());
+    const auto& readings =
+        controller.GetSensor<argos::CCI_FootBotProximitySensor>("footbot_proximity")->GetReadings();
+    argos::CVector2 sum;
+    int hit = 0;
+    for (const auto& reading : readings) {
+      sum += argos::CVector2(reading.Value, reading.Angle);
+      hit += reading.Value > 0;
+    }
+    sum /= readings.size();
+    const std::string& name = footbot.GetId();
+    std::fprintf(file_, "%u,%s,%.6f,%.6f,%.6f,%d,%zu,%.6g,%.6g,%d\n", tick, name.substr(name.find('_') + 1).c_str(),
+                 anchor.Position.GetX(), anchor.Position.GetY(), yaw.GetValue(), controller.IsHoldingFood() ? 1 : 0,
+                 controller.GetMovementState(), sum.GetX(), sum.GetY(), hit);
+  }
+
+  std::FILE* file_ = nullptr;
+  argos::UInt32 last_tick_ = 9600;
+};
+
+REGISTER_LOOP_FUNCTIONS(CrowdTraceLoopFunctions, "forage_crowd_trace_loop_functions")
