@@ -44,6 +44,23 @@ void ContactSolver::solve(const std::vector<BodyContact>& contacts, const double
   for (const int robot : bodies_) listed_[static_cast<std::size_t>(robot)] = 0;
 }
 
+void ContactSolver::separate(const std::vector<BodyContact>& contacts, double* x, double* y) const {
+  constexpr int kPasses = 4;
+  const double touching = 2 * settings_.radius;
+  for (int pass = 0; pass < kPasses; ++pass) {
+    for (const auto& contact : contacts) {
+      const auto a = static_cast<std::size_t>(contact.first), b = static_cast<std::size_t>(contact.second);
+      const double floor = std::min(touching, touching + contact.gap);
+      const double dx = x[b] - x[a], dy = y[b] - y[a];
+      const double distance = std::hypot(dx, dy);
+      if (distance >= floor || distance == 0) continue;
+      const double push = (floor - distance) / (2 * distance);
+      x[a] -= dx * push, y[a] -= dy * push;
+      x[b] += dx * push, y[b] += dy * push;
+    }
+  }
+}
+
 // The bodies may close the gap between their rims within the tick but not
 // overlap further; an overlap is not pushed apart (chipmunk corrects overlaps
 // only beyond its 10 cm slop, which foot-bots never reach).

@@ -224,7 +224,7 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   wheels_.assign(robots, Wheels::stopped);
   previous_wheels_.assign(robots, Wheels::stopped);
   for (auto* array : {&velocity_x_, &velocity_y_, &body_velocity_x_, &body_velocity_y_, &target_x_, &target_y_,
-                      &spin_, &turn_})
+                      &spin_, &turn_, &next_x_, &next_y_})
     array->assign(robots, 0.0);
   in_contact_.assign(robots, 0);
   crowd_.reserve(robots);
@@ -391,23 +391,26 @@ void World::move_crowd() {
   contact_solver_.solve(contacts_, target_x_.data(), target_y_.data(), spin_.data(), velocity_x_.data(),
                         velocity_y_.data());
   const double seconds = 1.0 / scenario_.ticks_per_second;
-  const double top_speed = step_per_tick_ * scenario_.ticks_per_second;
   for (const int robot : crowd_) {
     const auto i = static_cast<std::size_t>(robot);
-    // No body moves faster than a robot drives: what the clearance bounds
-    // rest on (solver rounding could otherwise exceed it by a hair).
-    const double speed = std::hypot(velocity_x_[i], velocity_y_[i]);
-    if (speed > top_speed) velocity_x_[i] *= top_speed / speed, velocity_y_[i] *= top_speed / speed;
-    const double x = x_[i] + velocity_x_[i] * seconds, y = y_[i] + velocity_y_[i] * seconds;
-    if (std::abs(x) > body_limit_ || std::abs(y) > body_limit_)
-      velocity_x_[i] = velocity_y_[i] = 0.0;
-    else if (velocity_x_[i] != 0.0 || velocity_y_[i] != 0.0)
-      place(robot, x, y, std::min(speed, top_speed) * seconds);
-    if (turn_[i] != 0.0) rotate(robot, turn_[i]);
+    next_x_[i] = x_[i] + velocity_x_[i] * seconds, next_y_[i] = y_[i] + velocity_y_[i] * seconds;
   }
+  contact_solver_.separate(contacts_, next_x_.data(), next_y_.data());
   for (const int robot : crowd_) {
     const auto i = static_cast<std::size_t>(robot);
-    body_velocity_x_[i] = velocity_x_[i], body_velocity_y_[i] = velocity_y_[i];
+    double dx = next_x_[i] - x_[i], dy = next_y_[i] - y_[i];
+    // No body moves farther than a robot drives in a tick: what the
+    // clearance bounds rest on.
+    const double distance = std::hypot(dx, dy);
+    if (distance > step_per_tick_) dx *= step_per_tick_ / distance, dy *= step_per_tick_ / distance;
+    const double x = x_[i] + dx, y = y_[i] + dy;
+    if (std::abs(x) > body_limit_ || std::abs(y) > body_limit_) {
+      body_velocity_x_[i] = body_velocity_y_[i] = 0.0;
+    } else {
+      body_velocity_x_[i] = dx / seconds, body_velocity_y_[i] = dy / seconds;
+      if (dx != 0.0 || dy != 0.0) place(robot, x, y, std::hypot(dx, dy));
+    }
+    if (turn_[i] != 0.0) rotate(robot, turn_[i]);
   }
 }
 

@@ -172,6 +172,7 @@ class World {
   // rate and turn (radians) by robot.
   std::vector<double> body_velocity_x_, body_velocity_y_;
   std::vector<double> velocity_x_, velocity_y_, target_x_, target_y_, spin_, turn_;
+  std::vector<double> next_x_, next_y_;  // a crowd robot's position at the end of the tick, before it is placed
   std::vector<std::uint8_t> in_contact_;
   std::vector<int> crowd_;  // this tick's robots not provably alone, in index order
   std::vector<BodyContact> contacts_;
