@@ -50,7 +50,7 @@ void ContactSolver::separate(const std::vector<BodyContact>& contacts, double* x
   for (int pass = 0; pass < kPasses; ++pass) {
     for (const auto& contact : contacts) {
       const auto a = static_cast<std::size_t>(contact.first), b = static_cast<std::size_t>(contact.second);
-      const double floor = std::min(touching, touching + contact.gap);
+      const double floor = touching;
       const double dx = x[b] - x[a], dy = y[b] - y[a];
       const double distance = std::hypot(dx, dy);
       if (distance >= floor || distance == 0) continue;

@@ -47,11 +47,11 @@ class ContactSolver {
   void solve(const std::vector<BodyContact>& contacts, const double* target_x, const double* target_y,
              const double* spin, double* velocity_x, double* velocity_y);
   // Moves the bodies of `contacts` at the end-of-tick positions x, y (by
-  // robot) apart where they came closer than touching, or than they were
-  // at the tick's start if they overlapped already, half the shortfall each.
+  // robot) apart where they overlap, half the overlap each (a few passes).
   // A sequential solve does not converge in one tick where many bodies press
-  // together (chipmunk's ten sub-steps of ten iterations do, to within a
-  // millimetre); without this, bodies in a crowd would sink into each other.
+  // together; chipmunk's ten sub-steps of ten iterations keep ARGoS's bodies
+  // within 1.8 mm of touching (its traces, docs/fidelity.md), and without
+  // this forage's would sink centimetres into each other.
   void separate(const std::vector<BodyContact>& contacts, double* x, double* y) const;
 
  private:

@@ -224,7 +224,7 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   wheels_.assign(robots, Wheels::stopped);
   previous_wheels_.assign(robots, Wheels::stopped);
   for (auto* array : {&velocity_x_, &velocity_y_, &body_velocity_x_, &body_velocity_y_, &target_x_, &target_y_,
-                      &spin_, &turn_, &next_x_, &next_y_})
+                      &spin_, &turn_, &next_x_, &next_y_, &distance_, &driven_})
     array->assign(robots, 0.0);
   in_contact_.assign(robots, 0);
   crowd_.reserve(robots);
@@ -363,6 +363,7 @@ void World::plan_motion(int robot) {
   velocity_x_[i] = distance * per_second * direction_x_[i];
   velocity_y_[i] = distance * per_second * direction_y_[i];
   turn_[i] = angle;
+  distance_[i] = distance;
   const bool alone = proximity_shortcuts_ && tick_ <= robot_clear_until_[i];
   if (!alone) {
     target_x_[i] = velocity_x_[i], target_y_[i] = velocity_y_[i];
@@ -370,8 +371,16 @@ void World::plan_motion(int robot) {
     crowd_.push_back(robot);
     return;
   }
-  if (distance != 0.0) drive(robot, distance);
-  if (angle != 0.0) rotate(robot, angle);
+  move_freely(robot);
+}
+
+// A robot that touches no one this tick: it drives and turns as commanded
+// (the same arithmetic whether it was proved alone or found no contact).
+void World::move_freely(int robot) {
+  const auto i = static_cast<std::size_t>(robot);
+  if (distance_[i] != 0.0) drive(robot, distance_[i]);
+  body_velocity_x_[i] = velocity_x_[i], body_velocity_y_[i] = velocity_y_[i];
+  if (turn_[i] != 0.0) rotate(robot, turn_[i]);
 }
 
 // The robots that may touch another this tick: their contacts are solved from
@@ -388,6 +397,10 @@ void World::move_crowd() {
     const auto i = static_cast<std::size_t>(robot);
     if (in_contact_[i]) velocity_x_[i] = body_velocity_x_[i], velocity_y_[i] = body_velocity_y_[i];
   }
+  if (contacts_.empty()) {
+    for (const int robot : crowd_) move_freely(robot);
+    return;
+  }
   contact_solver_.solve(contacts_, target_x_.data(), target_y_.data(), spin_.data(), velocity_x_.data(),
                         velocity_y_.data());
   const double seconds = 1.0 / scenario_.ticks_per_second;
@@ -398,6 +411,10 @@ void World::move_crowd() {
   contact_solver_.separate(contacts_, next_x_.data(), next_y_.data());
   for (const int robot : crowd_) {
     const auto i = static_cast<std::size_t>(robot);
+    if (!in_contact_[i]) {
+      move_freely(robot);
+      continue;
+    }
     double dx = next_x_[i] - x_[i], dy = next_y_[i] - y_[i];
     // No body moves farther than a robot drives in a tick: what the
     // clearance bounds rest on.
@@ -473,7 +490,6 @@ void World::drive(int robot, double distance) {
   } else {
     place(robot, x, y, std::abs(distance));
   }
-  body_velocity_x_[i] = velocity_x_[i], body_velocity_y_[i] = velocity_y_[i];
 }
 
 void World::place(int robot, double x, double y, double distance) {
@@ -482,7 +498,7 @@ void World::place(int robot, double x, double y, double distance) {
   y_[i] = y;
   robot_index_.update(robot, x, y);
   coarse_robot_index_.update(robot, x, y);
-  distance_driven_ += distance;
+  driven_[i] += distance;
 }
 
 ProximityVector World::sense_proximity(int robot) {
@@ -711,7 +727,9 @@ RunResult World::result() const {
   result.collisions = collisions_;
   result.pheromones_laid = pheromones_laid_;
   result.site_fidelity_returns = site_fidelity_returns_;
-  result.distance_driven = distance_driven_;
+  // Summed robot by robot, so the order robots moved in within a tick
+  // (alone ones first) does not reach the last digit.
+  for (const double driven : driven_) result.distance_driven += driven;
   result.uniform_strategy_choices = uniform_choices_;
   result.clustered_strategy_choices = clustered_choices_;
   result.initially_isolated_resources = initially_isolated_;

@@ -127,6 +127,7 @@ class World {
   void apply_physics();
   void plan_motion(int robot);  // this tick's command as a velocity and a turn; moves a lone robot
   void move_crowd();            // the robots that may touch: contacts solved, then moved
+  void move_freely(int robot);  // a robot touching no one: as commanded
   void find_contacts();
   double clock_cost_ = 0.0;    // seconds one clock reading pair costs (profiling)
   void run_loop_functions();
@@ -172,7 +173,8 @@ class World {
   // rate and turn (radians) by robot.
   std::vector<double> body_velocity_x_, body_velocity_y_;
   std::vector<double> velocity_x_, velocity_y_, target_x_, target_y_, spin_, turn_;
-  std::vector<double> next_x_, next_y_;  // a crowd robot's position at the end of the tick, before it is placed
+  std::vector<double> next_x_, next_y_;
+  std::vector<double> distance_;  // this tick's commanded drive (metres), by robot  // a crowd robot's position at the end of the tick, before it is placed
   std::vector<std::uint8_t> in_contact_;
   std::vector<int> crowd_;  // this tick's robots not provably alone, in index order
   std::vector<BodyContact> contacts_;
@@ -206,7 +208,7 @@ class World {
   int collisions_ = 0;
   int pheromones_laid_ = 0;
   int site_fidelity_returns_ = 0;
-  double distance_driven_ = 0.0;
+  std::vector<double> driven_;  // metres, by robot
   int uniform_choices_ = 0;
   int clustered_choices_ = 0;
   int initially_isolated_ = 0;

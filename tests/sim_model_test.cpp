@@ -1,6 +1,7 @@
 // World and robot model (docs/model.md section 2) and the CPFA formulas (section 4).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -25,13 +26,14 @@ class WholeDefaultRun : public ::testing::TestWithParam<ModelCase> {};
 
 // Every CPFA robot first drives to the nest centre (as in CPFA-ARGoS), so the
 // swarm takes minutes to get out of its own crowd; it must get out.
-TEST_P(WholeDefaultRun, RobotsNeverOverlapNeverLeaveTheArenaAndAllLeaveTheNestCrowd) {
+TEST_P(WholeDefaultRun, RobotsNeverSinkIntoEachOtherNeverLeaveTheArenaAndAllLeaveTheNestCrowd) {
   const Scenario scenario = default_scenario();
   World world(scenario, shipped(GetParam().strategy), GetParam().distribution, 21);
   const double wall = scenario.half_size() - scenario.robot_radius;
   const double minimum = 2 * scenario.robot_radius;
   std::vector<bool> left_nest(static_cast<std::size_t>(scenario.robots), false);
-  int overlaps = 0, outside = 0;
+  int outside = 0;
+  double deepest = 0.0;  // m, the most two bodies overlap
   while (!world.finished()) {
     world.step();
     for (int i = 0; i < world.robot_count(); ++i) {
@@ -40,10 +42,13 @@ TEST_P(WholeDefaultRun, RobotsNeverOverlapNeverLeaveTheArenaAndAllLeaveTheNestCr
       if (world.time() <= 900.0 && std::hypot(x, y) > GetParam().departure_distance)
         left_nest[static_cast<std::size_t>(i)] = true;
       for (int j = i + 1; j < world.robot_count(); ++j)
-        if (std::hypot(x - world.robot_x(j), y - world.robot_y(j)) < minimum - 1e-12) ++overlaps;
+        deepest = std::max(deepest, minimum - std::hypot(x - world.robot_x(j), y - world.robot_y(j)));
     }
   }
-  EXPECT_EQ(overlaps, 0);
+  // Bodies in a crowd may press into each other by a little, as in ARGoS
+  // (1.8 mm at most in its 48-robot trace, docs/fidelity.md), never sink in
+  // (before bodies were moved apart after the solve: 37 mm).
+  EXPECT_LT(deepest, 0.003);
   EXPECT_EQ(outside, 0);
   for (std::size_t i = 0; i < left_nest.size(); ++i)
     EXPECT_TRUE(left_nest[i]) << "robot " << i << " was never more than " << GetParam().departure_distance

@@ -131,7 +131,7 @@ build_plugin DDSA-ARGoS "$ddsa_src" "$here/patches/ddsa-argos.patch"
 if [ "$trace" = 1 ]; then
   mkdir -p "$work/build/trace"
   nice -n 10 g++ -O2 -std=c++17 -shared -fPIC -o "$work/build/trace/libforage_crowd_trace.so" \
-    "$here/trace/crowd_trace_loop_functions.cpp" -I"$prefix/include" -I"$work/src/CPFA-ARGoS-patched" \
+    "$here/trace/crowd_trace_loop_functions.cpp" -I"$prefix/include" -I/usr/include/lua5.3 -I"$work/src/CPFA-ARGoS-patched" \
     -L"$work/build/CPFA-ARGoS/source/CPFA" -lCPFA_loop_functions -lCPFA_controller \
     -L"$prefix/lib/argos3" -largos3core_simulator -largos3plugin_simulator_footbot \
     -largos3plugin_simulator_entities -largos3plugin_simulator_genericrobot

@@ -27,8 +27,8 @@ def main():
         scenario[key] = int(value) if value.isdigit() else float(value)
     scenario["duration"] = options.seconds
     ticks_per_second = scenario.get("ticks_per_second", 16)
-    trace = forage.trace(options.strategy, options.distribution, seed=options.seed,
-                         interval=1.0 / ticks_per_second, scenario=scenario)
+    trace = forage.trace(forage.load_strategy(options.strategy), options.distribution, seed=options.seed,
+                         interval=1.0 / ticks_per_second, scenario=forage.Scenario(**scenario))
     with open(options.out, "w", newline="") as handle:
         writer = csv.writer(handle)
         writer.writerow(["tick", "robot", "x", "y", "heading", "carrying", "move"])

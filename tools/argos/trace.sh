@@ -33,7 +33,7 @@ source "$work/env.sh"
   { echo "trace.sh: no tracer in $FORAGE_ARGOS_TRACE_LIB: run tools/argos/build.sh with --trace" >&2; exit 2; }
 run=$(mktemp -d "${TMPDIR:-/tmp}/forage-trace.XXXXXX")
 trap 'rm -rf "$run"' EXIT
-"$forage" argos-xml "$strategy" -d "$distribution" --seed "$seed" "${sets[@]}" \
+"$forage" argos-xml "$strategy" -d "$distribution" --seed "$seed" --library-dir "$FORAGE_ARGOS_CPFA_LIB" "${sets[@]}" \
   --set duration="$seconds" --out "$run/experiment.argos" >/dev/null
 sed -i -e "s|library=\"[^\"]*libCPFA_loop_functions[^\"]*\"|library=\"$FORAGE_ARGOS_TRACE_LIB/libforage_crowd_trace.so\"|" \
   -e 's|label="CPFA_loop_functions"|label="forage_crowd_trace_loop_functions"|' "$run/experiment.argos"
