@@ -203,7 +203,7 @@ TEST_F(Fidelity, HelpExampleWritesTableCsvAndPicture) {
   std::string line, header, row;
   while (std::getline(csv, line))
     if (line.rfind("#", 0) != 0) (header.empty() ? header : row) = line;
-  EXPECT_EQ(header.substr(0, 30), "cell,strategy,distribution,arg");
+  EXPECT_EQ(header.substr(0, 30), "cell,strategy,distribution,sce");
   EXPECT_EQ(row.rfind("CPFA_u/uniform,CPFA_u,uniform,default,24,3600,3,505.0000,5.0000,", 0), 0u) << row;
   EXPECT_NE(row.find(",1-3,10,"), std::string::npos) << row;
   EXPECT_GT(fs::file_size(directory_ / "fidelity" / "fidelity.png"), 1000u);
