@@ -294,7 +294,7 @@ TEST(Reproduce, RunsEndToEndAndResumesAfterKillMinus9ToTheSameReport) {
   const std::string sessions = read_whole_file((killed / "sessions.csv").string());
   std::vector<std::string> rows;
   for (std::size_t at = sessions.find('\n') + 1; at < sessions.size(); at = sessions.find('\n', at) + 1)
-    rows.push_back(sessions.substr(at, sessions.find('\n', at) - at));
+    if (sessions[at] != '#') rows.push_back(sessions.substr(at, sessions.find('\n', at) - at));  // not the rows hash
   ASSERT_EQ(rows.size(), 4u) << sessions;
   const std::string version = forage("--version").output;
   const std::size_t commit_at = version.find("commit ") + 7;
