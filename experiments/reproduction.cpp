@@ -357,6 +357,8 @@ bool compare_stage(const ReproduceRequest& request, const ReproductionSettings& 
     for (const auto& algorithm : plan.algorithms)
       sim::check_motion(record.scenario, algorithm.strategy, algorithm.strategy_file);
   }
+  // The stage has no lock of its own (the study's covers it): its leftovers are cleaned here.
+  if (fs::is_directory(directory)) remove_stale_temporary_files(directory);
   const auto outcome = evaluators::run_comparison_directory(directory, plan, record, resuming, request.threads);
   return !outcome.interrupted;
 }

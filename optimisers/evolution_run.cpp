@@ -612,7 +612,6 @@ void EvolutionRun::write_outputs(const ga::GaState& state, const Rescoring* resc
   std::vector<ga::ExtraColumn> columns = history_cost_columns(state, config_.scenario.duration);
   for (auto& column : history_rescored_columns(state, rescoring)) columns.push_back(std::move(column));
   write_file_atomically(paths_.history, head + ga::history_csv(state.history, state.gene_names, columns));
-  if (rescoring) write_file_atomically(paths_.rescored, with_rows_hash(head + rescoring_csv(*rescoring, state.gene_names)));
   write_file_atomically(paths_.best,
                         best_strategy_yaml(fmt::format("CPFA_evolved_{}", sim::distribution_name(config_.distribution)),
                                            config_, state, fmt::format("forage evolve --out {}", shell_quoted(paths_.directory)),
@@ -631,6 +630,10 @@ void EvolutionRun::write_outputs(const ga::GaState& state, const Rescoring* resc
                       is_nlopt(config_.optimizer) ? "block of population evaluations" : "generation",
                       fmt::format("resources delivered (mean of {} trials)", config_.ga.trials), x,
                       {{"best", best}, {"mean", mean}, {"best so far", best_so_far}}, paths_.fitness_png);
+  // Last: rescored.csv marks the run finished (docs/outputs.md, "Run directory
+  // states"), so a kill before it leaves a run the same command finishes.
+  if (rescoring)
+    write_file_atomically(paths_.rescored, with_rows_hash(head + rescoring_csv(*rescoring, state.gene_names)));
 }
 
 RunOutcome EvolutionRun::execute() {
