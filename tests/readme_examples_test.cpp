@@ -1,12 +1,18 @@
-// Every `forage ...` example in README.md's sh blocks is run, and every
+// Every `forage ...` example in the sh blocks of README.md and of the user
+// guide's pages (docs/guide.md and every page it links to) is run, and every
 // command's --help. Examples that run a paper-scale job get settings appended
 // that make them small (the only change; a later --set wins), so the test
 // checks each example parses, reads its inputs and runs to exit status 0.
-// The cluster examples (mpirun) are left to tests/mpi_backend_test.cpp.
+// A fenced block in those pages is sh (run here), python (docs/python.md,
+// run by python/tests/test_readme.py) or text (output, not a command); an sh
+// line that is not a forage command must be one another test runs (below).
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,19 +26,53 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The README's examples: lines in ```sh blocks starting with "forage ",
-// continuation lines joined, trailing "# comments" removed.
-std::vector<std::string> readme_examples() {
-  std::istringstream lines(read_whole_file(std::string(FORAGE_SOURCE_DIR) + "/README.md"));
-  std::vector<std::string> examples;
-  std::string line, pending;
-  bool in_sh = false;
+const fs::path kSource = FORAGE_SOURCE_DIR;
+
+// README.md, docs/guide.md and the pages of docs/ that the guide links to.
+std::vector<fs::path> documents() {
+  std::vector<fs::path> pages{kSource / "README.md", kSource / "docs" / "guide.md"};
+  const std::string guide = read_whole_file(pages.back().string());
+  const std::regex link(R"(\]\(([a-z_-]+\.md)[)#])");
+  std::set<std::string> seen;
+  for (auto it = std::sregex_iterator(guide.begin(), guide.end(), link); it != std::sregex_iterator(); ++it)
+    if (seen.insert((*it)[1]).second) pages.push_back(kSource / "docs" / (*it)[1].str());
+  return pages;
+}
+
+// sh lines that are not forage commands, and the test that runs each.
+bool run_elsewhere(const std::string& line) {
+  for (const char* prefix : {
+           "bash tools/quickstart.sh",  // .ci/run and tools/quickstart.sh itself (the main job)
+           "bash tools/run_tests.sh",   // .ci/run
+           "chromium ",                 // tests/viewer_test.cpp (drive_browser: the still)
+           "mpirun ",                   // tests/mpi_backend_test.cpp
+       })
+    if (line.rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
+struct Examples {
+  std::vector<std::string> commands;  // "forage ..." lines, continuation lines joined, "# comments" removed
+  std::vector<std::string> problems;  // blocks or lines no test runs
+};
+
+Examples examples_of(const fs::path& page) {
+  std::istringstream lines(read_whole_file(page.string()));
+  Examples found;
+  std::string line, pending, language;
+  bool in_block = false;
+  int number = 0;
   while (std::getline(lines, line)) {
+    ++number;
+    const std::string where = page.filename().string() + ":" + std::to_string(number);
     if (line.rfind("```", 0) == 0) {
-      in_sh = !in_sh && line == "```sh";
+      in_block = !in_block;
+      language = in_block ? line.substr(3) : "";
+      if (in_block && language != "sh" && language != "text" && !(language == "python" && page.filename() == "python.md"))
+        found.problems.push_back(where + ": a block must be ```sh (run), ```text (output) or, in python.md, ```python");
       continue;
     }
-    if (!in_sh) continue;
+    if (!in_block || language != "sh") continue;
     std::string text = pending + line;
     pending.clear();
     if (!text.empty() && text.back() == '\\') {
@@ -43,7 +83,20 @@ std::vector<std::string> readme_examples() {
     const auto comment = text.find(" #");
     if (comment != std::string::npos) text.erase(comment);
     while (!text.empty() && text.back() == ' ') text.pop_back();
-    if (text.rfind("forage ", 0) == 0) examples.push_back(text);
+    if (text.rfind("forage ", 0) == 0)
+      found.commands.push_back(text);
+    else if (!text.empty() && text[0] != '#' && !run_elsewhere(text))
+      found.problems.push_back(where + ": no test runs this line: " + text);
+  }
+  return found;
+}
+
+// Every page's examples, in page order.
+std::vector<std::string> readme_examples() {
+  std::vector<std::string> examples;
+  for (const auto& page : documents()) {
+    const auto found = examples_of(page);
+    examples.insert(examples.end(), found.commands.begin(), found.commands.end());
   }
   return examples;
 }
@@ -99,16 +152,38 @@ class ReadmeExamples : public ::testing::Test {
   fs::path root_;
 };
 
+// The pages the examples are taken from: the README and the whole guide.
+TEST(ReadmeExamplePages, TheGuideAndItsChaptersAreReadAndEveryBlockIsRunSomewhere) {
+  const auto pages = documents();
+  std::set<std::string> names;
+  for (const auto& page : pages) {
+    EXPECT_TRUE(fs::is_regular_file(page)) << page;
+    names.insert(page.filename().string());
+  }
+  for (const char* chapter : {"commands.md", "watching.md", "evolving.md", "comparing.md", "python.md", "outputs.md",
+                              "measured.md"})
+    EXPECT_TRUE(names.count(chapter)) << chapter << " is not a chapter of docs/guide.md";
+  for (const auto& page : pages)
+    for (const auto& problem : examples_of(page).problems) ADD_FAILURE() << problem;
+  const std::string readme = read_whole_file((kSource / "README.md").string());
+  EXPECT_LE(std::count(readme.begin(), readme.end(), '\n'), 200)
+      << "README.md is a front door: at most 200 lines";
+}
+
+// Each page's examples run in order in a directory of their own (a page's
+// later examples may use what its earlier ones made).
 TEST_F(ReadmeExamples, EveryExampleRuns) {
-  const auto examples = readme_examples();
-  ASSERT_GE(examples.size(), 10u) << "the README's examples were not found";
-  for (const auto& example : examples) {
-    std::string output;
-    // render, record and view draw or record one run on one thread.
-    const std::string command = example.substr(7, example.find(' ', 7) - 7);
-    const bool threaded = command != "render" && command != "record" && command != "view";
-    const std::string arguments = example.substr(7) + reductions(example) + (threaded ? " --threads 2" : "");
-    EXPECT_EQ(run(arguments, output), 0) << example << "\n" << output;
+  ASSERT_GE(readme_examples().size(), 30u) << "the README's and the guide's examples were not found";
+  for (const auto& page : documents()) {
+    SetUp();  // a fresh directory with its own copy of params/
+    for (const auto& example : examples_of(page).commands) {
+      std::string output;
+      // render, record and view draw or record one run on one thread.
+      const std::string command = example.substr(7, example.find(' ', 7) - 7);
+      const bool threaded = command != "render" && command != "record" && command != "view";
+      const std::string arguments = example.substr(7) + reductions(example) + (threaded ? " --threads 2" : "");
+      EXPECT_EQ(run(arguments, output), 0) << page.filename().string() << ": " << example << "\n" << output;
+    }
   }
 }
 
