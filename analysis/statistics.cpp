@@ -196,6 +196,17 @@ PairedTResult paired_t_test(std::span<const double> a, std::span<const double> b
   return result;
 }
 
+double wilcoxon_smallest_p(std::size_t pairs, std::size_t comparisons) {
+  const double one_test = std::min(1.0, 2.0 / std::ldexp(1.0, static_cast<int>(std::min<std::size_t>(pairs, 1000))));
+  return std::min(1.0, static_cast<double>(std::max<std::size_t>(comparisons, 1)) * one_test);
+}
+
+std::size_t wilcoxon_pairs_needed(std::size_t comparisons, double alpha) {
+  std::size_t pairs = 1;
+  while (wilcoxon_smallest_p(pairs, comparisons) >= alpha && pairs < 1000) ++pairs;
+  return pairs;
+}
+
 WilcoxonResult wilcoxon_signed_rank(std::span<const double> a, std::span<const double> b) {
   require_pairs(a, b, "Wilcoxon signed-rank test", 1);
   std::vector<double> d;

@@ -96,6 +96,14 @@ struct WilcoxonResult {
 };
 WilcoxonResult wilcoxon_signed_rank(std::span<const double> a, std::span<const double> b);
 
+// What the signed-rank test can say at all with n pairs: its smallest
+// two-tailed p (every difference of one sign, exact: 2 / 2^n, at most 1),
+// times `comparisons` for the smallest a Holm-adjusted family can give. At
+// or above alpha no difference, however large, can be called significant.
+double wilcoxon_smallest_p(std::size_t pairs, std::size_t comparisons = 1);
+// The fewest pairs at which that smallest p is below alpha.
+std::size_t wilcoxon_pairs_needed(std::size_t comparisons, double alpha);
+
 // Holm's step-down adjustment of a family of p values, returned in the
 // given order: sorted ascending p_(1) <= ... <= p_(m), the adjusted p_(i) is
 // max over j <= i of min(1, (m - j + 1) p_(j)). NaN p values are left NaN and

@@ -237,6 +237,9 @@ ComparisonStatistics compare_statistics(const ComparisonPlan& plan, const Compar
       if (a != row.best && against_best[a] >= alpha) row.indistinguishable_from_best.push_back(a);
     }
     row.best_differs_from_reference = row.best != reference && wilcoxon_holm[row.best] < alpha;
+    const std::size_t comparisons = row.algorithms.size() - 1;
+    row.can_tell_apart_from_best = analysis::wilcoxon_smallest_p(plan.runs, comparisons) < alpha;
+    row.runs_needed_to_tell_apart = analysis::wilcoxon_pairs_needed(comparisons, alpha);
     statistics.distributions.push_back(std::move(row));
   }
   return statistics;

@@ -134,6 +134,12 @@ struct DistributionStatistics {
   // Algorithms whose Holm-adjusted Wilcoxon p against the best is at least
   // alpha: statistically indistinguishable from it (the best not included).
   std::vector<std::size_t> indistinguishable_from_best;
+  // Whether the runs are enough for that test to tell any algorithm apart
+  // from the best at all (the smallest Holm-adjusted p it can give is below
+  // alpha), and the runs it would need; when not, "indistinguishable" only
+  // says the runs are too few.
+  bool can_tell_apart_from_best = true;
+  std::size_t runs_needed_to_tell_apart = 0;
 };
 
 struct ComparisonStatistics {

@@ -76,6 +76,9 @@ std::string indistinguishable_text(const DistributionStatistics& row) {
   std::string names;
   for (const auto index : row.indistinguishable_from_best)
     names += (names.empty() ? "" : ", ") + row.algorithms[index].algorithm;
+  if (!row.can_tell_apart_from_best)
+    return fmt::format("{} (too few runs to tell: {} needed)", names.empty() ? "none" : names,
+                       row.runs_needed_to_tell_apart);
   return names.empty() ? "none" : names;
 }
 
@@ -237,6 +240,8 @@ std::string comparison_summary_json(const ComparisonPlan& plan, const Comparison
     distribution["distribution_seed"] = distribution_seed(plan.seed, row.distribution);
     distribution["best"] = row.algorithms[row.best].algorithm;
     distribution["best_differs_from_reference"] = row.best_differs_from_reference;
+    distribution["can_tell_apart_from_best"] = row.can_tell_apart_from_best;
+    distribution["runs_needed_to_tell_apart"] = row.runs_needed_to_tell_apart;
     distribution["indistinguishable_from_best"] = nlohmann::json::array();
     for (const auto index : row.indistinguishable_from_best)
       distribution["indistinguishable_from_best"].push_back(row.algorithms[index].algorithm);

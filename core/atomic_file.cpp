@@ -76,10 +76,24 @@ Fault fault_for_this_write() {
 
 }  // namespace
 
-void check_output_path(const std::string& path, const std::string& option) {
+std::string path_relative_to(const std::string& target, const std::string& directory) {
+  std::error_code error;
+  const auto relative = std::filesystem::relative(std::filesystem::absolute(target), std::filesystem::absolute(directory),
+                                                  error);
+  return error || relative.empty() ? std::filesystem::absolute(target).lexically_normal().string() : relative.string();
+}
+
+void check_output_directory(const std::string& path, const std::string& option) {
   const auto parent = std::filesystem::path(path).parent_path();
   if (!parent.empty() && !std::filesystem::is_directory(parent))
     throw InputError(option + " " + path + ": the directory " + parent.string() + " does not exist");
+}
+
+void check_output_path(const std::string& path, const std::string& option) {
+  check_output_directory(path, option);
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw InputError(option + " " + path + ": is a directory, not a file; nothing was run (give a file name)");
 }
 
 std::string content_hash(std::string_view bytes) {

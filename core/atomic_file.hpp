@@ -14,9 +14,16 @@ namespace forage {
 // Throws std::runtime_error (naming the path and errno text) on failure.
 void write_file_atomically(const std::string& path, std::string_view contents);
 
-// Refuses (InputError) an output file whose directory does not exist, before
-// any work is done; `option` names the argument in the error.
+// Refuses (InputError) an output file whose directory does not exist, or
+// that is itself a directory, before any work is done; `option` names the
+// argument in the error.
 void check_output_path(const std::string& path, const std::string& option);
+// `target` as a file in `directory` names it: relative, with symbolic links
+// resolved on both sides (a file beside it is its bare name, however either
+// path was reached), or absolute when no relative path exists.
+std::string path_relative_to(const std::string& target, const std::string& directory);
+// The same for an output directory: its parent must exist.
+void check_output_directory(const std::string& path, const std::string& option);
 
 // "xxh64:" and 16 hex digits: the XXH64 hash of `bytes` (recorded beside the
 // strategy files an output was made from).

@@ -227,6 +227,14 @@ int YamlReader::line_of(const std::string& key) const {
   return 0;
 }
 
+std::string YamlReader::where(const std::string& key) const {
+  if (overrides_)
+    for (auto entry = overrides_->entries().rbegin(); entry != overrides_->entries().rend(); ++entry)
+      if (entry->first == key) return fmt::format("--set {}={}", key, entry->second);  // the last one given wins
+  const int line = line_of(key);
+  return line > 0 ? fmt::format("{}:{}", source_, line) : "the default";
+}
+
 void YamlReader::fail(const std::string& key, const std::string& what) const {
   throw_input_error(source_, line_of(key), what);
 }

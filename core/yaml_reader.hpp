@@ -80,6 +80,9 @@ class YamlReader {
   [[noreturn]] void fail_missing(const std::string& what) const;
   // The line of `key` in the file (1-based), or 0 when it is not there.
   int line_of(const std::string& key) const;
+  // Where `key`'s value comes from, for errors that involve two keys:
+  // "--set key=value", "file:line", or "the default".
+  std::string where(const std::string& key) const;
 
  private:
   YamlReader(YAML::Node root, std::string source, Overrides* overrides);

@@ -556,12 +556,6 @@ std::string calibration_markdown(const CalibrateRequest& request, const ga::GaSt
   return text;
 }
 
-std::string relative_to(const std::string& path, const std::string& directory) {
-  std::error_code error;
-  const fs::path relative = fs::relative(fs::absolute(path), fs::absolute(directory), error);
-  return error || relative.empty() ? fs::absolute(path).string() : relative.string();
-}
-
 std::string calibrated_yaml(const CalibrateRequest& request, const CalibrationResult& result,
                             const std::string& directory) {
   const auto& settings = std::get<sim::AdmaSettings>(request.inputs.adma.file.strategy);
@@ -581,8 +575,8 @@ std::string calibrated_yaml(const CalibrateRequest& request, const CalibrationRe
         "clustered, powerlaw) {:.4f} on {} fresh runs per distribution, against {:.4f} for the starting thresholds\n",
         request.inputs.adma.path, chosen.source, chosen.objective, request.config.validation_runs,
         result.candidates[0].objective);
-  text += sim::adma_strategy_to_yaml(calibrated_name(request), relative_to(settings.uniform_strategy_file, directory),
-                                     relative_to(settings.clustered_strategy_file, directory),
+  text += sim::adma_strategy_to_yaml(calibrated_name(request), path_relative_to(settings.uniform_strategy_file, directory),
+                                     path_relative_to(settings.clustered_strategy_file, directory),
                                      std::get<sim::AdmaSettings>(adma_with(request.inputs, chosen.thresholds)));
   return text;
 }

@@ -74,6 +74,18 @@ int immigrant_count(const GaSettings& settings) {
   return static_cast<int>(settings.immigrants * settings.population);
 }
 
+// A setting bounded by the population (elites, tournament): the error says
+// where each of the two values came from, so a --set population=N that
+// shrinks the bound is not blamed on the file that holds the other key.
+static void check_below_population(const YamlReader& reader, const std::string& key, int low, int value, int limit,
+                                   int population) {
+  if (value < limit) return;
+  throw InputError(fmt::format("{}: '{}' must be a whole number in [{}, {}], got {}, because population = {} ({}); "
+                               "lower it too (--set {}={})",
+                               reader.where(key), key, low, limit - 1, value, population, reader.where("population"), key,
+                               limit - 1));
+}
+
 GaSettings read_ga_settings(YamlReader& reader) {
   constexpr double infinity = std::numeric_limits<double>::infinity();
   const GaSettings defaults;
@@ -83,14 +95,16 @@ GaSettings read_ga_settings(YamlReader& reader) {
   settings.trials = static_cast<int>(reader.whole("trials", 1, 1000000, defaults.trials));
   settings.adaptive_trials =
       static_cast<int>(reader.whole("adaptive_trials", 0, settings.trials - 1, defaults.adaptive_trials));
-  settings.tournament = static_cast<int>(reader.whole("tournament", 1, settings.population, defaults.tournament));
+  settings.tournament = static_cast<int>(reader.whole("tournament", 1, 1000000, defaults.tournament));
+  check_below_population(reader, "tournament", 1, settings.tournament, settings.population + 1, settings.population);
   std::vector<std::string> names(crossover_names.begin(), crossover_names.end());
   settings.crossover =
       *crossover_from_string(reader.choice("crossover", names, std::string(to_string(defaults.crossover))));
   settings.crossover_rate = reader.real("crossover_rate", 0.0, 1.0, defaults.crossover_rate);
   settings.mutation_rate = reader.real("mutation_rate", 0.0, 1.0, defaults.mutation_rate);
   settings.mutation_sigma = reader.real("mutation_sigma", 0.0, 10.0, defaults.mutation_sigma);
-  settings.elites = static_cast<int>(reader.whole("elites", 0, settings.population - 1, defaults.elites));
+  settings.elites = static_cast<int>(reader.whole("elites", 0, 1000000, defaults.elites));
+  check_below_population(reader, "elites", 0, settings.elites, settings.population, settings.population);
   settings.blx_alpha = reader.real("blx_alpha", 0.0, 10.0, defaults.blx_alpha);
   settings.sbx_eta = reader.real("sbx_eta", 0.0, 1000.0, defaults.sbx_eta);
   // A number or "none"; read as text first, then as a checked number.

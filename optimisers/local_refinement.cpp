@@ -48,8 +48,15 @@ RefinementResult refine_cpfa(const sim::Scenario& scenario, sim::Distribution di
   else if (settings.algorithm == "sbplx")
     algorithm = nlopt::LN_SBPLX;
   else
-    throw InputError(fmt::format("--algorithm {}: expected bobyqa or sbplx", settings.algorithm));
+    throw InputError(fmt::format("--optimizer {}: expected nlopt:LN_BOBYQA or nlopt:LN_SBPLX", settings.algorithm));
   if (settings.budget < 1) throw InputError(fmt::format("--budget {}: must be at least 1", settings.budget));
+  // BOBYQA first evaluates 2n + 1 points to build its model; a smaller budget
+  // would end before a single step and return the start unchanged.
+  const int bobyqa_minimum = 2 * static_cast<int>(sim::cpfa_parameter_info().size()) + 1;
+  if (algorithm == nlopt::LN_BOBYQA && settings.budget < bobyqa_minimum)
+    throw InputError(fmt::format("--budget {}: BOBYQA needs at least {} evaluations (2 x {} parameters + 1) before its "
+                                 "first step; give --budget {} or more, or --optimizer nlopt:LN_SBPLX",
+                                 settings.budget, bobyqa_minimum, bobyqa_minimum / 2, bobyqa_minimum));
   if (settings.trials < 1) throw InputError(fmt::format("--trials {}: must be at least 1", settings.trials));
   if (settings.report_trials < 2)
     throw InputError(fmt::format("--report-trials {}: must be at least 2", settings.report_trials));

@@ -109,6 +109,12 @@ void check_consistency(const Scenario& scenario, const std::string& source) {
   if (grid_half_width >= scenario.half_size() || grid_half_depth >= scenario.half_size())
     throw InputError(fmt::format("{}: the start grid ({:.2f} m x {:.2f} m) does not fit in arena_size = {} m", source,
                                  2 * grid_half_width, 2 * grid_half_depth, scenario.arena_size));
+  // Resources lie at least nest_clearance from the nest centre; a nest reaching
+  // past that would cover resources, which count as delivered without a trip.
+  if (scenario.nest_radius > scenario.nest_clearance)
+    throw InputError(fmt::format("{}: nest_radius = {} m reaches past nest_clearance = {} m, so the nest would cover "
+                                 "resources; keep nest_radius <= nest_clearance (raise nest_clearance with it)",
+                                 source, scenario.nest_radius, scenario.nest_clearance));
   if (scenario.start_spacing < 2 * scenario.robot_radius)
     throw InputError(fmt::format("{}: start_spacing = {} m would overlap robots of robot_radius = {} m", source,
                                  scenario.start_spacing, scenario.robot_radius));

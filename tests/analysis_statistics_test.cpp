@@ -450,3 +450,17 @@ TEST(AnalysisMannWhitney, AllTiedAndBadInput) {
   EXPECT_THROW(fa::mann_whitney_u(empty, zeros), std::invalid_argument);
   EXPECT_THROW(fa::mann_whitney_u(zeros, bad), std::invalid_argument);
 }
+
+// What the signed-rank test can reject at all (issue 33, paper cut 5): with n
+// pairs its smallest two-tailed p is 2 / 2^n, so 3 runs can never give p < 0.05.
+TEST(Wilcoxon, SmallestPossiblePAndThePairsNeeded) {
+  EXPECT_DOUBLE_EQ(fa::wilcoxon_smallest_p(3), 0.25);
+  EXPECT_DOUBLE_EQ(fa::wilcoxon_smallest_p(6), 2.0 / 64);
+  EXPECT_DOUBLE_EQ(fa::wilcoxon_smallest_p(6, 6), 6 * 2.0 / 64);  // Holm over 6 comparisons
+  EXPECT_DOUBLE_EQ(fa::wilcoxon_smallest_p(3, 6), 1.0);           // 6 x 0.25, capped
+  EXPECT_EQ(fa::wilcoxon_pairs_needed(1, 0.05), 6u);
+  EXPECT_EQ(fa::wilcoxon_pairs_needed(6, 0.05), 8u);  // 6 x 2/256 = 0.047
+  // The bound is the test's own: every difference of one sign reaches it.
+  const std::vector<double> a{5, 6, 7, 8, 9, 10}, b{1, 1, 1, 1, 1, 1};
+  EXPECT_NEAR(fa::wilcoxon_signed_rank(a, b).p_two_tailed, fa::wilcoxon_smallest_p(6), 1e-12);
+}

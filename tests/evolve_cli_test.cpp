@@ -425,15 +425,31 @@ TEST(EvolveCli, RefineReportsOnFreshSeeds) {
   const fs::path out = scratch("refine") / "refined.yaml";
   fs::create_directories(out.parent_path());
   const Result result = forage(
-      "refine CPFA_u -d uniform --budget 12 --trials 2 --report-trials 6 --threads 2 --set duration=120 "
+      "refine CPFA_u -d uniform --budget 15 --trials 2 --report-trials 6 --threads 2 --set duration=120 "
       "--set robots=6 --set resources=200 --set arena_size=10 --out " + out.string());
   ASSERT_EQ(result.status, 0) << result.output;
   EXPECT_NE(result.output.find("fresh seeds"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("two-tailed p"), std::string::npos) << result.output;
   const sim::StrategyFile file = sim::load_strategy(out.string());
   EXPECT_TRUE(std::holds_alternative<sim::CpfaParameters>(file.strategy));
-  const Result again = forage("refine CPFA_u -d uniform --budget 2 --out " + out.string());
+  const Result again = forage("refine CPFA_u -d uniform --budget 15 --out " + out.string());
   EXPECT_EQ(again.status, 2) << again.output;  // exists, no --force
+  EXPECT_NE(again.output.find("the file exists"), std::string::npos) << again.output;
+  // Issue 33, cut 9: the provenance names the options as they are spelled.
+  const std::string written = read_whole_file(out.string());
+  EXPECT_NE(written.find("--optimizer nlopt:LN_BOBYQA --budget 15"), std::string::npos) << written;
+  EXPECT_EQ(written.find("--algorithm"), std::string::npos) << written;
+}
+
+// Issue 33, cut 9: a budget under BOBYQA's 2n + 1 start points changed nothing
+// without a word; it is refused before any trial, naming the minimum.
+TEST(EvolveCli, RefineRefusesABudgetBobyqaCannotTakeAStepWith) {
+  const Result result = forage("refine CPFA_u -d uniform --budget 12 --set duration=60");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("--budget 12: BOBYQA needs at least 15"), std::string::npos) << result.output;
+  const Result sbplx = forage("refine CPFA_u -d uniform --budget 3 --trials 1 --report-trials 2 --threads 2"
+                              " --set duration=60 --optimizer nlopt:LN_SBPLX");
+  EXPECT_EQ(sbplx.status, 0) << sbplx.output;
 }
 
 }  // namespace

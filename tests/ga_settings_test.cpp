@@ -113,6 +113,17 @@ TEST(GaSettings, CrossFieldRangesFollowThePopulation) {
   EXPECT_NE(tournament_message.find("[1, 20]"), std::string::npos) << tournament_message;
 }
 
+// Paper cut 3 (issue 33): `evolve --set population=4` was refused as
+// "params/ga.yaml:20: 'elites' must be ... in [0, 3]", blaming a file the user
+// never touched; the error now names the --set that moved the bound.
+TEST(GaSettings, ABoundMovedByASetPopulationNamesThatSet) {
+  Overrides small({"population=4"});
+  const std::string message = input_error_of([&] { load_default_ga_settings(&small); });
+  EXPECT_NE(message.find("--set population=4"), std::string::npos) << message;
+  EXPECT_NE(message.find("'elites'"), std::string::npos) << message;
+  EXPECT_NE(message.find("--set elites=3"), std::string::npos) << message;
+}
+
 TEST(GaSettings, UnknownKeyNamesTheFileLineAndSuggests) {
   const std::string path = write_temporary("unknown", "population: 50\nmutaton_rate: 0.2\n");
   const std::string message = input_error_of([&] { load_ga_settings_file(path); });

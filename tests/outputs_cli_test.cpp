@@ -118,6 +118,18 @@ TEST_F(OutputsCli, ExportThenCompareWithFilesDirectoriesAndNamesMixed) {
   EXPECT_EQ(adma.name, "ADMA_CPFA_mine");
   // Evolved on clustered: the exported set is ADMA's clustered strategy.
   EXPECT_EQ(fs::path(std::get<sim::AdmaSettings>(adma.strategy).clustered_strategy_file).filename(), "CPFA_mine.yaml");
+  // Issue 33, cut 6: a partner beside the ADMA file is named by its bare name,
+  // however either path was reached (here the output through a symbolic link).
+  fs::create_directories(root_ / "beside");
+  fs::copy_file(std::string(FORAGE_SOURCE_DIR) + "/params/CPFA_u.yaml", root_ / "beside/CPFA_u.yaml");
+  fs::create_directory_symlink(root_ / "beside", root_ / "linked");
+  outcome = forage("export run --name CPFA_link --to linked/CPFA_link.yaml --adma linked/adma_link.yaml "
+                   "--adma-with beside/CPFA_u.yaml --threads 2");
+  ASSERT_EQ(outcome.status, 0) << outcome.err;
+  const std::string linked = read_whole_file((root_ / "beside/adma_link.yaml").string());
+  EXPECT_NE(linked.find("uniform_strategy: \"CPFA_u.yaml\""), std::string::npos) << linked;
+  EXPECT_NE(linked.find("clustered_strategy: \"CPFA_link.yaml\""), std::string::npos) << linked;
+
   // The exported set is the re-scored choice.
   const auto exported = sim::load_strategy((root_ / "library/CPFA_mine.yaml").string());
   EXPECT_EQ(sim::to_vector(std::get<sim::CpfaParameters>(exported.strategy)),

@@ -121,7 +121,7 @@ int run_optimizer_bench(const BenchOptions& options, const std::string& command_
   const std::string config_text = evaluators::optimizer_benchmark_config_text(settings);
   std::vector<evaluators::OptimizerRun> completed;
   if (!options.out.empty()) {
-    check_output_path(options.out, "--out");
+    check_output_directory(options.out, "--out");
     std::error_code error;
     if (std::filesystem::exists(journal, error))
       completed = evaluators::read_completed_runs(journal, config_text);
@@ -142,9 +142,14 @@ int run_optimizer_bench(const BenchOptions& options, const std::string& command_
               settings.distributions.end())
         ++kept;
   const auto say = [&](const std::string& text) { fmt::print(options.json ? stderr : stdout, "{}", text); };
+  // The budget is named only while --set has left it as named.
+  const auto& named = settings.budget;
+  const bool as_named = named.population == settings.ga.population && named.generations == settings.ga.generations &&
+                        named.trials == settings.ga.trials && named.duration == settings.scenario.duration;
+  const std::string budget = as_named ? named.name : fmt::format("custom (--set over {})", named.name);
   say(fmt::format("Optimiser benchmark, budget {}: population {} x {} generations x {} trials, {} s scenario, {} "
                   "seed(s), bests re-scored on {} fresh trials\n",
-                  settings.budget.name, settings.ga.population, settings.ga.generations, settings.ga.trials,
+                  budget, settings.ga.population, settings.ga.generations, settings.ga.trials,
                   settings.scenario.duration, settings.seeds, settings.rescore_trials));
   say(fmt::format("Cost: {} runs ({} already done in {}), at most {} trials of {} s left = {:.0f} simulated hours\n",
                   runs, kept, options.out.empty() ? "no directory" : options.out, trials, settings.scenario.duration,

@@ -56,6 +56,7 @@ void check_before_trials(const sim::Scenario& scenario, const std::vector<sim::D
 using sim::find_strategies_option;
 using sim::find_strategy_option;
 using sim::params_directory;
+using forage::check_output_directory;
 using forage::check_output_path;
 
 }  // namespace forage::tools

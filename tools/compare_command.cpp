@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/build_info.hpp"
 #include "core/input_error.hpp"
@@ -25,7 +26,7 @@ namespace {
 
 struct CompareOptions {
   std::string out;
-  std::string distributions;  // comma-separated; empty: every distribution
+  std::vector<std::string> distributions;  // as given: commas or spaces, as bench takes them; empty: every one
   std::string algorithms;     // comma-separated; empty: every algorithm
   int runs = 100;
   std::uint64_t seed = 1;
@@ -74,7 +75,8 @@ void plan_from_options(const CompareOptions& options, evaluators::ComparisonPlan
   const auto chosen_distributions =
       options.distributions.empty()
           ? sim::distribution_names()
-          : evaluators::parse_name_list(options.distributions, sim::distribution_names(), "--distributions");
+          : evaluators::parse_name_list(fmt::format("{}", fmt::join(options.distributions, ",")),
+                                        sim::distribution_names(), "--distributions");
 
   Overrides overrides(options.scenario.settings);
   const auto scenario = load_scenario_options(options.scenario, overrides);
@@ -154,7 +156,8 @@ void add_compare_command(CLI::App& app, Action& action) {
                    "Finish the interrupted comparison in DIR (its plan is read from DIR; other options are refused)")
       ->type_name("DIR");
   command->add_option("--distributions", options->distributions,
-                      "Comma-separated distributions (default: uniform,clustered,powerlaw,jumble,mystery)")
+                      "Distributions, separated by commas or spaces (default: uniform,clustered,powerlaw,jumble,mystery)")
+      ->delimiter(',')
       ->type_name("LIST");
   command->add_option("--algorithms", options->algorithms,
                       "Comma-separated strategies, each a name in the strategy library, a strategy file or a directory "

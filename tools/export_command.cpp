@@ -34,8 +34,7 @@ struct ExportOptions {
 
 // `target` as the ADMA file at `adma` will read it: relative to its directory.
 std::string relative_to_file(const std::string& target, const std::string& adma) {
-  const auto base = fs::absolute(fs::path(adma)).parent_path();
-  return fs::absolute(target).lexically_normal().lexically_relative(base.lexically_normal()).string();
+  return path_relative_to(target, fs::absolute(fs::path(adma)).parent_path().string());
 }
 
 // What --adma will write, checked before anything is written.

@@ -9,6 +9,8 @@
 #include <cstring>
 #include <string>
 #include <exception>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -63,6 +65,19 @@ static int run_command(int argc, char** argv) {
   forage::tools::add_calibrate_command(app, action);
   forage::tools::add_reproduce_command(app, action);
   forage::tools::add_adma_study_command(app, action);
+  // An unknown command gets the closest one by name, before CLI11's generic message.
+  std::vector<std::string> names;
+  bool known = false;
+  for (const auto* command : app.get_subcommands({})) {
+    names.push_back(command->get_name());
+    known = known || (argc > 1 && command->check_name(argv[1]));
+  }
+  if (argc > 1 && argv[1][0] != '-' && !known) {
+    const std::string suggestion = forage::closest_match(argv[1], names.data(), names.size());
+    fmt::print(stderr, "forage: error: '{}' is not a forage command{}; `forage --help` lists them\n", argv[1],
+               suggestion.empty() ? "" : fmt::format(" (did you mean '{}'?)", suggestion));
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

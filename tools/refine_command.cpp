@@ -54,7 +54,7 @@ int run_refine(const RefineOptions& options) {
                                    options.out));
   }
   if (options.settings.algorithm != "bobyqa" && options.settings.algorithm != "sbplx")
-    throw InputError(fmt::format("--algorithm {}: expected bobyqa or sbplx", options.settings.algorithm));
+    throw InputError(fmt::format("--optimizer {}: expected nlopt:LN_BOBYQA or nlopt:LN_SBPLX", options.settings.algorithm));
   check_before_trials(scenario, {distribution}, options.threads);
 
   const auto runner = evaluators::make_trial_runner(options.threads);
@@ -95,9 +95,10 @@ int run_refine(const RefineOptions& options) {
     provenance.seed = fmt::format("{}", settings.seed);
     provenance.generation = "";
     provenance.fitness = fmt::format("{}", result.refined_summary.mean);
-    provenance.source = fmt::format("forage refine {} --algorithm {} --budget {} --trials {} (fitness: mean on {} "
+    provenance.source = fmt::format("forage refine {} --optimizer {} --budget {} --trials {} (fitness: mean on {} "
                                     "fresh seeds; original {})",
-                                    path, settings.algorithm, settings.budget, settings.trials,
+                                    path, settings.algorithm == "sbplx" ? "nlopt:LN_SBPLX" : "nlopt:LN_BOBYQA",
+                                    settings.budget, settings.trials,
                                     settings.report_trials, result.original_summary.mean);
     const std::string name = refined_name(options, file.name);
     write_file_atomically(options.out, sim::cpfa_strategy_to_yaml(name, options.distribution, result.refined, provenance));

@@ -1,5 +1,7 @@
 // forage render STRATEGY --distribution D --at SECONDS --out FILE.png
 // forage render STRATEGY --distribution D --video FILE.mp4|.webm|.gif [--fps F] [--speed X] [--from S] [--to S]
+#include <filesystem>
+
 #include <fmt/format.h>
 
 #include "core/input_error.hpp"
@@ -60,6 +62,11 @@ int run_render(const RenderOptions& options) {
   } else {
     if (options.at > scenario.duration)
       throw InputError(fmt::format("--at {}: must be within the scenario's duration of {} s", options.at, scenario.duration));
+    // The file's name says its format: a .jpg holding PNG bytes would mislead every viewer.
+    const auto extension = std::filesystem::path(options.out).extension().string();
+    if (extension != ".png" && extension != ".svg")
+      throw InputError(fmt::format("--out {}: a still is written as PNG or SVG; the file must end in .png or .svg",
+                                   options.out));
     check_output_path(options.out, "--out");
   }
 
@@ -94,7 +101,7 @@ void add_render_command(CLI::App& app, Action& action) {
   add_distribution_option(*command, options->distribution);
   add_scenario_options(*command, options->scenario);
   command->add_option("--at", options->at, "Simulated time in seconds (a still)")->capture_default_str()->check(CLI::NonNegativeNumber);
-  command->add_option("--out,-o", options->out, "Picture to write (a still): SVG when it ends in .svg, else PNG");
+  command->add_option("--out,-o", options->out, "Picture to write (a still): FILE.png or FILE.svg");
   command->add_option("--seed", options->seed, "Base random seed, as forage evaluate's")->capture_default_str();
   command->add_option("--trial", options->trial, "Which trial of forage evaluate --seed S to draw (0: the first)")
       ->capture_default_str()

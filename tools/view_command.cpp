@@ -1,4 +1,5 @@
 // forage view run.replay --out run.html: the browser viewer, one self-contained file.
+#include <filesystem>
 #include <string>
 #include <string_view>
 
@@ -70,6 +71,8 @@ int run_view(const ViewOptions& options) {
                   header.value("base_seed", std::uint64_t{0}), run.value("trial", 0));
   std::string page = kViewerPage;
   replace_once(page, "__FORAGE_TITLE__", html_escape(title));
+  // The key hint names this page, whatever it is called.
+  replace_once(page, "__FORAGE_PAGE_NAME__", html_escape(std::filesystem::path(options.out).filename().string()));
   replace_once(page, "__FORAGE_REPLAY_BASE64__", base64(bytes));
   write_file_atomically(options.out, page);
   fmt::print("wrote {} ({:.1f} MB, {} frames of {} robots); open it in a browser\n", options.out, page.size() / 1e6,
