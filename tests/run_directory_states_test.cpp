@@ -131,12 +131,11 @@ TEST(RunDirectoryStates, ADirectoryHoldingOtherFilesIsStillRefused) {
   EXPECT_EQ(file_text(dir / "config.yaml"), "mine too\n");
 }
 
-// The study: run after run dies at its 4th, 8th, ... 32nd file creation, again
-// and again (a restart redoes a few writes, then a kill falls at a later one),
-// until the study finishes; its report must be the uninterrupted one's. (Every
-// creation point is killed in the evolve and calibrate tests above; dying at
-// the 1st to 8th took 1,088 restarts and 13 minutes, too long for CI's two
-// passes.)
+// The study: run after run dies at its 1st, 2nd, ... 64th file creation, again
+// and again (a restart redoes a few writes, then a kill falls at a later one;
+// up to 64 so that a stage writing dozens of files, a comparison's report,
+// can finish), until the study finishes; its report must be the
+// uninterrupted one's.
 TEST(RunDirectoryStates, ReproduceKilledAtFileCreationsAlongTheWholeStudyFinishesToTheSameReport) {
   const fs::path whole = scratch("study_whole"), killed = scratch("study_killed");
   const std::string arguments = " --scale tiny --seed 3 --threads 2";
@@ -149,8 +148,8 @@ TEST(RunDirectoryStates, ReproduceKilledAtFileCreationsAlongTheWholeStudyFinishe
   };
   int kills = 0;
   Result last;
-  for (; kills < 2000; ++kills) {
-    const FaultAt at(std::to_string(4 * (1 + kills % 8)));
+  for (; kills < 3000; ++kills) {
+    const FaultAt at(std::to_string(1 + kills % 64));
     last = forage("reproduce --out " + killed.string() + arguments);
     if (last.status != 128 + 9) break;
   }
