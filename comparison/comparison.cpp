@@ -1,4 +1,5 @@
 // The comparison protocol: the trial plan (same placements run by run) and its summary statistics.
+#include "core/text.hpp"
 #include "comparison/comparison.hpp"
 
 #include <algorithm>
@@ -15,22 +16,6 @@ namespace forage::evaluators {
 
 namespace {
 
-std::string lower(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
-}
-
-std::string trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t");
-  if (first == std::string::npos) return {};
-  return text.substr(first, text.find_last_not_of(" \t") - first + 1);
-}
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text;
-}
 
 bool is_basic(sim::Distribution distribution) {
   return distribution == sim::Distribution::uniform || distribution == sim::Distribution::clustered ||
