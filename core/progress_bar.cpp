@@ -62,6 +62,8 @@ std::string WholeProgress::describe() {
 
 std::string WholeProgress::text() const {
   const std::int64_t steps = steps_.load(), total = total_.load();
+  // Before any estimate (a study whose stages all finished earlier) there is no share to give.
+  if (total <= 0) return fmt::format("{}: nothing left to run", label_);
   const std::int64_t left = std::max<std::int64_t>(0, left_at_estimate_.load() - (steps - steps_at_estimate_.load()));
   const int percent = static_cast<int>(100.0 * static_cast<double>(total - left) / static_cast<double>(total));
   std::string text = fmt::format("{}: {}% of {} {} done, ", label_, percent, count_text(total), unit_);

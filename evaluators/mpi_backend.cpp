@@ -313,7 +313,8 @@ void install_worker_signal_handlers() {
 }
 
 // FORAGE_MPI_TEST_FAULT=kill:R:K or hang:R:K — rank R sends itself SIGKILL
-// (or SIGSTOP: alive but silent) after finishing K trials. For the tests of
+// (or SIGSTOP: alive but silent) once its K-th trial has run, before the
+// result is reported, so the rank holds that trial. For the tests of
 // lost ranks only.
 struct FaultHook {
   bool armed = false;
@@ -476,6 +477,9 @@ class Worker {
             failure = "unknown exception";
           }
           const double seconds = Seconds(Clock::now() - start).count();
+          // Before the result is published: a rank that stops here still holds the trial, as the lost-rank
+          // tests mean (stopped after the main thread had sent it, the rank was silent holding nothing).
+          trip_fault_hook(hook_);
           {
             std::lock_guard lock(b.mutex);
             b.trial_seconds += seconds;
@@ -490,7 +494,6 @@ class Worker {
             results_waiting_ = true;
           }
           wake_.notify_one();
-          trip_fault_hook(hook_);
         });
   }
 

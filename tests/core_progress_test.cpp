@@ -58,6 +58,11 @@ TEST(WholeProgress, CountsEveryBarsStepsAgainstItsEstimate) {
   EXPECT_EQ(WholeProgress::describe(), "") << "the whole job ended";
 }
 
+TEST(WholeProgress, AJobWithNothingLeftSaysSoRatherThanAShareOfNothing) {
+  WholeProgress whole("study", "trials");  // every stage finished before: no estimate is made
+  EXPECT_EQ(WholeProgress::describe(), "study: nothing left to run");
+}
+
 TEST(WholeProgress, EndsEveryBarsLine) {
   ::setenv("FORAGE_PROGRESS_SECONDS", "0", 1);
   testing::internal::CaptureStderr();

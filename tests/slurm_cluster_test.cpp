@@ -269,8 +269,11 @@ class SlurmCluster : public testing::Test {
     ASSERT_FALSE(history.empty());
     EXPECT_EQ(history_without_timing(run / "history.csv"), history) << run;
     EXPECT_EQ(read_text(run / "best.yaml"), read_text(reference_run / "best.yaml")) << run;
-    EXPECT_EQ(read_text(run / "rescored.csv").substr(read_text(run / "rescored.csv").find("\ncandidate,")),
-              read_text(reference_run / "rescored.csv").substr(read_text(reference_run / "rescored.csv").find("\ncandidate,")));
+    // The rows, without the provenance comments (the run's command and place differ) and the rows
+    // hash that covers them.
+    const auto rescored = test_support::csv_rows(read_text(reference_run / "rescored.csv"));
+    ASSERT_GT(rescored.size(), 1u);
+    EXPECT_EQ(test_support::csv_rows(read_text(run / "rescored.csv")), rescored) << run;
   }
 
   fs::path root_;
@@ -584,6 +587,9 @@ TEST_F(SlurmCluster, StudyAsAJobArrayWritesTheOneMachineReport) {
   const ShellResult one_machine =
       shell("cd " + reference_place.string() + " && " + kForage + " reproduce --out study --scale tiny --threads 2");
   ASSERT_EQ(one_machine.status, 0) << one_machine.output;
+  // The study's stages, as the one-machine run counts them: the array runs five, the dependent job the rest.
+  const int stages = std::atoi(one_machine.output.substr(one_machine.output.rfind('\n', one_machine.output.find(" stages run")) + 1).c_str());
+  ASSERT_GT(stages, 5) << one_machine.output;
   const std::string expected = report_without_cost(reference_place / "study");
   ASSERT_NE(expected.find("## Flexibility"), std::string::npos) << expected;
 
@@ -612,7 +618,7 @@ TEST_F(SlurmCluster, StudyAsAJobArrayWritesTheOneMachineReport) {
     EXPECT_NE(log.find(std::string("evolve/") + distributions[task] + " done;"), std::string::npos) << log;
   }
   const std::string rest_log = read_text(where / "study.logs" / ("rest-" + rest + ".out"));
-  EXPECT_NE(rest_log.find("5 stages run, 5 finished before"), std::string::npos) << rest_log;
+  EXPECT_NE(rest_log.find(std::to_string(stages - 5) + " stages run, 5 finished before"), std::string::npos) << rest_log;
   EXPECT_EQ(report_without_cost(where / "study"), expected);
 
   // Submitted again, the finished study is left as it is.
@@ -620,8 +626,9 @@ TEST_F(SlurmCluster, StudyAsAJobArrayWritesTheOneMachineReport) {
   ASSERT_FALSE(rest_again.empty());
   const Job again = wait_for_end(rest_again);
   EXPECT_EQ(again.state(), "COMPLETED") << describe(again);
-  EXPECT_NE(read_text(where / "study.logs" / ("rest-" + rest_again + ".out")).find("0 stages run, 10 finished before"),
-            std::string::npos);
+  const std::string again_log = read_text(where / "study.logs" / ("rest-" + rest_again + ".out"));
+  EXPECT_NE(again_log.find("0 stages run, " + std::to_string(stages) + " finished before"), std::string::npos) << again_log;
+  EXPECT_NE(again_log.find("(study: nothing left to run)"), std::string::npos) << again_log;
   EXPECT_EQ(report_without_cost(where / "study"), expected);
 }
 
