@@ -5,6 +5,13 @@
 
 namespace forage::sim {
 
+namespace {
+// A sum of two rounded squares is within a few units in the last place of the exact one, and hypot is
+// within one unit of the exact length: a squared length 1e-12 (relatively) past a bound settles the
+// comparison hypot would make, so hypot is called only where it may decide it.
+constexpr double kClearlyOutside = 1 + 1e-12, kClearlyInside = 1 - 1e-12;
+}  // namespace
+
 void ContactSolver::configure(const ContactSettings& settings, int robots) {
   settings_ = settings;
   const auto count = static_cast<std::size_t>(robots);
@@ -52,6 +59,8 @@ void ContactSolver::separate(const std::vector<BodyContact>& contacts, double* x
       const auto a = static_cast<std::size_t>(contact.first), b = static_cast<std::size_t>(contact.second);
       const double floor = touching;
       const double dx = x[b] - x[a], dy = y[b] - y[a];
+      // Most pairs are clearly apart: their squared distance, rounded, decides that without hypot.
+      if (dx * dx + dy * dy >= floor * floor * kClearlyOutside) continue;
       const double distance = std::hypot(dx, dy);
       if (distance >= floor || distance == 0) continue;
       const double push = (floor - distance) / (2 * distance);
@@ -98,8 +107,10 @@ void ContactSolver::apply_wheels(int robot, const double* target_x, const double
   const double limit = settings_.wheel_force * settings_.tick_seconds;
   double impulse_x = wheel_impulse_x_[i] + (target_x[i] - velocity_x[i]) * settings_.mass;
   double impulse_y = wheel_impulse_y_[i] + (target_y[i] - velocity_y[i]) * settings_.mass;
-  const double length = std::hypot(impulse_x, impulse_y);
-  if (length > limit) impulse_x *= limit / length, impulse_y *= limit / length;
+  if (impulse_x * impulse_x + impulse_y * impulse_y > limit * limit * kClearlyInside) {
+    const double length = std::hypot(impulse_x, impulse_y);
+    if (length > limit) impulse_x *= limit / length, impulse_y *= limit / length;
+  }
   velocity_x[i] += (impulse_x - wheel_impulse_x_[i]) / settings_.mass;
   velocity_y[i] += (impulse_y - wheel_impulse_y_[i]) / settings_.mass;
   wheel_impulse_x_[i] = impulse_x;

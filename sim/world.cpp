@@ -233,11 +233,15 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   carrying_.assign(robots, 0);
   robot_clear_until_.assign(robots, -1);
   resource_clear_until_.assign(robots, -1);
+  neighbours_.assign(robots * kNeighbourCapacity, -1);
+  neighbour_count_.assign(robots, 0);
+  neighbours_tick_.assign(robots, -1);
 
   step_per_tick_ = scenario_.forward_speed / scenario_.ticks_per_second;
   turn_per_tick_ = 2 * scenario_.rotation_speed / scenario_.wheel_base / scenario_.ticks_per_second;
   body_limit_ = scenario_.half_size() - scenario_.robot_radius;
   sensing_reach_ = 2 * scenario_.robot_radius + scenario_.obstacle_range;
+  contact_reach_ = 2 * scenario_.robot_radius + 2 * step_per_tick_ * (1 + 1e-6) + 1e-9;
   ContactSettings contact;
   contact.radius = scenario_.robot_radius;
   contact.tick_seconds = 1.0 / scenario_.ticks_per_second;
@@ -418,14 +422,17 @@ void World::move_crowd() {
     double dx = next_x_[i] - x_[i], dy = next_y_[i] - y_[i];
     // No body moves farther than a robot drives in a tick: what the
     // clearance bounds rest on.
-    const double distance = std::hypot(dx, dy);
-    if (distance > step_per_tick_) dx *= step_per_tick_ / distance, dy *= step_per_tick_ / distance;
+    double distance = std::hypot(dx, dy);
+    if (distance > step_per_tick_) {
+      dx *= step_per_tick_ / distance, dy *= step_per_tick_ / distance;
+      distance = std::hypot(dx, dy);  // the clamped step's own length, rounding and all
+    }
     const double x = x_[i] + dx, y = y_[i] + dy;
     if (std::abs(x) > body_limit_ || std::abs(y) > body_limit_) {
       body_velocity_x_[i] = body_velocity_y_[i] = 0.0;
     } else {
       body_velocity_x_[i] = dx / seconds, body_velocity_y_[i] = dy / seconds;
-      if (dx != 0.0 || dy != 0.0) place(robot, x, y, std::hypot(dx, dy));
+      if (dx != 0.0 || dy != 0.0) place(robot, x, y, distance);
     }
     if (turn_[i] != 0.0) rotate(robot, turn_[i]);
   }
@@ -436,15 +443,14 @@ void World::move_crowd() {
 void World::find_contacts() {
   contacts_.clear();
   const double radius = scenario_.robot_radius;
-  const double reach = 2 * radius + 2 * step_per_tick_ * (1 + 1e-6) + 1e-9;
   for (const int robot : crowd_) {
     const auto i = static_cast<std::size_t>(robot);
-    robot_index_.visit_near(x_[i], y_[i], [&](int other) {
+    visit_contact_candidates(robot, [&](int other) {
       if (other <= robot) return;
       const auto j = static_cast<std::size_t>(other);
       const double dx = x_[j] - x_[i], dy = y_[j] - y_[i];
       const double distance_squared = dx * dx + dy * dy;
-      if (distance_squared >= reach * reach || distance_squared == 0) return;
+      if (distance_squared >= contact_reach_ * contact_reach_ || distance_squared == 0) return;
       const double distance = std::sqrt(distance_squared);
       contacts_.push_back({robot, other, dx / distance, dy / distance, distance - 2 * radius});
     });
@@ -452,6 +458,20 @@ void World::find_contacts() {
   std::sort(contacts_.begin(), contacts_.end(), [](const BodyContact& a, const BodyContact& b) {
     return a.first != b.first ? a.first < b.first : a.second < b.second;
   });
+}
+
+// The robots a crowd robot may touch this tick: those its last look found within sensing reach when that
+// look was at the last tick (the fast engine), else those in the index's 3 x 3 cells. Either way a
+// superset of the bodies within contact reach; the contacts are sorted, so the order does not matter.
+template <typename Visit>
+void World::visit_contact_candidates(int robot, Visit&& visit) const {
+  const auto i = static_cast<std::size_t>(robot);
+  if (fast() && neighbours_tick_[i] == tick_ - 1 && sensing_reach_ > contact_reach_) {
+    const int* list = neighbours_.data() + i * kNeighbourCapacity;
+    for (int n = 0; n < neighbour_count_[i]; ++n) visit(list[n]);
+    return;
+  }
+  robot_index_.visit_near(x_[i], y_[i], visit);
 }
 
 void World::enable_profiling(bool on) {
@@ -541,7 +561,7 @@ std::uint32_t World::sensors_possibly_hit(double dx, double dy, double ux, doubl
 }
 
 // The reference's reading with the same arithmetic for every ray it casts;
-// the neighbours found are kept for the next physics phase.
+// the neighbours found are kept for the next physics phase's contacts.
 ProximityVector World::sense_proximity_fast(int robot) {
   const auto i = static_cast<std::size_t>(robot);
   ProximityVector reading;
@@ -564,7 +584,13 @@ ProximityVector World::sense_proximity_fast(int robot) {
     else
       overflow = true;
   });
-  if (overflow) return sense_proximity_reference(robot);
+  if (overflow) {
+    neighbours_tick_[i] = -1;
+    return sense_proximity_reference(robot);
+  }
+  std::copy_n(neighbours.begin(), count, neighbours_.begin() + static_cast<std::ptrdiff_t>(i * kNeighbourCapacity));
+  neighbour_count_[i] = count;
+  neighbours_tick_[i] = tick_;
   // Each ray keeps its nearest hit: a minimum, the same in any order.
   std::array<double, kProximitySensors> hit;
   hit.fill(std::numeric_limits<double>::infinity());

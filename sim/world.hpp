@@ -129,6 +129,8 @@ class World {
   void move_crowd();            // the robots that may touch: contacts solved, then moved
   void move_freely(int robot);  // a robot touching no one: as commanded
   void find_contacts();
+  template <typename Visit>
+  void visit_contact_candidates(int robot, Visit&& visit) const;
   double clock_cost_ = 0.0;    // seconds one clock reading pair costs (profiling)
   void run_loop_functions();
   void run_controllers();
@@ -173,14 +175,20 @@ class World {
   // rate and turn (radians) by robot.
   std::vector<double> body_velocity_x_, body_velocity_y_;
   std::vector<double> velocity_x_, velocity_y_, target_x_, target_y_, spin_, turn_;
-  std::vector<double> next_x_, next_y_;
-  std::vector<double> distance_;  // this tick's commanded drive (metres), by robot  // a crowd robot's position at the end of the tick, before it is placed
+  std::vector<double> next_x_, next_y_;  // a crowd robot's position at the end of the tick, before it is placed
+  std::vector<double> distance_;  // this tick's commanded drive (metres), by robot
   std::vector<std::uint8_t> in_contact_;
   std::vector<int> crowd_;  // this tick's robots not provably alone, in index order
   std::vector<BodyContact> contacts_;
   ContactSolver contact_solver_;
   // The fast engine keeps at most this many neighbours a look (more: the reference's look).
   static constexpr int kNeighbourCapacity = 16;
+  // The robots within sensing reach at a robot's last look (robot-major, kNeighbourCapacity slots a
+  // robot) and the tick of that look (-1: none, or the list overflowed). Bodies move only in the physics
+  // phase, so a look at tick t sees the positions the physics of tick t + 1 starts from, and the
+  // sensing reach exceeds the contact reach: every body it can touch is in the list.
+  std::vector<int> neighbours_, neighbour_count_;
+  std::vector<std::int64_t> neighbours_tick_;
 
   ResourceField resources_;
   PheromoneBoard pheromones_;
@@ -200,6 +208,7 @@ class World {
   std::array<std::array<double, 2>, 24> sensor_directions_{};  // the proximity ring, robot frame
   std::array<double, 24> sensor_cos_{}, sensor_sin_{};  // the same, as two arrays (vectorised scans)
   double sensing_reach_ = 0.0;      // centre distance below which the ring can see another robot
+  double contact_reach_ = 0.0;      // centre distance below which two bodies can meet within a tick
   int decision_ticks_ = 1;          // ticks per decision period
   double resource_far_distance_ = 0.0;  // lower bound on the distance of resources outside the 3 x 3 cells
 
