@@ -1,5 +1,6 @@
 add_library(forage_sim STATIC
   body_contacts.cpp
+  proximity_ring.cpp
   scenario.cpp
   strategy.cpp
   strategy_library.cpp
@@ -14,6 +15,9 @@ add_library(forage_sim STATIC
   trial.cpp
 )
 target_link_libraries(forage_sim PUBLIC forage_core)
+# The ring's rays run in vector registers only with GCC's full vectoriser and if sqrt need not set
+# errno (it never does there: its argument is clamped at zero); the results are the same either way.
+set_source_files_properties(proximity_ring.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
 # Where the strategy library is found by name (sim/strategy_library.hpp).
 target_compile_definitions(forage_sim PRIVATE FORAGE_PARAMS_DIR="${PROJECT_SOURCE_DIR}/params")
 

@@ -1,5 +1,6 @@
 #include "sim/world.hpp"
 
+#include "sim/proximity_ring.hpp"
 #include "sim/proximity_sensor.hpp"
 
 #include <algorithm>
@@ -97,18 +98,6 @@ class Stopwatch {
   bool on_;
   std::chrono::steady_clock::time_point start_;
 };
-
-// atan2(y, x) within 0.002 rad, without a libm call (octant reduction and a
-// cubic for atan on [0, 1]): only used to choose which sensors to test.
-double rough_bearing(double y, double x) {
-  const double ax = std::abs(x), ay = std::abs(y);
-  const double t = std::min(ax, ay) / std::max(ax, ay);
-  double angle = t * (kPi / 4) - t * (t - 1) * (0.2447 + 0.0663 * t);
-  if (ay > ax) angle = kPi / 2 - angle;
-  if (x < 0) angle = kPi - angle;
-  if (y < 0) angle = -angle;
-  return angle;
-}
 
 // The sensors of the ring whose rays can reach a disc of radius `body` at
 // (dx, dy) from the robot's centre (heading (ux, uy)): sensors first .. first
@@ -218,8 +207,6 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   for (int k = 0; k < kProximitySensors; ++k) {
     const double angle = kFirstSensorAngle + k * kSensorSpacing;
     sensor_directions_[static_cast<std::size_t>(k)] = {std::cos(angle), std::sin(angle)};
-    sensor_cos_[static_cast<std::size_t>(k)] = sensor_directions_[static_cast<std::size_t>(k)][0];
-    sensor_sin_[static_cast<std::size_t>(k)] = sensor_directions_[static_cast<std::size_t>(k)][1];
   }
   wheels_.assign(robots, Wheels::stopped);
   previous_wheels_.assign(robots, Wheels::stopped);
@@ -525,49 +512,15 @@ ProximityVector World::sense_proximity(int robot) {
   return fast() ? sense_proximity_fast(robot) : sense_proximity_reference(robot);
 }
 
-// The sensors whose rays can hit a disc of the robot's own radius at (dx, dy)
-// (world frame) from the robot's centre, heading (ux, uy), as a bit mask: a
-// radial ray hits only if the disc's centre lies ahead of the rim by nearly a
-// radius (b < 0 in ray_to_disc) and within about a radius of the ray's line
-// (discriminant >= 0). The relative margins of 1e-6 dwarf the rounding of
-// either test (about 1e-16), so every sensor ray_to_disc would see hit is in
-// the mask: the reading is the full ring's, bit for bit. Nearly touching
-// bodies, where the rim may start inside the other disc, get every sensor.
-// Only the 7 sensors nearest the disc's rough bearing are tested: a disc at
-// least two radii away spans at most 30 degrees either side of its bearing,
-// so the hits lie within 2 sensors of the nearest one; 3 leaves 15 degrees
-// for the bearing's error (under 0.1 degree).
-std::uint32_t World::sensors_possibly_hit(double dx, double dy, double ux, double uy,
-                                          double distance_squared) const {
-  constexpr std::uint32_t kAll = (1u << kProximitySensors) - 1;
-  constexpr double kMargin = 1e-6;
-  constexpr int kWindow = 3;
-  const double body = scenario_.robot_radius;
-  if (!(distance_squared >= 4 * body * body * (1 + kMargin)) || distance_squared == 0) return kAll;
-  const double ahead = dx * ux + dy * uy, left = -dx * uy + dy * ux;  // robot frame
-  const double near = body * (1 - kMargin), wide = body * (1 + kMargin);
-  // Sensor k points at kFirstSensorAngle + k * kSensorSpacing; offset by a
-  // whole turn so that truncation rounds.
-  const double position = (rough_bearing(left, ahead) - kFirstSensorAngle) / kSensorSpacing;
-  const int nearest = static_cast<int>(position + (kProximitySensors + 0.5)) - kProximitySensors;
-  std::uint32_t mask = 0;
-  for (int n = -kWindow; n <= kWindow; ++n) {
-    const int k = (nearest + n + 2 * kProximitySensors) % kProximitySensors;
-    const double along = ahead * sensor_cos_[static_cast<std::size_t>(k)] + left * sensor_sin_[static_cast<std::size_t>(k)];
-    const double across = left * sensor_cos_[static_cast<std::size_t>(k)] - ahead * sensor_sin_[static_cast<std::size_t>(k)];
-    if (along >= near && std::abs(across) <= wide) mask |= 1u << k;
-  }
-  return mask;
-}
-
-// The reference's reading with the same arithmetic for every ray it casts;
-// the neighbours found are kept for the next physics phase's contacts.
+// The reference's reading with the same arithmetic for every ray, all 24 cast at once at each neighbour
+// in reach (sim/proximity_ring.hpp) instead of the reference's few chosen by bearing; the neighbours found
+// are kept for the next physics phase's contacts.
 ProximityVector World::sense_proximity_fast(int robot) {
   const auto i = static_cast<std::size_t>(robot);
   ProximityVector reading;
   if (tick_ <= robot_clear_until_[i]) return reading;
   refresh_direction(i);
-  const double x = x_[i], y = y_[i], ux0 = direction_x_[i], uy0 = direction_y_[i];
+  const double x = x_[i], y = y_[i];
   const double reach_squared = sensing_reach_ * sensing_reach_;
   double closest_squared = std::numeric_limits<double>::infinity();
   std::array<int, kNeighbourCapacity> neighbours;
@@ -591,25 +544,40 @@ ProximityVector World::sense_proximity_fast(int robot) {
   std::copy_n(neighbours.begin(), count, neighbours_.begin() + static_cast<std::ptrdiff_t>(i * kNeighbourCapacity));
   neighbour_count_[i] = count;
   neighbours_tick_[i] = tick_;
-  // Each ray keeps its nearest hit: a minimum, the same in any order.
+  // Each ray keeps its nearest hit: a minimum, the same in any order. Every ray is cast at every
+  // neighbour in reach, as the reference would without its sensor window.
+  static_assert(kProximitySensors == kRingRays);
   std::array<double, kProximitySensors> hit;
   hit.fill(std::numeric_limits<double>::infinity());
-  bool seen = false;
-  for (int n = 0; n < count; ++n) {
-    const auto j = static_cast<std::size_t>(neighbours[static_cast<std::size_t>(n)]);
-    const double ox = x_[j], oy = y_[j];
-    const double distance_squared = (ox - x) * (ox - x) + (oy - y) * (oy - y);
-    for (std::uint32_t mask = sensors_possibly_hit(ox - x, oy - y, ux0, uy0, distance_squared); mask != 0;
-         mask &= mask - 1) {
-      seen |= cast_ray(std::countr_zero(mask), x, y, ux0, uy0, ox, oy, hit);
-    }
-  }
+  const bool seen = count > 0 && cast_ring_at_neighbours(robot, neighbours.data(), count, hit);
   if (seen) {
     robot_clear_until_[i] = -1;
     return reading_of(hit);
   }
   remember_robot_clearance(robot, closest_squared);
   return reading;
+}
+
+// The robot's 24 rays in the world frame (cast_ray's expressions), cast at each neighbour's body; true if
+// any ray hit.
+bool World::cast_ring_at_neighbours(int robot, const int* neighbours, int count,
+                                    std::array<double, kProximitySensors>& hit) const {
+  const auto i = static_cast<std::size_t>(robot);
+  const double x = x_[i], y = y_[i], ux0 = direction_x_[i], uy0 = direction_y_[i];
+  const double body = scenario_.robot_radius;
+  RingRays rays;
+  for (std::size_t k = 0; k < kProximitySensors; ++k) {
+    const auto& sensor = sensor_directions_[k];
+    const double ux = ux0 * sensor[0] - uy0 * sensor[1], uy = ux0 * sensor[1] + uy0 * sensor[0];
+    rays.direction_x[k] = ux, rays.direction_y[k] = uy;
+    rays.origin_x[k] = x + body * ux, rays.origin_y[k] = y + body * uy;
+  }
+  bool seen = false;
+  for (int n = 0; n < count; ++n) {
+    const auto j = static_cast<std::size_t>(neighbours[n]);
+    seen |= cast_ring_at_disc(rays, x_[j], y_[j], body, scenario_.obstacle_range, hit);
+  }
+  return seen;
 }
 
 // Sensor k's ray from a robot at (x, y) heading (ux0, uy0) against the body

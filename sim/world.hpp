@@ -148,7 +148,7 @@ class World {
                 std::array<double, 24>& hit) const;
   ProximityVector reading_of(const std::array<double, 24>& hit) const;
   ProximityVector sense_proximity_fast(int robot);
-  std::uint32_t sensors_possibly_hit(double dx, double dy, double ux, double uy, double distance_squared) const;
+  bool cast_ring_at_neighbours(int robot, const int* neighbours, int count, std::array<double, 24>& hit) const;
   void remember_robot_clearance(int robot, double closest_squared);
   int find_resource_in_reach(int robot);
   void record_trail_sample();
@@ -206,7 +206,6 @@ class World {
   double turn_per_tick_ = 0.0;      // radians turned in one tick
   double body_limit_ = 0.0;         // |x|, |y| a robot's centre may reach
   std::array<std::array<double, 2>, 24> sensor_directions_{};  // the proximity ring, robot frame
-  std::array<double, 24> sensor_cos_{}, sensor_sin_{};  // the same, as two arrays (vectorised scans)
   double sensing_reach_ = 0.0;      // centre distance below which the ring can see another robot
   double contact_reach_ = 0.0;      // centre distance below which two bodies can meet within a tick
   int decision_ticks_ = 1;          // ticks per decision period

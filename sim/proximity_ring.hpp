@@ -1,0 +1,52 @@
+#pragma once
+// The foot-bot's 24 proximity rays cast at once against one disc: the same
+// arithmetic as ray_to_disc (sim/proximity_sensor.hpp), ray by ray, with no
+// branch, so the compiler runs the rays in vector registers. Every operation
+// is an IEEE multiplication, addition, comparison or square root, correctly
+// rounded in vector units as in scalar ones (the build forbids contracting
+// them into fused multiply-adds), so each ray's distance is the scalar one's
+// to the bit on any instruction set.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace forage::sim {
+
+inline constexpr int kRingRays = 24;
+
+// One look's rays in the world frame: each sensor's ray starts on the rim.
+struct RingRays {
+  alignas(64) std::array<double, kRingRays> origin_x, origin_y, direction_x, direction_y;
+};
+
+// Each ray's nearest hit so far (infinity: none), updated with the disc of
+// `radius` centred at (centre_x, centre_y) where the ray meets it within
+// `range` and nearer than before; true if any ray's hit changed. Built for
+// the machine's widest vectors (AVX-512, AVX2, or the baseline's SSE2), the
+// one chosen when the program starts.
+bool cast_ring_at_disc(const RingRays& rays, double centre_x, double centre_y, double radius, double range,
+                       std::array<double, kRingRays>& hit);
+
+// The body of every build of cast_ring_at_disc, for the compiler to vectorise
+// (and for the tests, built for the baseline instruction set).
+inline bool cast_ring_at_disc_rays(const RingRays& rays, double centre_x, double centre_y, double radius,
+                                   double range, std::array<double, kRingRays>& hit) {
+  const double radius_squared = radius * radius;
+  int changed = 0;
+  for (int k = 0; k < kRingRays; ++k) {
+    // ray_to_disc's expressions in its order; a ray that starts inside the disc, points away from it or
+    // passes it by leaves its hit as it was.
+    const double wx = rays.origin_x[k] - centre_x, wy = rays.origin_y[k] - centre_y;
+    const double c = wx * wx + wy * wy - radius_squared;
+    const double b = wx * rays.direction_x[k] + wy * rays.direction_y[k];
+    const double discriminant = b * b - c;
+    const double along = -b - std::sqrt(std::max(discriminant, 0.0));
+    // & rather than &&: no branch, so the rays stay in one vector.
+    const bool nearer = (c >= 0) & (b < 0) & (discriminant >= 0) & (along <= range) & (along < hit[k]);
+    hit[k] = nearer ? along : hit[k];
+    changed |= nearer;
+  }
+  return changed != 0;
+}
+
+}  // namespace forage::sim

@@ -1,0 +1,99 @@
+// The ring's 24 rays cast at once (sim/proximity_ring.hpp) against ray_to_disc
+// ray by ray: the same hits to the bit, on this machine's widest build and on
+// the baseline build of the same body.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "sim/proximity_ring.hpp"
+#include "sim/proximity_sensor.hpp"
+
+namespace forage::sim {
+namespace {
+
+constexpr double kRadius = 0.085, kRange = 0.1;
+
+RingRays rays_of(double x, double y, double heading) {
+  RingRays rays;
+  const double ux0 = std::cos(heading), uy0 = std::sin(heading);
+  for (int k = 0; k < kRingRays; ++k) {
+    const double angle = 7.5 * std::numbers::pi / 180 + k * std::numbers::pi / 12;
+    const double s0 = std::cos(angle), s1 = std::sin(angle);
+    const double ux = ux0 * s0 - uy0 * s1, uy = ux0 * s1 + uy0 * s0;
+    rays.direction_x[k] = ux, rays.direction_y[k] = uy;
+    rays.origin_x[k] = x + kRadius * ux, rays.origin_y[k] = y + kRadius * uy;
+  }
+  return rays;
+}
+
+// What the reference engine's cast_ray does, one ray at a time.
+bool cast_one_by_one(const RingRays& rays, double cx, double cy, std::array<double, kRingRays>& hit) {
+  bool changed = false;
+  for (int k = 0; k < kRingRays; ++k) {
+    const double along = ray_to_disc(rays.origin_x[k], rays.origin_y[k], rays.direction_x[k], rays.direction_y[k],
+                                     cx, cy, kRadius);
+    if (along > kRange || along >= hit[k]) continue;
+    hit[k] = along;
+    changed = true;
+  }
+  return changed;
+}
+
+TEST(ProximityRing, EveryRayHitsWhereRayToDiscSaysToTheBit) {
+  std::mt19937_64 random(20261220);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int hits = 0, inside = 0, misses = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double x = 10 * unit(random) - 5, y = 10 * unit(random) - 5, heading = 2 * std::numbers::pi * unit(random);
+    const RingRays rays = rays_of(x, y, heading);
+    std::array<double, kRingRays> expected, widest, baseline;
+    expected.fill(std::numeric_limits<double>::infinity());
+    widest = baseline = expected;
+    // Three neighbours each: from overlapping bodies (rays starting inside) to out of range.
+    for (int neighbour = 0; neighbour < 3; ++neighbour) {
+      const double distance = 0.05 + 0.3 * unit(random), bearing = 2 * std::numbers::pi * unit(random);
+      const double cx = x + distance * std::cos(bearing), cy = y + distance * std::sin(bearing);
+      const bool changed = cast_one_by_one(rays, cx, cy, expected);
+      EXPECT_EQ(cast_ring_at_disc(rays, cx, cy, kRadius, kRange, widest), changed);
+      EXPECT_EQ(cast_ring_at_disc_rays(rays, cx, cy, kRadius, kRange, baseline), changed);
+      inside += distance < 2 * kRadius;
+    }
+    for (int k = 0; k < kRingRays; ++k) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(widest[k]), std::bit_cast<std::uint64_t>(expected[k])) << trial << " " << k;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(baseline[k]), std::bit_cast<std::uint64_t>(expected[k])) << trial << " " << k;
+      (std::isinf(expected[k]) ? misses : hits) += 1;
+    }
+  }
+  // The cases covered: rays that hit, rays that miss, bodies pressed together.
+  EXPECT_GT(hits, 10000);
+  EXPECT_GT(misses, 100000);
+  EXPECT_GT(inside, 5000);
+}
+
+TEST(ProximityRing, ARayStartingInsideTheDiscOrPointingAwaySeesNothing) {
+  const RingRays rays = rays_of(0, 0, 0);
+  std::array<double, kRingRays> hit;
+  hit.fill(std::numeric_limits<double>::infinity());
+  // A disc centred on sensor 0's origin: that ray starts inside it.
+  EXPECT_FALSE(cast_ring_at_disc_rays(rays, rays.origin_x[0], rays.origin_y[0], 0.01, kRange, hit));
+  EXPECT_TRUE(std::isinf(hit[0]));
+  // A disc straight ahead, 5 cm past the rim of sensor 0's ray: only rays towards it hit, the nearest first.
+  const double cx = rays.origin_x[0] + (0.05 + kRadius) * rays.direction_x[0];
+  const double cy = rays.origin_y[0] + (0.05 + kRadius) * rays.direction_y[0];
+  hit.fill(std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(cast_ring_at_disc(rays, cx, cy, kRadius, kRange, hit));
+  EXPECT_NEAR(hit[0], 0.05, 1e-12);
+  EXPECT_TRUE(std::isinf(hit[12]));  // the sensor opposite
+  // A nearer hit is kept; a farther one does not replace it.
+  std::array<double, kRingRays> nearer = hit;
+  nearer[0] = 0.01;
+  cast_ring_at_disc(rays, cx, cy, kRadius, kRange, nearer);
+  EXPECT_EQ(nearer[0], 0.01);
+  EXPECT_EQ(nearer[1], hit[1]);
+}
+
+}  // namespace
+}  // namespace forage::sim
