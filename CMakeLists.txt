@@ -34,7 +34,9 @@ endif()
 
 option(FORAGE_FUZZ "Build only the libFuzzer targets (clang; see tools/fuzz.sh)" OFF)
 if(FORAGE_FUZZ)
-  # Only what the readers need: the fuzz targets reach core, sim (and its replay reader) and ga.
+  # Only what the readers need: the fuzz targets reach core, sim (and its replay reader), ga, and the
+  # readers of the comparison's finished trials and the study's records (comparison/ and experiments/
+  # build only those in the fuzz build).
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -48,6 +50,8 @@ if(FORAGE_FUZZ)
   add_subdirectory(core)
   add_subdirectory(sim)
   add_subdirectory(ga)
+  add_subdirectory(comparison)
+  add_subdirectory(experiments)
   add_subdirectory(fuzz)
   return()
 endif()

@@ -33,6 +33,7 @@
 #include "optimisers/evolution_run.hpp"
 #include "experiments/adma_calibration.hpp"
 #include "experiments/adma_study.hpp"
+#include "experiments/study_records.hpp"
 #include "ga/checkpoint.hpp"
 #include "sim/strategy_library.hpp"
 #include "sim/world.hpp"
@@ -115,40 +116,10 @@ class SetupLock {
   int descriptor_ = -1;
 };
 
-constexpr const char* kStagesHeader = "stage,wall_seconds";
-constexpr const char* kSessionsHeader = "started_utc,forage,commit,scope,first_stage,first_stage_state";
-
-// The data rows of one of the study's own record files (stages.csv,
-// sessions.csv: no header quoting, no comma in a cell), split into cells and
-// checked: only forage writes them, so an edit, a damaged block or a cell a
-// report table cannot hold is refused with the file and line. A file of an
-// older forage (no rows hash) is read if every cell passes.
+// The rows of DIR/stages.csv or DIR/sessions.csv, checked (none when the file is not there yet).
 std::vector<std::vector<std::string>> record_rows(const std::string& path, const std::string& header) {
-  std::vector<std::vector<std::string>> rows;
-  if (!fs::exists(path)) return rows;
-  std::string body;
-  const RowsHash hash = check_rows_hash(read_whole_file(path), &body);
-  if (hash == RowsHash::differs)
-    throw_input_error(path, static_cast<int>(std::count(body.begin(), body.end(), '\n')) + 1,
-                      "the study's records do not match their hash: the file was edited or damaged (remove it to "
-                      "go on without its records)");
-  const auto lines = csv_lines(body);
-  if (lines.empty() || lines.front() != header)
-    throw_input_error(path, 1, fmt::format("expected the header '{}'", header));
-  const std::size_t columns = csv_fields(header).size();
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    auto cells = csv_fields(lines[i]);
-    const auto printable = [](const std::string& cell) {
-      return std::all_of(cell.begin(), cell.end(), [](char c) { return c >= 0x20 && c < 0x7f && c != '|'; });
-    };
-    if (cells.size() != columns || !std::all_of(cells.begin(), cells.end(), printable))
-      throw_input_error(path, static_cast<int>(i) + 1,
-                        fmt::format("expected {} cells of printable characters (no '|'): the file was edited or "
-                                    "damaged (remove it to go on without its records)",
-                                    columns));
-    rows.push_back(std::move(cells));
-  }
-  return rows;
+  if (!fs::exists(path)) return {};
+  return parse_record_rows(read_whole_file(path), path, header);
 }
 
 // Adds `row` to DIR/`file` (written with `header` when new), under the lock
@@ -678,24 +649,9 @@ std::string reproduction_settings_text(Scale scale, std::uint64_t seed) {
 
 namespace {
 
-// DIR/reproduce.yaml as written: comment lines and `key: value` lines of
-// printable characters; InputError with the line otherwise (its bytes would
-// otherwise be echoed as settings).
+// DIR/reproduce.yaml, checked as the study wrote it.
 std::string read_study_settings(const std::string& path) {
-  const std::string text = read_whole_file(path, kMaxYamlFileBytes);
-  int number = 0;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    ++number;
-    const std::size_t end = std::min(text.find('\n', start), text.size());
-    const std::string_view line(text.data() + start, end - start);
-    const bool printable = std::all_of(line.begin(), line.end(), [](char c) { return c >= 0x20 && c < 0x7f; });
-    if (!printable || (!line.empty() && line.front() != '#' && line.find(": ") == std::string_view::npos))
-      throw_input_error(path, number, "expected a comment or a 'key: value' line of the study's settings (the file "
-                                      "was edited or damaged)");
-    start = end + 1;
-  }
-  return text;
+  return check_study_settings(read_whole_file(path, kMaxYamlFileBytes), path);
 }
 
 // Checks DIR holds this study (or nothing) and writes its settings file when

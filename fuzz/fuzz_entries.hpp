@@ -9,6 +9,7 @@
 // report is a bug.
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -16,9 +17,12 @@
 #include <string>
 #include <string_view>
 
+#include "comparison/finished_trials.hpp"
 #include "core/atomic_file.hpp"
+#include "core/csv.hpp"
 #include "core/input_error.hpp"
 #include "core/yaml_reader.hpp"
+#include "experiments/study_records.hpp"
 #include "ga/checkpoint.hpp"
 #include "ga/settings.hpp"
 #include "sim/replay.hpp"
@@ -108,6 +112,61 @@ inline void replay(const std::uint8_t* data, std::size_t size) {
     if (replay.frames.size() != replay.header["frames"].get<std::size_t>()) __builtin_trap();
     for (const auto& frame : replay.frames)
       if (frame.robots.size() != replay.header["world"]["robots"].get<std::size_t>()) __builtin_trap();
+  } catch (const InputError&) {
+  }
+}
+
+// The bytes of a file that ends with a rows hash (core/csv.hpp) as they are,
+// or, after a first byte kRowsToHash, the rows that follow it with a correct
+// hash line added, so mutations reach the row checks instead of stopping at
+// the hash. (Not "an odd first byte", as for the checkpoint: every real file's
+// first letter, 'i' and 's', is odd.)
+inline constexpr std::uint8_t kRowsToHash = 0x01;
+inline std::string rows_file(const std::uint8_t* data, std::size_t size) {
+  std::string text(reinterpret_cast<const char*>(data), size);
+  if (size == 0 || data[0] != kRowsToHash) return text;
+  text.erase(0, 1);
+  if (!text.empty() && text.back() != '\n') text += '\n';
+  return with_rows_hash(text);
+}
+
+// The bytes as finished_trials.csv (forage compare --resume), see rows_file.
+inline void finished_trials(const std::uint8_t* data, std::size_t size) {
+  const std::string bytes = rows_file(data, size);
+  try {
+    const auto rows = evaluators::parse_finished_trial_rows(bytes, "fuzz input");
+    // What was accepted, written as forage writes it, reads back the same.
+    std::string lines;
+    for (const auto& row : rows) lines += evaluators::finished_trial_line(row.index, row.seed, row.result);
+    const auto again = evaluators::parse_finished_trial_rows(evaluators::finished_trials_text(lines), "again");
+    std::string lines_again;
+    for (const auto& row : again) lines_again += evaluators::finished_trial_line(row.index, row.seed, row.result);
+    if (lines_again != lines) __builtin_trap();
+  } catch (const InputError&) {
+  }
+}
+
+// The bytes as the study's records: stages.csv and sessions.csv (see
+// rows_file), and reproduce.yaml (as they are).
+inline void study_records(const std::uint8_t* data, std::size_t size) {
+  const std::string bytes(reinterpret_cast<const char*>(data), size);
+  const std::string records = rows_file(data, size);
+  for (const std::string header : {experiments::kStagesHeader, experiments::kSessionsHeader}) {
+    try {
+      // What was accepted fits the report's tables: a cell a column, printable, no '|'.
+      for (const auto& row : experiments::parse_record_rows(records, "fuzz input", header)) {
+        if (row.size() != csv_fields(header).size()) __builtin_trap();
+        for (const auto& cell : row)
+          for (const char c : cell)
+            if (std::isprint(static_cast<unsigned char>(c)) == 0 || c == '|') __builtin_trap();
+      }
+    } catch (const InputError&) {
+    }
+  }
+  try {
+    // What was accepted echoes no control byte into a report or a terminal.
+    for (const char c : experiments::check_study_settings(bytes, "fuzz input"))
+      if (c != '\n' && std::isprint(static_cast<unsigned char>(c)) == 0) __builtin_trap();
   } catch (const InputError&) {
   }
 }

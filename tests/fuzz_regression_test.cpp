@@ -69,5 +69,46 @@ TEST(FuzzRegressions, TheReplaySeedIsARealReplay) {
   EXPECT_GE(sim::parse_replay(bytes, "seed").frames.size(), 2u);
 }
 
+TEST(FuzzRegressions, FinishedTrialsReaderTakesEverySeedAndEveryKeptCrash) {
+  auto files = files_in(FORAGE_SOURCE_DIR "/fuzz/corpus/finished_trials");
+  const auto kept = files_in(FORAGE_SOURCE_DIR "/fuzz/regressions/finished_trials");
+  files.insert(files.end(), kept.begin(), kept.end());
+  ASSERT_GE(files.size(), 2u);
+  replay(files, fuzz::finished_trials);
+}
+
+// A seed as it is and one after kRowsToHash must both reach the row checks, or
+// the fuzzer explores only the hash.
+std::string rows_file_of(const fs::path& path) {
+  const std::string bytes = read_whole_file(path.string());
+  return fuzz::rows_file(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+}
+
+TEST(FuzzRegressions, TheFinishedTrialsSeedsAreRealFinishedTrials) {
+  const fs::path corpus = FORAGE_SOURCE_DIR "/fuzz/corpus/finished_trials";
+  for (const char* seed : {"compare.csv", "rows-to-hash.bin"}) {
+    SCOPED_TRACE(seed);
+    EXPECT_GE(evaluators::parse_finished_trial_rows(rows_file_of(corpus / seed), seed).size(), 4u);
+  }
+}
+
+TEST(FuzzRegressions, StudyRecordReadersTakeEverySeedAndEveryKeptCrash) {
+  auto files = files_in(FORAGE_SOURCE_DIR "/fuzz/corpus/study_records");
+  const auto kept = files_in(FORAGE_SOURCE_DIR "/fuzz/regressions/study_records");
+  files.insert(files.end(), kept.begin(), kept.end());
+  ASSERT_GE(files.size(), 4u);
+  replay(files, fuzz::study_records);
+}
+
+TEST(FuzzRegressions, TheStudyRecordSeedsAreRealRecords) {
+  const fs::path corpus = FORAGE_SOURCE_DIR "/fuzz/corpus/study_records";
+  EXPECT_GE(experiments::parse_record_rows(rows_file_of(corpus / "stages.csv"), "seed", experiments::kStagesHeader).size(), 5u);
+  EXPECT_GE(experiments::parse_record_rows(rows_file_of(corpus / "sessions.csv"), "seed", experiments::kSessionsHeader).size(), 1u);
+  EXPECT_GE(experiments::parse_record_rows(rows_file_of(corpus / "stages-rows-to-hash.bin"), "seed",
+                                           experiments::kStagesHeader).size(), 5u);
+  const std::string settings = read_whole_file((corpus / "reproduce.yaml").string());
+  EXPECT_NE(experiments::check_study_settings(settings, "seed").find("\nscale: "), std::string::npos);
+}
+
 }  // namespace
 }  // namespace forage

@@ -33,7 +33,7 @@ Result forage_redirected(const std::string& arguments, const std::string& redire
   fs::create_directories(process_directory());
   const fs::path log = process_directory() / "redirected.log";
   const std::string command =
-      std::string(FORAGE_BINARY) + " " + arguments + " 2>" + log.string() + " " + redirections;
+      forage_binary() + " " + arguments + " 2>" + log.string() + " " + redirections;
   const int raw = std::system(command.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_whole_file(log.string())};
 }
@@ -53,7 +53,7 @@ TEST(UnwritableOutput, AStandardOutputThatCannotBeWrittenIsExitOneWithAMessage) 
 
 // The exit status of `forage ARGUMENTS` with the shell redirections given.
 int status_of(const std::string& arguments) {
-  const int raw = std::system((std::string(FORAGE_BINARY) + " " + arguments).c_str());
+  const int raw = std::system((forage_binary() + " " + arguments).c_str());
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
 }
 

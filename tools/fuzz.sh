@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Fuzzes the YAML readers, the checkpoint reader and the replay reader with libFuzzer (clang from
+# Fuzzes the YAML readers, the checkpoint reader, the replay reader, the finished-trials reader
+# (compare --resume) and the readers of the study's records (reproduce) with libFuzzer (clang from
 # Debian, ASan + UBSan) for SECONDS per target (default 60). The corpus starts
 # from params/*.yaml and fuzz/corpus/; it grows in build-fuzz/corpus/ between
 # runs. A crash, hang or sanitizer report fails the script and is kept in
@@ -51,7 +52,7 @@ recheck_slow_units() {
 }
 
 status=0
-for target in yaml_inputs checkpoint replay; do
+for target in yaml_inputs checkpoint replay finished_trials study_records; do
   corpus="$build/corpus/$target"
   crashes="$build/crashes/$target"
   mkdir -p "$corpus" "$crashes"

@@ -1,7 +1,9 @@
 #pragma once
 // What the tests that drive the forage binary share: a path of their own per
 // test process, running forage to its end, starting it in the background and
-// killing it at a chosen moment. FORAGE_BINARY comes from tests/CMakeLists.txt.
+// killing it at a chosen moment. FORAGE_BINARY comes from tests/CMakeLists.txt;
+// FORAGE_TEST_BINARY, when set, names another forage to drive instead (an
+// older build, to see a test fail on the code it was written against).
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -36,6 +38,11 @@ inline fs::path scratch(const std::string& name) {
   return path;
 }
 
+inline std::string forage_binary() {
+  const char* other = std::getenv("FORAGE_TEST_BINARY");
+  return other && *other ? other : FORAGE_BINARY;
+}
+
 struct Result {
   int status = -1;     // exit status; -1 when ended by a signal
   std::string output;  // stdout and stderr
@@ -45,7 +52,7 @@ struct Result {
 inline Result forage(const std::string& arguments) {
   fs::create_directories(process_directory());
   const fs::path log = process_directory() / "last_command.log";
-  const std::string command = std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
+  const std::string command = forage_binary() + " " + arguments + " > " + log.string() + " 2>&1";
   const int raw = std::system(command.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_whole_file(log.string())};
 }
@@ -55,7 +62,7 @@ inline Result forage(const std::string& arguments) {
 inline pid_t spawn(const std::string& arguments, const fs::path& log) {
   const pid_t pid = ::fork();
   if (pid == 0) {
-    const std::string command = "exec " + std::string(FORAGE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
+    const std::string command = "exec " + forage_binary() + " " + arguments + " > " + log.string() + " 2>&1";
     ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
