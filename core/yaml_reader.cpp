@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <sstream>
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include "core/atomic_file.hpp"
 #include "core/input_error.hpp"
@@ -43,15 +45,48 @@ void Overrides::reject_unused(const std::vector<std::string>& known_keys) const 
 YamlReader::YamlReader(YAML::Node root, std::string source, Overrides* overrides)
     : root_(std::move(root)), source_(std::move(source)), overrides_(overrides) {}
 
+namespace {
+
+// Where each YAML document of `text` starts, read with yaml-cpp's event
+// parser (not YAML::LoadAll: on some damaged bytes, a ',' opening a line for
+// one, yaml-cpp's parser stops advancing and reports an empty document
+// forever, so LoadAll grows until the machine runs out of memory). A
+// document starting where the one before it started is that stuck parser:
+// malformed YAML at that line.
+std::vector<YAML::Mark> document_starts(const std::string& text, const std::string& source) {
+  struct Starts : YAML::EventHandler {
+    std::vector<YAML::Mark> marks;
+    void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+    void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnMapEnd() override {}
+  } starts;
+  std::istringstream stream(text);
+  YAML::Parser parser(stream);
+  while (parser.HandleNextDocument(starts)) {
+    const auto& marks = starts.marks;
+    if (marks.size() >= 2 && marks.back().pos <= marks[marks.size() - 2].pos)
+      throw_input_error(source, marks.back().line + 1, "malformed YAML: the YAML parser cannot read past this line");
+  }
+  return starts.marks;
+}
+
+}  // namespace
+
 YAML::Node parse_yaml_mapping(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
     // A second document ('---') would otherwise be dropped without a word.
+    const std::vector<YAML::Mark> documents = document_starts(text, source);
     if (documents.size() > 1)
-      throw_input_error(source, documents[1].Mark().line + 1,
+      throw_input_error(source, documents[1].line + 1,
                         "a second YAML document (after '---'); a forage file holds one mapping of key: value lines");
-    if (!documents.empty()) root = documents.front();
+    root = YAML::Load(text);
   } catch (const YAML::Exception& error) {
     throw_input_error(source, error.mark.line + 1, "malformed YAML: " + error.msg);
   }

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/build_info.hpp"
+#include "core/text.hpp"
 
 namespace forage::evaluators {
 
@@ -47,16 +48,7 @@ namespace {
 
 // `content` as one comment line: a control character (a newline in a path or
 // a command) is written as an escape, so no value can start a line of its own.
-std::string comment_line(const std::string& content) {
-  std::string line = "# ";
-  for (const char c : content) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte == '\n') line += "\\n";
-    else if (byte < 0x20 || byte == 0x7f) line += fmt::format("\\x{:02x}", byte);
-    else line += c;
-  }
-  return line + "\n";
-}
+std::string comment_line(const std::string& content) { return "# " + visible_controls(content) + "\n"; }
 
 }  // namespace
 

@@ -76,6 +76,18 @@ std::string resolve_beside(const std::string& adma_path, const std::string& name
 
 StrategyFile load_strategy_file(const std::string& path, std::vector<std::string>& chain);
 
+// A file name that is not there and holds a control byte was most likely
+// damaged (random bytes over a written file), not mistyped: say so, and where.
+std::string damage_hint(const std::string& name) {
+  const auto control = std::find_if(name.begin(), name.end(), [](char c) {
+    const auto byte = static_cast<unsigned char>(c);
+    return byte < 0x20 || byte == 0x7f;
+  });
+  if (control == name.end()) return "";
+  return fmt::format("; byte {} of the name is the control byte {:#04x}: the file looks damaged",
+                     control - name.begin() + 1, static_cast<unsigned char>(*control));
+}
+
 // The files being loaded, outermost first, as a person would follow them.
 std::string describe_chain(const std::vector<std::string>& chain, const std::string& last) {
   std::string text;
@@ -93,8 +105,8 @@ CpfaParameters load_cpfa_set(YamlReader& reader, const std::string& key, std::st
   resolved = resolve_beside(reader.source(), name);
   std::error_code error;
   if (!std::filesystem::exists(resolved, error))
-    reader.fail(key, fmt::format("'{}' = {}: no such file (looked for {} beside {})", key, name, resolved,
-                                 reader.source()));
+    reader.fail(key, fmt::format("'{}' = {}: no such file (looked for {} beside {}){}", key, name, resolved,
+                                 reader.source(), damage_hint(name)));
   const std::string identity = std::filesystem::weakly_canonical(resolved, error).string();
   if (std::find(chain.begin(), chain.end(), identity) != chain.end())
     reader.fail(key, fmt::format("'{}' = {}: the strategy files refer to each other in a cycle: {}", key, name,

@@ -93,7 +93,7 @@ TEST(HostileInput, ASecondYamlDocumentIsRefusedWithItsLine) {
   write_file_atomically(scenario.string(), "robots: 6\n---\nrobots: 60\n");
   const Result result = forage("evaluate CPFA_u -d uniform --trials 1 --scenario " + scenario.string() + kWorld);
   EXPECT_EQ(result.status, 2) << result.output;
-  EXPECT_NE(result.output.find("two_documents.yaml:3"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("two_documents.yaml:2"), std::string::npos) << result.output;  // the line of its ---
   EXPECT_NE(result.output.find("second YAML document"), std::string::npos) << result.output;
 }
 

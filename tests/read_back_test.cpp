@@ -4,8 +4,15 @@
 // apart from the hash: a row re-hashed after the edit is refused too); the
 // study's records (stages.csv, sessions.csv, reproduce.yaml) are refused with
 // their file and line when edited or damaged; an edited rescored.csv is not
-// believed (the re-scoring is done again).
+// believed (the re-scoring is done again); random bytes over an ADMA file (as
+// the study's library/ADMA.yaml) are refused with the file and line, never
+// echoed raw, never a hang.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -160,6 +167,82 @@ TEST(ReadBack, AnEditedRescoringIsNotBelievedByExport) {
   write_file_atomically(rescored.string(), text);
   ASSERT_EQ(forage("export " + run.string() + " --name mine --to " + after_edit.string()).status, 0);
   EXPECT_EQ(read_whole_file(after_edit.string()), read_whole_file(honest.string()));
+}
+
+// `forage ARGUMENTS`, stopped after `seconds` (status 124 then).
+Result forage_within(int seconds, const std::string& arguments) {
+  fs::create_directories(process_directory());
+  const fs::path log = process_directory() / "timed.log";
+  const std::string command =
+      "timeout " + std::to_string(seconds) + " " + forage_binary() + " " + arguments + " > " + log.string() + " 2>&1";
+  const int raw = std::system(command.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_whole_file(log.string())};
+}
+
+bool holds_raw_control_bytes(const std::string& text) {
+  return std::any_of(text.begin(), text.end(), [](char c) {
+    const auto byte = static_cast<unsigned char>(c);
+    return (byte < 0x20 && byte != '\n' && byte != '\t') || byte == 0x7f;
+  });
+}
+
+// "random bytes in library/ADMA.yaml read as 'no such file'"; and a line
+// starting with ',' once sent yaml-cpp's LoadAll into an endless run of empty
+// documents that grew until the machine ran out of memory.
+TEST(ReadBack, RandomBytesOverAnAdmaFileAreRefusedWithItsLineNeverEchoedRawNeverAHang) {
+  const fs::path library = scratch("damaged_library");
+  fs::create_directories(library);
+  for (const char* set : {"CPFA_u.yaml", "CPFA_c.yaml"})
+    fs::copy_file(fs::path(FORAGE_SOURCE_DIR) / "params" / set, library / set);
+  const std::string original = read_whole_file(std::string(FORAGE_SOURCE_DIR) + "/params/adma.yaml");
+  const fs::path damaged = library / "ADMA.yaml";
+  const std::string world = " -d uniform --trials 1 --set robots=4 --set resources=32 --set arena_size=6 --set duration=30";
+  const auto run = [&](const std::string& text) {
+    write_file_atomically(damaged.string(), text);
+    return forage_within(20, "evaluate " + damaged.string() + world);
+  };
+  ASSERT_EQ(run(original).status, 0);
+  const auto first_key = original.find("\nname:") + 1;
+
+  const Result comma = run(original.substr(0, first_key) + "," + original.substr(first_key));
+  EXPECT_EQ(comma.status, 2) << comma.output;
+  EXPECT_NE(comma.output.find("ADMA.yaml:" + std::to_string(std::count(original.begin(), original.begin() + first_key, '\n') + 1) +
+                              ": malformed YAML"),
+            std::string::npos)
+      << comma.output;
+
+  std::string control = original;
+  control.replace(control.find("CPFA_u.yaml"), 11, "CP\x1b[2JFA_u.yaml");
+  const Result name = run(control);
+  EXPECT_EQ(name.status, 2) << name.output;
+  EXPECT_NE(name.output.find("CP\\x1b[2JFA_u.yaml: no such file"), std::string::npos) << name.output;
+  EXPECT_NE(name.output.find("looks damaged"), std::string::npos) << name.output;
+
+  std::mt19937 random(32);
+  int refused = 0, read = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::string text = original;
+    for (int patch = std::uniform_int_distribution<int>(1, 6)(random); patch > 0; --patch) {
+      const std::size_t at = std::uniform_int_distribution<std::size_t>(0, text.size() - 1)(random);
+      for (int k = std::uniform_int_distribution<int>(1, 8)(random); k > 0 && at + k <= text.size(); --k)
+        text[at + k - 1] = static_cast<char>(std::uniform_int_distribution<int>(0, 255)(random));
+    }
+    const Result result = run(text);
+    // Read (the damage fell in a comment, or left a value valid), or refused
+    // with the file and line; a hang (124) or a crash is neither.
+    ASSERT_TRUE(result.status == 0 || result.status == 2) << "trial " << trial << ": " << result.status << result.output;
+    EXPECT_FALSE(holds_raw_control_bytes(result.output)) << "trial " << trial << ": " << result.output;
+    if (result.status == 0) {
+      ++read;
+      continue;
+    }
+    ++refused;
+    const std::size_t at = result.output.find("ADMA.yaml:");
+    EXPECT_TRUE(at != std::string::npos && std::isdigit(static_cast<unsigned char>(result.output[at + 10])))
+        << "trial " << trial << ": " << result.output;
+  }
+  std::printf("random bytes over an ADMA file: %d refused with the file and line, %d read\n", refused, read);
+  EXPECT_GT(refused, 30);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "core/input_error.hpp"
 #include "core/interruption.hpp"
 #include "core/progress_bar.hpp"
+#include "core/text.hpp"
 #include "evaluators/mpi_backend.hpp"
 #include "tools/commands.hpp"
 
@@ -97,11 +98,12 @@ static int run_command(int argc, char** argv) {
   } catch (const forage::Interrupted&) {
     return report_interrupted();
   } catch (const forage::InputError& error) {
-    tell(std::string("forage: error: ") + error.what() + "\n");
+    // A message may quote bytes of a damaged file: never raw to the terminal.
+    tell("forage: error: " + forage::visible_controls(error.what(), true) + "\n");
     return 2;
   } catch (const std::exception& error) {
     if (forage::interrupt_requested()) return report_interrupted();  // a library rethrew it as its own error
-    tell(std::string("forage: error: ") + error.what() + "\n");
+    tell("forage: error: " + forage::visible_controls(error.what(), true) + "\n");
     return 1;
   }
 }
