@@ -54,8 +54,12 @@ static std::int64_t stored_result_bytes(const sim::Scenario& scenario) {
   // Held four times (the finished trials, the comparison's runs with their
   // plan, the slice in progress, the report's columns) and twice as a row of
   // finished_trials.csv (the text and its copy as written: 120 bytes and 4 a
-  // minute). An estimate on the safe side: a plan it lets through fits.
-  return 4 * result + 64 + 2 * (120 + 4 * minutes);
+  // minute); then the report's text and pictures (runs.csv, 80 bytes a row;
+  // deliveries_by_minute.csv, 16 a minute; a box plot's point) and the
+  // allocator's share: 1000 bytes and 16 a minute. Measured: 1409 bytes a
+  // trial at 60 s, the peak resident size of 200,000 trials less that of
+  // 20,000 (docs/commands.md has the command); this gives 1768.
+  return 4 * result + 64 + 2 * (120 + 4 * minutes) + 1000 + 16 * minutes;
 }
 
 void check_memory_budget(const sim::Scenario& scenario, int threads, std::int64_t stored_results) {

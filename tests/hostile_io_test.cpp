@@ -88,6 +88,22 @@ TEST(HostileInput, APlanWhoseStoredResultsExceedTheMemoryLimitIsRefusedBeforeIts
   EXPECT_FALSE(fs::exists(dir)) << "the plan was written";
 }
 
+// The estimate against a measurement: this plan's 200,000 trials of 60 s
+// peaked at 347 MB resident (docs/commands.md gives the command), so under a
+// 300 MB limit it must be refused before anything is written. (The estimate
+// of 736 bytes a trial that left out the report let it through.)
+TEST(HostileInput, APlanMeasuredToNeedMoreThanTheLimitIsRefused) {
+  const fs::path dir = scratch("measured_plan");
+  ::setenv("FORAGE_MEMORY_LIMIT", "300M", 1);
+  const Result result = forage("compare --out " + dir.string() +
+                               " --runs 100000 --distributions uniform --algorithms CPFA_u,DDSA --set duration=60"
+                               " --set robots=2 --set resources=16 --set arena_size=4 --threads 2");
+  ::unsetenv("FORAGE_MEMORY_LIMIT");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("stored trial results"), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(dir)) << "the plan was written";
+}
+
 TEST(HostileInput, ASecondYamlDocumentIsRefusedWithItsLine) {
   const fs::path scenario = scratch("two_documents.yaml");
   write_file_atomically(scenario.string(), "robots: 6\n---\nrobots: 60\n");
