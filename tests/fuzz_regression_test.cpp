@@ -33,6 +33,14 @@ void replay(const std::vector<fs::path>& files, void (*entry)(const std::uint8_t
   }
 }
 
+// The seed corpus of fuzz target `target` and every input kept from it.
+std::vector<fs::path> seeds_and_kept(const std::string& target) {
+  auto files = files_in(FORAGE_SOURCE_DIR "/fuzz/corpus/" + target);
+  const auto kept = files_in(FORAGE_SOURCE_DIR "/fuzz/regressions/" + target);
+  files.insert(files.end(), kept.begin(), kept.end());
+  return files;
+}
+
 TEST(FuzzRegressions, YamlReadersTakeEverySeedAndEveryKeptCrash) {
   auto files = files_in(FORAGE_SOURCE_DIR "/params", ".yaml");
   const auto kept = files_in(FORAGE_SOURCE_DIR "/fuzz/regressions/yaml_inputs");
@@ -42,9 +50,7 @@ TEST(FuzzRegressions, YamlReadersTakeEverySeedAndEveryKeptCrash) {
 }
 
 TEST(FuzzRegressions, CheckpointReaderTakesEverySeedAndEveryKeptCrash) {
-  auto files = files_in(FORAGE_SOURCE_DIR "/fuzz/corpus/checkpoint");
-  const auto kept = files_in(FORAGE_SOURCE_DIR "/fuzz/regressions/checkpoint");
-  files.insert(files.end(), kept.begin(), kept.end());
+  const auto files = seeds_and_kept("checkpoint");
   ASSERT_GE(files.size(), 2u);
   replay(files, fuzz::checkpoint);
 }
@@ -56,9 +62,7 @@ TEST(FuzzRegressions, TheCheckpointSeedIsARealCheckpoint) {
 }
 
 TEST(FuzzRegressions, ReplayReaderTakesEverySeedAndEveryKeptCrash) {
-  auto files = files_in(FORAGE_SOURCE_DIR "/fuzz/corpus/replay");
-  const auto kept = files_in(FORAGE_SOURCE_DIR "/fuzz/regressions/replay");
-  files.insert(files.end(), kept.begin(), kept.end());
+  const auto files = seeds_and_kept("replay");
   ASSERT_GE(files.size(), 1u);
   replay(files, fuzz::replay);
 }
@@ -70,9 +74,7 @@ TEST(FuzzRegressions, TheReplaySeedIsARealReplay) {
 }
 
 TEST(FuzzRegressions, FinishedTrialsReaderTakesEverySeedAndEveryKeptCrash) {
-  auto files = files_in(FORAGE_SOURCE_DIR "/fuzz/corpus/finished_trials");
-  const auto kept = files_in(FORAGE_SOURCE_DIR "/fuzz/regressions/finished_trials");
-  files.insert(files.end(), kept.begin(), kept.end());
+  const auto files = seeds_and_kept("finished_trials");
   ASSERT_GE(files.size(), 2u);
   replay(files, fuzz::finished_trials);
 }
@@ -93,9 +95,7 @@ TEST(FuzzRegressions, TheFinishedTrialsSeedsAreRealFinishedTrials) {
 }
 
 TEST(FuzzRegressions, StudyRecordReadersTakeEverySeedAndEveryKeptCrash) {
-  auto files = files_in(FORAGE_SOURCE_DIR "/fuzz/corpus/study_records");
-  const auto kept = files_in(FORAGE_SOURCE_DIR "/fuzz/regressions/study_records");
-  files.insert(files.end(), kept.begin(), kept.end());
+  const auto files = seeds_and_kept("study_records");
   ASSERT_GE(files.size(), 4u);
   replay(files, fuzz::study_records);
 }
