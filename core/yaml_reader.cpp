@@ -18,16 +18,23 @@ Overrides::Overrides(const std::vector<std::string>& assignments) {
     const auto equals = assignment.find('=');
     if (equals == std::string::npos || equals == 0 || equals + 1 == assignment.size())
       throw InputError(fmt::format("--set {}: expected key=value, for example --set robots=48", assignment));
-    entries_.emplace_back(assignment.substr(0, equals), assignment.substr(equals + 1));
+    std::string key = assignment.substr(0, equals), value = assignment.substr(equals + 1);
+    // A second value for a key was once taken silently (the last won): say so instead.
+    for (const auto& [given_key, given_value] : entries_)
+      if (given_key == key)
+        throw InputError(fmt::format("--set {}={}: '{}' is already set by --set {}={}; give each setting once", key,
+                                     value, key, key, given_value));
+    entries_.emplace_back(std::move(key), std::move(value));
   }
 }
 
 const std::string* Overrides::take(const std::string& key) {
-  const std::string* found = nullptr;
   for (const auto& [name, value] : entries_)
-    if (name == key) found = &value;  // the last one given wins
-  if (found) used_.insert(key);
-  return found;
+    if (name == key) {
+      used_.insert(key);
+      return &value;
+    }
+  return nullptr;
 }
 
 void Overrides::reject_unused(const std::vector<std::string>& known_keys) const {
@@ -264,8 +271,8 @@ int YamlReader::line_of(const std::string& key) const {
 
 std::string YamlReader::where(const std::string& key) const {
   if (overrides_)
-    for (auto entry = overrides_->entries().rbegin(); entry != overrides_->entries().rend(); ++entry)
-      if (entry->first == key) return fmt::format("--set {}={}", key, entry->second);  // the last one given wins
+    for (const auto& [name, value] : overrides_->entries())
+      if (name == key) return fmt::format("--set {}={}", key, value);
   const int line = line_of(key);
   return line > 0 ? fmt::format("{}:{}", source_, line) : "the default";
 }

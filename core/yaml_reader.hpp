@@ -21,7 +21,7 @@ namespace forage {
 class Overrides {
  public:
   Overrides() = default;
-  // Each assignment is "key=value"; a malformed one is an InputError.
+  // Each assignment is "key=value"; a malformed one and a key given twice are InputErrors.
   explicit Overrides(const std::vector<std::string>& assignments);
 
   // The value given for `key`, or nullptr. Marks it as used.

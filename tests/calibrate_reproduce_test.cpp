@@ -56,9 +56,11 @@ std::size_t column(const std::vector<std::vector<std::string>>& rows, const std:
 }
 
 const std::string kTiny = " --set robots=6 --set duration=60 --set arena_size=8 --set resources=96";
-const std::string kTinyCalibration = kTiny +
-                                     " --set population=4 --set generations=3 --set elites=1 --set calibration_runs=1 "
-                                     "--set validation_runs=3 --set calibration_finalists=1 --threads 2";
+// Without the calibration and validation runs, for tests that give their own (a setting is given once).
+const std::string kTinyCalibrationGa = kTiny +
+                                       " --set population=4 --set generations=3 --set elites=1"
+                                       " --set calibration_finalists=1 --threads 2";
+const std::string kTinyCalibration = kTinyCalibrationGa + " --set calibration_runs=1 --set validation_runs=3";
 
 TEST(Calibrate, KeepsOrImprovesItsObjectiveAndWritesAnAdmaFileEvaluateReproduces) {
   const fs::path dir = scratch("calibrated");
@@ -142,7 +144,7 @@ TEST(Calibrate, RefusesBadInput) {
   Result result = forage("calibrate CPFA_u --out " + dir.string() + kTinyCalibration);
   EXPECT_EQ(result.status, 2) << result.output;
   EXPECT_NE(result.output.find("is not adma"), std::string::npos) << result.output;
-  result = forage("calibrate adma --out " + dir.string() + kTinyCalibration + " --set calibration_runs=0");
+  result = forage("calibrate adma --out " + dir.string() + kTinyCalibrationGa + " --set calibration_runs=0 --set validation_runs=3");
   EXPECT_EQ(result.status, 2) << result.output;
   EXPECT_NE(result.output.find("calibration_runs"), std::string::npos) << result.output;
   result = forage("calibrate adma --out " + dir.string() + kTinyCalibration + " --specialists ddsa");
@@ -151,7 +153,7 @@ TEST(Calibrate, RefusesBadInput) {
   // A directory holding another calibration is not overwritten.
   ASSERT_EQ(forage("calibrate adma --out " + dir.string() + kTinyCalibration).status, 0);
   const std::string before = read_whole_file((dir / "ADMA_calibrated.yaml").string());
-  result = forage("calibrate adma --out " + dir.string() + kTinyCalibration + " --set validation_runs=4");
+  result = forage("calibrate adma --out " + dir.string() + kTinyCalibrationGa + " --set calibration_runs=1 --set validation_runs=4");
   EXPECT_EQ(result.status, 2) << result.output;
   EXPECT_NE(result.output.find("validation_runs: 3 -> 4"), std::string::npos) << result.output;
   EXPECT_EQ(read_whole_file((dir / "ADMA_calibrated.yaml").string()), before);

@@ -90,6 +90,26 @@ TEST_F(FirstUse, ANestThatWouldCoverResourcesIsRefused) {
   EXPECT_EQ(fits.status, 0) << fits.text;
 }
 
+// Cut 2: a setting given twice silently kept the last value
+// (--set duration=60 --set duration=120 ran 120 s trials).
+TEST_F(FirstUse, ASettingGivenTwiceIsRefused) {
+  for (const std::string command : {"evaluate CPFA_u -d uniform --trials 2 --set duration=60 --set duration=120",
+                                    "evolve -d uniform --out run --set population=4 --set trials=1 --set population=6"}) {
+    const auto out = forage(command);
+    EXPECT_EQ(out.status, 2) << command << "\n" << out.text;
+    EXPECT_NE(out.text.find("is already set by --set "), std::string::npos) << command << "\n" << out.text;
+    EXPECT_NE(out.text.find("give each setting once"), std::string::npos) << out.text;
+    EXPECT_EQ(out.text.find("done"), std::string::npos) << "trials ran first: " << out.text;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "run")) << "a refused evolution made its directory";
+  const auto message = forage("evaluate CPFA_u -d uniform --trials 2 --set duration=60 --set duration=120").text;
+  EXPECT_NE(message.find("--set duration=120: 'duration' is already set by --set duration=60"), std::string::npos)
+      << message;
+  // Different keys are still taken together.
+  const auto both = forage("evaluate CPFA_u -d uniform --trials 2 --set duration=30 --set robots=3");
+  EXPECT_EQ(both.status, 0) << both.text;
+}
+
 // Cut 10: an unknown command gets a "did you mean".
 TEST_F(FirstUse, AnUnknownCommandGetsTheClosestOne) {
   const auto out = forage("evalute CPFA_u -d uniform");

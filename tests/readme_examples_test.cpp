@@ -1,7 +1,8 @@
 // Every `forage ...` example in the sh blocks of README.md and of the user
 // guide's pages (docs/guide.md and every page it links to) is run, and every
-// command's --help. Examples that run a paper-scale job get settings appended
-// that make them small (the only change; a later --set wins), so the test
+// command's --help. Examples that run a paper-scale job get settings that make
+// them small (the only change: a setting the example gives has its value
+// replaced, since a setting may be given once; the others are appended), so the test
 // checks each example parses, reads its inputs and runs to exit status 0.
 // A fenced block in those pages is sh (run here), python (docs/python.md,
 // run by python/tests/test_readme.py) or text (output, not a command); an sh
@@ -125,6 +126,28 @@ std::string reductions(const std::string& example) {
   return "";
 }
 
+// The example with its reductions: a `--set key=value` of the reductions
+// replaces the example's own value for that key, anything else is appended.
+std::string made_small(const std::string& example) {
+  std::string arguments = example, appended;
+  std::istringstream words(reductions(example));
+  for (std::string word; words >> word;) {
+    if (word != "--set") {
+      appended += " " + word;
+      continue;
+    }
+    std::string setting;
+    words >> setting;
+    const std::string key = setting.substr(0, setting.find('='));
+    const std::regex given("--set " + key + "=[^ ]*");
+    if (std::regex_search(arguments, given))
+      arguments = std::regex_replace(arguments, given, "--set " + setting);
+    else
+      appended += " --set " + setting;
+  }
+  return arguments + appended;
+}
+
 class ReadmeExamples : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -181,7 +204,7 @@ TEST_F(ReadmeExamples, EveryExampleRuns) {
       // render, record and view draw or record one run on one thread.
       const std::string command = example.substr(7, example.find(' ', 7) - 7);
       const bool threaded = command != "render" && command != "record" && command != "view";
-      const std::string arguments = example.substr(7) + reductions(example) + (threaded ? " --threads 2" : "");
+      const std::string arguments = made_small(example).substr(7) + (threaded ? " --threads 2" : "");
       EXPECT_EQ(run(arguments, output), 0) << page.filename().string() << ": " << example << "\n" << output;
     }
   }

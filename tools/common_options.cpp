@@ -10,7 +10,7 @@ namespace forage::tools {
 
 void add_scenario_options(CLI::App& command, ScenarioOptions& options) {
   command.add_option("--scenario", options.scenario_file, "Scenario YAML file (default: the built-in default scenario, as params/scenario.yaml)");
-  command.add_option("--set", options.settings, "Override a setting, e.g. --set robots=48 --set duration=600 (repeatable)")
+  command.add_option("--set", options.settings, "Override a setting, e.g. --set robots=48 --set duration=600 (repeatable; each key once)")
       ->type_name("KEY=VALUE");
 }
 
