@@ -307,6 +307,16 @@ Interval bootstrap_mean_ci(std::span<const double> samples, std::uint64_t seed, 
   });
 }
 
+Summary summarise_with_bootstrap_ci(std::span<const double> samples, std::uint64_t seed) {
+  Summary summary = summarise(samples);
+  if (summary.count >= 2) {
+    const Interval ci = bootstrap_mean_ci(samples, seed);
+    summary.ci95_low = ci.low;
+    summary.ci95_high = ci.high;
+  }
+  return summary;
+}
+
 Difference paired_mean_difference(std::span<const double> a, std::span<const double> b, std::uint64_t seed,
                                   int replicates) {
   require_pairs(a, b, "paired difference", 1);

@@ -26,8 +26,12 @@ struct Summary {
   double mean = 0.0;
   // Sample standard deviation (divisor n - 1). NaN when count == 1.
   double sd = 0.0;
-  // Two-sided 95% confidence interval of the mean: mean -/+ t(0.975, n-1) sd/sqrt(n),
-  // t from Boost.Math's Student's t quantile. NaN when count == 1.
+  // Two-sided 95% confidence interval of the mean. From summarise_with_bootstrap_ci:
+  // the bootstrap percentile interval, the one every forage output reports
+  // (it stays within [min, max]; a t-interval of skewed deliveries went
+  // negative). From summarise: mean -/+ t(0.975, n-1) sd/sqrt(n), Student's t
+  // from Boost.Math, which only the fidelity table still prints (its published
+  // tables in docs/fidelity.md were made with it). NaN when count == 1.
   double ci95_low = 0.0;
   double ci95_high = 0.0;
   double min = 0.0;
@@ -43,6 +47,9 @@ struct Summary {
 
 // Throws std::invalid_argument for an empty sample or a non-finite value.
 Summary summarise(std::span<const double> samples);
+// summarise with the bootstrap percentile 95% interval of the mean
+// (bootstrap_mean_ci with `seed`, 10000 resamples) as its ci95.
+Summary summarise_with_bootstrap_ci(std::span<const double> samples, std::uint64_t seed);
 
 // The p-quantile (0 <= p <= 1) of an ascending, non-empty sample, type 7 (see
 // Summary). Throws std::invalid_argument for an empty sample or p outside [0, 1].

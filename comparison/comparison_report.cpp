@@ -252,7 +252,6 @@ std::string comparison_summary_json(const ComparisonPlan& plan, const Comparison
           {"algorithm", algorithm.algorithm}, {"n", s.count},
           {"mean", number(s.mean)},           {"sd", number(s.sd)},
           {"ci95_low", number(algorithm.bootstrap_ci95.low)},   {"ci95_high", number(algorithm.bootstrap_ci95.high)},
-          {"t_ci95_low", number(s.ci95_low)}, {"t_ci95_high", number(s.ci95_high)},
           {"median", number(s.median)},       {"q1", number(s.q1)},
           {"q3", number(s.q3)},               {"min", number(s.min)},
           {"max", number(s.max)},             {"p_value_text", p_value_text(algorithm)},

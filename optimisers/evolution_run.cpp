@@ -303,7 +303,8 @@ Rescoring rescore_candidates(const RunConfig& config, const ga::GaState& state, 
   ga::evaluate_checked(problem, genomes, seeds, scores);
   for (std::size_t i = 0; i < rescoring.candidates.size(); ++i) {
     const Eigen::VectorXd row = scores.row(static_cast<Eigen::Index>(i)).transpose();
-    rescoring.candidates[i].rescored = analysis::summarise(std::span<const double>(row.data(), row.size()));
+    rescoring.candidates[i].rescored = analysis::summarise_with_bootstrap_ci(
+        std::span<const double>(row.data(), row.size()), derive_seed(config.ga.seed, kRescoreBootstrapStream));
     if (rescoring.candidates[i].rescored.mean > rescoring.candidates[rescoring.chosen].rescored.mean)
       rescoring.chosen = i;
   }

@@ -112,6 +112,10 @@ struct RunPaths {
 // with the highest re-scored mean becomes best.yaml.
 inline constexpr std::uint64_t kRescoreStream = 0x52455343'4f524553ULL;  // "RESCORES"
 std::vector<std::uint64_t> rescore_seeds(const RunConfig& config);
+// Each candidate's 95% CI is the bootstrap percentile interval of its mean,
+// resampled with derive_seed(GA seed, kRescoreBootstrapStream), as evaluate's
+// is with its --seed.
+inline constexpr std::uint64_t kRescoreBootstrapStream = 0x424f4f54ULL;  // "BOOT"
 
 struct RescoredCandidate {
   std::string source;              // "best of generation 7" / "final generation rank 2"

@@ -127,8 +127,10 @@ RefinementResult refine_cpfa(const sim::Scenario& scenario, sim::Distribution di
 
   result.original_fresh = run_on(scenario, distribution, result.original, result.report_seeds, runner);
   result.refined_fresh = run_on(scenario, distribution, result.refined, result.report_seeds, runner);
-  result.original_summary = analysis::summarise(result.original_fresh);
-  result.refined_summary = analysis::summarise(result.refined_fresh);
+  // The bootstrap interval, as evaluate's, resampled with a stream of the seed.
+  const std::uint64_t bootstrap_seed = derive_seed(settings.seed, 0x424f4f54ULL /* "BOOT" */);
+  result.original_summary = analysis::summarise_with_bootstrap_ci(result.original_fresh, bootstrap_seed);
+  result.refined_summary = analysis::summarise_with_bootstrap_ci(result.refined_fresh, bootstrap_seed);
   result.welch = analysis::welch_t_test(result.refined_fresh, result.original_fresh);
   return result;
 }

@@ -35,7 +35,7 @@ struct RefinementResult {
   std::vector<std::uint64_t> report_seeds;      // disjoint from optimisation_seeds
   std::vector<double> original_fresh;           // delivered per report seed
   std::vector<double> refined_fresh;
-  analysis::Summary original_summary;
+  analysis::Summary original_summary;  // its ci95 the bootstrap percentile interval
   analysis::Summary refined_summary;
   analysis::WelchResult welch;  // refined against original, on the fresh seeds
 };

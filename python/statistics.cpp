@@ -18,8 +18,8 @@ std::span<const double> values_of(const Sample& sample, const char* what) {
   return {sample.data(), static_cast<std::size_t>(sample.shape(0))};
 }
 
-py::dict summarise(const Sample& sample) {
-  const analysis::Summary summary = analysis::summarise(values_of(sample, "sample"));
+py::dict summarise(const Sample& sample, std::uint64_t seed) {
+  const analysis::Summary summary = analysis::summarise_with_bootstrap_ci(values_of(sample, "sample"), seed);
   py::dict result;
   result["count"] = summary.count;
   result["mean"] = summary.mean;
@@ -61,9 +61,10 @@ py::dict share_of(std::size_t successes, std::size_t trials) {
 }  // namespace
 
 void bind_statistics(py::module_& module) {
-  module.def("summarise", &summarise, py::arg("sample"),
-             "Mean, SD (n - 1), 95% CI of the mean (Student's t), min, max, quartiles (type 7, as numpy.percentile), "
-             "Tukey whiskers and outliers: the numbers of `forage compare`'s tables and box plots.");
+  module.def("summarise", &summarise, py::arg("sample"), py::arg("seed") = 1,
+             "Mean, SD (n - 1), 95% CI of the mean (bootstrap percentile, 10000 resamples drawn with `seed`: the "
+             "interval `forage evaluate` and `forage compare` give), min, max, quartiles (type 7, as "
+             "numpy.percentile), Tukey whiskers and outliers: the figures of `forage compare`'s tables and box plots.");
   module.def("welch_t_test", &welch_t_test, py::arg("a"), py::arg("b"),
              "Welch's two-sample t-test of mean(a) against mean(b): t, degrees_of_freedom, p_two_tailed, "
              "mean_difference.");

@@ -369,6 +369,26 @@ TEST(AnalysisBootstrap, NeverLeavesTheRangeOfTheData) {
   EXPECT_GT(ci.high, summary.mean);
 }
 
+// Issue 33, cut 4: evolve's re-scored intervals, refine's and Python's came
+// from the t-interval ("0.40 [-0.28, 1.08]"); they summarise with the bootstrap.
+TEST(AnalysisBootstrap, TheSummaryEveryOutputReportsCarriesTheBootstrapInterval) {
+  const std::vector<double> counts = {0, 0, 0, 1, 2, 0, 0, 450, 0, 3};
+  const fa::Summary summary = fa::summarise_with_bootstrap_ci(counts, 7);
+  const fa::Interval ci = fa::bootstrap_mean_ci(counts, 7);
+  EXPECT_EQ(summary.ci95_low, ci.low);
+  EXPECT_EQ(summary.ci95_high, ci.high);
+  EXPECT_GE(summary.ci95_low, 0.0);
+  // Everything else is summarise's.
+  const fa::Summary plain = fa::summarise(counts);
+  EXPECT_EQ(summary.mean, plain.mean);
+  EXPECT_EQ(summary.sd, plain.sd);
+  EXPECT_EQ(summary.median, plain.median);
+  EXPECT_EQ(summary.outliers, plain.outliers);
+  // One value has no interval, as the t-interval had none.
+  const std::vector<double> one = {5};
+  EXPECT_TRUE(std::isnan(fa::summarise_with_bootstrap_ci(one, 7).ci95_low));
+}
+
 TEST(AnalysisBootstrap, PairedDifferenceResamplesPairs) {
   // Differences sleep1 - sleep2 all <= 0: the interval of the mean difference
   // lies in [min d, max d] = [-4.6, 0] and contains the mean -1.58.

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -368,6 +369,32 @@ TEST(EvolveCli, ExportWritesAStrategyThatReadsBackExactly) {
   result = forage("export " + dir.string() + " --name CPFA_test --to " + to.string() + " --force");
   EXPECT_EQ(result.status, 0) << result.output;
   EXPECT_NO_THROW(sim::load_strategy(to.string()));
+}
+
+// Issue 33, cut 4: a re-scored mean's interval was the t-interval, which went
+// negative for a candidate that rarely delivers ("0.40 [-0.28, 1.08]"); it is
+// the bootstrap percentile interval, as evaluate's and compare's are.
+TEST(EvolveCli, ReScoredIntervalsAreTheBootstrapsAndNeverGoNegative) {
+  const fs::path dir = scratch("rescored_intervals");
+  const Result result = forage("evolve -d uniform --out " + dir.string() +
+                               " --set duration=300 --set robots=3 --set population=4 --set elites=1 --set generations=1"
+                               " --set trials=1 --set rescore_trials=6 --set rescore_finalists=4 --seed 3 --threads 2");
+  ASSERT_EQ(result.status, 0) << result.output;
+  const auto rows = csv_rows(read_whole_file((dir / "rescored.csv").string()));
+  ASSERT_GE(rows.size(), 3u);
+  ASSERT_EQ(rows[0][4], "rescored_mean");
+  ASSERT_EQ(rows[0][6], "rescored_ci95_low");
+  bool t_interval_would_go_negative = false;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const double mean = std::stod(rows[r][4]), sd = std::stod(rows[r][5]), low = std::stod(rows[r][6]),
+                 high = std::stod(rows[r][7]);
+    EXPECT_GE(low, 0.0) << "candidate " << rows[r][0];
+    EXPECT_LE(low, mean) << "candidate " << rows[r][0];
+    EXPECT_GE(high, mean) << "candidate " << rows[r][0];
+    // t(0.975, 5) = 2.571: where mean - t sd / sqrt(6) < 0 the old interval went below zero.
+    if (mean - 2.571 * sd / std::sqrt(6.0) < 0.0) t_interval_would_go_negative = true;
+  }
+  EXPECT_TRUE(t_interval_would_go_negative) << "no candidate tests the interval: change the scenario";
 }
 
 TEST(EvolveCli, ExportReadsTheRecordedRescoringAndWritesWhatReScoringWould) {

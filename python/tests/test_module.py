@@ -220,6 +220,14 @@ def test_installs_into_a_prefix(tmp_path):
     import subprocess
     import sys
     build = os.environ.get("FORAGE_BUILD_DIR")
+    # The interval is compare's and evaluate's bootstrap (issue 33, cut 4): a skewed
+    # sample whose t-interval goes below zero keeps within [min, max].
+    skewed = np.array([0, 0, 0, 1, 2, 0, 0, 450, 0, 3], dtype=float)
+    t_low = skewed.mean() - 2.262 * skewed.std(ddof=1) / math.sqrt(10)
+    assert t_low < 0
+    interval = forage.summarise(skewed, seed=7)
+    assert 0 <= interval["ci95_low"] < interval["mean"] < interval["ci95_high"] <= 450
+    assert forage.summarise(skewed, seed=7) == interval
     if not build:
         pytest.skip("FORAGE_BUILD_DIR is set by ctest")
     subprocess.run(["cmake", "--install", build, "--component", "python", "--prefix", tmp_path], check=True,
