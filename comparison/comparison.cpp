@@ -253,7 +253,7 @@ StrategyShare strategy_share(const ComparisonPlan& plan, const ComparisonResults
     }
     StrategyShareRow row{plan.distributions[d], analysis::share_of(uniform, decisions),
                          analysis::share_of(isolated, resources), {}, {}};
-    if (!run_uniform.empty()) row.per_run_uniform_share = analysis::summarise(run_uniform);
+    if (!run_uniform.empty()) row.per_run_uniform_strategy_share = analysis::summarise(run_uniform);
     if (!run_isolated.empty()) row.per_run_isolated_share = analysis::summarise(run_isolated);
     share.rows.push_back(std::move(row));
   }

@@ -163,9 +163,9 @@ ComparisonStatistics compare_statistics(const ComparisonPlan& plan, const Compar
 // between-run spread; `per_run_*` give that spread.
 struct StrategyShareRow {
   sim::Distribution distribution;
-  analysis::Share uniform_choices;
+  analysis::Share uniform_strategy_share;
   analysis::Share isolated_resources;
-  analysis::Summary per_run_uniform_share;   // one value per run with any decision
+  analysis::Summary per_run_uniform_strategy_share;   // one value per run with any decision
   analysis::Summary per_run_isolated_share;  // one value per run
 };
 

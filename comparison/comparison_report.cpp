@@ -288,13 +288,13 @@ std::string comparison_summary_json(const ComparisonPlan& plan, const Comparison
     for (const auto& row : share.rows)
       json["strategy_share"].push_back({
           {"distribution", name_of(row.distribution)},
-          {"cpfa_u_choices", row.uniform_choices.successes},
-          {"decisions", row.uniform_choices.trials},
-          {"cpfa_u_share", number(row.uniform_choices.share)},
-          {"cpfa_u_share_ci95", {number(row.uniform_choices.ci95_low), number(row.uniform_choices.ci95_high)}},
-          {"cpfa_u_share_per_run_mean", number(row.per_run_uniform_share.mean)},
-          {"cpfa_u_share_per_run_sd", number(row.per_run_uniform_share.sd)},
-          {"initially_isolated", row.isolated_resources.successes},
+          {"uniform_strategy_choices", row.uniform_strategy_share.successes},
+          {"decisions", row.uniform_strategy_share.trials},
+          {"uniform_strategy_share", number(row.uniform_strategy_share.share)},
+          {"uniform_strategy_share_ci95", {number(row.uniform_strategy_share.ci95_low), number(row.uniform_strategy_share.ci95_high)}},
+          {"uniform_strategy_share_per_run_mean", number(row.per_run_uniform_strategy_share.mean)},
+          {"uniform_strategy_share_per_run_sd", number(row.per_run_uniform_strategy_share.sd)},
+          {"initially_isolated_resources", row.isolated_resources.successes},
           {"initial_resources", row.isolated_resources.trials},
           {"isolated_share", number(row.isolated_resources.share)},
           {"isolated_share_ci95", {number(row.isolated_resources.ci95_low), number(row.isolated_resources.ci95_high)}},
@@ -329,8 +329,8 @@ std::string comparison_tables(const ComparisonPlan& plan, const ComparisonStatis
                         "isolated at start", "95% CI");
     for (const auto& row : share.rows)
       text += fmt::format("  {:<10} {:>18} {:>18} {:>10} {:>18} {:>18}\n", name_of(row.distribution),
-                          percent(row.uniform_choices.share), percent_interval(row.uniform_choices),
-                          row.uniform_choices.trials, percent(row.isolated_resources.share),
+                          percent(row.uniform_strategy_share.share), percent_interval(row.uniform_strategy_share),
+                          row.uniform_strategy_share.trials, percent(row.isolated_resources.share),
                           percent_interval(row.isolated_resources));
   }
   return text;
@@ -422,9 +422,9 @@ std::string comparison_report_markdown(const ComparisonPlan& plan, const Compari
     md += "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
     for (const auto& row : share.rows)
       md += fmt::format("| {} | {} | {} | {} ± {} | {} | {} | {} |\n", name_of(row.distribution),
-                        percent(row.uniform_choices.share), percent_interval(row.uniform_choices),
-                        percent(row.per_run_uniform_share.mean), percent(row.per_run_uniform_share.sd),
-                        row.uniform_choices.trials, percent(row.isolated_resources.share),
+                        percent(row.uniform_strategy_share.share), percent_interval(row.uniform_strategy_share),
+                        percent(row.per_run_uniform_strategy_share.mean), percent(row.per_run_uniform_strategy_share.sd),
+                        row.uniform_strategy_share.trials, percent(row.isolated_resources.share),
                         percent_interval(row.isolated_resources));
     md += "\n![ADMA's CPFA_u share beside the share of isolated resources](strategy_share.png)\n\n"
           "[SVG](strategy_share.svg)\n\n";
@@ -509,7 +509,7 @@ std::vector<std::string> write_comparison_report(const std::string& directory, c
     analysis::Series isolated{"resources isolated at the start", {}};
     for (const auto& row : share.rows) {
       categories.push_back(name_of(row.distribution));
-      choices.values.push_back(row.uniform_choices.share);
+      choices.values.push_back(row.uniform_strategy_share.share);
       isolated.values.push_back(row.isolated_resources.share);
     }
     analysis::grouped_bar_plot(fmt::format("ADMA: CPFA_u choices and isolated resources ({} robots, {} min, {} runs each)",

@@ -163,11 +163,11 @@ const char* calibration_objective_name(CalibrationObjective objective) {
   return objective == CalibrationObjective::shares ? "shares" : "worst-ratio";
 }
 
-double share_misfit(const std::vector<std::size_t>& uniform_choices, const std::vector<std::size_t>& decisions) {
+double share_misfit(const std::vector<std::size_t>& uniform_strategy_choices, const std::vector<std::size_t>& decisions) {
   const auto logit = [](double p) { return std::log(p / (1.0 - p)); };
   double misfit = 0.0;
   for (std::size_t d = 0; d < std::size(kPaperUniformShares); ++d) {
-    const double share = (static_cast<double>(uniform_choices[d]) + 0.5) / (static_cast<double>(decisions[d]) + 1.0);
+    const double share = (static_cast<double>(uniform_strategy_choices[d]) + 0.5) / (static_cast<double>(decisions[d]) + 1.0);
     const double residual = logit(share) - logit(kPaperUniformShares[d]);
     misfit += residual * residual;
   }
@@ -332,7 +332,7 @@ void score_on(const CalibrationConfig& config, const CalibrationInputs& inputs,
         uniform += static_cast<std::size_t>(run.uniform_strategy_choices);
         decisions += static_cast<std::size_t>(run.uniform_strategy_choices + run.clustered_strategy_choices);
       }
-      score.uniform_share = analysis::share_of(uniform, decisions);
+      score.uniform_strategy_share = analysis::share_of(uniform, decisions);
       scores[c].push_back(std::move(score));
     }
 }
@@ -381,8 +381,8 @@ CalibrationResult rescore(const CalibrationConfig& config, const CalibrationInpu
     std::vector<std::size_t> uniform, decisions;
     for (const auto& score : candidate.distributions) {
       candidate.worst_ratio = std::min(candidate.worst_ratio, score.ratio);
-      uniform.push_back(score.uniform_share.successes);
-      decisions.push_back(score.uniform_share.trials);
+      uniform.push_back(score.uniform_strategy_share.successes);
+      decisions.push_back(score.uniform_strategy_share.trials);
     }
     candidate.share_misfit = share_misfit(uniform, decisions);
     candidate.objective =
@@ -451,8 +451,8 @@ std::string format_share(const analysis::Share& share) {
 
 std::string calibration_csv(const CalibrationResult& result) {
   std::string csv = "thresholds,source,pickup_threshold,nest_threshold,distribution,role,runs,adma_mean,best_specialist,"
-                    "specialist_mean,ratio,ratio_ci95_low,ratio_ci95_high,uniform_choices,decisions,uniform_share,"
-                    "uniform_share_ci95_low,uniform_share_ci95_high\n";
+                    "specialist_mean,ratio,ratio_ci95_low,ratio_ci95_high,uniform_strategy_choices,decisions,uniform_strategy_share,"
+                    "uniform_strategy_share_ci95_low,uniform_strategy_share_ci95_high\n";
   const auto rows = [&](const char* label, const CandidateScore& candidate) {
     for (const auto& score : candidate.distributions) {
       const bool objective = std::find(objective_distributions().begin(), objective_distributions().end(),
@@ -461,9 +461,9 @@ std::string calibration_csv(const CalibrationResult& result) {
                          candidate.thresholds.pickup, candidate.thresholds.nest,
                          sim::distribution_name(score.distribution), objective ? "objective" : "validation",
                          score.adma.size(), mean_of(score.adma), score.best_specialist, mean_of(score.specialist),
-                         score.ratio, score.ratio_ci95.low, score.ratio_ci95.high, score.uniform_share.successes,
-                         score.uniform_share.trials, score.uniform_share.share, score.uniform_share.ci95_low,
-                         score.uniform_share.ci95_high);
+                         score.ratio, score.ratio_ci95.low, score.ratio_ci95.high, score.uniform_strategy_share.successes,
+                         score.uniform_strategy_share.trials, score.uniform_strategy_share.share, score.uniform_strategy_share.ci95_low,
+                         score.uniform_strategy_share.ci95_high);
     }
   };
   rows("start", result.candidates[0]);
@@ -473,8 +473,8 @@ std::string calibration_csv(const CalibrationResult& result) {
 
 std::string candidates_csv(const CalibrationResult& result) {
   std::string csv = "candidate,source,pickup_threshold,nest_threshold,ratio_uniform,ratio_clustered,ratio_powerlaw,"
-                    "objective,chosen,response_exponent,pickup_radius,pickup_count,nest_count,uniform_share_uniform,"
-                    "uniform_share_clustered,uniform_share_powerlaw,share_misfit\n";
+                    "objective,chosen,response_exponent,pickup_radius,pickup_count,nest_count,uniform_strategy_share_uniform,"
+                    "uniform_strategy_share_clustered,uniform_strategy_share_powerlaw,share_misfit\n";
   for (std::size_t c = 0; c < result.candidates.size(); ++c) {
     const auto& candidate = result.candidates[c];
     const auto& t = candidate.thresholds;
@@ -484,7 +484,7 @@ std::string candidates_csv(const CalibrationResult& result) {
     csv += fmt::format(",{},{},{},{},{},{}", candidate.objective, c == result.chosen ? 1 : 0, t.exponent, t.radius,
                        t.pickup_count, t.nest_count);
     for (std::size_t d = 0; d < objective_distributions().size(); ++d)
-      csv += fmt::format(",{}", candidate.distributions[d].uniform_share.share);
+      csv += fmt::format(",{}", candidate.distributions[d].uniform_strategy_share.share);
     csv += fmt::format(",{}\n", candidate.share_misfit);
   }
   return csv;
@@ -502,7 +502,7 @@ std::string shares_fit_markdown(const CandidateScore& chosen, int runs) {
       100 * kShareTolerance);
   std::string missed;
   for (std::size_t d = 0; d < std::size(kPaperUniformShares); ++d) {
-    const auto& share = chosen.distributions[d].uniform_share;
+    const auto& share = chosen.distributions[d].uniform_strategy_share;
     const bool within = std::abs(share.share - kPaperUniformShares[d]) <= kShareTolerance;
     if (!within)
       missed += fmt::format("{}{} ({:.1f}% against {:.2f}%)", missed.empty() ? "" : ", ",
@@ -548,7 +548,7 @@ std::string calibration_markdown(const CalibrateRequest& request, const ga::GaSt
     text += fmt::format("| {} | {} | {} | {} | {} | {} |\n", sim::distribution_name(score.distribution),
                         d < objective_distributions().size() ? "objective" : "validation", score.best_specialist,
                         format_ci(before.ratio, before.ratio_ci95), format_ci(score.ratio, score.ratio_ci95),
-                        format_share(score.uniform_share));
+                        format_share(score.uniform_strategy_share));
   }
   text += "\nRatios: mean over runs; CIs: bootstrap over runs (ADMA's and the specialist's runs resampled together), "
           "Wilson for the share. `history.csv` has the GA's generations, `candidates.csv` every candidate.\n";
@@ -566,8 +566,8 @@ std::string calibrated_yaml(const CalibrateRequest& request, const CalibrationRe
         "# calibrated by forage calibrate --objective shares from {} ({}): CPFA_u shares {:.2f} / {:.2f} / {:.2f}% on "
         "uniform / clustered / powerlaw (the paper: 99.7 / 8.96 / 24.13), logit misfit {:.4f} on {} fresh runs per "
         "distribution, against {:.4f} for the starting settings\n",
-        request.inputs.adma.path, chosen.source, 100 * chosen.distributions[0].uniform_share.share,
-        100 * chosen.distributions[1].uniform_share.share, 100 * chosen.distributions[2].uniform_share.share,
+        request.inputs.adma.path, chosen.source, 100 * chosen.distributions[0].uniform_strategy_share.share,
+        100 * chosen.distributions[1].uniform_strategy_share.share, 100 * chosen.distributions[2].uniform_strategy_share.share,
         chosen.share_misfit, request.config.validation_runs, result.candidates[0].share_misfit);
   else
     text += fmt::format(

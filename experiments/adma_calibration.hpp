@@ -86,7 +86,7 @@ inline constexpr double kShareTolerance = 0.02;
 // (logit(share) - logit(paper's share))^2 summed over the three objective
 // distributions; the shares are (CPFA_u choices + 1/2) / (decisions + 1), so a
 // share of 0 or 1 has a finite logit.
-double share_misfit(const std::vector<std::size_t>& uniform_choices, const std::vector<std::size_t>& decisions);
+double share_misfit(const std::vector<std::size_t>& uniform_strategy_choices, const std::vector<std::size_t>& decisions);
 
 // theta_1 in [0, 30] (stimulus: resources left near a pickup), theta_2 in
 // [0, 50] (stimulus: active pheromone trails), both searched logarithmically
@@ -169,7 +169,7 @@ struct DistributionScore {
   std::vector<double> specialist;          // its delivered per run
   double ratio = 0.0;                      // mean(adma) / mean(specialist); 1 when the specialist delivers nothing
   analysis::Interval ratio_ci95;           // bootstrap over runs, resampled together
-  analysis::Share uniform_share;           // ADMA's CPFA_u decisions among all its decisions (Wilson CI)
+  analysis::Share uniform_strategy_share;           // ADMA's CPFA_u decisions among all its decisions (Wilson CI)
 };
 
 struct CandidateScore {

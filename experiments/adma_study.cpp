@@ -128,13 +128,13 @@ std::string read_text(const std::string& path) { return read_whole_file(path); }
 
 std::string table_csv(const std::vector<AdmaStudyRow>& rows) {
   std::string csv = "library,objective,reading,distribution,adma_mean,best,best_mean,ratio,ratio_ci95_low,"
-                    "ratio_ci95_high,wilcoxon_p,wilcoxon_p_holm,uniform_share,uniform_share_ci95_low,"
-                    "uniform_share_ci95_high\n";
+                    "ratio_ci95_high,wilcoxon_p,wilcoxon_p_holm,uniform_strategy_share,uniform_strategy_share_ci95_low,"
+                    "uniform_strategy_share_ci95_high\n";
   for (const auto& r : rows)
     csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.library, r.objective, r.reading,
                        r.distribution, r.adma_mean, r.best, r.best_mean, r.ratio, r.ratio_ci95.low, r.ratio_ci95.high,
-                       r.p_value, r.p_holm, r.uniform_share.share, r.uniform_share.ci95_low,
-                       r.uniform_share.ci95_high);
+                       r.p_value, r.p_holm, r.uniform_strategy_share.share, r.uniform_strategy_share.ci95_low,
+                       r.uniform_strategy_share.ci95_high);
   return csv;
 }
 
@@ -145,7 +145,7 @@ std::string table_markdown(const std::vector<AdmaStudyRow>& rows) {
     text += fmt::format("| {} | {} | {} | {} | {:.3f} [{:.3f}, {:.3f}] | {} | {}{} | {:.1f}% |\n", r.library,
                         r.objective, r.reading, r.distribution, r.ratio, r.ratio_ci95.low, r.ratio_ci95.high, r.best,
                         analysis::format_p_value(r.p_holm), r.p_holm < kAlpha ? " (differs)" : "",
-                        100 * r.uniform_share.share);
+                        100 * r.uniform_strategy_share.share);
   return text;
 }
 
@@ -339,7 +339,7 @@ std::vector<AdmaStudyRow> adma_study_rows(const std::string& runs_csv, const std
       row.ratio = ratio.ratio;
       row.ratio_ci95 = ratio.ci95;
       row.p_value = analysis::wilcoxon_signed_rank(adma.delivered, other.delivered).p_two_tailed;
-      row.uniform_share = analysis::share_of(adma.uniform, adma.decisions);
+      row.uniform_strategy_share = analysis::share_of(adma.uniform, adma.decisions);
       p_values.push_back(row.p_value);
       rows.push_back(row);
     }

@@ -82,7 +82,7 @@ struct AdmaStudyRow {
   std::string best;
   analysis::Interval ratio_ci95;
   double p_value = 1, p_holm = 1;
-  analysis::Share uniform_share;
+  analysis::Share uniform_strategy_share;
 };
 // The rows of one library's comparison (its runs.csv text): every ADMA
 // strategy named ADMA_<reading>_<objective> against the best of the others.

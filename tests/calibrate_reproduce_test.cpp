@@ -93,6 +93,12 @@ TEST(Calibrate, KeepsOrImprovesItsObjectiveAndWritesAnAdmaFileEvaluateReproduces
 
   // forage evaluate runs it, on the validation seeds, to the mean calibration.csv reports.
   const auto calibration = csv_rows(dir / "calibration.csv");
+  // ADMA's uniform-strategy decisions have the per-run column's name in every file (issue 33, cut 8:
+  // they were uniform_choices here and cpfa_u_choices in a comparison's summary.json).
+  for (const char* name : {"uniform_strategy_choices", "decisions", "uniform_strategy_share",
+                           "uniform_strategy_share_ci95_low", "uniform_strategy_share_ci95_high"})
+    column(calibration, name);
+  column(candidates, "uniform_strategy_share_uniform");
   std::string reported;
   for (const auto& row : calibration)
     if (row[0] == "calibrated" && row[column(calibration, "distribution")] == "uniform") {

@@ -163,11 +163,14 @@ TEST_F(CompareCommand, ThreeRunsWriteEveryFileWithTheExpectedRowsAndKeys) {
     EXPECT_EQ(row.at("distribution"), kDistributions[i]);
     EXPECT_GT(row.at("decisions").get<int>(), 0);
     EXPECT_EQ(row.at("initial_resources"), 300);
-    for (const auto* key : {"cpfa_u_share", "isolated_share", "cpfa_u_share_ci95", "isolated_share_ci95"})
+    // The per-run columns' names (issue 33, cut 8: cpfa_u_choices, cpfa_u_share, initially_isolated).
+    for (const auto* key : {"uniform_strategy_choices", "uniform_strategy_share", "uniform_strategy_share_ci95",
+                            "initially_isolated_resources", "isolated_share", "isolated_share_ci95"})
       EXPECT_TRUE(row.contains(key)) << key;
+    for (const auto& [key, value] : row.items()) EXPECT_NE(key.rfind("cpfa_u", 0), 0u) << key;
   }
   // Clustered resources are never isolated at the start (0.15 m grid, 0.283 m survey radius).
-  EXPECT_EQ(summary["strategy_share"][1].at("initially_isolated"), 0);
+  EXPECT_EQ(summary["strategy_share"][1].at("initially_isolated_resources"), 0);
 
   // report.md: the tables, every picture by relative link, the scenario and seed.
   const auto report = read(dir / "report.md");

@@ -176,8 +176,8 @@ TEST(CompareProtocol, StrategySharePoolsAdmaDecisionsAndIsolatedResources) {
     decisions += run->result.uniform_strategy_choices + run->result.clustered_strategy_choices;
     isolated += run->result.initially_isolated_resources;
   }
-  EXPECT_EQ(share.rows[1].uniform_choices.successes, static_cast<std::size_t>(uniform));
-  EXPECT_EQ(share.rows[1].uniform_choices.trials, static_cast<std::size_t>(decisions));
+  EXPECT_EQ(share.rows[1].uniform_strategy_share.successes, static_cast<std::size_t>(uniform));
+  EXPECT_EQ(share.rows[1].uniform_strategy_share.trials, static_cast<std::size_t>(decisions));
   EXPECT_EQ(share.rows[1].isolated_resources.successes, static_cast<std::size_t>(isolated));
   EXPECT_EQ(share.rows[1].isolated_resources.trials, 300u);
   EXPECT_EQ(share.rows[0].isolated_resources.successes, 0u);

@@ -87,7 +87,7 @@ int run_calibrate(const CalibrateOptions& options) {
                chosen.source, chosen.share_misfit, request.config.validation_runs, start.share_misfit);
     bool reached = true;
     for (std::size_t d = 0; d < experiments::objective_distributions().size(); ++d) {
-      const auto& share = chosen.distributions[d].uniform_share;
+      const auto& share = chosen.distributions[d].uniform_strategy_share;
       const double paper = experiments::kPaperUniformShares[d];
       reached = reached && std::abs(share.share - paper) <= experiments::kShareTolerance;
       fmt::print("  {:<10} CPFA_u share {:.1f}% [{:.1f}, {:.1f}]  paper {:.2f}%\n",
@@ -107,7 +107,7 @@ int run_calibrate(const CalibrateOptions& options) {
   for (const auto& score : chosen.distributions)
     fmt::print("  {:<10} ADMA / {:<8} {:.3f} [{:.3f}, {:.3f}]  CPFA_u share {:.1f}%\n",
                sim::distribution_name(score.distribution), score.best_specialist, score.ratio, score.ratio_ci95.low,
-               score.ratio_ci95.high, 100.0 * score.uniform_share.share);
+               score.ratio_ci95.high, 100.0 * score.uniform_strategy_share.share);
   fmt::print("Calibrated file: {}\nReport:          {}/report.md\n", outcome.calibrated_file, options.out);
   return 0;
 }
