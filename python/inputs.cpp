@@ -144,10 +144,17 @@ sim::Scenario make_scenario(const std::string& file, const py::kwargs& settings)
   std::vector<std::string> assignments;
   for (const auto& [key, value] : settings)
     assignments.push_back(py::str(key).cast<std::string>() + "=" + setting_text(value));
-  Overrides overrides(assignments);
-  sim::Scenario scenario = sim::load_scenario(file, &overrides);
-  overrides.reject_unused(sim::scenario_keys());
-  return scenario;
+  try {
+    Overrides overrides(assignments);
+    sim::Scenario scenario = sim::load_scenario(file, &overrides);
+    overrides.reject_unused(sim::scenario_keys());
+    return scenario;
+  } catch (const InputError& error) {
+    // The checks are the command line's; the message names the keyword, not --set.
+    std::string message = error.what();
+    for (std::size_t at = 0; (at = message.find("--set ", at)) != std::string::npos;) message.erase(at, 6);
+    throw InputError("Scenario: " + message);
+  }
 }
 
 py::dict scenario_settings(const sim::Scenario& scenario) {
@@ -188,7 +195,10 @@ sim::CpfaParameters parameters_from_genome(const double* values, py::ssize_t cou
 const sim::Scenario& scenario_or_default(const py::object& scenario) {
   static const sim::Scenario default_scenario = sim::default_scenario();
   if (scenario.is_none()) return default_scenario;
-  return scenario.cast<const sim::Scenario&>();
+  if (py::isinstance<sim::Scenario>(scenario)) return scenario.cast<const sim::Scenario&>();
+  throw py::type_error(fmt::format("scenario: expected a forage.Scenario, got {} (write scenario=forage.Scenario(...), "
+                                   "for example forage.Scenario(duration=60))",
+                                   py::str(py::type::of(scenario).attr("__name__")).cast<std::string>()));
 }
 
 void bind_inputs(py::module_& module) {

@@ -12,6 +12,7 @@
 #include "evaluators/strategy_evaluation.hpp"
 #include "evaluators/trial_runner.hpp"
 #include "python/module.hpp"
+#include "sim/shown_state.hpp"
 #include "sim/world.hpp"
 
 namespace py = pybind11;
@@ -132,12 +133,9 @@ py::array_t<double> resource_positions(const sim::ResourceField& resources) {
   return array;
 }
 
-// Robot states in a trace: 0 travelling (not searching, empty-handed),
-// 1 searching, 2 carrying a resource.
-enum TraceState : std::uint8_t { travelling = 0, searching = 1, carrying = 2 };
-
-py::dict trace(const py::object& given, const std::string& distribution_name, std::uint64_t seed, double interval,
-               const py::object& scenario_object) {
+py::dict trace(const py::object& given, const std::string& distribution_name, std::uint64_t seed, int trial,
+               double interval, const py::object& scenario_object) {
+  if (trial < 0) throw py::value_error(fmt::format("trial = {}: expected 0 or more (the first trial is 0)", trial));
   const sim::Distribution distribution = sim::parse_distribution(distribution_name, "distribution");
   const std::vector<sim::Strategy> strategies = strategies_from(given);
   if (strategies.size() != 1) throw py::value_error("trace: expected one strategy (or one genome)");
@@ -148,7 +146,8 @@ py::dict trace(const py::object& given, const std::string& distribution_name, st
     throw py::value_error(fmt::format("interval = {}: expected at least one tick ({} s)", interval,
                                       1.0 / scenario.ticks_per_second));
 
-  sim::World world(scenario, strategies[0], distribution, seed);
+  // `seed` is a base seed, as everywhere else: the run is evaluate()'s trial `trial`.
+  sim::World world(scenario, strategies[0], distribution, evaluators::trial_seeds(seed, trial + 1).back());
   py::dict trace;
   trace["resources_start"] = resource_positions(world.resources());
   const std::size_t robots = static_cast<std::size_t>(world.robot_count());
@@ -162,7 +161,8 @@ py::dict trace(const py::object& given, const std::string& distribution_name, st
       x.push_back(world.robot_x(robot));
       y.push_back(world.robot_y(robot));
       heading.push_back(world.robot_heading(robot));
-      state.push_back(world.robot_carrying(robot) ? carrying : world.robot_searching(robot) ? searching : travelling);
+      // The replay's and the viewer's states (sim/shown_state.hpp, docs/replay-format.md).
+      state.push_back(static_cast<std::uint8_t>(sim::shown_state(world.robot_activity(robot), world.robot_carrying(robot))));
     }
   };
   {
@@ -204,10 +204,12 @@ void bind_runs(py::module_& module) {
              "`forage evaluate --trials T --seed S` (trial t uses trial_seeds(seed, trials)[t]), in parallel with the "
              "GIL released. Returns a dict of N x trials arrays, one per --csv column (delivered, collisions, ...), "
              "bit-identical to the command line's at any thread count.");
-  module.def("trace", &trace, py::arg("strategy"), py::arg("distribution"), py::arg("seed"),
-             py::arg("interval") = 1.0, py::arg("scenario") = py::none(),
-             "One trial with the given trial seed, sampled every `interval` simulated seconds (and at the end): "
-             "time (T), x, y, heading, state (T x robots; 0 travelling, 1 searching, 2 carrying), delivered (T), "
+  module.def("trace", &trace, py::arg("strategy"), py::arg("distribution"), py::arg("seed") = 1,
+             py::arg("trial") = 0, py::arg("interval") = 1.0, py::arg("scenario") = py::none(),
+             "Trial `trial` (0-based) of evaluate(strategy, distribution, seed=seed), the same run, sampled every "
+             "`interval` simulated seconds (and at the end): "
+             "time (T), x, y, heading, state (T x robots; as a replay's: 0 searching, 1 travelling, 2 returning, 3 carrying), "
+             "delivered (T), "
              "resources_start and resources_end (K x 2), arena_size, nest_radius, and the run's result (as "
              "evaluate()'s columns).");
 }

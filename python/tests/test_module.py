@@ -126,6 +126,13 @@ def test_bad_input_raises_value_error_naming_what_was_expected(small, tmp_path):
         forage.Scenario(robots=0)
     with pytest.raises(ValueError, match="did you mean 'robots'"):
         forage.Scenario(robts=5)
+    # The keyword is named, not the command line's --set (issue 33, cut 7).
+    with pytest.raises(ValueError) as refused:
+        forage.Scenario(duration="soon")
+    assert "--set" not in str(refused.value) and "Scenario: duration=soon" in str(refused.value)
+    # A dict where a Scenario is expected says what to write instead of a cast error.
+    with pytest.raises(TypeError, match=r"expected a forage.Scenario, got dict .*forage.Scenario\(duration=60\)"):
+        forage.evaluate(forage.initial_genomes(1), "uniform", scenario={"duration": 60})
     with pytest.raises(ValueError, match="distribution"):
         forage.evaluate(forage.initial_genomes(1), "clumped", scenario=small)
     genome = forage.initial_genomes(1)[0].copy()
@@ -175,8 +182,8 @@ def test_strategy_files_round_trip(tmp_path):
 
 def test_trace_is_the_same_trial_as_evaluate(small):
     strategy = forage.load_strategy("CPFA_c")
-    seed = forage.trial_seeds(7, 3)[2]
-    trace = forage.trace(strategy, "clustered", seed, interval=2.0, scenario=small)
+    # seed is the base seed, as evaluate()'s (issue 33, cuts 7 and 8: it was the trial's own seed).
+    trace = forage.trace(strategy, "clustered", seed=7, trial=2, interval=2.0, scenario=small)
     columns = forage.evaluate(strategy, "clustered", trials=3, seed=7, scenario=small)
     assert trace["result"]["delivery_hash"] == columns["delivery_hash"][0, 2]
     assert trace["delivered"][-1] == columns["delivered"][0, 2]
@@ -184,14 +191,19 @@ def test_trace_is_the_same_trial_as_evaluate(small):
     assert trace["x"].shape == (samples, SMALL["robots"]) and trace["state"].shape == trace["x"].shape
     assert trace["time"][0] == 0 and np.all(np.diff(trace["time"]) > 0)
     assert np.all(np.diff(trace["delivered"]) >= 0)
-    assert set(np.unique(trace["state"])) <= {0, 1, 2}
+    # The replay's states (issue 33, cut 7: the trace had its own codes, 2 for carrying).
+    assert set(np.unique(trace["state"])) <= {0, 1, 2, 3}
     # A delivery means some robot was seen carrying (the swarm may deliver nothing in a short run).
-    assert trace["delivered"][-1] == 0 or 2 in trace["state"]
+    assert trace["delivered"][-1] == 0 or 3 in trace["state"]
     half = SMALL["arena_size"] / 2
     assert np.all(np.abs(trace["x"]) < half) and np.all(np.abs(trace["y"]) < half)
     placed = trace["result"]["initial_resources"]
     assert trace["resources_start"].shape == (placed, 2)
-    assert trace["resources_end"].shape[0] == placed - trace["delivered"][-1] - np.sum(trace["state"][-1] == 2)
+    assert trace["resources_end"].shape[0] == placed - trace["delivered"][-1] - np.sum(trace["state"][-1] == 3)
+    first = forage.trace(strategy, "clustered", seed=7, interval=2.0, scenario=small)
+    assert first["result"]["delivery_hash"] == columns["delivery_hash"][0, 0]
+    with pytest.raises(ValueError, match="trial = -1"):
+        forage.trace(strategy, "clustered", seed=7, trial=-1, scenario=small)
 
 
 def test_statistics_match_numpy():
@@ -208,6 +220,14 @@ def test_statistics_match_numpy():
     assert math.isclose(test["t"], (a.mean() - b.mean()) / se, rel_tol=1e-12)
     assert 0 < test["p_two_tailed"] < 1
     assert math.isclose(forage.welch_t_test(b, a)["p_two_tailed"], test["p_two_tailed"], rel_tol=1e-12)
+    # The interval is compare's and evaluate's bootstrap (issue 33, cut 4): a skewed
+    # sample whose t-interval goes below zero keeps within [min, max].
+    skewed = np.array([0, 0, 0, 1, 2, 0, 0, 450, 0, 3], dtype=float)
+    t_low = skewed.mean() - 2.262 * skewed.std(ddof=1) / math.sqrt(10)
+    assert t_low < 0
+    interval = forage.summarise(skewed, seed=7)
+    assert 0 <= interval["ci95_low"] < interval["mean"] < interval["ci95_high"] <= 450
+    assert forage.summarise(skewed, seed=7) == interval
     share = forage.share_of(3, 10)
     assert share["ci95_low"] < 0.3 < share["ci95_high"]
     assert forage.format_p_value(1e-6) == "<0.0001"
@@ -220,14 +240,6 @@ def test_installs_into_a_prefix(tmp_path):
     import subprocess
     import sys
     build = os.environ.get("FORAGE_BUILD_DIR")
-    # The interval is compare's and evaluate's bootstrap (issue 33, cut 4): a skewed
-    # sample whose t-interval goes below zero keeps within [min, max].
-    skewed = np.array([0, 0, 0, 1, 2, 0, 0, 450, 0, 3], dtype=float)
-    t_low = skewed.mean() - 2.262 * skewed.std(ddof=1) / math.sqrt(10)
-    assert t_low < 0
-    interval = forage.summarise(skewed, seed=7)
-    assert 0 <= interval["ci95_low"] < interval["mean"] < interval["ci95_high"] <= 450
-    assert forage.summarise(skewed, seed=7) == interval
     if not build:
         pytest.skip("FORAGE_BUILD_DIR is set by ctest")
     subprocess.run(["cmake", "--install", build, "--component", "python", "--prefix", tmp_path], check=True,
