@@ -236,8 +236,10 @@ TEST(EvolveCli, WarningSignalsFinishTheGenerationInProgressEvenWhenRepeated) {
     const fs::path log = scratch("signal_" + name + ".log");
     // Generations of about half a second, so that the signals land inside
     // one (after the previous one's files are written).
-    const pid_t pid = spawn("evolve -d uniform --out " + dir.string() + kSettings +
-                                " --set generations=100000 --set duration=1200 --set population=16",
+    // (kSettings' world with longer trials and a larger population: a setting is given once.)
+    const pid_t pid = spawn("evolve -d uniform --out " + dir.string() +
+                                " --set robots=6 --set resources=200 --set arena_size=10 --set trials=2 --seed 11"
+                                " --threads 2 --set generations=100000 --set duration=1200 --set population=16",
                             log);
     ASSERT_TRUE(wait_inside_generation(dir)) << name;
     const int before = ga::load_checkpoint((dir / "checkpoint.bin").string()).generation;

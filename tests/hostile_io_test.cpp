@@ -169,7 +169,9 @@ TEST(HostilePaths, TheContinueWithCommandOfADirectoryWithSpacesCanBePasted) {
   const fs::path dir = scratch("run with 'spaces'");
   const fs::path log = process_directory() / "continue.log";
   const std::string quoted_dir = "'" + std::string(process_directory() / "run with '\\''spaces'\\''") + "'";
-  const pid_t pid = spawn("evolve -d uniform --out " + quoted_dir + kWorld +
+  // kWorld with 600 s trials (a setting is given once).
+  const pid_t pid = spawn("evolve -d uniform --out " + quoted_dir +
+                              " --set robots=6 --set resources=96 --set arena_size=8 --threads 2"
                               " --set duration=600 --set population=400 --set trials=2 --set generations=50 --seed 4",
                           log);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);

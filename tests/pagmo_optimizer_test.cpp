@@ -194,9 +194,8 @@ TEST(PagmoOptimizer, PopulationsPagmoCannotRunAreRefusedUpFront) {
 
 // --- Through the forage binary -------------------------------------------
 
-const std::string kSettings =
-    " --set duration=120 --set robots=6 --set resources=200 --set arena_size=10"
-    " --set population=8 --set trials=2 --seed 3";
+const std::string kWorld = " --set duration=120 --set robots=6 --set resources=200 --set arena_size=10";
+const std::string kSettings = kWorld + " --set population=8 --set trials=2 --seed 3";
 
 // history.csv without its wall-clock columns (evaluations_per_second, wall_seconds).
 std::string history_without_clock(const fs::path& dir) {
@@ -240,8 +239,8 @@ TEST(PagmoCli, CmaesEvolvesCheckpointsAndResumesExactlyAtAnyThreadCount) {
 TEST(PagmoCli, BadPagmoSettingsAreRefusedBeforeAnythingIsWritten) {
   const fs::path dir = scratch("refused");
   // (elites=1: the default 4 elites need a population of 5 before pagmo is asked.)
-  Result result = forage("evolve -d uniform --out " + dir.string() + kSettings +
-                         " --set population=4 --set elites=1 --optimizer pagmo:sade");
+  Result result = forage("evolve -d uniform --out " + dir.string() + kWorld +
+                         " --set trials=2 --seed 3 --set population=4 --set elites=1 --optimizer pagmo:sade");
   EXPECT_EQ(result.status, 2) << result.output;
   EXPECT_NE(result.output.find("population = 4"), std::string::npos) << result.output;
   EXPECT_FALSE(fs::exists(dir));
