@@ -450,7 +450,8 @@ std::string format_share(const analysis::Share& share) {
 }
 
 std::string calibration_csv(const CalibrationResult& result) {
-  std::string csv = "thresholds,source,pickup_threshold,nest_threshold,distribution,role,runs,adma_mean,best_specialist,"
+  // The thresholds by their gene names (history.csv's columns; a strategy file's keys carry them as comments).
+  std::string csv = "thresholds,source,theta_1,theta_2,distribution,role,runs,adma_mean,best_specialist,"
                     "specialist_mean,ratio,ratio_ci95_low,ratio_ci95_high,uniform_strategy_choices,decisions,uniform_strategy_share,"
                     "uniform_strategy_share_ci95_low,uniform_strategy_share_ci95_high\n";
   const auto rows = [&](const char* label, const CandidateScore& candidate) {
@@ -472,8 +473,8 @@ std::string calibration_csv(const CalibrationResult& result) {
 }
 
 std::string candidates_csv(const CalibrationResult& result) {
-  std::string csv = "candidate,source,pickup_threshold,nest_threshold,ratio_uniform,ratio_clustered,ratio_powerlaw,"
-                    "objective,chosen,response_exponent,pickup_radius,pickup_count,nest_count,uniform_strategy_share_uniform,"
+  std::string csv = "candidate,source,theta_1,theta_2,ratio_uniform,ratio_clustered,ratio_powerlaw,"
+                    "objective,chosen,n,r,c_1,c_2,uniform_strategy_share_uniform,"
                     "uniform_strategy_share_clustered,uniform_strategy_share_powerlaw,share_misfit\n";
   for (std::size_t c = 0; c < result.candidates.size(); ++c) {
     const auto& candidate = result.candidates[c];
@@ -495,8 +496,8 @@ std::string candidates_csv(const CalibrationResult& result) {
 std::string shares_fit_markdown(const CandidateScore& chosen, int runs) {
   const auto& t = chosen.thresholds;
   std::string text = fmt::format(
-      "\n## Fit to the paper's Figure 2\n\nChosen settings: theta_1 {:.4g}, theta_2 {:.4g}, n {:.4g}, radius {:.4g} m, "
-      "counts {:.4g} / {:.4g}; misfit (sum of squared logit differences) {:.4f} on {} runs per distribution.\n\n"
+      "\n## Fit to the paper's Figure 2\n\nChosen settings: theta_1 {:.4g}, theta_2 {:.4g}, n {:.4g}, r {:.4g} m, "
+      "c_1 {:.4g}, c_2 {:.4g}; misfit (sum of squared logit differences) {:.4f} on {} runs per distribution.\n\n"
       "| distribution | paper's CPFA_u share | ADMA's [95% CI] | within {:.0f} points |\n| --- | --- | --- | --- |\n",
       t.pickup, t.nest, t.exponent, t.radius, t.pickup_count, t.nest_count, chosen.share_misfit, runs,
       100 * kShareTolerance);

@@ -106,7 +106,8 @@ TEST(CalibrateShares, FitsAReadingsExponent) {
   EXPECT_NE(history.find("theta_1,theta_2,n"), std::string::npos) << history.substr(0, 600);
   const auto rows = rows_of(dir / "candidates.csv");
   bool moved = false;
-  for (std::size_t r = 1; r < rows.size(); ++r) moved |= std::stod(rows[r][column(rows, "response_exponent")]) != 4.0;
+  // Issue 33, cut 8: candidates.csv names the genes as history.csv does (it said response_exponent for n).
+  for (std::size_t r = 1; r < rows.size(); ++r) moved |= std::stod(rows[r][column(rows, "n")]) != 4.0;
   EXPECT_TRUE(moved) << "no candidate's exponent differs from the file's";
 }
 

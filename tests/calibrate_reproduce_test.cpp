@@ -99,12 +99,21 @@ TEST(Calibrate, KeepsOrImprovesItsObjectiveAndWritesAnAdmaFileEvaluateReproduces
                            "uniform_strategy_share_ci95_low", "uniform_strategy_share_ci95_high"})
     column(calibration, name);
   column(candidates, "uniform_strategy_share_uniform");
+  // And the thresholds have history.csv's gene names in every file (they were theta_1 there and
+  // pickup_threshold here).
+  const auto history = csv_rows(dir / "history.csv");
+  ASSERT_FALSE(history.empty());
+  for (const char* gene : {"theta_1", "theta_2"}) {
+    EXPECT_NE(std::find(history[0].begin(), history[0].end(), gene), history[0].end()) << gene;
+    column(candidates, gene);
+    column(calibration, gene);
+  }
   std::string reported;
   for (const auto& row : calibration)
     if (row[0] == "calibrated" && row[column(calibration, "distribution")] == "uniform") {
       reported = row[column(calibration, "adma_mean")];
-      EXPECT_EQ(std::stod(row[column(calibration, "pickup_threshold")]), adma.pickup_threshold);
-      EXPECT_EQ(std::stod(row[column(calibration, "nest_threshold")]), adma.nest_threshold);
+      EXPECT_EQ(std::stod(row[column(calibration, "theta_1")]), adma.pickup_threshold);
+      EXPECT_EQ(std::stod(row[column(calibration, "theta_2")]), adma.nest_threshold);
     }
   ASSERT_FALSE(reported.empty());
   const std::uint64_t seed = derive_seed(derive_seed(1, experiments::kValidationStream), 0);  // uniform = index 0

@@ -81,8 +81,8 @@ int run_calibrate(const CalibrateOptions& options) {
   if (outcome.resumed_at > 0) fmt::print("Resumed after generation {}\n", outcome.resumed_at);
   if (request.config.objective == experiments::CalibrationObjective::shares) {
     const auto& t = chosen.thresholds;
-    fmt::print("Fitted to the paper's CPFA_u shares after {} generations: theta_1 {} theta_2 {} n {} radius {} counts "
-               "{} / {} ({}), logit misfit {:.4f} on {} fresh runs per distribution (starting settings: {:.4f})\n",
+    fmt::print("Fitted to the paper's CPFA_u shares after {} generations: theta_1 {} theta_2 {} n {} r {} c_1 {} "
+               "c_2 {} ({}), logit misfit {:.4f} on {} fresh runs per distribution (starting settings: {:.4f})\n",
                outcome.state.generation, t.pickup, t.nest, t.exponent, t.radius, t.pickup_count, t.nest_count,
                chosen.source, chosen.share_misfit, request.config.validation_runs, start.share_misfit);
     bool reached = true;
