@@ -70,6 +70,12 @@ std::string provenance_comment(const OutputProvenance& provenance) {
   return text;
 }
 
+std::string strategy_file_head(const std::string& command) {
+  std::string text = comment_line(fmt::format("forage {} commit {}", forage_version(), forage_commit()));
+  if (!command.empty()) text += comment_line("command: " + command);
+  return text;
+}
+
 nlohmann::json provenance_json(const OutputProvenance& provenance) {
   nlohmann::json json;
   json["forage_version"] = forage_version();

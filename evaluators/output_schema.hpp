@@ -43,6 +43,10 @@ struct OutputProvenance {
 //   # strategy CPFA_u: params/CPFA_u.yaml xxh64:...
 // Readers skip lines starting with '#' (pandas comment='#', R comment.char='#').
 std::string provenance_comment(const OutputProvenance& provenance);
+// The head of a strategy file forage writes: "# forage 0.1.0 commit ..." and,
+// when given, "# command: ...", so a file copied out of its run directory
+// still says what made it (the provenance_* keys say how it was chosen).
+std::string strategy_file_head(const std::string& command = "");
 // The same as a JSON object (summary.json's and --json's "provenance").
 nlohmann::json provenance_json(const OutputProvenance& provenance);
 

@@ -613,7 +613,9 @@ void EvolutionRun::write_outputs(const ga::GaState& state, const Rescoring* resc
   std::vector<ga::ExtraColumn> columns = history_cost_columns(state, config_.scenario.duration);
   for (auto& column : history_rescored_columns(state, rescoring)) columns.push_back(std::move(column));
   write_file_atomically(paths_.history, head + ga::history_csv(state.history, state.gene_names, columns));
-  write_file_atomically(paths_.best,
+  // Without the command: a run, its resume and its MPI twin write the same
+  // best.yaml (config.yaml beside it records the command).
+  write_file_atomically(paths_.best, strategy_file_head() +
                         best_strategy_yaml(fmt::format("CPFA_evolved_{}", sim::distribution_name(config_.distribution)),
                                            config_, state, fmt::format("forage evolve --out {}", shell_quoted(paths_.directory)),
                                            rescoring));
@@ -742,8 +744,9 @@ ExportResult export_best(const std::string& directory, const std::string& name, 
     progress.finish();
     return done;
   }();
-  write_file_atomically(to, best_strategy_yaml(name, config, state, fmt::format("forage export {}", directory),
-                                               &rescoring));
+  write_file_atomically(to, strategy_file_head(command_line()) +
+                                best_strategy_yaml(name, config, state, fmt::format("forage export {}", directory),
+                                                   &rescoring));
   const auto& chosen = rescoring.candidates[rescoring.chosen];
   return {to, cpfa_from_genome(chosen.genome), chosen.evolution_fitness, chosen.generation,
           describe_rescored(chosen.rescored)};

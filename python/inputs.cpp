@@ -12,6 +12,7 @@
 #include "core/input_error.hpp"
 #include "core/random.hpp"
 #include "evaluators/cpfa_problem.hpp"
+#include "evaluators/output_schema.hpp"
 #include "evaluators/strategy_evaluation.hpp"
 #include "ga/algorithm.hpp"
 #include "ga/settings.hpp"
@@ -122,7 +123,7 @@ std::string strategy_yaml(const sim::StrategyFile& file) {
 
 // Written atomically; an existing file is kept unless `overwrite` (as `forage export`).
 void save_strategy(const sim::StrategyFile& file, const std::string& path, bool overwrite) {
-  const std::string text = strategy_yaml(file);
+  const std::string text = evaluators::strategy_file_head() + strategy_yaml(file);
   check_output_path(path, "path");
   if (std::filesystem::exists(path) && !overwrite)
     throw InputError(fmt::format("path {}: the file exists; nothing was written (pass overwrite=True)", path));

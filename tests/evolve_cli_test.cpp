@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
 #include "core/input_error.hpp"
 #include "evaluators/cpfa_problem.hpp"
 #include "ga/checkpoint.hpp"
@@ -356,6 +357,12 @@ TEST(EvolveCli, ExportWritesAStrategyThatReadsBackExactly) {
   EXPECT_EQ(file.provenance->seed, "11");
   EXPECT_NE(file.provenance->scenario.find("robots=6"), std::string::npos);
   EXPECT_EQ(file.provenance->fitness, best.provenance->fitness);
+  // Issue 33, cut 9: best.yaml and the exported file say which forage made them; the export, the command.
+  const std::string made_by = fmt::format("# forage {} commit {}\n", forage_version(), forage_commit());
+  EXPECT_EQ(read_whole_file((dir / "best.yaml").string()).rfind(made_by + "# CPFA strategy", 0), 0u);
+  const std::string exported = read_whole_file(to.string());
+  EXPECT_EQ(exported.rfind(made_by + "# command: ", 0), 0u) << exported;
+  EXPECT_NE(exported.find(" export " + dir.string() + " --name CPFA_test --to "), std::string::npos) << exported;
   EXPECT_EQ(file.provenance->rescored_mean, best.provenance->rescored_mean);
   EXPECT_FALSE(file.provenance->rescored_mean.empty());
   // The chosen genome is the rescored.csv row with the highest re-scored mean.
@@ -468,6 +475,10 @@ TEST(EvolveCli, RefineReportsOnFreshSeeds) {
   const std::string written = read_whole_file(out.string());
   EXPECT_NE(written.find("--optimizer nlopt:LN_BOBYQA --budget 15"), std::string::npos) << written;
   EXPECT_EQ(written.find("--algorithm"), std::string::npos) << written;
+  // Issue 33, cut 9: a refined file says which forage made it, and the command.
+  EXPECT_EQ(written.rfind(fmt::format("# forage {} commit {}\n# command: ", forage_version(), forage_commit()), 0), 0u)
+      << written;
+  EXPECT_NE(written.find("refine CPFA_u -d uniform --budget 15 --trials 2"), std::string::npos) << written;
 }
 
 // Issue 33, cut 9: a budget under BOBYQA's 2n + 1 start points changed nothing

@@ -116,6 +116,11 @@ TEST_F(OutputsCli, ExportThenCompareWithFilesDirectoriesAndNamesMixed) {
   const auto adma = sim::load_strategy((root_ / "library/adma_mine.yaml").string());
   ASSERT_TRUE(std::holds_alternative<sim::AdmaSettings>(adma.strategy));
   EXPECT_EQ(adma.name, "ADMA_CPFA_mine");
+  // Issue 33, cut 9: the ADMA file export writes says which forage and which command made it.
+  const std::string adma_text = read_whole_file((root_ / "library/adma_mine.yaml").string());
+  EXPECT_EQ(adma_text.rfind("# forage ", 0), 0u) << adma_text;
+  EXPECT_NE(adma_text.find("# command: "), std::string::npos) << adma_text;
+  EXPECT_NE(adma_text.find("--adma library/adma_mine.yaml"), std::string::npos) << adma_text;
   // Evolved on clustered: the exported set is ADMA's clustered strategy.
   EXPECT_EQ(fs::path(std::get<sim::AdmaSettings>(adma.strategy).clustered_strategy_file).filename(), "CPFA_mine.yaml");
   // Issue 33, cut 6: a partner beside the ADMA file is named by its bare name,

@@ -10,6 +10,7 @@
 #include "core/atomic_file.hpp"
 #include "core/build_info.hpp"
 #include "core/input_error.hpp"
+#include "evaluators/output_schema.hpp"
 #include "optimisers/evolution_run.hpp"
 #include "tools/commands.hpp"
 #include "tools/common_options.hpp"
@@ -82,7 +83,8 @@ int run_export(const ExportOptions& options) {
     sim::AdmaSettings thresholds;
     thresholds.pickup_threshold = options.pickup_threshold;
     thresholds.nest_threshold = options.nest_threshold;
-    write_file_atomically(adma->path, sim::adma_strategy_to_yaml(adma_name,
+    write_file_atomically(adma->path, evaluators::strategy_file_head(command_line()) +
+                                          sim::adma_strategy_to_yaml(adma_name,
                                                                  adma->exported_is_uniform ? exported : partner,
                                                                  adma->exported_is_uniform ? partner : exported,
                                                                  thresholds));

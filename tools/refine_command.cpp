@@ -9,6 +9,7 @@
 #include "core/names.hpp"
 #include "core/progress_bar.hpp"
 #include "evaluators/backend.hpp"
+#include "evaluators/output_schema.hpp"
 #include "optimisers/evolution_run.hpp"
 #include "optimisers/local_refinement.hpp"
 #include "tools/commands.hpp"
@@ -101,7 +102,9 @@ int run_refine(const RefineOptions& options) {
                                     settings.budget, settings.trials,
                                     settings.report_trials, result.original_summary.mean);
     const std::string name = refined_name(options, file.name);
-    write_file_atomically(options.out, sim::cpfa_strategy_to_yaml(name, options.distribution, result.refined, provenance));
+    write_file_atomically(options.out, evaluators::strategy_file_head(command_line()) +
+                                           sim::cpfa_strategy_to_yaml(name, options.distribution, result.refined,
+                                                                      provenance));
     fmt::print("Refined set written to {}\n", options.out);
   }
   return 0;

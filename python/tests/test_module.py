@@ -171,6 +171,8 @@ def test_strategy_files_round_trip(tmp_path):
     loaded = forage.load_strategy(str(path))
     assert loaded.name == "mine" and loaded.evolved_for == "clustered"
     assert np.array_equal(loaded.genome, genome)  # bit for bit through the YAML text
+    # The saved file says which forage made it (issue 33, cut 9).
+    assert path.read_text().startswith("# forage ") and " commit " in path.read_text().splitlines()[0]
     with pytest.raises(ValueError, match="exists"):
         strategy.save(str(path))
     strategy.save(str(path), overwrite=True)
