@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <thread>
 
 #include <fmt/chrono.h>
 #include <fmt/format.h>
@@ -36,6 +37,7 @@
 #include "experiments/study_records.hpp"
 #include "ga/checkpoint.hpp"
 #include "sim/strategy_library.hpp"
+#include "sim/trial.hpp"
 #include "sim/world.hpp"
 
 namespace forage::experiments {
@@ -805,11 +807,29 @@ ReproduceRequest saved_study(const std::string& directory, const std::string& pu
 
 }  // namespace
 
-std::string reproduction_status(const std::string& directory, const std::string& published_library) {
-  const ReproduceRequest request = saved_study(directory, published_library);
+namespace {
+
+// Seconds of one trial of the study's scenario (the published CPFA_u on
+// uniform resources), timed now: the pace before any stage has one.
+double one_trial_seconds(const ReproduceRequest& request, const ReproductionSettings& settings) {
+  const auto strategy = sim::find_strategy("CPFA_u", request.published_library, "library");
+  const auto start = std::chrono::steady_clock::now();
+  sim::run_trial(settings.scenario, strategy.file.strategy, sim::Distribution::uniform, request.seed);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+std::string reproduction_status(const ReproduceRequest& if_not_started) {
+  const std::string& directory = if_not_started.directory;
+  const bool started = fs::exists(path_in(directory, "reproduce.yaml"));
+  const ReproduceRequest request = started ? saved_study(directory, if_not_started.published_library) : if_not_started;
   const ReproductionSettings settings = reproduction_settings(request.scale, request.seed);
   const std::vector<Stage> stages = study_stages(request, settings);
-  std::string text = fmt::format("Study {} ({} scale, seed {})\n", directory, scale_name(request.scale), request.seed);
+  std::string text = started ? fmt::format("Study {} ({} scale, seed {})\n", directory, scale_name(request.scale),
+                                           request.seed)
+                             : fmt::format("Study {} not started: the plan at {} scale, seed {}\n", directory,
+                                           scale_name(request.scale), request.seed);
   std::int64_t total = 0, left = 0, ga_trials = 0;
   double ga_seconds = 0.0;
   for (std::size_t i = 0; i < stages.size(); ++i) {
@@ -831,10 +851,16 @@ std::string reproduction_status(const std::string& directory, const std::string&
                       fs::exists(path_in(directory, "report.md")) ? "done" : "not started");
   const int percent = static_cast<int>(100.0 * static_cast<double>(total - left) / static_cast<double>(std::max<std::int64_t>(total, 1)));
   text += fmt::format("Trials: {} of {} done ({}%)", count_text(total - left), count_text(total), percent);
-  if (left > 0 && ga_trials > 0 && ga_seconds > 0.0)
+  if (left > 0 && ga_trials > 0 && ga_seconds > 0.0) {
     text += fmt::format("; ETA {} at the pace of its GA stages so far ({:.1f} trials/s)",
                         duration_text(static_cast<double>(left) * ga_seconds / static_cast<double>(ga_trials)),
                         static_cast<double>(ga_trials) / ga_seconds);
+  } else if (!started) {
+    const int threads = request.threads > 0 ? request.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const double seconds = one_trial_seconds(request, settings);
+    text += fmt::format("; ETA about {} on {} threads (one trial of its scenario took {:.2f} s just now)",
+                        duration_text(static_cast<double>(left) * seconds / threads), threads, seconds);
+  }
   return text + "\n";
 }
 

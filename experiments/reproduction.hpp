@@ -89,7 +89,10 @@ ReproduceOutcome run_reproduction(const ReproduceRequest& request);
 // `forage reproduce --out DIR --status`: each stage's state (a GA stage's
 // generation and clock), the study's trials done, and an ETA at the pace its
 // GA stages kept. Reads only, so it is safe while the study runs; the scale
-// and seed are the ones DIR was started with. InputError when DIR holds no study.
-std::string reproduction_status(const std::string& directory, const std::string& published_library);
+// and seed are the ones DIR was started with. Before a study starts (no
+// reproduce.yaml in DIR) it is the plan of `if_not_started` (its scale and
+// seed): every stage, its trials and an ETA on its threads from one trial of
+// the study's scenario timed now.
+std::string reproduction_status(const ReproduceRequest& if_not_started);
 
 }  // namespace forage::experiments

@@ -10,7 +10,9 @@ extern "C" {
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -37,7 +39,26 @@ struct CodecChoice {
 CodecChoice codec_for(const std::string& format) {
   if (format == "mp4") return {"mp4", AV_CODEC_ID_H264, AV_PIX_FMT_YUV420P};
   if (format == "webm") return {"webm", AV_CODEC_ID_VP8, AV_PIX_FMT_YUV420P};
-  return {"gif", AV_CODEC_ID_GIF, AV_PIX_FMT_RGB8};
+  return {"gif", AV_CODEC_ID_GIF, AV_PIX_FMT_PAL8};
+}
+
+// A GIF's 256 colours: the 6 x 6 x 6 cube (levels 0, 51, ..., 255) and a ramp
+// of 40 greys. The fixed 3-3-2 palette (RGB8) has 4 blue levels to 8 red and
+// green ones, so the arena's grey borders came out olive; here a grey pixel
+// takes the nearest grey of the ramp and every other the nearest of the cube.
+constexpr int kGifGreys = 40;
+std::uint32_t gif_palette_colour(int index) {
+  const auto argb = [](std::uint32_t r, std::uint32_t g, std::uint32_t b) { return 0xff000000u | r << 16 | g << 8 | b; };
+  if (index < 216) return argb(51u * (index / 36), 51u * (index / 6 % 6), 51u * (index % 6));
+  const auto grey = static_cast<std::uint32_t>(std::lround((index - 216) * 255.0 / (kGifGreys - 1)));
+  return argb(grey, grey, grey);
+}
+std::uint8_t gif_palette_index(int blue, int green, int red) {
+  const int low = std::min({red, green, blue}), high = std::max({red, green, blue});
+  if (high - low <= 12)  // grey (cairo's antialiasing leaves a few levels between channels)
+    return static_cast<std::uint8_t>(216 + std::lround((red + green + blue) / 3.0 * (kGifGreys - 1) / 255.0));
+  const auto level = [](int channel) { return static_cast<int>(std::lround(channel / 51.0)); };
+  return static_cast<std::uint8_t>(36 * level(red) + 6 * level(green) + level(blue));
 }
 
 // One open encoder writing to a temporary file, renamed over the target when
@@ -60,12 +81,27 @@ class Encoder {
 
   void add(const unsigned char* pixels, int stride) {
     check(av_frame_make_writable(frame_), "cannot write a frame");
-    const uint8_t* source[1] = {pixels};
-    const int source_stride[1] = {stride};
-    sws_scale(scaler_, source, source_stride, 0, encoder_->height, frame_->data, frame_->linesize);
+    if (encoder_->pix_fmt == AV_PIX_FMT_PAL8) {
+      add_to_palette_frame(pixels, stride);
+    } else {
+      const uint8_t* source[1] = {pixels};
+      const int source_stride[1] = {stride};
+      sws_scale(scaler_, source, source_stride, 0, encoder_->height, frame_->data, frame_->linesize);
+    }
     frame_->pts = next_pts_++;
     check(avcodec_send_frame(encoder_, frame_), "cannot encode a frame");
     drain();
+  }
+
+  // cairo's B, G, R, x bytes to indices of the GIF palette.
+  void add_to_palette_frame(const unsigned char* pixels, int stride) {
+    auto* palette = reinterpret_cast<std::uint32_t*>(frame_->data[1]);
+    for (int index = 0; index < 256; ++index) palette[index] = gif_palette_colour(index);
+    for (int y = 0; y < encoder_->height; ++y) {
+      const unsigned char* row = pixels + static_cast<std::ptrdiff_t>(y) * stride;
+      std::uint8_t* out = frame_->data[0] + static_cast<std::ptrdiff_t>(y) * frame_->linesize[0];
+      for (int x = 0; x < encoder_->width; ++x) out[x] = gif_palette_index(row[4 * x], row[4 * x + 1], row[4 * x + 2]);
+    }
   }
 
   void finish() {
@@ -108,7 +144,12 @@ class Encoder {
     check(avcodec_parameters_from_context(stream_->codecpar, encoder_), "cannot describe the stream");
     stream_->time_base = encoder_->time_base;
     check(avio_open(&muxer_->pb, temporary_.c_str(), AVIO_FLAG_WRITE), "cannot create the file");
-    check(avformat_write_header(muxer_, nullptr), "cannot write the header");
+    // An MP4's index (moov) goes before the frames, so a browser plays it while it loads.
+    AVDictionary* muxer_options = nullptr;
+    if (choice.codec == AV_CODEC_ID_H264) av_dict_set(&muxer_options, "movflags", "+faststart", 0);
+    const int written = avformat_write_header(muxer_, &muxer_options);
+    av_dict_free(&muxer_options);
+    check(written, "cannot write the header");
     frame_ = av_frame_alloc();
     packet_ = av_packet_alloc();
     if (!frame_ || !packet_) fail("out of memory");
@@ -116,6 +157,7 @@ class Encoder {
     frame_->width = width;
     frame_->height = height;
     check(av_frame_get_buffer(frame_, 0), "cannot allocate a frame");
+    if (encoder_->pix_fmt == AV_PIX_FMT_PAL8) return;  // add_to_palette_frame converts
     // cairo's RGB24 is 32-bit native-endian xRGB: B, G, R, x in memory here.
     scaler_ = sws_getContext(width, height, AV_PIX_FMT_BGR0, width, height, encoder_->pix_fmt, SWS_BILINEAR, nullptr,
                              nullptr, nullptr);

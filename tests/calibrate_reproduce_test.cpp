@@ -348,9 +348,14 @@ TEST(Reproduce, RefusesBadInput) {
   Result result = forage("reproduce --out " + dir.string() + " --scale huge");
   EXPECT_NE(result.status, 0) << result.output;
   EXPECT_FALSE(fs::exists(dir));
-  result = forage("reproduce --out " + dir.string() + " --status");
-  EXPECT_EQ(result.status, 2) << result.output;
-  EXPECT_NE(result.output.find("holds no study (no reproduce.yaml)"), std::string::npos) << result.output;
+  // Issue 33, cut 10: --status before a study starts showed only "holds no study"; it shows the plan
+  // at the scale and seed given, with an ETA, and creates nothing.
+  result = forage("reproduce --out " + dir.string() + " --status --scale tiny --seed 3 --threads 2");
+  EXPECT_EQ(result.status, 0) << result.output;
+  for (const std::string& expected : std::vector<std::string>{dir.string() + " not started: the plan at tiny scale, seed 3",
+                                     "  1  evolve CPFA_u on uniform", "not started", "Trials: 0 of ",
+                                     "; ETA about ", " on 2 threads (one trial of its scenario took "})
+    EXPECT_NE(result.output.find(expected), std::string::npos) << expected << "\n" << result.output;
   EXPECT_FALSE(fs::exists(dir)) << "--status created the directory";
   fs::create_directories(dir);
   write_file_atomically((dir / "notes.txt").string(), "mine\n");

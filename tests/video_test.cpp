@@ -13,8 +13,11 @@ extern "C" {
 
 #include <cairo.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -136,6 +139,57 @@ TEST(Video, Mp4GifWebmDecodeWithTheirFrameCountAndSize) {
     EXPECT_EQ(decoded.height, size_for(320).height);
     EXPECT_FALSE(fs::exists(video.string() + ".tmp-" + std::to_string(::getpid())));
   }
+}
+
+// Issue 33, cut 10: an MP4's index (the moov box) came after its frames (mdat),
+// so a browser had to load the whole file before playing it.
+TEST(Video, AnMp4HasItsIndexBeforeItsFrames) {
+  const fs::path video = scratch() / "streamed.mp4";
+  fs::remove(video);
+  const auto out = forage("render CPFA_c -d clustered" + kShort + " --pixels 200 --fps 5 --speed 60 --to 120 --video " +
+                          video.string());
+  ASSERT_EQ(out.status, 0) << out.text;
+  // The top-level boxes in order: each is a 32-bit big-endian size, then its 4-letter type.
+  std::ifstream file(video, std::ios::binary);
+  std::vector<std::string> boxes;
+  for (unsigned char header[8]; file.read(reinterpret_cast<char*>(header), 8);) {
+    const std::uint64_t size = (std::uint64_t{header[0]} << 24) | (header[1] << 16) | (header[2] << 8) | header[3];
+    boxes.emplace_back(reinterpret_cast<char*>(header + 4), 4);
+    if (size < 8) break;  // 0 (to the end) or 1 (a 64-bit size): not written by this muxer for a short video
+    file.seekg(static_cast<std::streamoff>(size - 8), std::ios::cur);
+  }
+  const auto moov = std::find(boxes.begin(), boxes.end(), "moov"), mdat = std::find(boxes.begin(), boxes.end(), "mdat");
+  ASSERT_NE(moov, boxes.end());
+  ASSERT_NE(mdat, boxes.end());
+  EXPECT_LT(moov - boxes.begin(), mdat - boxes.begin());
+}
+
+// Issue 33, cut 10: the GIF's fixed 3-3-2 palette turned the arena's grey
+// borders olive; greys stay grey.
+TEST(Video, AGifKeepsTheStillsGreysGrey) {
+  const fs::path dir = scratch();
+  const std::string common = "render CPFA_c -d clustered" + kShort + " --pixels 320";
+  ASSERT_EQ(forage(common + " --from 120 --to 120 --video " + (dir / "one.gif").string()).status, 0);
+  ASSERT_EQ(forage(common + " --at 120 --out " + (dir / "at120.png").string()).status, 0);
+  const Decoded decoded = decode((dir / "one.gif").string());
+  ASSERT_EQ(decoded.frames, 1);
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> still(
+      cairo_image_surface_create_from_png((dir / "at120.png").string().c_str()), cairo_surface_destroy);
+  ASSERT_EQ(cairo_image_surface_get_width(still.get()), decoded.width);
+  const unsigned char* data = cairo_image_surface_get_data(still.get());
+  const int stride = cairo_image_surface_get_stride(still.get());
+  int greys = 0, kept = 0;
+  for (int y = 0; y < decoded.height; ++y)
+    for (int x = 0; x < decoded.width; ++x) {
+      const unsigned char* p = data + y * stride + 4 * x;
+      if (p[0] != p[1] || p[1] != p[2] || p[0] < 20 || p[0] > 235) continue;  // a grey, not black or white
+      ++greys;
+      const std::uint8_t* q = &decoded.first[std::size_t(y * decoded.width + x) * 4];
+      const int low = std::min({q[0], q[1], q[2]}), high = std::max({q[0], q[1], q[2]});
+      if (high - low <= 4 && std::abs(q[0] - p[0]) <= 12) ++kept;
+    }
+  ASSERT_GT(greys, 100) << "the still has no grey to test";
+  EXPECT_GE(kept, greys * 99 / 100) << kept << " of " << greys << " grey pixels stayed grey";
 }
 
 // The first frame is the still at --from: same drawing code (the mp4 is lossy).

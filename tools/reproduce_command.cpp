@@ -21,16 +21,16 @@ struct ReproduceOptions {
 };
 
 int run_reproduce(const ReproduceOptions& options) {
-  if (options.status) {
-    fmt::print("{}", experiments::reproduction_status(options.out, params_directory()));
-    return 0;
-  }
   experiments::ReproduceRequest request;
   request.directory = options.out;
   request.scale = experiments::parse_scale(options.scale);
   request.seed = options.seed;
   request.threads = options.threads;
   request.published_library = params_directory();
+  if (options.status) {
+    fmt::print("{}", experiments::reproduction_status(request));
+    return 0;
+  }
   if (!options.evolve_only.empty()) request.evolve_only = sim::parse_distribution(options.evolve_only, "--evolve-only");
   // Placement and memory of the study's scenario, before anything is written.
   check_before_trials(experiments::reproduction_settings(request.scale, request.seed).scenario,
@@ -80,7 +80,8 @@ void add_reproduce_command(CLI::App& app, Action& action) {
                       "(tools/cluster/reproduce.sh)");
   command->add_flag("--status", options->status,
                     "Print each stage's state, the trials done and an ETA, then exit (reads only: safe while the "
-                    "study runs; the scale and seed are the study's own)");
+                    "study runs; the scale and seed are the study's own). Before the study starts: its plan at "
+                    "--scale and --seed, with an ETA from one trial timed now");
   add_threads_option(*command, options->threads);
   command->callback([options, &action] { action = [options] { return run_reproduce(*options); }; });
 }
