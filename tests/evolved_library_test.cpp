@@ -5,12 +5,15 @@
 // failure says so, and `forage reproduce --scale paper` makes a new one.
 #include <filesystem>
 #include <ostream>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.hpp"
 #include "sim/strategy.hpp"
 #include "tests/support/forage_process.hpp"
 
@@ -80,6 +83,26 @@ INSTANTIATE_TEST_SUITE_P(FiveSets, EvolvedLibrary,
                                            EvolvedSet{"CPFA_p", "powerlaw"}, EvolvedSet{"CPFA_j", "jumble"},
                                            EvolvedSet{"CPFA_m", "mystery"}),
                          [](const auto& info) { return std::string(info.param.name); });
+
+// Issue 33, cut 6: the shipped files named the development machine's
+// directories (/work/scratch/study-paper/..., a build's params/); they name
+// the study as STUDY and forage's library as params/.
+TEST(ShippedLibrary, NamesNoDirectoryOfTheMachineThatMadeIt) {
+  const std::regex absolute(R"((^|[ "'(=:])/[A-Za-z])");
+  int files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(fs::path(FORAGE_SOURCE_DIR) / "params")) {
+    const std::string extension = entry.path().extension().string();
+    if (!entry.is_regular_file() || (extension != ".yaml" && extension != ".csv")) continue;
+    ++files;
+    std::istringstream lines(read_whole_file(entry.path().string()));
+    int number = 0;
+    for (std::string line; std::getline(lines, line);) {
+      ++number;
+      EXPECT_FALSE(std::regex_search(line, absolute)) << entry.path() << ":" << number << ": " << line.substr(0, 200);
+    }
+  }
+  EXPECT_GE(files, 15);
+}
 
 }  // namespace
 }  // namespace forage

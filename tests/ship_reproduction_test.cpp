@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -87,17 +88,39 @@ TEST_F(ShipReproduction, PutsTheLibraryHistoriesCalibrationAndReportWhereTheDocs
   const Result run = ship(study_->string() + " --repository " + repository.string() + " --any-scale");
   ASSERT_EQ(run.status, 0) << run.output;
 
+  // The study's files, but naming no directory of the machine that made them (issue 33, cut 6:
+  // shipped provenance named the development machine's paths): the study is STUDY, forage's params/ params/.
+  const std::string study_path = fs::canonical(*study_).string(), params_path = std::string(FORAGE_SOURCE_DIR) + "/params/";
+  const auto as_shipped = [&](std::string text) {
+    for (std::size_t at; (at = text.find(study_path)) != std::string::npos;) text.replace(at, study_path.size(), "STUDY");
+    for (std::size_t at; (at = text.find(params_path)) != std::string::npos;) text.replace(at, params_path.size(), "params/");
+    return text;
+  };
   const fs::path evolved = repository / "params" / "evolved";
+  std::vector<fs::path> shipped_text = {repository / "params" / "ADMA_calibrated.yaml"};
   for (const char* name : {"CPFA_u", "CPFA_c", "CPFA_p", "CPFA_j", "CPFA_m", "ADMA", "ADMA_calibrated"}) {
     const std::string file = std::string(name) + ".yaml";
     ASSERT_TRUE(fs::exists(evolved / file)) << file;
-    EXPECT_EQ(read_whole_file((evolved / file).string()), read_whole_file((*study_ / "library" / file).string()))
+    EXPECT_EQ(read_whole_file((evolved / file).string()),
+              as_shipped(read_whole_file((*study_ / "library" / file).string())))
         << file;
+    shipped_text.push_back(evolved / file);
   }
-  for (const char* distribution : {"uniform", "clustered", "powerlaw", "jumble", "mystery"})
-    EXPECT_EQ(read_whole_file((evolved / "history" / (std::string(distribution) + ".csv")).string()),
-              read_whole_file((*study_ / "evolve" / distribution / "history.csv").string()))
+  for (const char* distribution : {"uniform", "clustered", "powerlaw", "jumble", "mystery"}) {
+    const fs::path history = evolved / "history" / (std::string(distribution) + ".csv");
+    EXPECT_EQ(read_whole_file(history.string()),
+              as_shipped(read_whole_file((*study_ / "evolve" / distribution / "history.csv").string())))
         << distribution;
+    shipped_text.push_back(history);
+  }
+  bool names_the_study = false;
+  for (const auto& file : shipped_text) {
+    const std::string text = read_whole_file(file.string());
+    EXPECT_EQ(text.find(study_path), std::string::npos) << file;
+    EXPECT_EQ(text.find(params_path), std::string::npos) << file;
+    names_the_study |= text.find("STUDY/") != std::string::npos;
+  }
+  EXPECT_TRUE(names_the_study) << "no shipped file says where in the study it came from";
 
   // Every picture the shipped report shows is in docs/reproduction/, and nothing else is.
   const std::string report = read_whole_file((repository / "docs" / "reproduction.md").string());

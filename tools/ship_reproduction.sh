@@ -77,6 +77,18 @@ if grep -o '](\([^)]*\))' "$staging/reproduction.md" | grep -v '^](reproduction/
   fail "$study/report.md: links this script does not ship: $(tr '\n' ' ' < "$staging/unknown")"
 fi
 
+# A shipped file must not name the machine it was made on: the study's own
+# directory becomes STUDY, and the params/ directory the study's forage read
+# (wherever it was installed) params/. Hashes and figures stay as they were.
+sed_literal() { printf '%s' "$1" | sed -e 's/[]\\|&.*^$[]/\\&/g'; }
+study_paths=("$(cd "$study" && pwd -P)" "$(cd "$study" && pwd -L)")
+[[ $study == /* ]] && study_paths+=("${study%/}")
+rewrites=()
+for path in "${study_paths[@]}"; do rewrites+=(-e "s|$(sed_literal "$path")|STUDY|g"); done
+rewrites+=(-e 's|/[^ "]*/params/|params/|g')
+while IFS= read -r -d '' file; do sed -i "${rewrites[@]}" "$file"; done \
+  < <(find "$staging" \( -name '*.yaml' -o -name '*.csv' \) -print0)
+
 rm -rf "$repository/params/evolved" "$repository/docs/reproduction"
 mv "$staging/evolved" "$repository/params/evolved"
 mv "$staging/pictures" "$repository/docs/reproduction"

@@ -14,7 +14,7 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "21"
 provenance_fitness: "349.25"
-provenance_source: "forage export /work/scratch/study-paper/evolve/clustered (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 72 candidates (best of generation 21)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 343.55 on the model it was evolved on)"
+provenance_source: "forage export STUDY/evolve/clustered (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 72 candidates (best of generation 21)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 343.55 on the model it was evolved on)"
 provenance_rescored_mean: "349"  # resources delivered on fresh seeds
 provenance_rescored_ci95_low: "333.925"
 provenance_rescored_ci95_high: "364.500625"

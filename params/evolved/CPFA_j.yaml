@@ -14,7 +14,7 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "51"
 provenance_fitness: "442.25"
-provenance_source: "forage export /work/scratch/study-paper/evolve/jumble (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 83 candidates (best of generation 51)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 420.25 on the model it was evolved on)"
+provenance_source: "forage export STUDY/evolve/jumble (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 83 candidates (best of generation 51)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 420.25 on the model it was evolved on)"
 provenance_rescored_mean: "403.825"  # resources delivered on fresh seeds
 provenance_rescored_ci95_low: "367.546875"
 provenance_rescored_ci95_high: "439.425625"

@@ -14,7 +14,7 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "92"
 provenance_fitness: "398.75"
-provenance_source: "forage export /work/scratch/study-paper/evolve/mystery (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 63 candidates (best of generation 92)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 387.575 on the model it was evolved on)"
+provenance_source: "forage export STUDY/evolve/mystery (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 63 candidates (best of generation 92)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 387.575 on the model it was evolved on)"
 provenance_rescored_mean: "391.075"  # resources delivered on fresh seeds
 provenance_rescored_ci95_low: "355.95"
 provenance_rescored_ci95_high: "424.550625"

@@ -14,7 +14,7 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "97"
 provenance_fitness: "415.375"
-provenance_source: "forage export /work/scratch/study-paper/evolve/powerlaw (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 78 candidates (best of generation 97)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 402.35 on the model it was evolved on)"
+provenance_source: "forage export STUDY/evolve/powerlaw (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 78 candidates (best of generation 97)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 402.35 on the model it was evolved on)"
 provenance_rescored_mean: "408.75"  # resources delivered on fresh seeds
 provenance_rescored_ci95_low: "398.775"
 provenance_rescored_ci95_high: "419.050625"

@@ -14,7 +14,7 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "63"
 provenance_fitness: "492.1875"
-provenance_source: "forage export /work/scratch/study-paper/evolve/uniform (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 87 candidates (best of generation 63)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 493.325 on the model it was evolved on)"
+provenance_source: "forage export STUDY/evolve/uniform (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 87 candidates (best of generation 63)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 493.325 on the model it was evolved on)"
 provenance_rescored_mean: "503.025"  # resources delivered on fresh seeds
 provenance_rescored_ci95_low: "500.525"
 provenance_rescored_ci95_high: "505.65"
