@@ -41,9 +41,14 @@ Result forage_redirected(const std::string& arguments, const std::string& redire
 // -------------------------------------------------------------- group 3
 
 TEST(UnwritableOutput, AStandardOutputThatCannotBeWrittenIsExitOneWithAMessage) {
+  // A study not started yet: its status is a table of stages on standard output.
+  const fs::path study = scratch("status_study");
+  fs::create_directories(study);
+  write_file_atomically((study / "reproduce.yaml").string(), "# a study not started\nscale: tiny\nseed: 3\n");
   for (const std::string& command :
        {std::string("argos-xml CPFA_u -d uniform"), std::string("evaluate CPFA_u -d uniform --trials 1 --csv -") + kWorld,
-        std::string("evaluate CPFA_u -d uniform --trials 1 --json") + kWorld, std::string("--help")}) {
+        std::string("evaluate CPFA_u -d uniform --trials 1 --json") + kWorld, std::string("--help"),
+        "reproduce --status --out " + study.string()}) {
     const Result result = forage_redirected(command, ">/dev/full");
     EXPECT_EQ(result.status, 1) << command << ": " << result.output;
     EXPECT_NE(result.output.find("cannot write the standard output"), std::string::npos) << command << ": "
