@@ -202,17 +202,23 @@ TEST(HostilePaths, TheContinueWithCommandOfADirectoryWithSpacesCanBePasted) {
 
 // -------------------------------------------------------------- group 8
 
+// Every algorithm on every distribution (7 x 5): 3.5 million trials, whose
+// layout alone took 14 s to give way to the signal (a plan of 200,000 was
+// quick enough before too). The memory limit is raised so that a small
+// machine lets the plan start: it is stopped long before its results fill.
 TEST(Signals, SigtermStopsAComparisonOfAHundredThousandRunsWithinASecond) {
   const fs::path dir = scratch("big_compare");
   const fs::path log = process_directory() / "big_compare.log";
+  ::setenv("FORAGE_MEMORY_LIMIT", "64G", 1);
   const pid_t pid = spawn("compare --out " + dir.string() +
-                              " --runs 100000 --distributions uniform --algorithms CPFA_u,DDSA --set duration=60"
-                              " --set robots=6 --set resources=96 --set arena_size=8 --threads 2",
+                              " --runs 100000 --set duration=60 --set robots=6 --set resources=96 --set arena_size=8"
+                              " --threads 2",
                           log);
+  ::unsetenv("FORAGE_MEMORY_LIMIT");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
   while (!fs::exists(dir / "compare_plan.json") && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // trials under way
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the plan laid out, trials to come
   const auto sent = std::chrono::steady_clock::now();
   ::kill(pid, SIGTERM);
   int raw = 0;
