@@ -166,7 +166,14 @@ TEST(ReadBack, AnEditedRescoringIsNotBelievedByExport) {
   text = body.substr(0, header) + row + body.substr(body.find('\n', header)) + text.substr(body.size());
   write_file_atomically(rescored.string(), text);
   ASSERT_EQ(forage("export " + run.string() + " --name mine --to " + after_edit.string()).status, 0);
-  EXPECT_EQ(read_whole_file(after_edit.string()), read_whole_file(honest.string()));
+  // The same strategy and provenance; only the '# command:' line names the other --to.
+  const auto without_command = [](const std::string& text) {
+    const std::size_t start = text.find("# command: ");
+    return start == std::string::npos ? text : text.substr(0, start) + text.substr(text.find('\n', start) + 1);
+  };
+  const std::string exported = read_whole_file(honest.string());
+  ASSERT_NE(exported.find("provenance_rescored_mean"), std::string::npos) << exported;
+  EXPECT_EQ(without_command(read_whole_file(after_edit.string())), without_command(exported));
 }
 
 // `forage ARGUMENTS`, stopped after `seconds` (status 124 then).
