@@ -57,13 +57,12 @@ void ContactSolver::separate(const std::vector<BodyContact>& contacts, double* x
   for (int pass = 0; pass < kPasses; ++pass) {
     for (const auto& contact : contacts) {
       const auto a = static_cast<std::size_t>(contact.first), b = static_cast<std::size_t>(contact.second);
-      const double floor = touching;
       const double dx = x[b] - x[a], dy = y[b] - y[a];
       // Most pairs are clearly apart: their squared distance, rounded, decides that without hypot.
-      if (dx * dx + dy * dy >= floor * floor * kClearlyOutside) continue;
+      if (dx * dx + dy * dy >= touching * touching * kClearlyOutside) continue;
       const double distance = std::hypot(dx, dy);
-      if (distance >= floor || distance == 0) continue;
-      const double push = (floor - distance) / (2 * distance);
+      if (distance >= touching || distance == 0) continue;
+      const double push = (touching - distance) / (2 * distance);
       x[a] -= dx * push, y[a] -= dy * push;
       x[b] += dx * push, y[b] += dy * push;
     }

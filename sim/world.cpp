@@ -229,6 +229,7 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   body_limit_ = scenario_.half_size() - scenario_.robot_radius;
   sensing_reach_ = 2 * scenario_.robot_radius + scenario_.obstacle_range;
   contact_reach_ = 2 * scenario_.robot_radius + 2 * step_per_tick_ * (1 + 1e-6) + 1e-9;
+  looks_cover_contacts_ = sensing_reach_ > contact_reach_;
   ContactSettings contact;
   contact.radius = scenario_.robot_radius;
   contact.tick_seconds = 1.0 / scenario_.ticks_per_second;
@@ -453,7 +454,7 @@ void World::find_contacts() {
 template <typename Visit>
 void World::visit_contact_candidates(int robot, Visit&& visit) const {
   const auto i = static_cast<std::size_t>(robot);
-  if (fast() && neighbours_tick_[i] == tick_ - 1 && sensing_reach_ > contact_reach_) {
+  if (fast() && neighbours_tick_[i] == tick_ - 1 && looks_cover_contacts_) {
     const int* list = neighbours_.data() + i * kNeighbourCapacity;
     for (int n = 0; n < neighbour_count_[i]; ++n) visit(list[n]);
     return;

@@ -208,6 +208,7 @@ class World {
   std::array<std::array<double, 2>, 24> sensor_directions_{};  // the proximity ring, robot frame
   double sensing_reach_ = 0.0;      // centre distance below which the ring can see another robot
   double contact_reach_ = 0.0;      // centre distance below which two bodies can meet within a tick
+  bool looks_cover_contacts_ = false;  // a look's neighbours hold every body a robot can touch next tick
   int decision_ticks_ = 1;          // ticks per decision period
   double resource_far_distance_ = 0.0;  // lower bound on the distance of resources outside the 3 x 3 cells
 
