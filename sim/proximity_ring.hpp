@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 namespace forage::sim {
 
@@ -21,18 +22,19 @@ struct RingRays {
 
 // Each ray's nearest hit so far (infinity: none), updated with the disc of
 // `radius` centred at (centre_x, centre_y) where the ray meets it within
-// `range` and nearer than before; true if any ray's hit changed. Built for
+// `range` and nearer than before; returns the rays whose hit changed (bit k:
+// ray k), so the rays that see anything are the union over a look. Built for
 // the machine's widest vectors (AVX-512, AVX2, or the baseline's SSE2), the
 // one chosen when the program starts.
-bool cast_ring_at_disc(const RingRays& rays, double centre_x, double centre_y, double radius, double range,
+std::uint32_t cast_ring_at_disc(const RingRays& rays, double centre_x, double centre_y, double radius, double range,
                        std::array<double, kRingRays>& hit);
 
 // The body of every build of cast_ring_at_disc, for the compiler to vectorise
 // (and for the tests, built for the baseline instruction set).
-inline bool cast_ring_at_disc_rays(const RingRays& rays, double centre_x, double centre_y, double radius,
-                                   double range, std::array<double, kRingRays>& hit) {
+inline std::uint32_t cast_ring_at_disc_rays(const RingRays& rays, double centre_x, double centre_y, double radius,
+                                            double range, std::array<double, kRingRays>& hit) {
   const double radius_squared = radius * radius;
-  int changed = 0;
+  std::uint32_t changed = 0;
   for (int k = 0; k < kRingRays; ++k) {
     // ray_to_disc's expressions in its order; a ray that starts inside the disc, points away from it or
     // passes it by leaves its hit as it was.
@@ -44,9 +46,9 @@ inline bool cast_ring_at_disc_rays(const RingRays& rays, double centre_x, double
     // & rather than &&: no branch, so the rays stay in one vector.
     const bool nearer = (c >= 0) & (b < 0) & (discriminant >= 0) & (along <= range) & (along < hit[k]);
     hit[k] = nearer ? along : hit[k];
-    changed |= nearer;
+    changed |= static_cast<std::uint32_t>(nearer) << k;
   }
-  return changed != 0;
+  return changed;
 }
 
 }  // namespace forage::sim

@@ -6,6 +6,20 @@
 
 namespace forage::sim {
 
+// A sensor's ray in the world frame: it points along the sensor's direction
+// (sensor_x, sensor_y) in the robot's frame, turned by the robot's heading
+// (heading_x, heading_y), and starts on the rim of the robot's body of
+// `radius` at (x, y).
+struct SensorRay {
+  double origin_x, origin_y, direction_x, direction_y;
+};
+
+inline SensorRay sensor_ray(double x, double y, double heading_x, double heading_y, double sensor_x, double sensor_y,
+                            double radius) {
+  const double ux = heading_x * sensor_x - heading_y * sensor_y, uy = heading_x * sensor_y + heading_y * sensor_x;
+  return {x + radius * ux, y + radius * uy, ux, uy};
+}
+
 // Distance along a ray (origin, unit direction) to a disc, or infinity when
 // the ray misses it. A ray that starts inside the disc does not see it: ARGoS
 // casts the ring's rays with chipmunk's segment query, which reports only

@@ -129,27 +129,15 @@ SensorWindow sensors_facing(double dx, double dy, double ux, double uy, double d
 
 // ---- The robot's sensors and actuators -------------------------------------
 
-double RobotIo::x() const { return world_.x_[static_cast<std::size_t>(robot_)]; }
-double RobotIo::y() const { return world_.y_[static_cast<std::size_t>(robot_)]; }
-double RobotIo::heading() const { return world_.heading_[static_cast<std::size_t>(robot_)]; }
-std::int64_t RobotIo::tick() const { return world_.tick_; }
-int RobotIo::ticks_per_second() const { return world_.scenario_.ticks_per_second; }
-ProximityVector RobotIo::proximity() { return world_.sense_proximity(robot_); }
-bool RobotIo::carrying() const { return world_.carrying_[static_cast<std::size_t>(robot_)] != 0; }
-bool RobotIo::at_nest() const {
-  const double r = world_.scenario_.nest_radius;
-  return x() * x() + y() * y() < r * r;
-}
+ProximityVector RobotIo::look() { return world_.sense_proximity(index()); }
 double RobotIo::arena_half_size() const { return world_.scenario_.half_size(); }
-Random& RobotIo::random() { return world_.robot_random_[static_cast<std::size_t>(robot_)]; }
+Random& RobotIo::random() { return world_.robot_random_[robot_]; }
 const PheromoneBoard& RobotIo::nest_pheromones() const { return world_.pheromones_; }
-void RobotIo::set_wheels(Wheels wheels) { world_.wheels_[static_cast<std::size_t>(robot_)] = wheels; }
-void RobotIo::show(Activity activity) { world_.activity_[static_cast<std::size_t>(robot_)] = activity; }
 
 int RobotIo::pick_up() {
-  const auto i = static_cast<std::size_t>(robot_);
+  const std::size_t i = robot_;
   if (world_.carrying_[i]) return -1;
-  const int resource = world_.find_resource_in_reach(robot_);
+  const int resource = world_.find_resource_in_reach(index());
   if (resource < 0) return -1;
   world_.resources_.remove(resource);
   world_.carrying_[i] = 1;
@@ -159,7 +147,7 @@ int RobotIo::pick_up() {
 int RobotIo::resources_near(double radius) const { return world_.resources_.count_within(x(), y(), radius); }
 
 bool RobotIo::deliver() {
-  const auto i = static_cast<std::size_t>(robot_);
+  const std::size_t i = robot_;
   if (!world_.carrying_[i] || !at_nest()) return false;
   world_.carrying_[i] = 0;
   ++world_.delivered_;
@@ -178,7 +166,7 @@ void RobotIo::record_collision() { ++world_.collisions_; }
 void RobotIo::record_site_fidelity_return() { ++world_.site_fidelity_returns_; }
 void RobotIo::record_decision(DecisionPoint point, double stimulus, StrategyChoice choice) {
   ++(choice == StrategyChoice::uniform ? world_.uniform_choices_ : world_.clustered_choices_);
-  if (world_.record_decisions_) world_.decisions_.push_back({world_.tick_, robot_, point, stimulus, choice});
+  if (world_.record_decisions_) world_.decisions_.push_back({world_.tick_, index(), point, stimulus, choice});
 }
 
 // ---- The world ---------------------------------------------------------------
@@ -247,6 +235,9 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
   coarse_robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
   place_initial_resources(distribution);
+  robot_arrays_ = {x_.data(), y_.data(), heading_.data(), carrying_.data(), wheels_.data(), activity_.data(),
+                   robot_clear_until_.data(), &proximity_shortcuts_, &tick_, scenario_.ticks_per_second,
+                   scenario_.nest_radius * scenario_.nest_radius};
 }
 
 void World::place_start_grid() {
@@ -482,8 +473,11 @@ void World::rotate(int robot, double angle) {
 
 void World::refresh_direction(std::size_t robot) {
   if (!direction_stale_[robot]) return;
-  direction_x_[robot] = std::cos(heading_[robot]);
-  direction_y_[robot] = std::sin(heading_[robot]);
+  // One read of the heading, so the compiler makes both of one sincos call (glibc's sincos gives
+  // cos's and sin's results to the bit).
+  const double heading = heading_[robot];
+  direction_x_[robot] = std::cos(heading);
+  direction_y_[robot] = std::sin(heading);
   direction_stale_[robot] = 0;
 }
 
@@ -524,21 +518,19 @@ ProximityVector World::sense_proximity_fast(int robot) {
   const double x = x_[i], y = y_[i];
   const double reach_squared = sensing_reach_ * sensing_reach_;
   double closest_squared = std::numeric_limits<double>::infinity();
-  std::array<int, kNeighbourCapacity> neighbours;
+  // Without a branch on the distance (in a crowd it mispredicts): every robot visited is written to the
+  // next free slot and counted if within reach; the slot past the capacity takes the overflow's writes.
+  std::array<int, kNeighbourCapacity + 1> neighbours;
   int count = 0;
-  bool overflow = false;
   robot_index_.visit_near(x, y, [&](int other) {
-    if (other == robot) return;
     const double ox = x_[static_cast<std::size_t>(other)], oy = y_[static_cast<std::size_t>(other)];
     const double distance_squared = (ox - x) * (ox - x) + (oy - y) * (oy - y);
-    closest_squared = std::min(closest_squared, distance_squared);
-    if (distance_squared >= reach_squared) return;
-    if (count < kNeighbourCapacity)
-      neighbours[static_cast<std::size_t>(count++)] = other;
-    else
-      overflow = true;
+    const bool other_robot = other != robot;
+    closest_squared = other_robot ? std::min(closest_squared, distance_squared) : closest_squared;
+    neighbours[static_cast<std::size_t>(std::min(count, kNeighbourCapacity))] = other;
+    count += static_cast<int>(other_robot & (distance_squared < reach_squared));
   });
-  if (overflow) {
+  if (count > kNeighbourCapacity) {
     neighbours_tick_[i] = -1;
     return sense_proximity_reference(robot);
   }
@@ -550,30 +542,28 @@ ProximityVector World::sense_proximity_fast(int robot) {
   static_assert(kProximitySensors == kRingRays);
   std::array<double, kProximitySensors> hit;
   hit.fill(std::numeric_limits<double>::infinity());
-  const bool seen = count > 0 && cast_ring_at_neighbours(robot, neighbours.data(), count, hit);
-  if (seen) {
+  const std::uint32_t seen = count > 0 ? cast_ring_at_neighbours(robot, neighbours.data(), count, hit) : 0;
+  if (seen != 0) {
     robot_clear_until_[i] = -1;
-    return reading_of(hit);
+    return reading_of(hit, seen);
   }
   remember_robot_clearance(robot, closest_squared);
   return reading;
 }
 
-// The robot's 24 rays in the world frame (cast_ray's expressions), cast at each neighbour's body; true if
-// any ray hit.
-bool World::cast_ring_at_neighbours(int robot, const int* neighbours, int count,
-                                    std::array<double, kProximitySensors>& hit) const {
+// The robot's 24 rays in the world frame, cast at each neighbour's body; the rays that hit anything.
+std::uint32_t World::cast_ring_at_neighbours(int robot, const int* neighbours, int count,
+                                             std::array<double, kProximitySensors>& hit) const {
   const auto i = static_cast<std::size_t>(robot);
-  const double x = x_[i], y = y_[i], ux0 = direction_x_[i], uy0 = direction_y_[i];
   const double body = scenario_.robot_radius;
   RingRays rays;
   for (std::size_t k = 0; k < kProximitySensors; ++k) {
-    const auto& sensor = sensor_directions_[k];
-    const double ux = ux0 * sensor[0] - uy0 * sensor[1], uy = ux0 * sensor[1] + uy0 * sensor[0];
-    rays.direction_x[k] = ux, rays.direction_y[k] = uy;
-    rays.origin_x[k] = x + body * ux, rays.origin_y[k] = y + body * uy;
+    const SensorRay ray = sensor_ray(x_[i], y_[i], direction_x_[i], direction_y_[i], sensor_directions_[k][0],
+                                     sensor_directions_[k][1], body);
+    rays.origin_x[k] = ray.origin_x, rays.origin_y[k] = ray.origin_y;
+    rays.direction_x[k] = ray.direction_x, rays.direction_y[k] = ray.direction_y;
   }
-  bool seen = false;
+  std::uint32_t seen = 0;
   for (int n = 0; n < count; ++n) {
     const auto j = static_cast<std::size_t>(neighbours[n]);
     seen |= cast_ring_at_disc(rays, x_[j], y_[j], body, scenario_.obstacle_range, hit);
@@ -587,22 +577,22 @@ bool World::cast_ray(int k, double x, double y, double ux0, double uy0, double o
                      std::array<double, kProximitySensors>& hit) const {
   const double body = scenario_.robot_radius;
   const auto& sensor = sensor_directions_[static_cast<std::size_t>(k)];
-  const double ux = ux0 * sensor[0] - uy0 * sensor[1], uy = ux0 * sensor[1] + uy0 * sensor[0];
-  const double along = ray_to_disc(x + body * ux, y + body * uy, ux, uy, ox, oy, body);
+  const SensorRay ray = sensor_ray(x, y, ux0, uy0, sensor[0], sensor[1], body);
+  const double along = ray_to_disc(ray.origin_x, ray.origin_y, ray.direction_x, ray.direction_y, ox, oy, body);
   if (along > scenario_.obstacle_range || along >= hit[static_cast<std::size_t>(k)]) return false;
   hit[static_cast<std::size_t>(k)] = along;
   return true;
 }
 
-// The ring's summed reading from each sensor's nearest hit (infinity: none).
-ProximityVector World::reading_of(const std::array<double, kProximitySensors>& hit) const {
+// The ring's summed reading from each sensor's nearest hit: the sensors of `seen` (bit k: sensor k,
+// whose hit is within range), in sensor order.
+ProximityVector World::reading_of(const std::array<double, kProximitySensors>& hit, std::uint32_t seen) const {
   ProximityVector reading;
-  for (int k = 0; k < kProximitySensors; ++k) {
-    const double along = hit[static_cast<std::size_t>(k)];
-    if (along > scenario_.obstacle_range) continue;
-    const double value = footbot_proximity_reading(along);
-    reading.x += value * sensor_directions_[static_cast<std::size_t>(k)][0];
-    reading.y += value * sensor_directions_[static_cast<std::size_t>(k)][1];
+  for (; seen != 0; seen &= seen - 1) {
+    const auto k = static_cast<std::size_t>(std::countr_zero(seen));
+    const double value = footbot_proximity_reading(hit[k]);
+    reading.x += value * sensor_directions_[k][0];
+    reading.y += value * sensor_directions_[k][1];
   }
   reading.x /= kProximitySensors;
   reading.y /= kProximitySensors;
@@ -619,7 +609,7 @@ ProximityVector World::sense_proximity_reference(int robot) {
   double closest_squared = std::numeric_limits<double>::infinity();
   std::array<double, kProximitySensors> hit;
   hit.fill(std::numeric_limits<double>::infinity());
-  bool seen = false;
+  std::uint32_t seen = 0;
   robot_index_.visit_near(x, y, [&](int other) {
     if (other == robot) return;
     const double ox = x_[static_cast<std::size_t>(other)], oy = y_[static_cast<std::size_t>(other)];
@@ -630,12 +620,13 @@ ProximityVector World::sense_proximity_reference(int robot) {
                                     ? sensors_facing(ox - x, oy - y, ux0, uy0, distance_squared, body)
                                     : SensorWindow{0, kProximitySensors};
     for (int n = 0; n < window.count; ++n) {
-      seen |= cast_ray((window.first + n) % kProximitySensors, x, y, ux0, uy0, ox, oy, hit);
+      const int k = (window.first + n) % kProximitySensors;
+      seen |= static_cast<std::uint32_t>(cast_ray(k, x, y, ux0, uy0, ox, oy, hit)) << k;
     }
   });
-  if (seen) {
+  if (seen != 0) {
     robot_clear_until_[i] = -1;
-    return reading_of(hit);
+    return reading_of(hit, seen);
   }
   if (proximity_shortcuts_) remember_robot_clearance(robot, closest_squared);
   return reading;
@@ -697,7 +688,7 @@ void World::run_controllers() {
   std::visit(
       [&](auto& controller) {
         for (int robot = 0; robot < scenario_.robots; ++robot) {
-          RobotIo io(*this, robot);
+          RobotIo io(*this, robot_arrays_, robot);
           if (!profiling_) {
             controller.step(robot, io);
             continue;

@@ -146,9 +146,10 @@ class World {
   ProximityVector sense_proximity_reference(int robot);
   bool cast_ray(int k, double x, double y, double ux0, double uy0, double ox, double oy,
                 std::array<double, 24>& hit) const;
-  ProximityVector reading_of(const std::array<double, 24>& hit) const;
+  ProximityVector reading_of(const std::array<double, 24>& hit, std::uint32_t seen) const;
   ProximityVector sense_proximity_fast(int robot);
-  bool cast_ring_at_neighbours(int robot, const int* neighbours, int count, std::array<double, 24>& hit) const;
+  std::uint32_t cast_ring_at_neighbours(int robot, const int* neighbours, int count,
+                                        std::array<double, 24>& hit) const;
   void remember_robot_clearance(int robot, double closest_squared);
   int find_resource_in_reach(int robot);
   void record_trail_sample();
@@ -189,6 +190,8 @@ class World {
   // sensing reach exceeds the contact reach: every body it can touch is in the list.
   std::vector<int> neighbours_, neighbour_count_;
   std::vector<std::int64_t> neighbours_tick_;
+
+  RobotArrays robot_arrays_;  // the view of the arrays above that RobotIo reads and writes
 
   ResourceField resources_;
   PheromoneBoard pheromones_;

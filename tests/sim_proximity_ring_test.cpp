@@ -21,23 +21,22 @@ RingRays rays_of(double x, double y, double heading) {
   const double ux0 = std::cos(heading), uy0 = std::sin(heading);
   for (int k = 0; k < kRingRays; ++k) {
     const double angle = 7.5 * std::numbers::pi / 180 + k * std::numbers::pi / 12;
-    const double s0 = std::cos(angle), s1 = std::sin(angle);
-    const double ux = ux0 * s0 - uy0 * s1, uy = ux0 * s1 + uy0 * s0;
-    rays.direction_x[k] = ux, rays.direction_y[k] = uy;
-    rays.origin_x[k] = x + kRadius * ux, rays.origin_y[k] = y + kRadius * uy;
+    const SensorRay ray = sensor_ray(x, y, ux0, uy0, std::cos(angle), std::sin(angle), kRadius);
+    rays.direction_x[k] = ray.direction_x, rays.direction_y[k] = ray.direction_y;
+    rays.origin_x[k] = ray.origin_x, rays.origin_y[k] = ray.origin_y;
   }
   return rays;
 }
 
-// What the reference engine's cast_ray does, one ray at a time.
-bool cast_one_by_one(const RingRays& rays, double cx, double cy, std::array<double, kRingRays>& hit) {
-  bool changed = false;
+// What the reference engine's cast_ray does, one ray at a time: the rays whose hit changed.
+std::uint32_t cast_one_by_one(const RingRays& rays, double cx, double cy, std::array<double, kRingRays>& hit) {
+  std::uint32_t changed = 0;
   for (int k = 0; k < kRingRays; ++k) {
     const double along = ray_to_disc(rays.origin_x[k], rays.origin_y[k], rays.direction_x[k], rays.direction_y[k],
                                      cx, cy, kRadius);
     if (along > kRange || along >= hit[k]) continue;
     hit[k] = along;
-    changed = true;
+    changed |= 1u << k;
   }
   return changed;
 }
@@ -56,7 +55,7 @@ TEST(ProximityRing, EveryRayHitsWhereRayToDiscSaysToTheBit) {
     for (int neighbour = 0; neighbour < 3; ++neighbour) {
       const double distance = 0.05 + 0.3 * unit(random), bearing = 2 * std::numbers::pi * unit(random);
       const double cx = x + distance * std::cos(bearing), cy = y + distance * std::sin(bearing);
-      const bool changed = cast_one_by_one(rays, cx, cy, expected);
+      const std::uint32_t changed = cast_one_by_one(rays, cx, cy, expected);
       EXPECT_EQ(cast_ring_at_disc(rays, cx, cy, kRadius, kRange, widest), changed);
       EXPECT_EQ(cast_ring_at_disc_rays(rays, cx, cy, kRadius, kRange, baseline), changed);
       inside += distance < 2 * kRadius;
@@ -78,19 +77,21 @@ TEST(ProximityRing, ARayStartingInsideTheDiscOrPointingAwaySeesNothing) {
   std::array<double, kRingRays> hit;
   hit.fill(std::numeric_limits<double>::infinity());
   // A disc centred on sensor 0's origin: that ray starts inside it.
-  EXPECT_FALSE(cast_ring_at_disc_rays(rays, rays.origin_x[0], rays.origin_y[0], 0.01, kRange, hit));
+  EXPECT_EQ(cast_ring_at_disc_rays(rays, rays.origin_x[0], rays.origin_y[0], 0.01, kRange, hit), 0u);
   EXPECT_TRUE(std::isinf(hit[0]));
   // A disc straight ahead, 5 cm past the rim of sensor 0's ray: only rays towards it hit, the nearest first.
   const double cx = rays.origin_x[0] + (0.05 + kRadius) * rays.direction_x[0];
   const double cy = rays.origin_y[0] + (0.05 + kRadius) * rays.direction_y[0];
   hit.fill(std::numeric_limits<double>::infinity());
-  EXPECT_TRUE(cast_ring_at_disc(rays, cx, cy, kRadius, kRange, hit));
+  const std::uint32_t seen = cast_ring_at_disc(rays, cx, cy, kRadius, kRange, hit);
+  EXPECT_NE(seen & 1u, 0u);
+  EXPECT_EQ(seen & (1u << 12), 0u);
   EXPECT_NEAR(hit[0], 0.05, 1e-12);
   EXPECT_TRUE(std::isinf(hit[12]));  // the sensor opposite
   // A nearer hit is kept; a farther one does not replace it.
   std::array<double, kRingRays> nearer = hit;
   nearer[0] = 0.01;
-  cast_ring_at_disc(rays, cx, cy, kRadius, kRange, nearer);
+  EXPECT_EQ(cast_ring_at_disc(rays, cx, cy, kRadius, kRange, nearer) & 1u, 0u);
   EXPECT_EQ(nearer[0], 0.01);
   EXPECT_EQ(nearer[1], hit[1]);
 }
