@@ -13,6 +13,7 @@ endif()
 add_library(forage_experiments STATIC
   adma_calibration.cpp
   adma_study.cpp
+  shared_specialist_runs.cpp
   fidelity.cpp
   reproduction.cpp
 )

@@ -13,6 +13,7 @@
 #include "core/run_directory.hpp"
 #include "core/run_lock.hpp"
 #include "evaluators/backend.hpp"
+#include "experiments/shared_specialist_runs.hpp"
 #include "optimisers/evolution_run.hpp"
 #include "ga/checkpoint.hpp"
 #include "ga/history.hpp"
@@ -262,15 +263,22 @@ std::int64_t CalibrationProblem::trials_per_evaluation(std::int64_t individuals,
                               objective_distributions().size(), config_.runs);
 }
 
-std::int64_t calibration_trials_left(const CalibrationConfig& config, std::size_t specialists, int generations_done) {
+std::int64_t calibration_trials_left(const CalibrationConfig& config, std::size_t specialists, int generations_done,
+                                     bool specialists_rescored) {
   const std::int64_t generations_left = std::max(0, config.ga.generations - generations_done);
   const std::int64_t genetic = generations_left * config.ga.trials *
                                block_trials(config.ga.population, specialists_in_ga(config, specialists),
                                             objective_distributions().size(), config.runs);
-  const std::int64_t rescoring = block_trials(1 + config.ga.generations + config.finalists, specialists,
+  const std::size_t rescored = specialists_rescored ? specialists : 0;
+  const std::int64_t rescoring = block_trials(1 + config.ga.generations + config.finalists, rescored,
                                               objective_distributions().size(), config.validation_runs);
-  const std::int64_t validation = block_trials(2, specialists, validation_distributions().size(), config.validation_runs);
+  const std::int64_t validation = block_trials(2, rescored, validation_distributions().size(), config.validation_runs);
   return genetic + rescoring + validation;
+}
+
+std::int64_t specialist_rescoring_trials(const CalibrationConfig& config, std::size_t specialists) {
+  return calibration_trials_left(config, specialists, config.ga.generations, true) -
+         calibration_trials_left(config, specialists, config.ga.generations, false);
 }
 
 void CalibrationProblem::evaluate(const Eigen::MatrixXd& genomes, std::span<const std::uint64_t> trial_seeds,
@@ -306,13 +314,45 @@ void CalibrationProblem::evaluate(const Eigen::MatrixXd& genomes, std::span<cons
 
 namespace {
 
-void score_on(const CalibrationConfig& config, const CalibrationInputs& inputs,
-                                        evaluators::TrialRunner& runner, const std::vector<Thresholds>& candidates,
-                                        const std::vector<sim::Distribution>& distributions, std::uint64_t seed,
-                                        const std::function<void()>& on_trial_done,
-                                        std::vector<std::vector<DistributionScore>>& scores) {
-  const auto results =
-      run_block(config, inputs, runner, candidates, distributions, seed, config.validation_runs, on_trial_done);
+// The specialists' runs on `distributions` in the re-scoring block of `seed`.
+SpecialistBlock rescoring_block(const CalibrationConfig& config, const std::vector<sim::FoundStrategy>& specialists,
+                                const std::vector<sim::Distribution>& distributions, std::uint64_t seed) {
+  return {&config.scenario, &specialists, distributions, seed, config.validation_runs};
+}
+
+// The candidates and the specialists on `validation_runs` runs of each of
+// `distributions` in the block of `seed`, under a progress bar. With `shared`,
+// the specialists' runs come from it when it holds the block, and go into it
+// when it does not.
+void score_on(const CalibrationConfig& config, const CalibrationInputs& inputs, evaluators::TrialRunner& runner,
+              const std::vector<Thresholds>& candidates, const std::vector<sim::Distribution>& distributions,
+              std::uint64_t seed, const SharedSpecialistRuns* shared, const std::string& label,
+              std::vector<std::vector<DistributionScore>>& scores) {
+  const SpecialistBlock block = rescoring_block(config, inputs.specialists, distributions, seed);
+  const std::optional<SpecialistDelivered> known = shared ? shared->find(block) : std::nullopt;
+  const CalibrationInputs only_adma{inputs.adma, {}};
+  const std::size_t run_strategies = candidates.size() + (known ? 0 : inputs.specialists.size());
+  ProgressBar progress(label, static_cast<std::int64_t>(run_strategies * distributions.size()) * config.validation_runs);
+  auto results = run_block(config, known ? only_adma : inputs, runner, candidates, distributions, seed,
+                           config.validation_runs, [&] { progress.advance(); });
+  progress.finish();
+  if (known) {
+    for (const auto& specialist : *known) {
+      auto& by_distribution = results.emplace_back();
+      for (const auto& runs : specialist) {
+        auto& by_run = by_distribution.emplace_back();
+        for (const int delivered : runs) by_run.push_back(sim::RunResult{.resources_delivered = delivered});
+      }
+    }
+  } else if (shared) {
+    SpecialistDelivered delivered(inputs.specialists.size());
+    for (std::size_t k = 0; k < inputs.specialists.size(); ++k)
+      for (const auto& runs : results[candidates.size() + k]) {
+        auto& by_run = delivered[k].emplace_back();
+        for (const auto& run : runs) by_run.push_back(run.resources_delivered);
+      }
+    shared->store(block, delivered);
+  }
   scores.assign(candidates.size(), {});
   for (std::size_t c = 0; c < candidates.size(); ++c)
     for (std::size_t d = 0; d < distributions.size(); ++d) {
@@ -360,20 +400,16 @@ std::vector<CandidateScore> candidates_of(const CalibrationConfig& config, const
 }
 
 CalibrationResult rescore(const CalibrationConfig& config, const CalibrationInputs& inputs,
-                          evaluators::TrialRunner& runner, const ga::GaState& state) {
+                          evaluators::TrialRunner& runner, const ga::GaState& state,
+                          const SharedSpecialistRuns* shared) {
   CalibrationResult result;
   result.candidates = candidates_of(config, inputs, state);
   result.validation_seed = derive_seed(config.ga.seed, kValidationStream);
   std::vector<Thresholds> thresholds;
   for (const auto& candidate : result.candidates) thresholds.push_back(candidate.thresholds);
-  const auto per_candidate = static_cast<std::int64_t>(config.validation_runs) *
-                             static_cast<std::int64_t>(objective_distributions().size());
-  ProgressBar progress("calibrate: re-scoring candidates on fresh seeds",
-                       per_candidate * static_cast<std::int64_t>(thresholds.size() + inputs.specialists.size()));
   std::vector<std::vector<DistributionScore>> scores;
-  score_on(config, inputs, runner, thresholds, objective_distributions(), result.validation_seed,
-           [&] { progress.advance(); }, scores);
-  progress.finish();
+  score_on(config, inputs, runner, thresholds, objective_distributions(), result.validation_seed, shared,
+           "calibrate: re-scoring candidates on fresh seeds", scores);
   for (std::size_t c = 0; c < result.candidates.size(); ++c) {
     auto& candidate = result.candidates[c];
     candidate.distributions = std::move(scores[c]);
@@ -393,18 +429,25 @@ CalibrationResult rescore(const CalibrationConfig& config, const CalibrationInpu
   // The validation distributions, for the starting and the chosen thresholds.
   std::vector<Thresholds> validated{result.candidates[0].thresholds};
   if (result.chosen != 0) validated.push_back(result.candidates[result.chosen].thresholds);
-  ProgressBar validation("calibrate: validation on jumble and mystery",
-                         static_cast<std::int64_t>(config.validation_runs) *
-                             static_cast<std::int64_t>(validation_distributions().size()) *
-                             static_cast<std::int64_t>(validated.size() + inputs.specialists.size()));
-  score_on(config, inputs, runner, validated, validation_distributions(), result.validation_seed,
-           [&] { validation.advance(); }, scores);
-  validation.finish();
+  score_on(config, inputs, runner, validated, validation_distributions(), result.validation_seed, shared,
+           "calibrate: validation on jumble and mystery", scores);
   for (auto& score : scores[0]) result.candidates[0].distributions.push_back(score);
   if (result.chosen != 0)
     for (auto& score : scores[1]) result.candidates[result.chosen].distributions.push_back(score);
   return result;
 }
+
+}  // namespace
+
+bool specialist_rescoring_stored(const CalibrationConfig& config, const std::vector<sim::FoundStrategy>& specialists,
+                                 const std::string& directory) {
+  const SharedSpecialistRuns shared(directory);
+  const std::uint64_t seed = derive_seed(config.ga.seed, kValidationStream);
+  return fs::exists(shared.path_of(rescoring_block(config, specialists, objective_distributions(), seed))) &&
+         fs::exists(shared.path_of(rescoring_block(config, specialists, validation_distributions(), seed)));
+}
+
+namespace {
 
 // ---------------------------------------------------------------------------
 // Files
@@ -692,7 +735,10 @@ CalibrateOutcome run_calibration(const CalibrateRequest& request) {
     return outcome;
   }
   try {
-    outcome.result = rescore(request.config, request.inputs, *runner, outcome.state);
+    const std::optional<SharedSpecialistRuns> shared =
+        request.shared_specialist_runs.empty() ? std::nullopt
+                                               : std::optional(SharedSpecialistRuns(request.shared_specialist_runs));
+    outcome.result = rescore(request.config, request.inputs, *runner, outcome.state, shared ? &*shared : nullptr);
   } catch (const Interrupted&) {
     outcome.interrupted = true;  // the GA is complete; re-scoring runs again on the next start
     return outcome;

@@ -128,8 +128,17 @@ void take_calibration_settings(Overrides& overrides, CalibrationConfig& config);
 // Trials a calibration of `config` over `specialists` CPFA sets has left after
 // `generations_done` generations: the rest of the GA, the re-scoring (an upper
 // bound: one candidate a generation, the finalists and the starting
-// thresholds, fewer when they repeat) and the validation.
-std::int64_t calibration_trials_left(const CalibrationConfig& config, std::size_t specialists, int generations_done);
+// thresholds, fewer when they repeat) and the validation; without the
+// specialists' re-scoring and validation runs when `specialists_rescored` is
+// false (CalibrateRequest::shared_specialist_runs holds them).
+std::int64_t calibration_trials_left(const CalibrationConfig& config, std::size_t specialists, int generations_done,
+                                     bool specialists_rescored = true);
+// The specialists' runs of the re-scoring and the validation alone.
+std::int64_t specialist_rescoring_trials(const CalibrationConfig& config, std::size_t specialists);
+// Whether `directory` (a CalibrateRequest::shared_specialist_runs) holds the
+// specialists' re-scoring and validation runs of a calibration of `config`.
+bool specialist_rescoring_stored(const CalibrationConfig& config, const std::vector<sim::FoundStrategy>& specialists,
+                                 const std::string& directory);
 
 // The ADMA file and specialists of a calibration, found and hashed.
 struct CalibrationInputs {
@@ -197,6 +206,12 @@ struct CalibrateRequest {
   // Also write the calibrated file here, its strategy paths relative to it
   // (forage reproduce's library/, which then holds the whole library).
   std::string library_copy;
+  // A directory of specialists' runs shared with other calibrations of the
+  // same specialists, scenario and seeds (experiments/shared_specialist_runs.hpp;
+  // forage adma-study's DIR/specialists/L/): the re-scoring and the
+  // validation take the specialists' runs from it instead of running them,
+  // with the same results. Empty: they are run.
+  std::string shared_specialist_runs;
 };
 
 struct CalibrateOutcome {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -13,8 +14,10 @@
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/input_error.hpp"
+#include "core/progress_bar.hpp"
 #include "core/run_lock.hpp"
 #include "evaluators/output_schema.hpp"
+#include "ga/checkpoint.hpp"
 #include "sim/strategy_library.hpp"
 #include "sim/world.hpp"
 
@@ -60,11 +63,20 @@ std::string compare_directory(const AdmaStudyRequest& request, const AdmaStudyLi
   return path_in(request.directory, "compare/" + library.name);
 }
 
-CalibrationInputs inputs_of(const AdmaStudyRequest& request, const AdmaStudyLibrary& library,
-                            const std::string& reading) {
+// The specialists' re-scoring runs every calibration of the library shares.
+std::string specialists_directory(const AdmaStudyRequest& request, const AdmaStudyLibrary& library) {
+  return path_in(request.directory, "specialists/" + library.name);
+}
+
+std::vector<sim::FoundStrategy> specialists_of(const AdmaStudyLibrary& library) {
   std::vector<sim::FoundStrategy> specialists;
   for (const char* name : kSpecialists) specialists.push_back(sim::find_strategy(name, library.directory, "library"));
-  return calibration_inputs(sim::load_found_strategy(reading_file(request, library, reading)), std::move(specialists));
+  return specialists;
+}
+
+CalibrationInputs inputs_of(const AdmaStudyRequest& request, const AdmaStudyLibrary& library,
+                            const std::string& reading) {
+  return calibration_inputs(sim::load_found_strategy(reading_file(request, library, reading)), specialists_of(library));
 }
 
 // The reading over the library's two sets (absolute paths: the file lives in the study).
@@ -92,6 +104,7 @@ bool calibrate(const AdmaStudyRequest& request, const AdmaStudyLibrary& library,
   calibrate.inputs = inputs_of(request, library, reading);
   calibrate.provenance.command = request.command;
   calibrate.provenance.scenario_source = "forage adma-study";
+  calibrate.shared_specialist_runs = specialists_directory(request, library);
   return !run_calibration(calibrate).interrupted;
 }
 
@@ -178,6 +191,51 @@ std::vector<std::string> draw_ratios(const AdmaStudyRequest& request, const std:
   return pictures;
 }
 
+// The verdict in plain words: per library and objective, the readings under
+// which ADMA is within kAdmaWithinBest of the best everywhere, and where the
+// others fall short.
+std::string verdict_markdown(const AdmaStudyRequest& request, const std::vector<AdmaStudyRow>& rows) {
+  std::string text = fmt::format(
+      "## Verdict\n\nADMA's flexibility holds under a reading when its mean is at least {:.0f}% of the best non-ADMA "
+      "algorithm's on every distribution ({} runs a cell; \"told apart\": Holm-adjusted p < {}).\n\n",
+      100 * (1 - kAdmaWithinBest), request.compare_runs, kAlpha);
+  const auto joined = [](const std::vector<std::string>& items) {
+    std::string list;
+    for (const auto& item : items) list += (list.empty() ? "" : ", ") + item;
+    return list.empty() ? std::string("none") : list;
+  };
+  std::vector<std::string> everywhere = request.readings;  // holding for every library and objective
+  for (const auto& library : request.libraries)
+    for (const auto objective : request.objectives) {
+      std::vector<std::string> holds, short_of;
+      for (const auto& reading : request.readings) {
+        const AdmaStudyRow* worst = nullptr;
+        int told_apart = 0, cells = 0;
+        for (const auto& row : rows)
+          if (row.library == library.name && row.objective == objective_tag(objective) && row.reading == reading) {
+            ++cells;
+            told_apart += row.p_holm < kAlpha ? 1 : 0;
+            if (!worst || row.ratio < worst->ratio) worst = &row;
+          }
+        if (worst && worst->ratio >= 1 - kAdmaWithinBest) {
+          holds.push_back(reading);
+          continue;
+        }
+        everywhere.erase(std::remove(everywhere.begin(), everywhere.end(), reading), everywhere.end());
+        if (worst)
+          short_of.push_back(fmt::format("{} ({:.3f} of {} on {}; told apart on {} of {})", reading, worst->ratio,
+                                         worst->best, worst->distribution, told_apart, cells));
+      }
+      text += fmt::format("- {} library, {} calibration: holds under {}; falls short under {}.\n", library.name,
+                          objective_tag(objective), joined(holds), joined(short_of));
+    }
+  text += everywhere.empty()
+              ? std::string("\nNo reading keeps ADMA within that margin of the best for every library and objective "
+                            "studied.\n")
+              : fmt::format("\nFor every library and objective studied, ADMA holds under: {}.\n", joined(everywhere));
+  return text + "\n";
+}
+
 // Each calibration's fit, as its report says it (the shares ones say whether the reading reaches Figure 2).
 std::string calibration_lines(const AdmaStudyRequest& request) {
   std::string text;
@@ -259,23 +317,103 @@ std::string adma_study_settings_text(const AdmaStudyRequest& request) {
   return text + sim::scenario_to_yaml(request.calibration.scenario);
 }
 
-std::int64_t adma_study_trials_left(const AdmaStudyRequest& request) {
-  std::int64_t trials = 0;
+namespace {
+
+// The GA state a calibration directory has saved, if any.
+std::optional<ga::GaState> saved_calibration(const std::string& directory) {
+  const std::string checkpoint = path_in(directory, "checkpoint.bin");
+  if (!fs::exists(checkpoint)) return std::nullopt;
+  return ga::load_checkpoint(checkpoint);
+}
+
+CalibrationConfig config_for(const AdmaStudyRequest& request, CalibrationObjective objective) {
+  CalibrationConfig config = request.calibration;
+  config.objective = objective;
+  return config;
+}
+
+// Comparison trials finished in a comparison directory (0 before its plan).
+std::int64_t comparison_trials_done(const std::string& directory) {
+  const std::string plan_path = path_in(directory, evaluators::kComparisonPlanFile);
+  const std::string finished_path = path_in(directory, evaluators::kFinishedTrialsFile);
+  if (!fs::exists(plan_path) || !fs::exists(finished_path)) return 0;
+  evaluators::ComparisonPlan plan;
+  evaluators::ComparisonRecord record;
+  evaluators::parse_comparison_plan(read_whole_file(plan_path), plan_path, plan, record);
+  return static_cast<std::int64_t>(
+      evaluators::parse_finished_trials(read_whole_file(finished_path), finished_path, plan).count());
+}
+
+}  // namespace
+
+std::vector<AdmaStudyStage> adma_study_plan(const AdmaStudyRequest& request) {
+  std::vector<AdmaStudyStage> stages;
+  const std::size_t specialists = std::size(kSpecialists);
   for (const auto& library : request.libraries) {
     for (const auto& reading : request.readings)
       for (const auto objective : request.objectives) {
         const std::string directory = calibration_directory(request, library, reading, objective);
-        if (fs::exists(path_in(directory, "report.md"))) continue;
-        CalibrationConfig config = request.calibration;
-        config.objective = objective;
-        trials += calibration_trials_left(config, std::size(kSpecialists), 0);
+        const CalibrationConfig config = config_for(request, objective);
+        AdmaStudyStage stage{fs::relative(directory, request.directory).string(), "to do",
+                             calibration_trials_left(config, specialists, 0, false), 0};
+        stage.trials_left = stage.trials;
+        if (fs::exists(path_in(directory, "report.md"))) {
+          stage.state = "done";
+          stage.trials_left = 0;
+        } else if (const auto state = saved_calibration(directory)) {
+          stage.state = fmt::format("generation {}/{} saved", state->generation, state->settings.generations);
+          stage.trials_left = calibration_trials_left(config, specialists, state->generation, false);
+        }
+        stages.push_back(std::move(stage));
       }
-    if (fs::exists(path_in(compare_directory(request, library), "report.md"))) continue;
+    const CalibrationConfig config = config_for(request, request.objectives.front());
+    AdmaStudyStage shared{fs::relative(specialists_directory(request, library), request.directory).string(), "to do",
+                          specialist_rescoring_trials(config, specialists), 0};
+    shared.trials_left = shared.trials;
+    if (specialist_rescoring_stored(config, specialists_of(library), specialists_directory(request, library))) {
+      shared.state = "done";
+      shared.trials_left = 0;
+    }
+    stages.push_back(std::move(shared));
+    const std::string directory = compare_directory(request, library);
     const auto algorithms = static_cast<std::int64_t>(request.readings.size() * request.objectives.size() +
-                                                      std::size(kSpecialists) + 1);
-    trials += algorithms * static_cast<std::int64_t>(sim::distribution_names().size()) * request.compare_runs;
+                                                      specialists + 1);
+    AdmaStudyStage comparison{fs::relative(directory, request.directory).string(), "to do",
+                              algorithms * static_cast<std::int64_t>(sim::distribution_names().size()) *
+                                  request.compare_runs,
+                              0};
+    const std::int64_t done = comparison_trials_done(directory);
+    comparison.trials_left = comparison.trials - done;
+    if (fs::exists(path_in(directory, "report.md")) && !fs::exists(path_in(directory, evaluators::kComparisonPlanFile))) {
+      comparison.state = "done";
+      comparison.trials_left = 0;
+    } else if (done > 0) {
+      comparison.state = fmt::format("{} of {} trials done", count_text(done), count_text(comparison.trials));
+    }
+    stages.push_back(std::move(comparison));
   }
+  return stages;
+}
+
+std::int64_t adma_study_trials_left(const AdmaStudyRequest& request) {
+  std::int64_t trials = 0;
+  for (const auto& stage : adma_study_plan(request)) trials += stage.trials_left;
   return trials;
+}
+
+double adma_study_measured_pace(const AdmaStudyRequest& request) {
+  double seconds = 0.0;
+  std::int64_t trials = 0;
+  for (const auto& library : request.libraries)
+    for (const auto& reading : request.readings)
+      for (const auto objective : request.objectives)
+        if (const auto state = saved_calibration(calibration_directory(request, library, reading, objective))) {
+          const CalibrationConfig config = config_for(request, objective);
+          seconds += state->wall_seconds;
+          trials += calibration_trials_left(config, std::size(kSpecialists), 0) -
+                    calibration_trials_left(config, std::size(kSpecialists), state->generation);
+        }
+  return trials > 0 && seconds > 0.0 ? seconds / static_cast<double>(trials) : 0.0;
 }
 
 std::vector<AdmaStudyRow> adma_study_rows(const std::string& runs_csv, const std::string& source,
@@ -349,34 +487,47 @@ std::vector<AdmaStudyRow> adma_study_rows(const std::string& runs_csv, const std
   return rows;
 }
 
-AdmaStudyOutcome run_adma_study(const AdmaStudyRequest& request) {
+void check_adma_study_directory(const AdmaStudyRequest& request) {
   for (const auto& reading : request.readings) reading_named(reading);
   const std::string settings_path = path_in(request.directory, "study.yaml");
-  const std::string settings = adma_study_settings_text(request);
   std::error_code error;
   if (fs::exists(settings_path)) {
-    if (read_text(settings_path) != settings)
+    if (read_text(settings_path) != adma_study_settings_text(request))
       throw InputError(fmt::format("--out {}: holds an ADMA study of other settings (see {}); nothing was changed; use "
                                    "another --out",
                                    request.directory, settings_path));
   } else if (fs::exists(request.directory) && !fs::is_empty(request.directory, error)) {
     throw InputError(fmt::format("--out {}: the directory is not empty and holds no ADMA study; nothing was changed",
                                  request.directory));
-  } else {
+  }
+}
+
+AdmaStudyOutcome run_adma_study(const AdmaStudyRequest& request) {
+  check_adma_study_directory(request);
+  const std::string settings_path = path_in(request.directory, "study.yaml");
+  if (!fs::exists(settings_path)) {
     fs::create_directories(request.directory);
-    write_file_atomically(settings_path, settings);
+    write_file_atomically(settings_path, adma_study_settings_text(request));
   }
   // Calibrations lock their own directories; the comparisons run under this one.
   const RunLock lock(request.directory, request.command, false);
   AdmaStudyOutcome outcome;
+  // Every stage's bars end with the whole study's share done and its ETA.
+  WholeProgress whole("ADMA study", "trials");
+  std::int64_t total = 0;
+  for (const auto& stage : adma_study_plan(request)) total += stage.trials;
+  const auto estimate = [&] { whole.estimate(total, adma_study_trials_left(request)); };
   for (const auto& library : request.libraries)
     for (const auto& reading : request.readings) {
       write_reading_file(request, library, reading);
-      for (const auto objective : request.objectives)
+      for (const auto objective : request.objectives) {
+        estimate();
         if (!calibrate(request, library, reading, objective)) return {true, ""};
+      }
     }
   std::vector<AdmaStudyRow> rows;
   for (const auto& library : request.libraries) {
+    estimate();
     if (!compare(request, library)) return {true, ""};
     const std::string runs = path_in(compare_directory(request, library), "runs.csv");
     for (auto& row : adma_study_rows(read_text(runs), runs, library.name, request.seed)) rows.push_back(row);
@@ -393,7 +544,8 @@ AdmaStudyOutcome run_adma_study(const AdmaStudyRequest& request) {
       "delivered over the best non-ADMA algorithm's on the same seeds (paired bootstrap 95% CI); Holm p: Wilcoxon "
       "signed-rank against that best, Holm-adjusted over the library's ADMAs on the distribution.\n\n",
       request.compare_runs);
-  report += table_markdown(rows) + "\n";
+  report += verdict_markdown(request, rows);
+  report += "## Table\n\n" + table_markdown(rows) + "\n";
   for (const auto& picture : pictures) report += fmt::format("![{0}]({0}.png)\n\n", picture);
   report += "## Calibrations\n\n" + calibration_lines(request);
   report += "\n## Provenance\n\n```\n" + provenance + "```\n";

@@ -10,6 +10,10 @@
 //   DIR/study.yaml                 the settings; a second start must match them
 //   DIR/readings/L/R.yaml          reading R over library L's CPFA_u and CPFA_c
 //   DIR/calibrate/L/R/O/           `forage calibrate --objective O` of it
+//   DIR/specialists/L/             the specialists' re-scoring runs, made by
+//                                  the library's first calibration and read by
+//                                  the others (same seeds, same results;
+//                                  experiments/shared_specialist_runs.hpp)
 //   DIR/compare/L/                 `forage compare` (resumable the same way)
 //   DIR/table.csv, DIR/table.md    per library, objective, reading, distribution:
 //                                  ADMA's mean / the best non-ADMA algorithm's
@@ -18,7 +22,8 @@
 //                                  Holm-adjusted over the ADMAs of the library
 //                                  on the distribution, ADMA's CPFA_u share
 //   DIR/ratio_to_best_L_O.png/.svg the ratio per distribution, one line a reading
-//   DIR/report.md                  all of it on one page, written last
+//   DIR/report.md                  all of it on one page, with the verdict
+//                                  (kAdmaWithinBest), written last
 //
 // Every stage is the resumable directory of its command, so the study
 // survives Ctrl-C or kill -9 and a restart continues where it stopped.
@@ -62,8 +67,31 @@ struct AdmaStudyRequest {
   std::string command;
 };
 
-// Trials the study has left (the calibrations' upper bounds, the comparisons in full).
+// One stage of the study as its directory holds it.
+struct AdmaStudyStage {
+  std::string name;   // "calibrate/published/today/ratio", "specialists/published", "compare/published"
+  std::string state;  // "done", "to do", "generation 3/20 saved", "12 of 8,000 trials done"
+  std::int64_t trials = 0;       // in all (a calibration's: an upper bound)
+  std::int64_t trials_left = 0;  // from what the directory holds
+};
+// Every stage in the order the study runs them (a library's shared
+// specialists' runs are made inside its first calibration's re-scoring, and
+// listed after its calibrations). Reads the directory, writes nothing.
+std::vector<AdmaStudyStage> adma_study_plan(const AdmaStudyRequest& request);
+// Trials the study has left: the plan's sum.
 std::int64_t adma_study_trials_left(const AdmaStudyRequest& request);
+// Wall seconds per trial the study's calibrations have measured so far (their
+// GA clocks over their GA trials), 0 when none has saved a generation.
+double adma_study_measured_pace(const AdmaStudyRequest& request);
+// CPU seconds one trial of the default scenario (24 robots, 3600 s simulated)
+// took on one core of the project's machine (issue 30's note: two paper-scale
+// CPFA trials in 0.33 s of user CPU, the model of December 2026); the dry
+// run's pace when neither --pace nor a measurement is there, scaled by
+// robots x simulated seconds.
+inline constexpr double kReferenceTrialSeconds = 0.17;
+// InputError (nothing written) when the directory holds something other than
+// a study of these settings.
+void check_adma_study_directory(const AdmaStudyRequest& request);
 // "key: value" lines of every setting (study.yaml, compared on restart).
 std::string adma_study_settings_text(const AdmaStudyRequest& request);
 
@@ -74,6 +102,12 @@ struct AdmaStudyOutcome {
 // InputError (nothing written) for a directory holding something else or a
 // study of other settings; then every unfinished stage in order.
 AdmaStudyOutcome run_adma_study(const AdmaStudyRequest& request);
+
+// ADMA's flexibility holds under a reading (for a library and objective)
+// when its mean is at least 1 - kAdmaWithinBest of the best non-ADMA
+// algorithm's on every distribution: the issue's "within a few percent of the
+// best everywhere", as report.md's verdict says it.
+inline constexpr double kAdmaWithinBest = 0.05;
 
 // One row of the table.
 struct AdmaStudyRow {

@@ -1,11 +1,14 @@
 // forage adma-study --out DIR: every ADMA reading, calibrated by both
 // objectives on both libraries, compared on all five distributions
 // (experiments/adma_study.hpp has the stages and files).
+#include <algorithm>
 #include <cstdio>
+#include <thread>
 
 #include <fmt/format.h>
 
 #include "core/build_info.hpp"
+#include "core/progress_bar.hpp"
 #include "comparison/comparison.hpp"
 #include "experiments/adma_study.hpp"
 #include "ga/settings.hpp"
@@ -31,8 +34,60 @@ struct AdmaStudyOptions {
   int validation_runs = 100;
   std::uint64_t seed = 1;
   int threads = 0;
+  bool dry_run = false;
+  double pace = 0.0;
   ScenarioOptions scenario;
 };
+
+// --dry-run: the stages, their trials and state, simulated hours and a wall
+// time, from the directory as it is; nothing is run or written.
+int print_plan(const experiments::AdmaStudyRequest& request, const AdmaStudyOptions& options) {
+  experiments::check_adma_study_directory(request);
+  const auto stages = experiments::adma_study_plan(request);
+  std::size_t width = 5;
+  for (const auto& stage : stages) width = std::max(width, stage.name.size());
+  fmt::print("ADMA study plan for {} (dry run: nothing is run or written)\n", request.directory);
+  fmt::print("{} readings x {} libraries x {} objectives; calibrations: population {} x {} generations, {} run(s) a "
+             "GA trial, {} re-scoring runs; comparisons: {} runs a cell; scenario: {} robots, {} s\n\n",
+             request.readings.size(), request.libraries.size(), request.objectives.size(),
+             request.calibration.ga.population, request.calibration.ga.generations, request.calibration.runs,
+             request.calibration.validation_runs, request.compare_runs, request.calibration.scenario.robots,
+             request.calibration.scenario.duration);
+  fmt::print("{:<{}}  {:<24}  {:>11}  {:>11}\n", "stage", width, "state", "trials", "left");
+  std::int64_t total = 0, left = 0;
+  for (const auto& stage : stages) {
+    fmt::print("{:<{}}  {:<24}  {:>11}  {:>11}\n", stage.name, width, stage.state, count_text(stage.trials),
+               count_text(stage.trials_left));
+    total += stage.trials;
+    left += stage.trials_left;
+  }
+  const double hours = static_cast<double>(left) * request.calibration.scenario.duration / 3600.0;
+  fmt::print("\nTrials: {} left of {} (calibrations: upper bounds); {:.0f} simulated hours left\n", count_text(left),
+             count_text(total), hours);
+  // The pace: given, else measured by this study's calibrations, else the reference figure scaled to the scenario.
+  const double measured = experiments::adma_study_measured_pace(request);
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const double threads = options.threads > 0 ? options.threads : cores;
+  std::string source;
+  double seconds_per_trial = 0.0;
+  if (options.pace > 0.0) {
+    seconds_per_trial = options.pace;
+    source = "--pace";
+  } else if (measured > 0.0) {
+    seconds_per_trial = measured;
+    source = "measured by this study's calibrations so far";
+  } else {
+    const auto& scenario = request.calibration.scenario;
+    seconds_per_trial = experiments::kReferenceTrialSeconds * scenario.robots * scenario.duration / (24.0 * 3600.0) /
+                        threads;
+    source = fmt::format("a reference of {} CPU s per trial of 24 robots for 3600 s, scaled to this scenario, over {} "
+                         "thread(s); no stage has run yet: --pace, or `forage bench`, gives this machine's",
+                         experiments::kReferenceTrialSeconds, threads);
+  }
+  fmt::print("Wall time: about {} ({:.3g} s a trial: {})\n",
+             duration_text(seconds_per_trial * static_cast<double>(left)), seconds_per_trial, source);
+  return 0;
+}
 
 int run_adma_study(const AdmaStudyOptions& options) {
   experiments::AdmaStudyRequest request;
@@ -68,6 +123,7 @@ int run_adma_study(const AdmaStudyOptions& options) {
                       {sim::Distribution::uniform, sim::Distribution::clustered, sim::Distribution::powerlaw,
                        sim::Distribution::jumble, sim::Distribution::mystery},
                       options.threads);
+  if (options.dry_run) return print_plan(request, options);
   const auto trials = experiments::adma_study_trials_left(request);
   fmt::print("ADMA study: {} readings x {} libraries x {} objectives; at most {} trials left ({:.0f} simulated hours; "
              "`forage bench` gives this machine's pace)\n",
@@ -117,6 +173,14 @@ void add_adma_study_command(CLI::App& app, Action& action) {
       ->capture_default_str()
       ->check(CLI::Range(2, 100000));
   command->add_option("--seed", options->seed, "Seed of every stage")->capture_default_str()->check(seed_validator());
+  auto* dry_run = command->add_flag("--dry-run", options->dry_run,
+                    "Print the plan (every stage, its trials and state, simulated hours, a wall-time estimate) and "
+                    "run nothing");
+  command->add_option("--pace", options->pace,
+                      "Wall seconds per trial for --dry-run's estimate (default: measured by the study so far, else a "
+                      "reference figure)")
+      ->check(CLI::Range(1e-6, 1e6))
+      ->needs(dry_run);
   add_threads_option(*command, options->threads);
   add_scenario_options(*command, options->scenario);
   command->callback([options, &action] { action = [options] { return run_adma_study(*options); }; });
