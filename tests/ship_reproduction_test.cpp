@@ -1,8 +1,10 @@
 // tools/ship_reproduction.sh on a tiny study, into a copy of the repository's
-// params/ and docs/: the evolved library, its histories, the calibration on the
-// published sets and the report land where the docs say, the report's pictures
-// are all there, the shipped strategies run to the study's numbers, and a
-// refused run changes nothing.
+// params/ and docs/: the evolved library, its histories, the calibration and
+// the Figure-2 fit on the published sets and the report land where the docs
+// say, the report's pictures are all there, the shipped strategies run to the
+// study's numbers, the ADMA study's page is linked and left alone, and a
+// refused run changes nothing. Then tools/ship_adma_study.sh on a tiny ADMA
+// study run in two parts: docs/adma-study.md and its pictures, and its refusals.
 #include <cstdlib>
 #include <filesystem>
 #include <set>
@@ -74,6 +76,7 @@ class ShipReproduction : public ::testing::Test {
     fs::copy(std::string(FORAGE_SOURCE_DIR) + "/params", repository / "params", fs::copy_options::recursive);
     fs::remove_all(repository / "params" / "evolved");
     fs::remove(repository / "params" / "ADMA_calibrated.yaml");
+    fs::remove(repository / "params" / "ADMA_paper.yaml");
     fs::create_directories(repository / "docs");
     return repository;
   }
@@ -85,6 +88,9 @@ fs::path* ShipReproduction::study_ = nullptr;
 
 TEST_F(ShipReproduction, PutsTheLibraryHistoriesCalibrationAndReportWhereTheDocsSay) {
   const fs::path repository = make_repository("repository");
+  // The ADMA study's page is tools/ship_adma_study.sh's: linked, never overwritten.
+  const std::string adma_page = "# Does ADMA's flexibility hold?\n\nsentinel\n";
+  write_file_atomically((repository / "docs" / "adma-study.md").string(), adma_page);
   const Result run = ship(study_->string() + " --repository " + repository.string() + " --any-scale");
   ASSERT_EQ(run.status, 0) << run.output;
 
@@ -97,8 +103,9 @@ TEST_F(ShipReproduction, PutsTheLibraryHistoriesCalibrationAndReportWhereTheDocs
     return text;
   };
   const fs::path evolved = repository / "params" / "evolved";
-  std::vector<fs::path> shipped_text = {repository / "params" / "ADMA_calibrated.yaml"};
-  for (const char* name : {"CPFA_u", "CPFA_c", "CPFA_p", "CPFA_j", "CPFA_m", "ADMA", "ADMA_calibrated"}) {
+  std::vector<fs::path> shipped_text = {repository / "params" / "ADMA_calibrated.yaml",
+                                        repository / "params" / "ADMA_paper.yaml"};
+  for (const char* name : {"CPFA_u", "CPFA_c", "CPFA_p", "CPFA_j", "CPFA_m", "ADMA", "ADMA_calibrated", "ADMA_paper"}) {
     const std::string file = std::string(name) + ".yaml";
     ASSERT_TRUE(fs::exists(evolved / file)) << file;
     EXPECT_EQ(read_whole_file((evolved / file).string()),
@@ -138,6 +145,9 @@ TEST_F(ShipReproduction, PutsTheLibraryHistoriesCalibrationAndReportWhereTheDocs
   EXPECT_EQ(report.find("](compare/"), std::string::npos) << report;
   EXPECT_NE(report.find("## Flexibility"), std::string::npos) << report;
   EXPECT_NE(report.find("--scale tiny"), std::string::npos) << report;
+  EXPECT_NE(report.find("](adma-study.md)"), std::string::npos) << report;
+  EXPECT_NE(report.find("`params/ADMA_paper.yaml`"), std::string::npos) << report;
+  EXPECT_EQ(read_whole_file((repository / "docs" / "adma-study.md").string()), adma_page);
   for (const auto& entry : fs::directory_iterator(repository))
     EXPECT_EQ(entry.path().filename().string().rfind(".ship_reproduction", 0), std::string::npos) << entry.path();
 }
@@ -158,12 +168,22 @@ TEST_F(ShipReproduction, ShippedStrategiesRunByNameToTheStudysNumbers) {
   const auto& adma = std::get<sim::AdmaSettings>(calibrated.strategy);
   EXPECT_EQ(fs::canonical(adma.uniform_strategy_file), fs::canonical(library / "CPFA_u.yaml"));
   EXPECT_EQ(fs::canonical(adma.clustered_strategy_file), fs::canonical(library / "CPFA_c.yaml"));
-  const Result published = forage_in_library(library, "evaluate ADMA_calibrated" + trials);
-  const Result study_published =
-      forage("evaluate " + (*study_ / "calibrate" / "published" / "ADMA_calibrated.yaml").string() + trials);
-  ASSERT_EQ(published.status, 0) << published.output;
-  ASSERT_EQ(study_published.status, 0) << study_published.output;
-  EXPECT_EQ(without_comments(published.output), without_comments(study_published.output));
+  for (const char* name : {"ADMA_calibrated", "ADMA_paper"}) {
+    const std::string stage = std::string(name) == "ADMA_paper" ? "paper-published" : "published";
+    const Result published = forage_in_library(library, std::string("evaluate ") + name + trials);
+    const Result study_published =
+        forage("evaluate " + (*study_ / "calibrate" / stage / (std::string(name) + ".yaml")).string() + trials);
+    ASSERT_EQ(published.status, 0) << published.output;
+    ASSERT_EQ(study_published.status, 0) << study_published.output;
+    EXPECT_EQ(without_comments(published.output), without_comments(study_published.output)) << name;
+  }
+  // ADMA_paper keeps its reading and its fitted thresholds, beside the published sets.
+  const auto paper = sim::load_strategy((library / "ADMA_paper.yaml").string());
+  const auto study_paper = sim::load_strategy((*study_ / "calibrate" / "paper-published" / "ADMA_paper.yaml").string());
+  EXPECT_EQ(std::get<sim::AdmaSettings>(paper.strategy).pickup_threshold,
+            std::get<sim::AdmaSettings>(study_paper.strategy).pickup_threshold);
+  EXPECT_EQ(fs::canonical(std::get<sim::AdmaSettings>(paper.strategy).uniform_strategy_file),
+            fs::canonical(library / "CPFA_u.yaml"));
 }
 
 TEST_F(ShipReproduction, RefusesAnUnfinishedStudyAnotherScaleAndUnknownLinksChangingNothing) {
@@ -194,6 +214,93 @@ TEST_F(ShipReproduction, RefusesAnUnfinishedStudyAnotherScaleAndUnknownLinksChan
   const Result no_study = ship("--repository " + repository.string());
   EXPECT_EQ(no_study.status, 2) << no_study.output;
   EXPECT_EQ(files_under(repository), before);
+}
+
+Result ship_adma_study(const std::string& arguments) {
+  return run_shell(std::string("bash ") + FORAGE_SOURCE_DIR + "/tools/ship_adma_study.sh " + arguments);
+}
+
+// A tiny ADMA study in two parts, one directory per library, as the final one is run.
+class ShipAdmaStudy : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    parts_ = new std::vector<fs::path>;
+    for (const char* library : {"published", "evolved"}) {
+      parts_->push_back(scratch(std::string("adma_study_") + library));
+      const Result run = forage("adma-study --out " + parts_->back().string() + " --libraries " + library +
+                                " --readings today --objectives shares --runs 2 --calibration-population 4 "
+                                "--calibration-generations 1 --calibration-runs 1 --validation-runs 2 --threads 2" +
+                                kTinyScenario);
+      ASSERT_EQ(run.status, 0) << run.output;
+    }
+  }
+  static void TearDownTestSuite() { delete parts_; }
+  static fs::path repository(const std::string& name) {
+    const fs::path path = scratch(name);
+    fs::create_directories(path / "docs");
+    write_file_atomically((path / "docs" / "reproduction.md").string(), "# reproduction\n");
+    return path;
+  }
+  static std::vector<fs::path>* parts_;
+};
+
+std::vector<fs::path>* ShipAdmaStudy::parts_ = nullptr;
+
+TEST_F(ShipAdmaStudy, WritesThePageFromEveryPartsReportWithItsPicturesAndNoPathOfThisMachine) {
+  const fs::path repo = repository("adma_repository");
+  const Result run = ship_adma_study((*parts_)[0].string() + " " + (*parts_)[1].string() + " --repository " + repo.string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_EQ(read_whole_file((repo / "docs" / "reproduction.md").string()), "# reproduction\n");
+  const std::string page = read_whole_file((repo / "docs" / "adma-study.md").string());
+  EXPECT_EQ(page.rfind("# Does ADMA's flexibility hold?", 0), 0u) << page.substr(0, 200);
+  for (const char* library : {"published", "evolved"}) {
+    EXPECT_NE(page.find(std::string("## Part: the ") + library + " library"), std::string::npos) << page;
+    EXPECT_NE(page.find(std::string("- ") + library + " library, shares calibration: holds under "), std::string::npos)
+        << "no verdict for " << library;
+  }
+  EXPECT_NE(page.find("### Verdict"), std::string::npos);
+  EXPECT_NE(page.find("### Provenance"), std::string::npos);
+  EXPECT_NE(page.find("# forage "), std::string::npos) << "no version and commit";
+  // Every picture shown is shipped, and nothing else; each part's table rows are there.
+  std::set<std::string> shown;
+  for (std::size_t at = page.find("](adma-study/"); at != std::string::npos; at = page.find("](adma-study/", at + 1))
+    shown.insert(page.substr(at + 2, page.find(')', at) - at - 2));
+  std::set<std::string> shipped;
+  for (const auto& file : files_under(repo / "docs" / "adma-study")) shipped.insert("adma-study/" + file);
+  EXPECT_EQ(shown, shipped);
+  EXPECT_EQ(shown, (std::set<std::string>{"adma-study/ratio_to_best_published_shares.png",
+                                          "adma-study/ratio_to_best_evolved_shares.png"}));
+  for (const auto& part : *parts_) {
+    EXPECT_EQ(page.find(fs::canonical(part).string()), std::string::npos) << "names " << part;
+    EXPECT_EQ(page.find(part.string()), std::string::npos) << "names " << part;
+  }
+  EXPECT_EQ(page.find(std::string(FORAGE_SOURCE_DIR) + "/params"), std::string::npos);
+  EXPECT_NE(page.find("--out STUDY"), std::string::npos) << page;
+  for (const auto& entry : fs::directory_iterator(repo))
+    EXPECT_EQ(entry.path().filename().string().rfind(".ship_adma_study", 0), std::string::npos) << entry.path();
+}
+
+TEST_F(ShipAdmaStudy, RefusesUnfinishedStudiesATwiceShippedLibraryAndUnknownLinksChangingNothing) {
+  const fs::path repo = repository("adma_repository_refused");
+  const std::set<std::string> before = files_under(repo);
+  const auto refused = [&](const std::string& arguments, const std::string& says) {
+    const Result run = ship_adma_study(arguments + " --repository " + repo.string());
+    EXPECT_EQ(run.status, 2) << arguments << "\n" << run.output;
+    EXPECT_NE(run.output.find(says), std::string::npos) << run.output;
+    EXPECT_EQ(files_under(repo), before) << arguments;
+  };
+  const fs::path unfinished = scratch("adma_unfinished");
+  fs::copy((*parts_)[0], unfinished, fs::copy_options::recursive);
+  fs::remove(unfinished / "report.md");
+  refused(unfinished.string(), "the study is not finished (no report.md");
+  refused((*parts_)[0].string() + " " + (*parts_)[0].string(), "both hold the published library");
+  refused(scratch("not_a_study").string(), "not an ADMA study directory (no study.yaml)");
+  refused("", "no study given");
+  const fs::path extra_link = scratch("adma_extra_link");
+  fs::copy((*parts_)[1], extra_link, fs::copy_options::recursive);
+  write_file_atomically((extra_link / "report.md").string(),
+                        read_whole_file(((*parts_)[1] / "report.md").string()) + "\n![x](compare/evolved/x.png)\n");
+  refused(extra_link.string(), "](compare/evolved/x.png)");
 }
 
 }  // namespace

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Ships a finished `forage reproduce` study as the repository's evolved
 # library: STUDY/library/ becomes params/evolved/ (the five evolved CPFA sets,
-# ADMA and the calibrated ADMA), the evolutions' histories params/evolved/history/,
-# the ADMA calibrated on the published sets params/ADMA_calibrated.yaml (beside
-# adma.yaml, which keeps the paper's thresholds), and STUDY/report.md
-# docs/reproduction.md with its pictures in docs/reproduction/.
+# ADMA, the calibrated ADMA and ADMA_paper fitted to the paper's Figure 2), the
+# evolutions' histories params/evolved/history/, the ADMAs calibrated and
+# fitted on the published sets params/ADMA_calibrated.yaml and
+# params/ADMA_paper.yaml (beside adma.yaml, which keeps the paper's
+# thresholds), and STUDY/report.md docs/reproduction.md with its pictures in
+# docs/reproduction/. The ADMA sensitivity study's page, docs/adma-study.md,
+# is tools/ship_adma_study.sh's: this script links to it and leaves it alone.
 #
 #   bash tools/ship_reproduction.sh STUDY [--repository DIR] [--any-scale]
 #
@@ -39,7 +42,7 @@ trap 'rm -rf "$staging"' EXIT
 mkdir -p "$staging/evolved/history" "$staging/pictures"
 
 cp "$study"/library/*.yaml "$staging/evolved/"
-for name in CPFA_u CPFA_c CPFA_p CPFA_j CPFA_m ADMA ADMA_calibrated; do
+for name in CPFA_u CPFA_c CPFA_p CPFA_j CPFA_m ADMA ADMA_calibrated ADMA_paper; do
   [[ -f $staging/evolved/$name.yaml ]] || fail "$study/library/$name.yaml: missing"
 done
 for distribution in "${distributions[@]}"; do
@@ -50,11 +53,15 @@ for distribution in "${distributions[@]}"; do
   done
 done
 
-# The published calibration names the published sets by their path from the
-# study; shipped beside them, it names them as adma.yaml does.
-sed -e 's|^uniform_strategy: .*|uniform_strategy: "CPFA_u.yaml"  # relative to this file|' \
-  -e 's|^clustered_strategy: .*|clustered_strategy: "CPFA_c.yaml"|' \
-  "$study/calibrate/published/ADMA_calibrated.yaml" > "$staging/ADMA_calibrated.yaml"
+# The published calibrations name the published sets by their path from the
+# study; shipped beside them, they name them as adma.yaml does.
+beside_published_sets() {
+  [[ -f $1 ]] || fail "$1: missing"
+  sed -e 's|^uniform_strategy: .*|uniform_strategy: "CPFA_u.yaml"  # relative to this file|' \
+    -e 's|^clustered_strategy: .*|clustered_strategy: "CPFA_c.yaml"|' "$1"
+}
+beside_published_sets "$study/calibrate/published/ADMA_calibrated.yaml" > "$staging/ADMA_calibrated.yaml"
+beside_published_sets "$study/calibrate/paper-published/ADMA_paper.yaml" > "$staging/ADMA_paper.yaml"
 
 {
   sed -n 1p "$study/report.md"
@@ -66,14 +73,17 @@ sed -e 's|^uniform_strategy: .*|uniform_strategy: "CPFA_u.yaml"  # relative to t
   echo "Here, the five evolved sets and the calibrated ADMA are \`params/evolved/\` (names"
   echo "\`evolved/CPFA_u\`, ..., \`evolved/ADMA_calibrated\`), the histories"
   echo "\`params/evolved/history/\`, and ADMA calibrated on the published sets"
-  echo "\`params/ADMA_calibrated.yaml\`. Run it again with \`forage reproduce --out DIR --scale $scale\`."
+  echo "\`params/ADMA_calibrated.yaml\`; ADMA fitted to the paper's Figure 2 is \`params/ADMA_paper.yaml\` and"
+  echo "\`params/evolved/ADMA_paper.yaml\`. Run it again with \`forage reproduce --out DIR --scale $scale\`."
+  echo "Whether ADMA's flexibility holds under other readings of the paper is the sensitivity study,"
+  echo "[adma-study.md](adma-study.md) (\`forage adma-study\`, shipped by \`tools/ship_adma_study.sh\`)."
   sed -e '1d' \
     -e 's@](evolve/\([a-z]*\)/fitness\.png)@](reproduction/fitness_\1.png)@' \
     -e 's@](compare/\(evolved\|published\)/boxplot_\([a-z]*\)\.png)@](reproduction/\1_boxplot_\2.png)@' \
     "$study/report.md"
 } > "$staging/reproduction.md"
 # A link the rewriting does not know would point into the study, which a clone has not.
-if grep -o '](\([^)]*\))' "$staging/reproduction.md" | grep -v '^](reproduction/\|^](#\|^](https\?:' > "$staging/unknown"; then
+if grep -o '](\([^)]*\))' "$staging/reproduction.md" | grep -v '^](reproduction/\|^](adma-study\.md)\|^](#\|^](https\?:' > "$staging/unknown"; then
   fail "$study/report.md: links this script does not ship: $(tr '\n' ' ' < "$staging/unknown")"
 fi
 
@@ -93,5 +103,7 @@ rm -rf "$repository/params/evolved" "$repository/docs/reproduction"
 mv "$staging/evolved" "$repository/params/evolved"
 mv "$staging/pictures" "$repository/docs/reproduction"
 mv "$staging/ADMA_calibrated.yaml" "$repository/params/ADMA_calibrated.yaml"
+mv "$staging/ADMA_paper.yaml" "$repository/params/ADMA_paper.yaml"
 mv "$staging/reproduction.md" "$repository/docs/reproduction.md"
-echo "shipped $study ($scale scale): params/evolved/, params/ADMA_calibrated.yaml, docs/reproduction.md, docs/reproduction/"
+echo "shipped $study ($scale scale): params/evolved/, params/ADMA_calibrated.yaml, params/ADMA_paper.yaml," \
+  "docs/reproduction.md, docs/reproduction/"
