@@ -113,6 +113,20 @@ py::dict strategy_parameters(const sim::StrategyFile& file) {
     result["clustered_strategy_file"] = adma->clustered_strategy_file;
     result["pickup_threshold"] = adma->pickup_threshold;
     result["nest_threshold"] = adma->nest_threshold;
+    // The reading (docs/model.md section 6, "Readings"), by the ADMA file's
+    // keys; a key the reading does not use is None, as the file refuses it.
+    const bool gate = adma->response == sim::AdmaResponse::gate;
+    const bool radius = adma->pickup_radius > 0.0;
+    const bool recent = adma->nest_window > 0.0;
+    result["response"] = gate ? "gate" : "hill";
+    result["response_exponent"] = gate ? py::object(py::none()) : py::object(py::float_(adma->response_exponent));
+    result["pickup_count"] = gate ? py::object(py::float_(adma->pickup_count)) : py::object(py::none());
+    result["nest_count"] = gate ? py::object(py::float_(adma->nest_count)) : py::object(py::none());
+    result["pickup_region"] = radius ? "radius" : "survey";
+    result["pickup_radius"] = radius ? py::object(py::float_(adma->pickup_radius)) : py::object(py::none());
+    result["nest_stimulus"] = recent ? "recent" : "active";
+    result["nest_window"] = recent ? py::object(py::float_(adma->nest_window)) : py::object(py::none());
+    result["nest_returns_to_uniform"] = adma->nest_returns_to_uniform;
   }
   return result;
 }
@@ -233,7 +247,10 @@ void bind_inputs(py::module_& module) {
           "genome", [](const sim::StrategyFile& file) { return genome_of(cpfa_of(file, "genome")); },
           "The 7 CPFA parameters in genome order (CPFA strategies only).")
       .def_property_readonly("parameters", &strategy_parameters,
-                             "CPFA: the parameters by strategy-file key; ADMA: its two genomes and thresholds.")
+                             "CPFA: the parameters by strategy-file key; ADMA: its two genomes, thresholds and reading "
+                             "(response, response_exponent, pickup_count, nest_count, pickup_region, pickup_radius, "
+                             "nest_stimulus, nest_window, nest_returns_to_uniform; None where the reading has no "
+                             "such setting).")
       .def("to_yaml", &strategy_yaml, "The strategy file's text (CPFA strategies).")
       .def("save", &save_strategy, py::arg("path"), py::arg("overwrite") = false,
            "Write the strategy file atomically; an existing file is refused unless overwrite=True.")

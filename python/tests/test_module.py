@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import forage
-from conftest import SMALL, run_forage, small_settings_arguments
+from conftest import SMALL, SOURCE, run_forage, small_settings_arguments
 
 CSV_COLUMNS = ["delivered", "collisions", "pheromones_laid", "site_fidelity_returns", "uniform_strategy_choices",
                "clustered_strategy_choices", "initially_isolated_resources", "initial_resources"]
@@ -180,6 +180,31 @@ def test_strategy_files_round_trip(tmp_path):
     assert adma.parameters["pickup_threshold"] > 0 and adma.parameters["uniform_strategy"].shape == (7,)
     with pytest.raises(ValueError, match="not a CPFA"):
         adma.genome
+
+
+def test_adma_parameters_report_its_reading(tmp_path):
+    # Today's reading: the hill with n = 2, the survey's reach, active trails, CPFA_c kept.
+    today = forage.load_strategy("adma").parameters
+    assert (today["response"], today["response_exponent"], today["pickup_region"], today["pickup_radius"],
+            today["nest_stimulus"], today["nest_window"], today["nest_returns_to_uniform"]) == (
+                "hill", 2.0, "survey", None, "active", None, False)
+    assert today["pickup_count"] is None and today["nest_count"] is None
+    params = SOURCE / "params"
+    head = (f"algorithm: adma\nuniform_strategy: {params / 'CPFA_u.yaml'}\n"
+            f"clustered_strategy: {params / 'CPFA_c.yaml'}\n")
+    gate = tmp_path / "gate.yaml"
+    gate.write_text(head + "pickup_threshold: 0.9\nnest_threshold: 0.5\nresponse: gate\npickup_count: 1\n"
+                    "nest_count: 5\npickup_region: radius\npickup_radius: 0.4\nnest_stimulus: recent\n"
+                    "nest_window: 120\nnest_returns_to_uniform: true\n")
+    read = forage.load_strategy(str(gate)).parameters
+    assert (read["response"], read["response_exponent"], read["pickup_count"], read["nest_count"]) == (
+        "gate", None, 1.0, 5.0)
+    assert (read["pickup_region"], read["pickup_radius"], read["nest_stimulus"], read["nest_window"]) == (
+        "radius", 0.4, "recent", 120.0)
+    assert read["nest_returns_to_uniform"] is True and read["pickup_threshold"] == 0.9
+    steep = tmp_path / "steep.yaml"
+    steep.write_text(head + "response_exponent: 4\n")
+    assert forage.load_strategy(str(steep)).parameters["response_exponent"] == 4.0
 
 
 def test_trace_is_the_same_trial_as_evaluate(small):
