@@ -15,6 +15,11 @@ add_library(forage_sim STATIC
   trial.cpp
 )
 target_link_libraries(forage_sim PUBLIC forage_core)
+# The libraries are position-independent (the Python module links them), and GCC then keeps every call
+# between the simulator's own functions a call, in case a shared library replaced one of them; none is
+# replaced, so let it inline them (the step's small helpers). Floating-point results do not change:
+# inlining neither reorders nor contracts arithmetic (-ffp-contract=off).
+target_compile_options(forage_sim PRIVATE -fno-semantic-interposition)
 # The ring's rays run in vector registers only with GCC's full vectoriser and if sqrt need not set
 # errno (it never does there: its argument is clamped at zero); the results are the same either way.
 set_source_files_properties(proximity_ring.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")

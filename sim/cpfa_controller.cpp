@@ -10,7 +10,6 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kFourPi = 4.0 * kPi;
 // CPFA-ARGoS's survey heads for absolute headings k x 3.14 / 2, k = 0..4.
 constexpr double kSurveyQuarterTurn = 3.14 / 2;
-constexpr int kSurveyHeadings = 5;
 
 Activity activity_of_state(int state) {
   constexpr Activity kActivities[] = {Activity::departing, Activity::searching, Activity::surveying,
@@ -19,6 +18,15 @@ Activity activity_of_state(int state) {
 }
 
 }  // namespace
+
+CpfaController::SurveyHeadings CpfaController::survey_headings() {
+  SurveyHeadings headings;
+  for (std::size_t k = 0; k < headings.size(); ++k) {
+    const double angle = signed_normalize(static_cast<int>(k) * kSurveyQuarterTurn);
+    headings[k] = {angle, std::cos(angle), std::sin(angle)};
+  }
+  return headings;
+}
 
 double informed_search_sigma(double omega, double rate_of_informed_search_decay, int step) {
   return omega + (kFourPi - omega) * std::exp(-rate_of_informed_search_decay * step);
@@ -44,6 +52,7 @@ CpfaController::CpfaController(const CpfaParameters& parameters, int robots, con
       adaptive_(false),
       settings_(settings),
       navigation_(settings.navigation),
+      survey_headings_(survey_headings()),
       robots_(static_cast<std::size_t>(robots)) {}
 
 CpfaController::CpfaController(const AdmaSettings& adma, int robots, const CpfaSettings& settings)
@@ -53,6 +62,7 @@ CpfaController::CpfaController(const AdmaSettings& adma, int robots, const CpfaS
       adma_(adma),
       settings_(settings),
       navigation_(settings.navigation),
+      survey_headings_(survey_headings()),
       robots_(static_cast<std::size_t>(robots)) {}
 
 const CpfaParameters& CpfaController::parameters(const Robot& robot) const {
@@ -78,8 +88,7 @@ void CpfaController::step(int index, RobotIo& io) {
 void CpfaController::depart(Robot& robot, RobotIo& io) {
   const bool decision_tick = io.tick() % settings_.decision_ticks == 0;
   if (!robot.informed && !decision_tick) return;
-  const double distance = navigation_.distance_to_target(robot.navigator, io);
-  const double tolerance = settings_.navigation.arrival_tolerance;
+  const bool arrived = navigation_.at_target(robot.navigator, io);
   if (decision_tick && !robot.informed) {
     const bool heading_for_nest = robot.navigator.target_x == 0.0 && robot.navigator.target_y == 0.0;
     if (!heading_for_nest && io.random().uniform() < parameters(robot).probability_of_switching_to_search) {
@@ -87,11 +96,11 @@ void CpfaController::depart(Robot& robot, RobotIo& io) {
       robot.state = State::searching;
       robot.search_steps = 0;
       set_search_target(robot, io, io.random().normal(0.0, parameters(robot).uninformed_search_variation));
-    } else if (distance < tolerance) {
+    } else if (arrived) {
       set_random_wall_target(robot, io);
     }
   }
-  if (robot.informed && distance < tolerance) {
+  if (robot.informed && arrived) {
     robot.state = State::searching;
     robot.search_steps = 0;
   }
@@ -150,10 +159,10 @@ void CpfaController::survey(Robot& robot, RobotIo& io) {
     navigation_.set_target(robot.navigator, io, 0.0, 0.0);
     return;
   }
-  const double heading = signed_normalize(robot.survey_turns * kSurveyQuarterTurn);
+  const SurveyHeading& heading = survey_headings_[static_cast<std::size_t>(robot.survey_turns)];
   const double step = settings_.navigation.search_step;
-  navigation_.set_target(robot.navigator, io, io.x() + step * std::cos(heading), io.y() + step * std::sin(heading));
-  if (std::abs(signed_normalize(io.heading() - heading)) < settings_.navigation.heading_tolerance)
+  navigation_.set_target(robot.navigator, io, io.x() + step * heading.cos, io.y() + step * heading.sin);
+  if (std::abs(signed_normalize(io.heading() - heading.angle)) < settings_.navigation.heading_tolerance)
     ++robot.survey_turns;
 }
 

@@ -7,6 +7,7 @@
 // Stepped every tick for every robot: departing and returning are checked
 // every tick, searching once per decision period (half a second), as in
 // CPFA-ARGoS; then the robot's navigation moves it towards its target.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -33,6 +34,8 @@ struct CpfaSettings {
 
 class CpfaController {
  public:
+  static constexpr int kSurveyHeadings = 5;
+
   CpfaController(const CpfaParameters& parameters, int robots, const CpfaSettings& settings);  // CPFA
   CpfaController(const AdmaSettings& adma, int robots, const CpfaSettings& settings);          // ADMA
   void step(int robot, RobotIo& io);
@@ -71,6 +74,13 @@ class CpfaController {
   AdmaSettings adma_;  // the thresholds and the reading (its CPFA sets are uniform_ and clustered_)
   CpfaSettings settings_;
   Navigation navigation_;
+  // The survey's headings with their cosines and sines, computed once (they are the same every tick).
+  struct SurveyHeading {
+    double angle, cos, sin;
+  };
+  using SurveyHeadings = std::array<SurveyHeading, kSurveyHeadings>;
+  static SurveyHeadings survey_headings();
+  SurveyHeadings survey_headings_;
   std::vector<Robot> robots_;
 };
 

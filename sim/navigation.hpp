@@ -63,7 +63,7 @@ class Navigation {
   void set_target(Navigator& navigator, RobotIo& io, double x, double y) const;
   // Ends the current move (the wheels keep turning until the next step sets them).
   void stop(Navigator& navigator) const;
-  double distance_to_target(const Navigator& navigator, const RobotIo& io) const;
+  // Closer to the target than the arrival tolerance.
   bool at_target(const Navigator& navigator, const RobotIo& io) const;
   // One tick: proximity check, then the current move (sets the wheels).
   void step(Navigator& navigator, RobotIo& io) const;

@@ -2,6 +2,7 @@
 
 #include "sim/proximity_ring.hpp"
 #include "sim/proximity_sensor.hpp"
+#include "sim/signed_zero.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -341,10 +342,17 @@ void World::plan_motion(int robot) {
     distance = kCommandLag * drive_per_tick(before) + (1 - kCommandLag) * distance;
     angle = kCommandLag * turn_per_tick(before) + (1 - kCommandLag) * angle;
   }
-  refresh_direction(i);
   const double per_second = scenario_.ticks_per_second;
-  velocity_x_[i] = distance * per_second * direction_x_[i];
-  velocity_y_[i] = distance * per_second * direction_y_[i];
+  if (distance == 0.0 && direction_stale_[i]) {
+    // Turning in place: a zero velocity along the heading, its sign known without the sines
+    // (sim/signed_zero.hpp), so the heading's direction stays stale until a drive or a look needs it.
+    velocity_x_[i] = zero_times_cos(distance * per_second, heading_[i]);
+    velocity_y_[i] = zero_times_sin(distance * per_second, heading_[i]);
+  } else {
+    refresh_direction(i);
+    velocity_x_[i] = distance * per_second * direction_x_[i];
+    velocity_y_[i] = distance * per_second * direction_y_[i];
+  }
   turn_[i] = angle;
   distance_[i] = distance;
   const bool alone = proximity_shortcuts_ && tick_ <= robot_clear_until_[i];
