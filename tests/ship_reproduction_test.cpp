@@ -296,6 +296,12 @@ TEST_F(ShipAdmaStudy, RefusesUnfinishedStudiesATwiceShippedLibraryAndUnknownLink
   refused((*parts_)[0].string() + " " + (*parts_)[0].string(), "both hold the published library");
   refused(scratch("not_a_study").string(), "not an ADMA study directory (no study.yaml)");
   refused("", "no study given");
+  refused("--unknown " + (*parts_)[0].string(), "unknown option --unknown");
+  const Result help = ship_adma_study("--help");
+  EXPECT_EQ(help.status, 0) << help.output;
+  EXPECT_NE(help.output.find("usage: bash tools/ship_adma_study.sh STUDY [STUDY ...] [--repository DIR]"),
+            std::string::npos)
+      << help.output;
   const fs::path extra_link = scratch("adma_extra_link");
   fs::copy((*parts_)[1], extra_link, fs::copy_options::recursive);
   write_file_atomically((extra_link / "report.md").string(),

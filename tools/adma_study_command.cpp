@@ -126,7 +126,7 @@ int run_adma_study(const AdmaStudyOptions& options) {
   if (options.dry_run) return print_plan(request, options);
   const auto trials = experiments::adma_study_trials_left(request);
   fmt::print("ADMA study: {} readings x {} libraries x {} objectives; at most {} trials left ({:.0f} simulated hours; "
-             "`forage bench` gives this machine's pace)\n",
+             "--dry-run prints every stage and a wall-time estimate)\n",
              request.readings.size(), request.libraries.size(), request.objectives.size(), trials,
              static_cast<double>(trials) * calibration.scenario.duration / 3600.0);
   std::fflush(stdout);  // before the stages' progress on stderr
