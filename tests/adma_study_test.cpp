@@ -363,6 +363,16 @@ TEST(AdmaStudy, RunsEveryReadingAndResumesToTheSameTable) {
   const Result other_plan = forage("adma-study --out " + dir.string() + " --readings today --runs 2 --dry-run" + kTiny);
   EXPECT_EQ(other_plan.status, 2) << other_plan.output;
   EXPECT_NE(other_plan.output.find("other settings"), std::string::npos) << other_plan.output;
+  // A calibration whose GA is saved but not its re-scoring: the plan has only the re-scoring left (its
+  // candidates: the start, 1 generation's best, 3 finalists, on 3 distributions x 2 runs, and the validation's
+  // 2 x 2 x 2; the specialists are stored), and the study continues to the same table.
+  fs::remove(dir / "calibrate" / "evolved" / "gate" / "shares" / "report.md");
+  const auto resumed_plan = plan_rows(forage(command + " --dry-run").output);
+  EXPECT_EQ(resumed_plan.at("calibrate/evolved/gate/shares").state, "generation 1/1 saved");
+  EXPECT_EQ(resumed_plan.at("calibrate/evolved/gate/shares").left, (1 + 1 + 3) * 3 * 2 + 2 * 2 * 2);
+  EXPECT_EQ(resumed_plan.at("specialists/evolved").left, 0);
+  ASSERT_EQ(forage(command).status, 0);
+  EXPECT_EQ(read_whole_file((dir / "table.csv").string()), table);
 }
 
 TEST(AdmaStudy, DryRunTakesAPaceAndRefusesBadOnes) {
