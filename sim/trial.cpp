@@ -12,9 +12,11 @@ namespace forage::sim {
 std::int64_t trial_memory_bytes(const Scenario& scenario) {
   const auto robots = static_cast<std::int64_t>(scenario.robots);
   const auto resources = static_cast<std::int64_t>(scenario.resources);
-  // Per robot: state arrays, motion, random stream and controller state, with
-  // room to spare; two robot hashes of >= 16 buckets a robot, rounded up to a
-  // power of two (so up to 32), 4 bytes each.
+  // Per robot: state arrays, motion, the last look's 16 neighbours, the
+  // contacts reserved (8 a robot), random stream and controller state, with
+  // room to spare (about 830 bytes with the hashes' buckets, counted by
+  // tests/sim_allocation_test.cpp); two robot hashes of >= 16 buckets a
+  // robot, rounded up to a power of two (so up to 32), 4 bytes each.
   constexpr std::int64_t kPerRobot = 1024;
   constexpr std::int64_t kBase = 1 << 20;
   const std::int64_t robot_index = 2 * 32 * 4 * std::max<std::int64_t>(robots, 16);

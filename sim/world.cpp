@@ -215,6 +215,7 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
 
   step_per_tick_ = scenario_.forward_speed / scenario_.ticks_per_second;
   turn_per_tick_ = 2 * scenario_.rotation_speed / scenario_.wheel_base / scenario_.ticks_per_second;
+  tabulate_motion();
   body_limit_ = scenario_.half_size() - scenario_.robot_radius;
   sensing_reach_ = 2 * scenario_.robot_radius + scenario_.obstacle_range;
   contact_reach_ = 2 * scenario_.robot_radius + 2 * step_per_tick_ * (1 + 1e-6) + 1e-9;
@@ -309,6 +310,23 @@ double World::turn_per_tick(Wheels wheels) const {
   return 0.0;
 }
 
+// A tick's drive and turn for each pair of commands (the last tick's, this tick's): the new command is
+// taken up one tenth of a tick late. A table, so that a tick's motion is two loads, not a branch per command.
+void World::tabulate_motion() {
+  static_assert(static_cast<std::size_t>(Wheels::turn_right) + 1 == kWheelCommands);
+  for (std::size_t before = 0; before < kWheelCommands; ++before) {
+    for (std::size_t now = 0; now < kWheelCommands; ++now) {
+      const auto before_wheels = static_cast<Wheels>(before), now_wheels = static_cast<Wheels>(now);
+      double distance = drive_per_tick(now_wheels), angle = turn_per_tick(now_wheels);
+      if (now != before) {
+        distance = kCommandLag * drive_per_tick(before_wheels) + (1 - kCommandLag) * distance;
+        angle = kCommandLag * turn_per_tick(before_wheels) + (1 - kCommandLag) * angle;
+      }
+      motion_by_commands_[before][now] = {distance, angle};
+    }
+  }
+}
+
 void World::apply_physics() {
   // Bodies move at once, as in ARGoS: every robot's motion is planned from
   // the tick's start; a robot provably alone moves as commanded at once, the
@@ -337,11 +355,8 @@ void World::plan_motion(int robot) {
   const auto i = static_cast<std::size_t>(robot);
   const Wheels now = wheels_[i], before = previous_wheels_[i];
   previous_wheels_[i] = now;
-  double distance = drive_per_tick(now), angle = turn_per_tick(now);
-  if (now != before) {
-    distance = kCommandLag * drive_per_tick(before) + (1 - kCommandLag) * distance;
-    angle = kCommandLag * turn_per_tick(before) + (1 - kCommandLag) * angle;
-  }
+  const TickMotion motion = motion_by_commands_[static_cast<std::size_t>(before)][static_cast<std::size_t>(now)];
+  const double distance = motion.distance, angle = motion.angle;
   const double per_second = scenario_.ticks_per_second;
   if (distance == 0.0 && direction_stale_[i]) {
     // Turning in place: a zero velocity along the heading, its sign known without the sines

@@ -137,6 +137,7 @@ class World {
 
   double drive_per_tick(Wheels wheels) const;
   double turn_per_tick(Wheels wheels) const;
+  void tabulate_motion();
   void drive(int robot, double distance);  // a lone robot's drive (the arena's edge stops it)
   void place(int robot, double x, double y, double distance);
   void rotate(int robot, double angle);
@@ -207,6 +208,11 @@ class World {
   // Derived per-tick constants.
   double step_per_tick_ = 0.0;      // metres driven in one tick
   double turn_per_tick_ = 0.0;      // radians turned in one tick
+  struct TickMotion {
+    double distance, angle;  // metres driven and radians turned in a tick
+  };
+  static constexpr std::size_t kWheelCommands = 5;  // the values of Wheels
+  std::array<std::array<TickMotion, kWheelCommands>, kWheelCommands> motion_by_commands_{};  // [before][now]
   double body_limit_ = 0.0;         // |x|, |y| a robot's centre may reach
   std::array<std::array<double, 2>, 24> sensor_directions_{};  // the proximity ring, robot frame
   double sensing_reach_ = 0.0;      // centre distance below which the ring can see another robot
