@@ -5,11 +5,19 @@ tools/argos/crowd_metrics.py reads both. The move column is -1 (forage's trace
 does not expose the wheel command).
 
   PYTHONPATH=build/python forage_trace.py STRATEGY DISTRIBUTION SEED OUT.csv [--set key=value ...] [--seconds 600]
+      [--resources-out LAYOUT.csv]
+
+--resources-out writes the trial's starting resources as x,y; trace.sh --resources
+LAYOUT.csv runs ARGoS on that layout, so the two runs differ only in the robots.
 """
 import argparse
 import csv
 
 import forage
+
+# The trace's state column is a replay's shown state: 0 searching, 1 travelling,
+# 2 returning empty-handed, 3 carrying.
+CARRYING = 3
 
 
 def main():
@@ -20,6 +28,7 @@ def main():
     parser.add_argument("out")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     parser.add_argument("--seconds", type=float, default=600)
+    parser.add_argument("--resources-out", metavar="LAYOUT.csv", help="write the starting resources (x,y) here")
     options = parser.parse_args()
     scenario = {}
     for item in options.set:
@@ -37,7 +46,13 @@ def main():
             for robot in range(trace["x"].shape[1]):
                 writer.writerow([tick, robot, f"{trace['x'][sample, robot]:.6f}", f"{trace['y'][sample, robot]:.6f}",
                                  f"{trace['heading'][sample, robot]:.6f}",
-                                 1 if trace["state"][sample, robot] == 2 else 0, -1])
+                                 1 if trace["state"][sample, robot] == CARRYING else 0, -1])
+    if options.resources_out:
+        with open(options.resources_out, "w", newline="") as handle:
+            writer = csv.writer(handle)
+            writer.writerow(["x", "y"])
+            for x, y in trace["resources_start"]:
+                writer.writerow([f"{x:.9g}", f"{y:.9g}"])
 
 
 if __name__ == "__main__":

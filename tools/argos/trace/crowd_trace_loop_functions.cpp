@@ -4,9 +4,14 @@
 // tools/argos/build.sh --trace; selected by tools/argos/trace.sh.
 //
 // Environment: FORAGE_TRACE_FILE (the CSV to write), FORAGE_TRACE_TICKS (the
-// last tick traced, default 9600 = 10 minutes at 16 ticks/s).
+// last tick traced, default 9600 = 10 minutes at 16 ticks/s) and, optionally,
+// FORAGE_TRACE_RESOURCES: a CSV of x,y (forage_trace.py --resources-out) that
+// replaces CPFA-ARGoS's own placement, so both simulators run one layout and
+// their runs can be compared layout by layout.
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <stdexcept>
 #include <string>
 
 #include <argos3/core/simulator/simulator.h>
@@ -20,6 +25,8 @@ class CrowdTraceLoopFunctions : public CPFA_loop_functions {
  public:
   void Init(argos::TConfigurationNode& tree) override {
     CPFA_loop_functions::Init(tree);
+    const char* resources = std::getenv("FORAGE_TRACE_RESOURCES");
+    if (resources && *resources) place_resources_from(resources);
     const char* path = std::getenv("FORAGE_TRACE_FILE");
     const char* ticks = std::getenv("FORAGE_TRACE_TICKS");
     last_tick_ = ticks ? std::strtoul(ticks, nullptr, 10) : 9600;
@@ -45,6 +52,21 @@ class CrowdTraceLoopFunctions : public CPFA_loop_functions {
   }
 
  private:
+  void place_resources_from(const char* path) {
+    std::ifstream file(path);
+    if (!file) throw std::runtime_error(std::string("FORAGE_TRACE_RESOURCES: cannot read ") + path);
+    FoodList.clear();
+    FoodColoringList.clear();
+    std::string line;
+    while (std::getline(file, line)) {
+      double x = 0, y = 0;
+      if (line.empty() || line[0] == '#' || std::sscanf(line.c_str(), "%lf,%lf", &x, &y) != 2) continue;
+      FoodList.emplace_back(x, y);
+      FoodColoringList.push_back(argos::CColor::BLACK);
+    }
+    FoodItemCount = FoodList.size();
+  }
+
   void write_robot(argos::UInt32 tick, argos::CFootBotEntity& footbot) {
     const auto& anchor = footbot.GetEmbodiedEntity().GetOriginAnchor();
     argos::CRadians yaw, pitch, roll;
