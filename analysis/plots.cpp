@@ -695,6 +695,14 @@ const std::array<std::vector<double>, 4> kDashes = {
     std::vector<double>{}, std::vector<double>{9, 4}, std::vector<double>{2, 3},
     std::vector<double>{9, 3, 2, 3}};
 
+constexpr Colour kGuide = rgb(0x777777);
+constexpr double kGuideWidth = 1.4;
+
+void set_guide_dash(Painter& p) {
+  const double pattern[] = {p.px(6), p.px(4)};
+  cairo_set_dash(p.cr(), pattern, 2, 0);
+}
+
 void set_dash(Painter& p, std::size_t index) {
   const auto& pattern = kDashes[index % kDashes.size()];
   std::vector<double> scaled;
@@ -748,11 +756,24 @@ void line_plot(const std::string& title, const std::string& x_label, const std::
   const Axis y_axis = numeric_axis(y_low, y_high, 0.05);
   const bool markers = x.size() <= 40;
 
+  // Data series take the palette's colours and dashes in order; guides skip it.
+  std::vector<std::size_t> look(series.size());
+  for (std::size_t j = 0, data = 0; j < series.size(); ++j) look[j] = series[j].guide ? 0 : data++;
   std::vector<LegendItem> legend_items;
   for (std::size_t j = 0; j < series.size(); ++j) {
-    legend_items.push_back({[j, markers](Painter& p, double cx, double cy) {
-                              set_dash(p, j);
-                              p.line(cx - p.px(12), cy, cx + p.px(12), cy, 2.2, palette(j));
+    if (series[j].guide) {
+      legend_items.push_back({[](Painter& p, double cx, double cy) {
+                                set_guide_dash(p);
+                                p.line(cx - p.px(12), cy, cx + p.px(12), cy, kGuideWidth, kGuide);
+                                cairo_set_dash(p.cr(), nullptr, 0, 0);
+                              },
+                              series[j].name});
+      continue;
+    }
+    const std::size_t k = look[j];
+    legend_items.push_back({[k, markers](Painter& p, double cx, double cy) {
+                              set_dash(p, k);
+                              p.line(cx - p.px(12), cy, cx + p.px(12), cy, 2.2, palette(k));
                               if (markers) {
                                 cairo_arc(p.cr(), cx, cy, p.px(3), 0, 2 * kPi);
                                 cairo_fill(p.cr());
@@ -787,7 +808,7 @@ void line_plot(const std::string& title, const std::string& x_label, const std::
     // Bands first, under every line.
     for (std::size_t j = 0; j < series.size(); ++j) {
       const auto& s = series[j];
-      if (s.band_low.empty()) continue;
+      if (s.band_low.empty() || s.guide) continue;
       bool open = false;
       for (std::size_t i = 0; i <= x.size(); ++i) {
         const bool gap = i == x.size() || std::isnan(s.band_low[i]) || std::isnan(s.band_high[i]);
@@ -800,7 +821,7 @@ void line_plot(const std::string& title, const std::string& x_label, const std::
               if (k == 0) break;
             }
             cairo_close_path(cr);
-            p.colour(palette(j), 0.18);
+            p.colour(palette(look[j]), 0.18);
             cairo_fill(cr);
             open = false;
           }
@@ -830,9 +851,17 @@ void line_plot(const std::string& title, const std::string& x_label, const std::
           drawing = true;
         }
       }
-      set_dash(p, j);
+      if (series[j].guide) {
+        set_guide_dash(p);
+        cairo_set_line_width(cr, p.px(kGuideWidth));
+        p.colour(kGuide);
+        cairo_stroke(cr);
+        cairo_set_dash(cr, nullptr, 0, 0);
+        continue;
+      }
+      set_dash(p, look[j]);
       cairo_set_line_width(cr, p.px(2.2));
-      p.colour(palette(j));
+      p.colour(palette(look[j]));
       cairo_stroke(cr);
       cairo_set_dash(cr, nullptr, 0, 0);
       if (markers) {

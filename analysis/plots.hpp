@@ -34,6 +34,9 @@ struct Series {
   // around the line (both empty, or both as long as values).
   std::vector<double> band_low = {};
   std::vector<double> band_high = {};
+  // Line plots only: a guide (a target or a tolerance), not data. It is drawn
+  // thin, grey and dashed, without markers, and takes no colour from the data.
+  bool guide = false;
 };
 
 // Box-and-whisker per group, left to right in the given order: box from Q1 to

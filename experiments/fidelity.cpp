@@ -280,13 +280,15 @@ bool fidelity_swarm_size_plot(const std::vector<FidelityCell>& cells, const Fide
       if (word.rfind("robots=", 0) != 0 && word.rfind("duration=", 0) != 0) return false;
     return true;
   };
-  std::set<int> sizes;
+  // A cell measured at one size only would be a lone dot: it is left out.
+  std::map<std::string, std::set<int>> sizes_of;
   std::vector<std::string> names;  // cells, in table order
   for (const auto& c : cells) {
     if (!swarm_only(c.scenario)) continue;
-    sizes.insert(c.robots);
-    if (std::find(names.begin(), names.end(), c.cell) == names.end()) names.push_back(c.cell);
+    if (sizes_of[c.cell].insert(c.robots).second && sizes_of[c.cell].size() == 2) names.push_back(c.cell);
   }
+  std::set<int> sizes;
+  for (const auto& name : names) sizes.insert(sizes_of[name].begin(), sizes_of[name].end());
   if (sizes.size() < 2) return false;
   const std::vector<int> robots(sizes.begin(), sizes.end());
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -306,8 +308,8 @@ bool fidelity_swarm_size_plot(const std::vector<FidelityCell>& cells, const Fide
     }
     series.push_back(std::move(line));
   }
-  series.push_back({"-10%", std::vector<double>(robots.size(), 1 - kFidelityTolerance)});
-  series.push_back({"+10%", std::vector<double>(robots.size(), 1 + kFidelityTolerance)});
+  series.push_back({"-10%", std::vector<double>(robots.size(), 1 - kFidelityTolerance), {}, {}, true});
+  series.push_back({"+10%", std::vector<double>(robots.size(), 1 + kFidelityTolerance), {}, {}, true});
   analysis::line_plot(fmt::format("forage / ARGoS by swarm size (forage {}, {})", provenance.forage_version,
                                   provenance.forage_commit.substr(0, 12)),
                       "robots", "forage / ARGoS (mean resources delivered; band: over ARGoS's 95% CI)",

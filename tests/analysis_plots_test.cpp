@@ -2,12 +2,14 @@
 // is refused before anything is written, and a failed write leaves no file.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -130,6 +132,31 @@ TEST_F(AnalysisPlots, LinePlotWritesPng) {
   // A single generation (a degenerate x range) still draws.
   fa::line_plot("One generation", "generation", "fitness", {0.0}, {{"best", {5.0}}}, path("one.png"));
   expect_png(path("one.png"), 1000, 600);
+}
+
+// The stroke colours an SVG uses (cairo writes them as stroke:rgb(...)).
+std::set<std::string> stroke_colours(const std::string& svg) {
+  std::set<std::string> colours;
+  for (auto at = svg.find("stroke:rgb("); at != std::string::npos; at = svg.find("stroke:rgb(", at + 1))
+    colours.insert(svg.substr(at, svg.find(')', at) - at));
+  return colours;
+}
+
+TEST_F(AnalysisPlots, AGuideIsGreyAndLeavesTheDataTheirColours) {
+  const std::vector<double> x = {12, 24, 48, 96};
+  const fa::Series data{"CPFA_u/uniform", {0.99, 1.0, 1.02, 1.09}};
+  const fa::Series guide{"+10%", {1.1, 1.1, 1.1, 1.1}, {}, {}, true};
+  fa::line_plot("data", "robots", "ratio", x, {data}, "", path("data.svg"));
+  fa::line_plot("guided", "robots", "ratio", x, {guide, data}, "", path("guided.svg"));
+  const auto alone = stroke_colours(read_bytes(path("data.svg")));
+  const auto guided = stroke_colours(read_bytes(path("guided.svg")));
+  for (const auto& colour : alone) EXPECT_TRUE(guided.count(colour)) << colour << ": the data line changed colour";
+  std::vector<std::string> added;
+  std::set_difference(guided.begin(), guided.end(), alone.begin(), alone.end(), std::back_inserter(added));
+  ASSERT_EQ(added.size(), 1u) << "one colour, the guide's";
+  const auto grey = added.front().substr(std::string("stroke:rgb(").size());
+  const auto first = grey.substr(0, grey.find(','));
+  EXPECT_EQ(grey, first + "," + first + "," + first) << "the guide is grey: " << added.front();
 }
 
 TEST_F(AnalysisPlots, GroupedBarPlotWritesPng) {
