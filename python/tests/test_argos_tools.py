@@ -1,6 +1,6 @@
-"""The ARGoS harness's forage side (tools/argos/forage_trace.py): its trace must
-say what forage's robots did, or every comparison against ARGoS's trace is
-wrong where it looks right."""
+"""The ARGoS harness's forage side (tools/argos/forage_trace.py, and the trips
+paired_layouts.py reads from a trace): a trace must say what forage's robots
+did, or every comparison against ARGoS's trace is wrong where it looks right."""
 import csv
 import subprocess
 import sys
@@ -8,6 +8,9 @@ import sys
 import forage
 
 from conftest import SOURCE
+
+sys.path.insert(0, str(SOURCE / "tools" / "argos"))
+import paired_layouts  # noqa: E402  (a script of the harness, not a package)
 
 SCRIPT = SOURCE / "tools" / "argos" / "forage_trace.py"
 SCENARIO = {"duration": 600, "robots": 6, "resources": 200, "arena_size": 10}
@@ -20,29 +23,20 @@ def run_trace(tmp_path, strategy, distribution, seed):
     subprocess.run([sys.executable, str(SCRIPT), strategy, distribution, str(seed), str(out),
                     "--seconds", str(SCENARIO["duration"]), "--resources-out", str(layout), *settings],
                    check=True, capture_output=True, text=True)
-    with open(out) as handle:
-        rows = list(csv.DictReader(handle))
     with open(layout) as handle:
         resources = [(float(row["x"]), float(row["y"])) for row in csv.DictReader(handle)]
-    return rows, resources
-
-
-def deliveries_in(rows):
-    """Deliveries read from the carrying column: a robot that stops carrying."""
-    carrying, deliveries = {}, 0
-    for row in rows:
-        now = row["carrying"] == "1"
-        deliveries += carrying.get(row["robot"], False) and not now
-        carrying[row["robot"]] = now
-    return deliveries
+    return out, resources
 
 
 def test_the_carrying_column_counts_the_trials_deliveries(tmp_path):
-    rows, _ = run_trace(tmp_path, "CPFA_u", "uniform", 3)
+    trace, _ = run_trace(tmp_path, "CPFA_u", "uniform", 3)
+    deliveries, to_delivery, to_pickup = paired_layouts.trips(trace)
     trial = forage.trace(forage.load_strategy("CPFA_u"), "uniform", seed=3, interval=600.0,
                          scenario=forage.Scenario(**SCENARIO))
     assert trial["result"]["delivered"] > 5
-    assert deliveries_in(rows) == trial["result"]["delivered"]
+    assert deliveries == trial["result"]["delivered"]
+    assert len(to_delivery) == deliveries and min(to_delivery) > 0
+    assert 0 < len(to_pickup) < deliveries and min(to_pickup) > 0
 
 
 def test_the_layout_is_the_trials_starting_resources(tmp_path):

@@ -1,0 +1,129 @@
+#!/usr/bin/env python3
+"""forage against ARGoS on the same resource layouts (docs/fidelity.md, "CPFA_c
+on clustered, layout by layout").
+
+On piles, most of a cell's spread is the layout: where the piles fall decides
+more than the robots do (CPFA_c on clustered: SD 70-90 in both simulators).
+Compared run against run, the two simulators then need hundreds of runs to
+agree within 10%. Here both run on one layout at a time: for each seed S,
+forage's trial S (tools/argos/forage_trace.py, which writes its starting
+resources) and an ARGoS run of seed S on those resources (tools/argos/trace.sh
+--resources). The layout cancels in the difference of each pair.
+
+Prints each layout's deliveries in both and their trips (seconds from a pickup
+to its delivery, from a delivery to the robot's next pickup), then the means,
+the ratio of the means with a bootstrap 95% CI over layouts, and the mean
+paired difference with its standard error. Traces are kept in --out; a layout
+whose two traces are there is not run again, so a cut run continues.
+
+  paired_layouts.py --forage build/tools/forage --work ~/argos-work --out pairs \\
+      --strategy CPFA_c --distribution clustered --seeds 1-20 [--seconds 3600] [--set robots=48 ...]
+
+Needs tools/argos/build.sh ... --trace and the forage Python module (PYTHONPATH=build/python).
+"""
+import argparse
+import csv
+import math
+import os
+import random
+import statistics
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TICKS_PER_SECOND = 16
+
+
+def seed_list(text):
+    seeds = []
+    for part in text.split(","):
+        first, _, last = part.partition("-")
+        seeds += range(int(first), int(last or first) + 1)
+    return seeds
+
+
+def trips(path):
+    """Deliveries and trip times of a trace (carrying 0 -> 1 a pickup, 1 -> 0 a delivery)."""
+    carrying, picked, delivered = {}, {}, {}
+    deliveries, to_delivery, to_pickup = 0, [], []
+    with open(path) as handle:
+        for row in csv.DictReader(line for line in handle if not line.startswith("#")):
+            robot, tick, now = row["robot"], int(row["tick"]), row["carrying"] == "1"
+            before = carrying.get(robot, False)
+            if now and not before:
+                picked[robot] = tick
+                if robot in delivered:
+                    to_pickup.append((tick - delivered[robot]) / TICKS_PER_SECOND)
+            if before and not now:
+                deliveries += 1
+                delivered[robot] = tick
+                to_delivery.append((tick - picked[robot]) / TICKS_PER_SECOND)
+            carrying[robot] = now
+    return deliveries, to_delivery, to_pickup
+
+
+def run_pair(options, seed):
+    stem = os.path.join(options.out, f"seed-{seed}")
+    forage_trace, argos_trace, layout = stem + "-forage.csv", stem + "-argos.csv", stem + "-layout.csv"
+    settings = [argument for item in options.set for argument in ("--set", item)]
+    seconds = ["--seconds", str(options.seconds)]
+    if not os.path.exists(forage_trace):
+        subprocess.run([sys.executable, os.path.join(HERE, "forage_trace.py"), options.strategy, options.distribution,
+                        str(seed), forage_trace + ".tmp", "--resources-out", layout, *seconds, *settings], check=True)
+        os.replace(forage_trace + ".tmp", forage_trace)
+    if not os.path.exists(argos_trace):
+        subprocess.run([os.path.join(HERE, "trace.sh"), "--forage", options.forage, "--work", options.work,
+                        "--out", argos_trace + ".tmp", "--strategy", options.strategy, "--distribution",
+                        options.distribution, "--seed", str(seed), "--resources", layout, *seconds, *settings],
+                       check=True, stdout=subprocess.DEVNULL)
+        os.replace(argos_trace + ".tmp", argos_trace)
+    return trips(argos_trace), trips(forage_trace)
+
+
+def mean(values):
+    return statistics.fmean(values) if values else math.nan
+
+
+def ratio_interval(argos, forage, draws=10000):
+    pick = random.Random(1)
+    ratios = []
+    for _ in range(draws):
+        sample = [pick.randrange(len(argos)) for _ in argos]
+        ratios.append(sum(forage[i] for i in sample) / max(sum(argos[i] for i in sample), 1))
+    ratios.sort()
+    return ratios[int(0.025 * draws)], ratios[int(0.975 * draws) - 1]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--forage", required=True, help="the forage program (for forage argos-xml)")
+    parser.add_argument("--work", required=True, help="build.sh's work directory")
+    parser.add_argument("--out", required=True, help="directory for the layouts and traces")
+    parser.add_argument("--strategy", default="CPFA_c", help="a CPFA strategy (the tracer wraps CPFA-ARGoS)")
+    parser.add_argument("--distribution", default="clustered")
+    parser.add_argument("--seeds", default="1-20", type=seed_list, help="e.g. 1-20 or 1,4,7")
+    parser.add_argument("--seconds", type=float, default=3600)
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="scenario override")
+    options = parser.parse_args()
+    os.makedirs(options.out, exist_ok=True)
+    argos, forage, argos_trips, forage_trips = [], [], ([], []), ([], [])
+    for seed in options.seeds:
+        (a, a_delivery, a_pickup), (f, f_delivery, f_pickup) = run_pair(options, seed)
+        argos.append(a)
+        forage.append(f)
+        for kept, new in zip(argos_trips + forage_trips, (a_delivery, a_pickup, f_delivery, f_pickup)):
+            kept.extend(new)
+        print(f"layout {seed:>4}: ARGoS {a:5d}  forage {f:5d}  pickup->delivery {mean(a_delivery):6.1f} / "
+              f"{mean(f_delivery):6.1f} s  delivery->pickup {mean(a_pickup):6.1f} / {mean(f_pickup):6.1f} s", flush=True)
+    differences = [f - a for a, f in zip(argos, forage)]
+    low, high = ratio_interval(argos, forage)
+    error = statistics.stdev(differences) / math.sqrt(len(differences)) if len(differences) > 1 else math.nan
+    print(f"{len(argos)} layouts: ARGoS mean {mean(argos):.1f}, forage mean {mean(forage):.1f}, "
+          f"forage / ARGoS {sum(forage) / max(sum(argos), 1):.3f} (95% CI [{low:.3f}, {high:.3f}]), "
+          f"paired difference {mean(differences):+.1f} (SE {error:.1f})")
+    print(f"trips (ARGoS / forage): pickup->delivery {mean(argos_trips[0]):.1f} / {mean(forage_trips[0]):.1f} s, "
+          f"delivery->pickup {mean(argos_trips[1]):.1f} / {mean(forage_trips[1]):.1f} s")
+
+
+if __name__ == "__main__":
+    main()
