@@ -4,14 +4,15 @@
 #
 #   tools/argos/trace.sh --forage build/tools/forage --work ~/argos-work --out trace.csv \
 #       [--strategy CPFA_u] [--distribution uniform] [--seed 1] [--seconds 600] [--set key=value ...]
-#       [--resources LAYOUT.csv]
+#       [--resources LAYOUT.csv] [--layout-out LAYOUT.csv]
 #
 # Needs tools/argos/build.sh ... --trace first. The experiment is forage's own
 # (forage argos-xml) with the loop functions swapped for the tracer, which
 # runs CPFA-ARGoS's unchanged. --resources lays the resources of a forage trial
-# (tools/argos/forage_trace.py --resources-out) instead of CPFA-ARGoS's own.
+# (tools/argos/forage_trace.py --resources-out) instead of CPFA-ARGoS's own;
+# --layout-out writes the layout the run started from.
 set -euo pipefail
-forage="" work="$HOME/argos-work" out="" strategy=CPFA_u distribution=uniform seed=1 seconds=600 resources=""
+forage="" work="$HOME/argos-work" out="" strategy=CPFA_u distribution=uniform seed=1 seconds=600 resources="" layout_out=""
 sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -24,7 +25,8 @@ while [ $# -gt 0 ]; do
     --seconds) seconds=$2; shift 2 ;;
     --set) sets+=(--set "$2"); shift 2 ;;
     --resources) resources=$(realpath "$2"); shift 2 ;;
-    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --layout-out) layout_out=$(realpath -m "$2"); shift 2 ;;
+    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "trace.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -44,7 +46,8 @@ sed -i -e "s|library=\"[^\"]*libCPFA_loop_functions[^\"]*\"|library=\"$FORAGE_AR
 grep -q forage_crowd_trace_loop_functions "$run/experiment.argos" ||
   { echo "trace.sh: $strategy is not a CPFA strategy (the tracer wraps CPFA-ARGoS's loop functions)" >&2; exit 2; }
 ticks=$(awk -v s="$seconds" 'BEGIN { printf "%d", s * 16 }')
-(cd "$run" && FORAGE_TRACE_RESOURCES="$resources" FORAGE_TRACE_FILE="$run/trace.csv" FORAGE_TRACE_TICKS="$ticks" argos3 -n -z -c experiment.argos > argos.log 2>&1) ||
+(cd "$run" && FORAGE_TRACE_RESOURCES="$resources" FORAGE_TRACE_LAYOUT_OUT="$layout_out" FORAGE_TRACE_FILE="$run/trace.csv" FORAGE_TRACE_TICKS="$ticks" argos3 -n -z -c experiment.argos > argos.log 2>&1) ||
   { echo "trace.sh: argos3 failed:" >&2; tail -20 "$run/argos.log" >&2; exit 1; }
-mv "$run/trace.csv" "$out"
+if [ -e "$out" ] && [ ! -f "$out" ]; then cat "$run/trace.csv" > "$out"  # e.g. /dev/null: never replace it
+else mv "$run/trace.csv" "$out"; fi
 echo "trace.sh: wrote $out ($(($(wc -l < "$out") - 1)) robot-ticks)"

@@ -7,7 +7,8 @@
 // last tick traced, default 9600 = 10 minutes at 16 ticks/s) and, optionally,
 // FORAGE_TRACE_RESOURCES: a CSV of x,y (forage_trace.py --resources-out) that
 // replaces CPFA-ARGoS's own placement, so both simulators run one layout and
-// their runs can be compared layout by layout.
+// their runs can be compared layout by layout; FORAGE_TRACE_LAYOUT_OUT: where
+// to write the layout the run starts from (x,y), CPFA-ARGoS's own or the above.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -27,6 +28,8 @@ class CrowdTraceLoopFunctions : public CPFA_loop_functions {
     CPFA_loop_functions::Init(tree);
     const char* resources = std::getenv("FORAGE_TRACE_RESOURCES");
     if (resources && *resources) place_resources_from(resources);
+    const char* layout = std::getenv("FORAGE_TRACE_LAYOUT_OUT");
+    if (layout && *layout) write_layout(layout);
     const char* path = std::getenv("FORAGE_TRACE_FILE");
     const char* ticks = std::getenv("FORAGE_TRACE_TICKS");
     last_tick_ = ticks ? std::strtoul(ticks, nullptr, 10) : 9600;
@@ -65,6 +68,14 @@ class CrowdTraceLoopFunctions : public CPFA_loop_functions {
       FoodColoringList.push_back(argos::CColor::BLACK);
     }
     FoodItemCount = FoodList.size();
+  }
+
+  void write_layout(const char* path) const {
+    std::FILE* file = std::fopen(path, "w");
+    if (!file) throw std::runtime_error(std::string("FORAGE_TRACE_LAYOUT_OUT: cannot write ") + path);
+    std::fputs("x,y\n", file);
+    for (const auto& food : FoodList) std::fprintf(file, "%.9g,%.9g\n", food.GetX(), food.GetY());
+    std::fclose(file);
   }
 
   void write_robot(argos::UInt32 tick, argos::CFootBotEntity& footbot) {
