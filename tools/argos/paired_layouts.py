@@ -19,6 +19,11 @@ whose two traces are there is not run again, so a cut run continues.
   paired_layouts.py --forage build/tools/forage --work ~/argos-work --out pairs \\
       --strategy CPFA_c --distribution clustered --seeds 1-20 [--seconds 3600] [--set robots=48 ...]
 
+With --placements, it compares the two placements instead, running nothing
+but the first second: forage's layouts of trials --seeds against CPFA-ARGoS's own
+of ARGoS seeds --seeds, by the mean distance of a layout's resources from the
+nest and of its 64 nearest (the pile a swarm empties first).
+
 Needs tools/argos/build.sh ... --trace and the forage Python module (PYTHONPATH=build/python).
 """
 import argparse
@@ -80,6 +85,36 @@ def run_pair(options, seed):
     return trips(argos_trace), trips(forage_trace)
 
 
+def read_layout(path):
+    with open(path) as handle:
+        return [(float(row["x"]), float(row["y"])) for row in csv.DictReader(handle)]
+
+
+def compare_placements(options):
+    settings = [argument for item in options.set for argument in ("--set", item)]
+    measures = {"ARGoS": ([], []), "forage": ([], [])}
+    for seed in options.seeds:
+        forage_layout = os.path.join(options.out, f"placement-{seed}-forage.csv")
+        argos_layout = os.path.join(options.out, f"placement-{seed}-argos.csv")
+        if not os.path.exists(forage_layout):
+            subprocess.run([sys.executable, os.path.join(HERE, "forage_trace.py"), options.strategy, options.distribution,
+                            str(seed), os.devnull, "--seconds", "1", "--resources-out", forage_layout, *settings],
+                           check=True)
+        if not os.path.exists(argos_layout):
+            subprocess.run([os.path.join(HERE, "trace.sh"), "--forage", options.forage, "--work", options.work,
+                            "--out", os.devnull, "--strategy", options.strategy, "--distribution", options.distribution,
+                            "--seed", str(seed), "--seconds", "1", "--layout-out", argos_layout, *settings],
+                           check=True, stdout=subprocess.DEVNULL)
+        for name, path in (("ARGoS", argos_layout), ("forage", forage_layout)):
+            distances = sorted(math.hypot(x, y) for x, y in read_layout(path))
+            measures[name][0].append(mean(distances))
+            measures[name][1].append(mean(distances[:64]))
+    for name, (all_resources, nearest) in measures.items():
+        error = [statistics.stdev(v) / math.sqrt(len(v)) if len(v) > 1 else math.nan for v in (all_resources, nearest)]
+        print(f"{name:>6} placement, {len(nearest)} layouts: resources {mean(all_resources):.2f} m from the nest "
+              f"(SE {error[0]:.2f}), the 64 nearest {mean(nearest):.2f} m (SE {error[1]:.2f})")
+
+
 def mean(values):
     return statistics.fmean(values) if values else math.nan
 
@@ -104,8 +139,12 @@ def main():
     parser.add_argument("--seeds", default="1-20", type=seed_list, help="e.g. 1-20 or 1,4,7")
     parser.add_argument("--seconds", type=float, default=3600)
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="scenario override")
+    parser.add_argument("--placements", action="store_true", help="compare the two placements (see above)")
     options = parser.parse_args()
     os.makedirs(options.out, exist_ok=True)
+    if options.placements:
+        compare_placements(options)
+        return
     argos, forage, argos_trips, forage_trips = [], [], ([], []), ([], [])
     for seed in options.seeds:
         (a, a_delivery, a_pickup), (f, f_delivery, f_pickup) = run_pair(options, seed)
