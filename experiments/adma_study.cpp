@@ -142,23 +142,24 @@ std::string read_text(const std::string& path) { return read_whole_file(path); }
 std::string table_csv(const std::vector<AdmaStudyRow>& rows) {
   std::string csv = "library,objective,reading,distribution,adma_mean,best,best_mean,ratio,ratio_ci95_low,"
                     "ratio_ci95_high,wilcoxon_p,wilcoxon_p_holm,uniform_strategy_share,uniform_strategy_share_ci95_low,"
-                    "uniform_strategy_share_ci95_high\n";
+                    "uniform_strategy_share_ci95_high,best_cpfa,best_cpfa_mean,ratio_to_best_cpfa\n";
   for (const auto& r : rows)
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.library, r.objective, r.reading,
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.library, r.objective, r.reading,
                        r.distribution, r.adma_mean, r.best, r.best_mean, r.ratio, r.ratio_ci95.low, r.ratio_ci95.high,
                        r.p_value, r.p_holm, r.uniform_strategy_share.share, r.uniform_strategy_share.ci95_low,
-                       r.uniform_strategy_share.ci95_high);
+                       r.uniform_strategy_share.ci95_high, r.best_cpfa, r.best_cpfa_mean, r.ratio_to_best_cpfa);
   return csv;
 }
 
 std::string table_markdown(const std::vector<AdmaStudyRow>& rows) {
-  std::string text = "| library | objective | reading | distribution | ADMA / best [95% CI] | best | Holm p | CPFA_u share |\n"
-                     "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  std::string text = "| library | objective | reading | distribution | ADMA / best [95% CI] | best | Holm p | CPFA_u share "
+                     "| ADMA / best CPFA set |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& r : rows)
-    text += fmt::format("| {} | {} | {} | {} | {:.3f} [{:.3f}, {:.3f}] | {} | {}{} | {:.1f}% |\n", r.library,
-                        r.objective, r.reading, r.distribution, r.ratio, r.ratio_ci95.low, r.ratio_ci95.high, r.best,
-                        analysis::format_p_value(r.p_holm), r.p_holm < kAlpha ? " (differs)" : "",
-                        100 * r.uniform_strategy_share.share);
+    text += fmt::format("| {} | {} | {} | {} | {:.3f} [{:.3f}, {:.3f}] | {} | {}{} | {:.1f}% | {:.3f} ({}) |\n",
+                        r.library, r.objective, r.reading, r.distribution, r.ratio, r.ratio_ci95.low,
+                        r.ratio_ci95.high, r.best, analysis::format_p_value(r.p_holm),
+                        r.p_holm < kAlpha ? " (differs)" : "", 100 * r.uniform_strategy_share.share,
+                        r.ratio_to_best_cpfa, r.best_cpfa);
   return text;
 }
 
@@ -451,11 +452,12 @@ std::vector<AdmaStudyRow> adma_study_rows(const std::string& runs_csv, const std
   std::vector<AdmaStudyRow> rows;
   for (std::size_t d = 0; d < distributions.size(); ++d) {
     const auto& name = distributions[d];
-    std::string best;
+    std::string best, best_cpfa;
+    const auto mean_of = [&](const std::string& s) { return analysis::summarise(runs[{name, s}].delivered).mean; };
     for (const auto& s : strategies) {
       if (is_study_adma(s)) continue;
-      const auto mean = analysis::summarise(runs[{name, s}].delivered).mean;
-      if (best.empty() || mean > analysis::summarise(runs[{name, best}].delivered).mean) best = s;
+      if (best.empty() || mean_of(s) > mean_of(best)) best = s;
+      if (s.rfind("CPFA_", 0) == 0 && (best_cpfa.empty() || mean_of(s) > mean_of(best_cpfa))) best_cpfa = s;
     }
     const std::size_t first = rows.size();
     std::vector<double> p_values;
@@ -478,6 +480,9 @@ std::vector<AdmaStudyRow> adma_study_rows(const std::string& runs_csv, const std
       row.ratio_ci95 = ratio.ci95;
       row.p_value = analysis::wilcoxon_signed_rank(adma.delivered, other.delivered).p_two_tailed;
       row.uniform_strategy_share = analysis::share_of(adma.uniform, adma.decisions);
+      row.best_cpfa = best_cpfa;
+      row.best_cpfa_mean = best_cpfa.empty() ? 0.0 : mean_of(best_cpfa);
+      row.ratio_to_best_cpfa = row.best_cpfa_mean > 0 ? row.adma_mean / row.best_cpfa_mean : 1.0;
       p_values.push_back(row.p_value);
       rows.push_back(row);
     }

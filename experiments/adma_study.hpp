@@ -117,6 +117,10 @@ struct AdmaStudyRow {
   analysis::Interval ratio_ci95;
   double p_value = 1, p_holm = 1;
   analysis::Share uniform_strategy_share;
+  // Against the best CPFA set alone (the paper's "the best specialist"; the
+  // best above may be DDSA): its name, its mean, ADMA's mean over it.
+  std::string best_cpfa;
+  double best_cpfa_mean = 0, ratio_to_best_cpfa = 0;
 };
 // The rows of one library's comparison (its runs.csv text): every ADMA
 // strategy named ADMA_<reading>_<objective> against the best of the others.

@@ -320,6 +320,13 @@ TEST(AdmaStudy, RunsEveryReadingAndResumesToTheSameTable) {
     EXPECT_NEAR(ratio, best > 0 ? mean / best : 1.0, 1e-9);
     EXPECT_EQ(rows[r][column(rows, "best")].rfind("ADMA_", 0), std::string::npos) << "the best is not an ADMA";
     EXPECT_GE(std::stod(rows[r][column(rows, "wilcoxon_p_holm")]), std::stod(rows[r][column(rows, "wilcoxon_p")]));
+    // Against the best CPFA set alone too: never a better denominator than the best of all.
+    const double cpfa_mean = std::stod(rows[r][column(rows, "best_cpfa_mean")]);
+    const double to_cpfa = std::stod(rows[r][column(rows, "ratio_to_best_cpfa")]);
+    EXPECT_EQ(rows[r][column(rows, "best_cpfa")].rfind("CPFA_", 0), 0u) << rows[r][column(rows, "best_cpfa")];
+    EXPECT_LE(cpfa_mean, best);
+    EXPECT_NEAR(to_cpfa, cpfa_mean > 0 ? mean / cpfa_mean : 1.0, 1e-9);
+    if (rows[r][column(rows, "best")].rfind("CPFA_", 0) == 0) EXPECT_EQ(rows[r][column(rows, "best_cpfa")], rows[r][column(rows, "best")]);
   }
   // The verdict: a reading is said to hold exactly when its worst ratio is within kAdmaWithinBest of the best.
   const std::string report_text = read_whole_file((dir / "report.md").string());
