@@ -4,10 +4,11 @@ did, or every comparison against ARGoS's trace is wrong where it looks right."""
 import csv
 import subprocess
 import sys
+import time
 
 import forage
 
-from conftest import SOURCE
+from conftest import BINARY, SOURCE
 
 sys.path.insert(0, str(SOURCE / "tools" / "argos"))
 import paired_layouts  # noqa: E402  (a script of the harness, not a package)
@@ -45,3 +46,54 @@ def test_the_layout_is_the_trials_starting_resources(tmp_path):
                          scenario=forage.Scenario(**SCENARIO))
     assert len(resources) == SCENARIO["resources"]
     assert resources == [tuple(float(f"{v:.9g}") for v in xy) for xy in trial["resources_start"]]
+
+
+FAKE_ARGOS = """#!/bin/sh
+# A stand-in for argos3: it says it started, waits to be let go, prints a score.
+echo $$ >> "{work}/started"
+while [ ! -f "{work}/release" ]; do sleep 0.05; done
+echo "1800.000000, 42.000000"
+"""
+
+
+def fake_work(tmp_path):
+    work = tmp_path / "work"
+    argos3 = work / "prefix" / "bin" / "argos3"
+    argos3.parent.mkdir(parents=True)
+    argos3.write_text(FAKE_ARGOS.format(work=work))
+    argos3.chmod(0o755)
+    return work
+
+
+def start_sweep(work, out):
+    return subprocess.Popen([sys.executable, str(SOURCE / "tools" / "argos" / "run_cells.py"), "--work", str(work),
+                             "--forage", BINARY, "--out", str(out), "--cells", "CPFA_u/uniform", "--seeds", "1",
+                             "--jobs", "1", "--nice", "0"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def test_a_sweep_stopped_mid_run_never_gets_a_second_run_in_its_directory(tmp_path):
+    work, out = fake_work(tmp_path), tmp_path / "argos.csv"
+    try:
+        first = start_sweep(work, out)
+        deadline = time.time() + 60
+        while not (work / "started").exists() and time.time() < deadline:
+            time.sleep(0.05)
+        assert (work / "started").exists(), "the first sweep never started its run"
+        first.terminate()  # the sweep stops; its argos3 goes on, as a real one would
+        first.wait()
+        second = start_sweep(work, out)
+        _, errors = second.communicate(timeout=60)
+        assert second.returncode == 1
+        assert "still holds it" in errors
+        assert len((work / "started").read_text().split()) == 1, "a second argos3 ran in the same directory"
+    finally:
+        (work / "release").touch()  # the first run ends (and no stand-in outlives the test)
+    deadline = time.time() + 60
+    while True:
+        third = start_sweep(work, out)
+        _, errors = third.communicate(timeout=60)
+        if third.returncode == 0 or time.time() > deadline:
+            break
+        time.sleep(0.2)
+    assert third.returncode == 0, errors
+    assert out.read_text().splitlines()[-1].startswith("CPFA_u/uniform,CPFA_u,uniform,default,1,42,")

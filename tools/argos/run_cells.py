@@ -17,12 +17,17 @@ Seeds are run in batches across all cells (every cell gets seeds 1-5, then
 WORK/runs/SCENARIO/CELL/seed-S (experiment.argos, stdout.txt, stderr.txt,
 result.txt, scenario.txt); runs of this scenario already in the CSV are
 skipped, so an interrupted sweep resumes where it stopped, and a run
-directory whose scenario.txt is not this scenario is never read. argos_seconds is the CPU time (user + system) of the argos3 process.
+directory whose scenario.txt is not this scenario is never read. A run directory
+is locked for as long as its argos3 runs: a sweep stopped mid-run leaves that
+run going, and the same command started again reports the seed as failed
+("still holds it") instead of running it twice; run it again once that run
+has ended. argos_seconds is the CPU time (user + system) of the argos3 process.
 
 Python standard library only.
 """
 import argparse
 import concurrent.futures
+import fcntl
 import os
 import re
 import subprocess
@@ -129,6 +134,21 @@ def run_one(args, env, argos3, cell, seed):
     scenario = scenario_key(args)
     directory = os.path.join(args.work, "runs", scenario_directory(scenario), cell.replace("/", "_"), f"seed-{seed}")
     os.makedirs(os.path.join(directory, "results"), exist_ok=True)
+    # The lock goes to argos3 with its file descriptor, so it is held for as
+    # long as the run lives, even past a sweep that was stopped mid-run: the
+    # next sweep then never starts a second run in the same directory.
+    with open(os.path.join(directory, "run.lock"), "w") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return (cell, strategy, distribution, seed, None, None,
+                    f"{directory}: an argos3 run still holds it (of a sweep stopped mid-run?): wait for it or kill it")
+        return run_locked(args, env, argos3, cell, seed, directory, lock)
+
+
+def run_locked(args, env, argos3, cell, seed, directory, lock):
+    strategy, distribution = cell.split("/", 1)
+    scenario = scenario_key(args)
     scenario_path = os.path.join(directory, "scenario.txt")
     if os.path.exists(scenario_path):
         with open(scenario_path) as stream:
@@ -159,7 +179,7 @@ def run_one(args, env, argos3, cell, seed):
         return cell, strategy, distribution, seed, None, None, "forage argos-xml: " + made.stderr.strip()
     with open(os.path.join(directory, "stdout.txt"), "w") as out, open(os.path.join(directory, "stderr.txt"), "w") as err:
         process = subprocess.Popen(["nice", "-n", str(args.nice), argos3, "-n", "-z", "-c", experiment],
-                                   cwd=directory, env=env, stdout=out, stderr=err)
+                                   cwd=directory, env=env, stdout=out, stderr=err, pass_fds=(lock.fileno(),))
         _, status, usage = os.wait4(process.pid, 0)
         process.returncode = os.waitstatus_to_exitcode(status)
     seconds = usage.ru_utime + usage.ru_stime
