@@ -3,14 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-namespace forage::sim {
+#include "sim/length_bounds.hpp"
 
-namespace {
-// A sum of two rounded squares is within a few units in the last place of the exact one, and hypot is
-// within one unit of the exact length: a squared length 1e-12 (relatively) past a bound settles the
-// comparison hypot would make, so hypot is called only where it may decide it.
-constexpr double kClearlyOutside = 1 + 1e-12, kClearlyInside = 1 - 1e-12;
-}  // namespace
+namespace forage::sim {
 
 void ContactSolver::configure(const ContactSettings& settings, int robots) {
   settings_ = settings;

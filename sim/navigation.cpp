@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "sim/length_bounds.hpp"
+
 namespace forage::sim {
 
 namespace {
@@ -54,16 +56,7 @@ void Navigation::stop(Navigator& navigator) const {
 }
 
 bool Navigation::at_target(const Navigator& navigator, const RobotIo& io) const {
-  // hypot(dx, dy) < tolerance, calling hypot only where the squared distance cannot settle it: the
-  // rounded sum of squares is within a few units in the last place of the exact one, and hypot within
-  // one unit of the exact length, so a squared distance 1e-12 (relatively) clear of the tolerance's
-  // square decides the comparison as hypot would.
-  const double dx = navigator.target_x - io.x(), dy = navigator.target_y - io.y();
-  const double tolerance = settings_.arrival_tolerance;
-  const double squared = dx * dx + dy * dy, bound = tolerance * tolerance;
-  if (squared < bound * (1 - 1e-12)) return true;
-  if (squared > bound * (1 + 1e-12)) return false;
-  return std::hypot(dx, dy) < tolerance;
+  return length_below(navigator.target_x - io.x(), navigator.target_y - io.y(), settings_.arrival_tolerance);
 }
 
 void Navigation::step(Navigator& navigator, RobotIo& io) const {

@@ -67,20 +67,32 @@ def trips(path):
     return deliveries, to_delivery, to_pickup
 
 
+def settings(options):
+    return [argument for item in options.set for argument in ("--set", item)]
+
+
+def run_forage_trace(options, seed, out, layout, seconds):
+    """forage's trial `seed`: its trace to `out`, its starting resources to `layout`."""
+    subprocess.run([sys.executable, os.path.join(HERE, "forage_trace.py"), options.strategy, options.distribution,
+                    str(seed), out, "--resources-out", layout, "--seconds", str(seconds), *settings(options)],
+                   check=True)
+
+
+def run_argos_trace(options, seed, out, seconds, *extra):
+    """ARGoS's run of `seed` with the tracer (extra: trace.sh's --resources or --layout-out)."""
+    subprocess.run([os.path.join(HERE, "trace.sh"), "--forage", options.forage, "--work", options.work, "--out", out,
+                    "--strategy", options.strategy, "--distribution", options.distribution, "--seed", str(seed),
+                    "--seconds", str(seconds), *extra, *settings(options)], check=True, stdout=subprocess.DEVNULL)
+
+
 def run_pair(options, seed):
     stem = os.path.join(options.out, f"seed-{seed}")
     forage_trace, argos_trace, layout = stem + "-forage.csv", stem + "-argos.csv", stem + "-layout.csv"
-    settings = [argument for item in options.set for argument in ("--set", item)]
-    seconds = ["--seconds", str(options.seconds)]
     if not os.path.exists(forage_trace):
-        subprocess.run([sys.executable, os.path.join(HERE, "forage_trace.py"), options.strategy, options.distribution,
-                        str(seed), forage_trace + ".tmp", "--resources-out", layout, *seconds, *settings], check=True)
+        run_forage_trace(options, seed, forage_trace + ".tmp", layout, options.seconds)
         os.replace(forage_trace + ".tmp", forage_trace)
     if not os.path.exists(argos_trace):
-        subprocess.run([os.path.join(HERE, "trace.sh"), "--forage", options.forage, "--work", options.work,
-                        "--out", argos_trace + ".tmp", "--strategy", options.strategy, "--distribution",
-                        options.distribution, "--seed", str(seed), "--resources", layout, *seconds, *settings],
-                       check=True, stdout=subprocess.DEVNULL)
+        run_argos_trace(options, seed, argos_trace + ".tmp", options.seconds, "--resources", layout)
         os.replace(argos_trace + ".tmp", argos_trace)
     return trips(argos_trace), trips(forage_trace)
 
@@ -91,20 +103,14 @@ def read_layout(path):
 
 
 def compare_placements(options):
-    settings = [argument for item in options.set for argument in ("--set", item)]
     measures = {"ARGoS": ([], []), "forage": ([], [])}
     for seed in options.seeds:
         forage_layout = os.path.join(options.out, f"placement-{seed}-forage.csv")
         argos_layout = os.path.join(options.out, f"placement-{seed}-argos.csv")
         if not os.path.exists(forage_layout):
-            subprocess.run([sys.executable, os.path.join(HERE, "forage_trace.py"), options.strategy, options.distribution,
-                            str(seed), os.devnull, "--seconds", "1", "--resources-out", forage_layout, *settings],
-                           check=True)
+            run_forage_trace(options, seed, os.devnull, forage_layout, 1)
         if not os.path.exists(argos_layout):
-            subprocess.run([os.path.join(HERE, "trace.sh"), "--forage", options.forage, "--work", options.work,
-                            "--out", os.devnull, "--strategy", options.strategy, "--distribution", options.distribution,
-                            "--seed", str(seed), "--seconds", "1", "--layout-out", argos_layout, *settings],
-                           check=True, stdout=subprocess.DEVNULL)
+            run_argos_trace(options, seed, os.devnull, 1, "--layout-out", argos_layout)
         for name, path in (("ARGoS", argos_layout), ("forage", forage_layout)):
             distances = sorted(math.hypot(x, y) for x, y in read_layout(path))
             measures[name][0].append(mean(distances))
