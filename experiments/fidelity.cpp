@@ -23,7 +23,10 @@ namespace forage::evaluators {
 
 namespace {
 
-constexpr const char* kArgosHeader = "cell,algorithm,distribution,scenario,seed,resources_delivered,argos_seconds";
+constexpr const char* kArgosHeader =
+    "cell,algorithm,distribution,scenario,layout,seed,resources_delivered,argos_seconds";
+// Before the layout column: every run on its plugin's own placement.
+constexpr const char* kHeaderWithoutLayout = "cell,algorithm,distribution,scenario,seed,resources_delivered,argos_seconds";
 constexpr const char* kHeaderWithoutScenario = "cell,algorithm,distribution,seed,resources_delivered,argos_seconds";
 constexpr const char* kDefaultScenario = "default";
 
@@ -108,15 +111,31 @@ sim::Scenario scenario_of_column(const std::string& column, const std::string& w
   }
 }
 
+const char* layout_name(ArgosLayout layout) { return layout == ArgosLayout::forage ? "forage" : "own"; }
+
+namespace {
+
+ArgosLayout parse_layout(const std::string& text, const std::string& path, int line) {
+  if (text == "own") return ArgosLayout::own;
+  if (text == "forage") return ArgosLayout::forage;
+  throw_input_error(path, line,
+                    fmt::format("column layout: '{}' is not a layout; expected 'own' (the plugin placed the "
+                                "resources) or 'forage' (the run started from forage's trial of its seed)",
+                                text));
+}
+
+}  // namespace
+
 std::vector<ArgosRun> read_argos_runs(const std::string& path) {
   std::istringstream text(read_whole_file(path));
   std::vector<ArgosRun> runs;
-  std::set<std::tuple<std::string, std::string, std::uint64_t>> seen;
+  std::set<std::tuple<std::string, ArgosLayout, std::string, std::uint64_t>> seen;
   std::map<std::string, std::pair<std::string, std::string>> cell_kind;
   std::map<std::string, int> scenarios_checked;  // column -> line of its first run
   std::string line;
   int number = 0;
   bool header = false;
+  std::size_t columns = 8;  // 7 without the layout column
   while (std::getline(text, line)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -129,29 +148,39 @@ std::vector<ArgosRun> read_argos_runs(const std::string& path) {
                                       "'default' for runs of the default scenario, otherwise the --set settings "
                                       "run_cells.py was given, e.g. 'robots=48 duration=1800')",
                                       kArgosHeader));
-      if (line != kArgosHeader) throw_input_error(path, number, fmt::format("expected the header '{}'", kArgosHeader));
+      if (line != kArgosHeader && line != kHeaderWithoutLayout)
+        throw_input_error(path, number, fmt::format("expected the header '{}'", kArgosHeader));
+      columns = line == kArgosHeader ? 8 : 7;
       header = true;
       continue;
     }
-    const auto fields = csv_fields(line);
-    if (fields.size() != 7)
-      throw_input_error(path, number, fmt::format("expected 7 comma-separated columns ({}), got {}", kArgosHeader,
-                                                  fields.size()));
+    auto fields = csv_fields(line);
+    if (fields.size() != columns)
+      throw_input_error(path, number, fmt::format("expected {} comma-separated columns ({}), got {}", columns,
+                                                  columns == 8 ? kArgosHeader : kHeaderWithoutLayout, fields.size()));
+    if (columns == 7) fields.insert(fields.begin() + 4, "own");
     for (int column = 0; column < 4; ++column)
       if (fields[static_cast<std::size_t>(column)].empty())
         throw_input_error(path, number, fmt::format("column {} is empty", column + 1));
-    ArgosRun run{fields[0], fields[1], fields[2], fields[3], parse_seed(fields[4], path, number),
-                 parse_number(fields[5], path, number, "resources_delivered"),
-                 parse_number(fields[6], path, number, "argos_seconds")};
+    ArgosRun run{fields[0],
+                 fields[1],
+                 fields[2],
+                 fields[3],
+                 parse_layout(fields[4], path, number),
+                 parse_seed(fields[5], path, number),
+                 parse_number(fields[6], path, number, "resources_delivered"),
+                 fields[7].empty() ? std::numeric_limits<double>::quiet_NaN()
+                                   : parse_number(fields[7], path, number, "argos_seconds")};
     if (scenarios_checked.emplace(run.scenario, number).second)
       scenario_of_column(run.scenario, fmt::format("{}:{}", path, number));
     const auto kind = cell_kind.emplace(run.cell, std::make_pair(run.algorithm, run.distribution)).first->second;
     if (kind != std::make_pair(run.algorithm, run.distribution))
       throw_input_error(path, number, fmt::format("cell '{}' was {} on {} above, here {} on {}", run.cell, kind.first,
                                                   kind.second, run.algorithm, run.distribution));
-    if (!seen.emplace(run.scenario, run.cell, run.seed).second)
+    if (!seen.emplace(run.scenario, run.layout, run.cell, run.seed).second)
       throw_input_error(path, number,
-                        fmt::format("cell '{}' has seed {} twice in scenario '{}'", run.cell, run.seed, run.scenario));
+                        fmt::format("cell '{}' has seed {} twice in scenario '{}'{}", run.cell, run.seed, run.scenario,
+                                    run.layout == ArgosLayout::own ? "" : " on forage's layouts"));
     runs.push_back(std::move(run));
   }
   if (!header) throw_input_error(path, 0, fmt::format("empty: expected the header '{}' and one row per run", kArgosHeader));
@@ -161,12 +190,12 @@ std::vector<ArgosRun> read_argos_runs(const std::string& path) {
 
 std::vector<ArgosCell> group_cells(const std::vector<ArgosRun>& runs, const std::string& path) {
   std::vector<ArgosCell> cells;
-  std::map<std::pair<std::string, std::string>, std::size_t> index;  // (scenario, cell)
+  std::map<std::tuple<std::string, ArgosLayout, std::string>, std::size_t> index;  // (scenario, layout, cell)
   for (const auto& run : runs) {
-    auto [it, added] = index.emplace(std::make_pair(run.scenario, run.cell), cells.size());
+    auto [it, added] = index.emplace(std::make_tuple(run.scenario, run.layout, run.cell), cells.size());
     if (added)
       cells.push_back({run.cell, run.algorithm, run.distribution, run.scenario,
-                       scenario_of_column(run.scenario, path), {}, {}});
+                       scenario_of_column(run.scenario, path), {}, {}, run.layout});
     auto& cell = cells[it->second];
     cell.seeds.push_back(run.seed);
     cell.delivered.push_back(run.resources_delivered);
@@ -174,36 +203,68 @@ std::vector<ArgosCell> group_cells(const std::vector<ArgosRun>& runs, const std:
   const auto& names = sim::distribution_names();
   const auto rank = [&](const ArgosCell& cell) {
     const auto at = std::find(names.begin(), names.end(), cell.distribution);
-    return std::make_tuple(scenario_rank(cell), at - names.begin(), cell.algorithm, cell.cell);
+    return std::make_tuple(scenario_rank(cell), cell.layout, at - names.begin(), cell.algorithm, cell.cell);
   };
   std::stable_sort(cells.begin(), cells.end(), [&](const ArgosCell& a, const ArgosCell& b) { return rank(a) < rank(b); });
   return cells;
 }
+
+namespace {
+
+std::vector<std::uint64_t> shared_layout_seeds(const std::vector<std::uint64_t>& argos_seeds) {
+  std::vector<std::uint64_t> seeds;
+  for (const std::uint64_t argos_seed : argos_seeds) seeds.push_back(trial_seeds(argos_seed, 1).front());
+  return seeds;
+}
+
+// The summaries, the ratio with its interval, the test and the verdict of a
+// cell whose ARGoS and forage values are in.
+void compare_cell(FidelityCell& cell, std::uint64_t seed) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  cell.argos_summary = analysis::summarise(cell.argos);
+  cell.forage_summary = analysis::summarise(cell.forage);
+  cell.ratio = cell.forage_summary.mean / cell.argos_summary.mean;
+  const bool enough = cell.argos.size() >= 2 && cell.forage.size() >= 2;
+  if (cell.layout == ArgosLayout::forage) {
+    cell.ratio_ci95 = analysis::paired_ratio_of_means(cell.forage, cell.argos, seed).ci95;
+    cell.p = enough ? analysis::paired_t_test(cell.forage, cell.argos).p_two_tailed : nan;
+  } else {
+    cell.ratio_ci95 = {cell.forage_summary.mean / cell.argos_summary.ci95_high,
+                       cell.forage_summary.mean / cell.argos_summary.ci95_low};
+    if (!std::isfinite(cell.ratio_ci95.low) || !std::isfinite(cell.ratio_ci95.high) || cell.argos_summary.ci95_low <= 0)
+      cell.ratio_ci95 = {cell.ratio, cell.ratio};
+    cell.p = enough ? analysis::welch_t_test(cell.forage, cell.argos).p_two_tailed : nan;
+  }
+  cell.within_tolerance = std::isfinite(cell.ratio) && std::abs(cell.ratio - 1.0) <= kFidelityTolerance;
+}
+
+const char* test_name(const FidelityCell& cell) { return cell.layout == ArgosLayout::forage ? "paired t" : "Welch"; }
+
+}  // namespace
 
 std::vector<FidelityCell> compare_with_argos(const std::vector<FidelityInput>& inputs, int trials,
                                              std::uint64_t seed, TrialRunner& runner,
                                              const std::function<void()>& on_trial_done) {
   std::vector<FidelityCell> cells;
   for (const auto& input : inputs) {
-    const auto results = evaluate_strategy(input.argos.scenario, input.strategy.strategy, input.distribution, trials,
-                                           seed, runner, on_trial_done);
+    const bool paired = input.argos.layout == ArgosLayout::forage;
+    // Shared layouts: per ARGoS seed S, the trial whose placement that run started from.
+    std::vector<TrialTask> tasks;
+    for (const std::uint64_t trial_seed : paired ? shared_layout_seeds(input.argos.seeds) : trial_seeds(seed, trials))
+      tasks.push_back({&input.strategy.strategy, input.distribution, trial_seed});
+    const auto results = runner.run(input.argos.scenario, tasks, on_trial_done);
     FidelityCell cell;
     cell.cell = input.argos.cell;
     cell.strategy = input.strategy.name;
     cell.distribution = sim::distribution_name(input.distribution);
     cell.scenario = input.argos.scenario_column;
+    cell.layout = input.argos.layout;
     cell.robots = input.argos.scenario.robots;
     cell.duration = input.argos.scenario.duration;
     cell.argos_seeds = input.argos.seeds;
     cell.argos = input.argos.delivered;
     for (const auto& result : results) cell.forage.push_back(static_cast<double>(result.resources_delivered));
-    cell.argos_summary = analysis::summarise(cell.argos);
-    cell.forage_summary = analysis::summarise(cell.forage);
-    cell.ratio = cell.forage_summary.mean / cell.argos_summary.mean;
-    cell.welch_p = (cell.argos.size() >= 2 && cell.forage.size() >= 2)
-                       ? analysis::welch_t_test(cell.forage, cell.argos).p_two_tailed
-                       : std::numeric_limits<double>::quiet_NaN();
-    cell.within_tolerance = std::isfinite(cell.ratio) && std::abs(cell.ratio - 1.0) <= kFidelityTolerance;
+    compare_cell(cell, seed);
     cells.push_back(std::move(cell));
   }
   return cells;
@@ -213,17 +274,19 @@ std::string fidelity_csv(const std::vector<FidelityCell>& cells, const FidelityP
   std::string csv;
   for (const auto& line : provenance_lines(provenance)) csv += "# " + line + "\n";
   csv +=
-      "cell,strategy,distribution,scenario,robots,duration,argos_n,argos_mean,argos_sd,argos_ci95_low,"
-      "argos_ci95_high,argos_seeds,forage_n,forage_mean,forage_sd,forage_ci95_low,forage_ci95_high,ratio,welch_p,"
-      "within_10_percent\n";
+      "cell,strategy,distribution,scenario,layout,robots,duration,argos_n,argos_mean,argos_sd,argos_ci95_low,"
+      "argos_ci95_high,argos_seeds,forage_n,forage_mean,forage_sd,forage_ci95_low,forage_ci95_high,ratio,"
+      "ratio_ci95_low,ratio_ci95_high,test,p,within_10_percent\n";
   for (const auto& c : cells) {
     const auto& a = c.argos_summary;
     const auto& f = c.forage_summary;
-    csv += fmt::format("{},{},{},{},{},{:g},{},{:.4f},{},{},{},{},{},{:.4f},{},{},{},{:.4f},{},{}\n", c.cell,
-                       c.strategy, c.distribution, c.scenario, c.robots, c.duration, a.count, a.mean, format_number(a.sd, 4), format_number(a.ci95_low, 4),
-                       format_number(a.ci95_high, 4), describe_seeds(c.argos_seeds), f.count, f.mean,
-                       format_number(f.sd, 4), format_number(f.ci95_low, 4), format_number(f.ci95_high, 4), c.ratio,
-                       std::isnan(c.welch_p) ? std::string("n/a") : fmt::format("{:.6g}", c.welch_p),
+    csv += fmt::format("{},{},{},{},{},{},{:g},{},{:.4f},{},{},{},{},{},{:.4f},{},{},{},{:.4f},{},{},{},{},{}\n", c.cell,
+                       c.strategy, c.distribution, c.scenario, layout_name(c.layout), c.robots, c.duration, a.count,
+                       a.mean, format_number(a.sd, 4), format_number(a.ci95_low, 4), format_number(a.ci95_high, 4),
+                       describe_seeds(c.argos_seeds), f.count, f.mean, format_number(f.sd, 4),
+                       format_number(f.ci95_low, 4), format_number(f.ci95_high, 4), c.ratio,
+                       format_number(c.ratio_ci95.low, 4), format_number(c.ratio_ci95.high, 4), test_name(c),
+                       std::isnan(c.p) ? std::string("n/a") : fmt::format("{:.6g}", c.p),
                        c.within_tolerance ? "yes" : "no");
   }
   return csv;
@@ -234,19 +297,23 @@ std::string fidelity_markdown(const std::vector<FidelityCell>& cells, const Fide
   for (const auto& line : provenance_lines(provenance)) md += "- " + line + "\n";
   md += "\nResources delivered per run: mean (SD, 95% CI of the mean, runs). Within +-10%: |forage / ARGoS - 1| <= 0.10.\n\n";
   int within = 0;
-  std::string scenario;
   for (std::size_t k = 0; k < cells.size(); ++k) {
     const auto& c = cells[k];
-    if (k == 0 || c.scenario != scenario) {
-      scenario = c.scenario;
-      md += fmt::format("\n### Scenario: {} ({} robots, {:g} s)\n\n", scenario, c.robots, c.duration);
-      md += "| cell | ARGoS | ARGoS seeds | forage | forage / ARGoS | Welch p | within +-10% |\n";
+    if (k == 0 || c.scenario != cells[k - 1].scenario || c.layout != cells[k - 1].layout) {
+      md += fmt::format("\n### Scenario: {} ({} robots, {:g} s){}\n\n", c.scenario, c.robots, c.duration,
+                        c.layout == ArgosLayout::forage
+                            ? ", on the same layouts: ARGoS seed S started from the resources of forage "
+                              "evaluate --seed S --trials 1, which forage runs again (paired t-test)"
+                            : "");
+      md += "| cell | ARGoS | ARGoS seeds | forage | forage / ARGoS (95% CI) | " + std::string(test_name(c)) +
+            " p | within +-10% |\n";
       md += "| --- | --- | --- | --- | --- | --- | --- |\n";
     }
     within += c.within_tolerance ? 1 : 0;
-    md += fmt::format("| {} | {} | {} | {} | {:.2f} | {} | {} |\n", c.cell, mean_sd_ci(c.argos_summary),
-                      describe_seeds(c.argos_seeds), mean_sd_ci(c.forage_summary), c.ratio,
-                      analysis::format_p_value(c.welch_p), c.within_tolerance ? "yes" : "no");
+    md += fmt::format("| {} | {} | {} | {} | {:.2f} [{:.2f}, {:.2f}] | {} | {} |\n", c.cell,
+                      mean_sd_ci(c.argos_summary), describe_seeds(c.argos_seeds), mean_sd_ci(c.forage_summary),
+                      c.ratio, c.ratio_ci95.low, c.ratio_ci95.high, analysis::format_p_value(c.p),
+                      c.within_tolerance ? "yes" : "no");
   }
   md += fmt::format("\n{} of {} cells within +-10%.\n", within, cells.size());
   md += "\nThe default scenario (other scenarios are their settings on top of it):\n\n```yaml\n" +
@@ -280,12 +347,16 @@ bool fidelity_swarm_size_plot(const std::vector<FidelityCell>& cells, const Fide
       if (word.rfind("robots=", 0) != 0 && word.rfind("duration=", 0) != 0) return false;
     return true;
   };
-  // A cell measured at one size only would be a lone dot: it is left out.
+  // A line per cell and layout; one measured at one size only would be a lone dot: it is left out.
+  const auto line_name = [](const FidelityCell& c) {
+    return c.layout == ArgosLayout::forage ? c.cell + " (same layouts)" : c.cell;
+  };
   std::map<std::string, std::set<int>> sizes_of;
-  std::vector<std::string> names;  // cells, in table order
+  std::vector<std::string> names;  // lines, in table order
   for (const auto& c : cells) {
     if (!swarm_only(c.scenario)) continue;
-    if (sizes_of[c.cell].insert(c.robots).second && sizes_of[c.cell].size() == 2) names.push_back(c.cell);
+    const auto name = line_name(c);
+    if (sizes_of[name].insert(c.robots).second && sizes_of[name].size() == 2) names.push_back(name);
   }
   std::set<int> sizes;
   for (const auto& name : names) sizes.insert(sizes_of[name].begin(), sizes_of[name].end());
@@ -297,14 +368,11 @@ bool fidelity_swarm_size_plot(const std::vector<FidelityCell>& cells, const Fide
     analysis::Series line{name, std::vector<double>(robots.size(), nan), std::vector<double>(robots.size(), nan),
                           std::vector<double>(robots.size(), nan)};
     for (const auto& c : cells) {
-      if (c.cell != name || !swarm_only(c.scenario)) continue;
+      if (line_name(c) != name || !swarm_only(c.scenario)) continue;
       const auto at = static_cast<std::size_t>(std::find(robots.begin(), robots.end(), c.robots) - robots.begin());
-      // The ratio, and its range over ARGoS's 95% CI of the mean (the wider side).
       line.values[at] = c.ratio;
-      line.band_low[at] = c.forage_summary.mean / c.argos_summary.ci95_high;
-      line.band_high[at] = c.forage_summary.mean / c.argos_summary.ci95_low;
-      if (!std::isfinite(line.band_low[at]) || !std::isfinite(line.band_high[at]) || c.argos_summary.ci95_low <= 0)
-        line.band_low[at] = line.band_high[at] = c.ratio;
+      line.band_low[at] = c.ratio_ci95.low;
+      line.band_high[at] = c.ratio_ci95.high;
     }
     series.push_back(std::move(line));
   }
@@ -312,7 +380,7 @@ bool fidelity_swarm_size_plot(const std::vector<FidelityCell>& cells, const Fide
   series.push_back({"+10%", std::vector<double>(robots.size(), 1 + kFidelityTolerance), {}, {}, true});
   analysis::line_plot(fmt::format("forage / ARGoS by swarm size (forage {}, {})", provenance.forage_version,
                                   provenance.forage_commit.substr(0, 12)),
-                      "robots", "forage / ARGoS (mean resources delivered; band: over ARGoS's 95% CI)",
+                      "robots", "forage / ARGoS (mean resources delivered; band: its 95% CI)",
                       std::vector<double>(robots.begin(), robots.end()), series, path_png, {}, {1100, 700});
   return true;
 }

@@ -18,24 +18,35 @@
 
 namespace forage::evaluators {
 
+// Where an ARGoS run's resources came from (the CSV's layout column).
+enum class ArgosLayout {
+  own,     // "own": the plugin placed them, from the run's seed
+  forage,  // "forage": the starting resources of forage's trial of `forage evaluate --seed S --trials 1`,
+           // S the run's seed (tools/argos/paired_layouts.py): the two runs of a seed share their layout
+};
+const char* layout_name(ArgosLayout layout);
+
 // One ARGoS run: a row of the CSV
-//   cell,algorithm,distribution,scenario,seed,resources_delivered,argos_seconds
+//   cell,algorithm,distribution,scenario,layout,seed,resources_delivered,argos_seconds
 // (algorithm is a strategy name such as CPFA_u or ddsa; scenario is "default"
 // or the scenario's settings as KEY=VALUE separated by spaces, with
-// scenario=FILE for a scenario file, as run_cells.py was given them).
+// scenario=FILE for a scenario file, as run_cells.py was given them; layout
+// "own" or "forage", above). A CSV without the layout column is all "own".
 struct ArgosRun {
   std::string cell;
   std::string algorithm;
   std::string distribution;
   std::string scenario;
+  ArgosLayout layout = ArgosLayout::own;
   std::uint64_t seed = 0;
   double resources_delivered = 0.0;
-  double argos_seconds = 0.0;
+  double argos_seconds = 0.0;  // CPU time of the run; NaN where the CSV left it empty (not recorded)
 };
 
 // Reads the CSV; every malformed line is an InputError naming the file and line
 // (a missing column, a non-number, a cell whose algorithm or distribution
-// changes, the same seed twice in a cell of one scenario, a scenario setting
+// changes, the same seed twice in a cell of one scenario and layout, an unknown
+// layout, a scenario setting
 // forage does not know). Lines starting with '#' are comments.
 std::vector<ArgosRun> read_argos_runs(const std::string& path);
 
@@ -43,10 +54,11 @@ std::vector<ArgosRun> read_argos_runs(const std::string& path);
 // settings with an optional scenario=FILE); InputError naming `where`.
 sim::Scenario scenario_of_column(const std::string& column, const std::string& where);
 
-// Each cell's ARGoS runs of one scenario (in CSV order). Cells are ordered by
-// scenario (the default first, then by swarm size, duration and name), then by
-// distribution (uniform, clustered, powerlaw, jumble, mystery, then any other
-// name), then by algorithm and cell name, whatever order the runs finished in.
+// Each cell's ARGoS runs of one scenario and layout (in CSV order). Cells are
+// ordered by scenario (the default first, then by swarm size, duration and
+// name), then by layout (own first), then by distribution (uniform, clustered,
+// powerlaw, jumble, mystery, then any other name), then by algorithm and cell
+// name, whatever order the runs finished in.
 struct ArgosCell {
   std::string cell;
   std::string algorithm;
@@ -55,6 +67,7 @@ struct ArgosCell {
   sim::Scenario scenario;
   std::vector<std::uint64_t> seeds;
   std::vector<double> delivered;
+  ArgosLayout layout = ArgosLayout::own;
 };
 std::vector<ArgosCell> group_cells(const std::vector<ArgosRun>& runs, const std::string& path);
 
@@ -70,23 +83,31 @@ struct FidelityCell {
   std::string strategy;
   std::string distribution;
   std::string scenario;  // the CSV's scenario column
+  ArgosLayout layout = ArgosLayout::own;
   int robots = 0;
   double duration = 0.0;  // seconds
   std::vector<std::uint64_t> argos_seeds;
   std::vector<double> argos;   // ARGoS's resources delivered, one per seed
-  std::vector<double> forage;  // forage's, one per trial
+  std::vector<double> forage;  // forage's, one per trial (on `forage` layouts: per ARGoS seed, in its order)
   analysis::Summary argos_summary;
   analysis::Summary forage_summary;
-  double ratio = 0.0;    // forage mean / ARGoS mean
-  double welch_p = 0.0;  // NaN when either side has fewer than 2 values
+  double ratio = 0.0;  // forage mean / ARGoS mean
+  // The ratio's 95% interval: on own layouts over ARGoS's CI of its mean (forage's
+  // far narrower one left out); on shared layouts a bootstrap over the pairs.
+  analysis::Interval ratio_ci95;
+  // Own layouts: Welch's t-test; shared layouts: the paired t-test. NaN when
+  // either side has fewer than 2 values.
+  double p = 0.0;
   bool within_tolerance = false;  // |ratio - 1| <= tolerance
 };
 
 inline constexpr double kFidelityTolerance = 0.10;
 
 // Runs `trials` forage trials per cell on its scenario (seeds derive_seed(seed,
-// t), as forage evaluate) and compares. Same inputs, same results at any
-// thread count.
+// t), as forage evaluate) and compares; a cell of `forage` layouts instead
+// runs, for each ARGoS seed S, the trial that laid that run's resources
+// (forage evaluate --seed S --trials 1) and compares pair by pair. Same
+// inputs, same results at any thread count.
 std::vector<FidelityCell> compare_with_argos(const std::vector<FidelityInput>& inputs, int trials,
                                              std::uint64_t seed, TrialRunner& runner,
                                              const std::function<void()>& on_trial_done = {});

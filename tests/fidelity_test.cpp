@@ -141,12 +141,62 @@ TEST_F(Fidelity, ComparesMeansAndToleranceAgainstForagesOwnTrials) {
   EXPECT_FALSE(cells[1].within_tolerance);
   EXPECT_EQ(cells[0].forage.size(), 12u);
   EXPECT_EQ(cells[0].argos_summary.count, 3u);
-  EXPECT_DOUBLE_EQ(cells[0].welch_p, analysis::welch_t_test(cells[0].forage, cells[0].argos).p_two_tailed);
-  EXPECT_LT(cells[1].welch_p, cells[0].welch_p) << "further apart, smaller p";
+  EXPECT_DOUBLE_EQ(cells[0].p, analysis::welch_t_test(cells[0].forage, cells[0].argos).p_two_tailed);
+  EXPECT_LT(cells[1].p, cells[0].p) << "further apart, smaller p";
 
   evaluators::OpenMpTrialRunner two(2);
   const auto again = evaluators::compare_with_argos({cell("close", forage_mean / 1.05)}, 12, 5, two);
   EXPECT_EQ(again[0].forage, cells[0].forage) << "same seed, same trials at any thread count";
+}
+
+// ARGoS runs on forage's own layouts (tools/argos/paired_layouts.py) are a cell of their own.
+TEST_F(Fidelity, ALayoutColumnKeepsRunsOnForagesLayoutsApart) {
+  const std::string header = "cell,algorithm,distribution,scenario,layout,seed,resources_delivered,argos_seconds\n";
+  const auto path = write("argos.csv", header +
+                                           "c,CPFA_c,clustered,default,forage,1,200,30\n"
+                                           "c,CPFA_c,clustered,default,own,1,260,30\n"
+                                           "c,CPFA_c,clustered,default,forage,2,210,\n");
+  EXPECT_TRUE(std::isnan(evaluators::read_argos_runs(path)[2].argos_seconds)) << "an empty CPU time: not recorded";
+  const auto cells = evaluators::group_cells(evaluators::read_argos_runs(path), path);
+  ASSERT_EQ(cells.size(), 2u) << "the same seed on two layouts: two cells";
+  EXPECT_EQ(cells[0].layout, evaluators::ArgosLayout::own) << "own layouts first";
+  EXPECT_EQ(cells[0].delivered, (std::vector<double>{260}));
+  EXPECT_EQ(cells[1].layout, evaluators::ArgosLayout::forage);
+  EXPECT_EQ(cells[1].seeds, (std::vector<std::uint64_t>{1, 2}));
+  expect_refused(header + "c,CPFA_c,clustered,default,theirs,1,200,30\n", "2: column layout: 'theirs' is not a layout");
+  expect_refused(header + "c,CPFA_c,clustered,default,1,200,30\n", "2: expected 8 comma-separated columns");
+  expect_refused(header + "c,CPFA_c,clustered,default,forage,1,200,30\nc,CPFA_c,clustered,default,forage,1,9,3\n",
+                 "3: cell 'c' has seed 1 twice in scenario 'default' on forage's layouts");
+}
+
+// On shared layouts forage runs, per ARGoS seed S, the trial that laid that run's resources, and tests pair by pair.
+TEST_F(Fidelity, OnSharedLayoutsEachArgosSeedMeetsTheTrialThatLaidItsResources) {
+  const auto scenario = tiny_scenario();
+  const auto strategy = shipped("CPFA_u");
+  evaluators::OpenMpTrialRunner runner(1);
+  const std::vector<std::uint64_t> seeds{3, 7, 11, 12};
+  std::vector<double> expected;
+  for (const auto s : seeds)
+    expected.push_back(static_cast<double>(
+        evaluators::evaluate_strategy(scenario, strategy.strategy, sim::Distribution::uniform, 1, s, runner)
+            .front()
+            .resources_delivered));
+  evaluators::ArgosCell argos{"shared", "CPFA_u", "uniform", "tiny", scenario, seeds, {20, 25, 30, 22},
+                              evaluators::ArgosLayout::forage};
+  const auto cells =
+      evaluators::compare_with_argos({{argos, strategy, sim::Distribution::uniform}}, 100, 5, runner);
+  ASSERT_EQ(cells.size(), 1u);
+  EXPECT_EQ(cells[0].forage, expected) << "one forage run per ARGoS seed, whatever --forage-trials says";
+  EXPECT_DOUBLE_EQ(cells[0].p, analysis::paired_t_test(cells[0].forage, cells[0].argos).p_two_tailed);
+  EXPECT_LE(cells[0].ratio_ci95.low, cells[0].ratio);
+  EXPECT_GE(cells[0].ratio_ci95.high, cells[0].ratio);
+  evaluators::FidelityProvenance provenance{"0.1.0", "abc", "argos.csv", "robots: 24\n", 100, 5};
+  const auto md = evaluators::fidelity_markdown(cells, provenance);
+  EXPECT_NE(md.find("on the same layouts"), std::string::npos) << md;
+  EXPECT_NE(md.find("| paired t p |"), std::string::npos) << md;
+  const auto csv = evaluators::fidelity_csv(cells, provenance);
+  EXPECT_NE(csv.find(",tiny,forage,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",paired t,"), std::string::npos) << csv;
 }
 
 TEST_F(Fidelity, OneArgosRunHasNoSpreadAndNoTest) {
@@ -154,11 +204,24 @@ TEST_F(Fidelity, OneArgosRunHasNoSpreadAndNoTest) {
   evaluators::ArgosCell argos{"one", "CPFA_u", "uniform", "tiny", tiny_scenario(), {4}, {10}};
   const auto cells =
       evaluators::compare_with_argos({{argos, shipped("CPFA_u"), sim::Distribution::uniform}}, 4, 1, runner);
-  EXPECT_TRUE(std::isnan(cells[0].welch_p));
+  EXPECT_TRUE(std::isnan(cells[0].p));
   evaluators::FidelityProvenance provenance{"0.1.0", "abc", "argos.csv", "robots: 24\n", 4, 1};
   const auto md = evaluators::fidelity_markdown(cells, provenance);
   EXPECT_NE(md.find("| one | 10.0 (n 1) | 4 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| n/a |"), std::string::npos) << md;
+}
+
+// The shipped reference is data the docs' tables are made from: it must read, and hold 20 runs a cell at 12 to 48 robots.
+TEST(FidelityReference, TheShippedReferenceReadsAndHoldsTwentyRunsACellUpToFortyEightRobots) {
+  const std::string path = std::string(FORAGE_SOURCE_DIR) + "/docs/fidelity-argos-reference.csv";
+  const auto cells = evaluators::group_cells(evaluators::read_argos_runs(path), path);
+  int own = 0;
+  for (const auto& cell : cells) {
+    if (cell.layout != evaluators::ArgosLayout::own || cell.scenario.robots > 48) continue;
+    ++own;
+    EXPECT_GE(cell.delivered.size(), 20u) << cell.cell << " in scenario " << cell.scenario_column;
+  }
+  EXPECT_GE(own, 9 + 4 + 4) << "the default nine cells and four at 12 and at 48 robots";
 }
 
 TEST(FidelitySeeds, RunsOfConsecutiveSeedsAreJoined) {
@@ -204,7 +267,7 @@ TEST_F(Fidelity, HelpExampleWritesTableCsvAndPicture) {
   while (std::getline(csv, line))
     if (line.rfind("#", 0) != 0) (header.empty() ? header : row) = line;
   EXPECT_EQ(header.substr(0, 30), "cell,strategy,distribution,sce");
-  EXPECT_EQ(row.rfind("CPFA_u/uniform,CPFA_u,uniform,default,24,3600,3,505.0000,5.0000,", 0), 0u) << row;
+  EXPECT_EQ(row.rfind("CPFA_u/uniform,CPFA_u,uniform,default,own,24,3600,3,505.0000,5.0000,", 0), 0u) << row;
   EXPECT_NE(row.find(",1-3,10,"), std::string::npos) << row;
   EXPECT_GT(fs::file_size(directory_ / "fidelity" / "fidelity.png"), 1000u);
   EXPECT_FALSE(fs::exists(directory_ / "fidelity" / "fidelity-by-swarm-size.png")) << "one swarm size: no such picture";

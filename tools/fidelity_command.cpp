@@ -93,8 +93,9 @@ void add_fidelity_command(CLI::App& app, Action& action) {
   auto* command = app.add_subcommand(
       "fidelity", "Compare forage with ARGoS cell by cell (ARGoS scores from tools/argos/run_cells.py)");
   command->add_option("--argos", options->argos_csv,
-                      "ARGoS scores: CSV cell,algorithm,distribution,scenario,seed,resources_delivered,argos_seconds "
-                      "(each run's scenario: 'default' or settings such as 'robots=48 duration=1800')")
+                      "ARGoS scores: CSV cell,algorithm,distribution,scenario,layout,seed,resources_delivered,"
+                      "argos_seconds (each run's scenario: 'default' or settings such as 'robots=48 duration=1800'; "
+                      "layout: 'own', or 'forage' for a run on the resources of forage evaluate --seed SEED --trials 1)")
       ->required();
   command->add_option("--out", options->out,
                       "Directory for fidelity.csv, fidelity.md, fidelity.png (and fidelity-by-swarm-size.png when "
@@ -108,7 +109,8 @@ void add_fidelity_command(CLI::App& app, Action& action) {
   command->add_flag("--force", options->force, "Replace the files of an earlier comparison in --out");
   command->footer(
       "forage runs each cell on the scenario its ARGoS runs record (there is no --scenario or --set: runs of "
-      "different scenarios are never pooled).\n"
+      "different scenarios are never pooled). A cell of runs on forage's layouts is compared pair by pair: per "
+      "ARGoS seed S, the run of forage evaluate --seed S --trials 1 (--seed and --forage-trials do not apply).\n"
       "Example: forage fidelity --argos reference.csv --out fidelity --forage-trials 10");
   command->callback([options, &action] { action = [options] { return run_fidelity(*options); }; });
 }

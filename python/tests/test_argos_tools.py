@@ -96,4 +96,4 @@ def test_a_sweep_stopped_mid_run_never_gets_a_second_run_in_its_directory(tmp_pa
             break
         time.sleep(0.2)
     assert third.returncode == 0, errors
-    assert out.read_text().splitlines()[-1].startswith("CPFA_u/uniform,CPFA_u,uniform,default,1,42,")
+    assert out.read_text().splitlines()[-1].startswith("CPFA_u/uniform,CPFA_u,uniform,default,own,1,42,")

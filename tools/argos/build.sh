@@ -127,14 +127,19 @@ build_plugin() {
 build_plugin CPFA-ARGoS "$cpfa_src" "$here/patches/cpfa-argos.patch"
 build_plugin DDSA-ARGoS "$ddsa_src" "$here/patches/ddsa-argos.patch"
 
-# The crowd tracer: CPFA-ARGoS's loop functions plus a line per robot per tick.
-if [ "$trace" = 1 ]; then
-  mkdir -p "$work/build/trace"
-  nice -n 10 g++ -O2 -std=c++17 -shared -fPIC -o "$work/build/trace/libforage_crowd_trace.so" \
-    "$here/trace/crowd_trace_loop_functions.cpp" -I"$prefix/include" -I/usr/include/lua5.3 -I"$work/src/CPFA-ARGoS-patched" \
-    -L"$work/build/CPFA-ARGoS/source/CPFA" -lCPFA_loop_functions -lCPFA_controller \
+# The crowd tracers: each plugin's loop functions plus a line per robot per tick.
+build_tracer() {  # NAME SOURCE PLUGIN-SOURCE-DIR PLUGIN-BUILD-DIR LOOP-LIBRARY CONTROLLER-LIBRARY
+  nice -n 10 g++ -O2 -std=c++17 -shared -fPIC -o "$work/build/trace/lib$1.so" "$here/trace/$2" \
+    -I"$prefix/include" -I/usr/include/lua5.3 -I"$work/src/$3" -L"$work/build/$4" -l"$5" -l"$6" \
     -L"$prefix/lib/argos3" -largos3core_simulator -largos3plugin_simulator_footbot \
     -largos3plugin_simulator_entities -largos3plugin_simulator_genericrobot
+}
+if [ "$trace" = 1 ]; then
+  mkdir -p "$work/build/trace"
+  build_tracer forage_crowd_trace cpfa_crowd_trace.cpp CPFA-ARGoS-patched CPFA-ARGoS/source/CPFA \
+    CPFA_loop_functions CPFA_controller
+  build_tracer forage_ddsa_trace ddsa_crowd_trace.cpp DDSA-ARGoS-patched DDSA-ARGoS/source/DSA \
+    DSA_loop_functions DSA_controller
 fi
 
 # What run_cells.py needs to know.

@@ -8,7 +8,10 @@ Prints, per window of simulated time: robots farther than 1.5 m from the nest
 centre, deliveries, touching pairs and their overlap, and how often a robot that
 did not drive was moved by another body (pushed).
 
-  crowd_metrics.py TRACE.csv [TRACE.csv ...] [--ticks-per-second 16] [--window 60]
+  crowd_metrics.py TRACE.csv [TRACE.csv ...] [--ticks-per-second N] [--window 60]
+
+A trace's clock is its first line, `# ticks_per_second N` (both tracers write
+it); --ticks-per-second is for traces without one (16 then, CPFA-ARGoS's).
 """
 import argparse
 import csv
@@ -17,6 +20,12 @@ import sys
 from collections import defaultdict
 
 ROBOT_RADIUS = 0.085
+
+
+def read_clock(path, fallback):
+    with open(path) as handle:
+        words = handle.readline().split()
+    return int(float(words[2])) if words[:2] == ["#", "ticks_per_second"] and len(words) == 3 else fallback
 
 
 def read_trace(path):
@@ -80,7 +89,7 @@ def metrics(ticks, ticks_per_second, window):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("traces", nargs="+")
-    parser.add_argument("--ticks-per-second", type=int, default=16)
+    parser.add_argument("--ticks-per-second", type=int, default=None)
     parser.add_argument("--window", type=float, default=60)
     options = parser.parse_args()
     columns = ["from_s", "robots_out", "delivered", "contacts", "mean_overlap_mm", "max_overlap_mm",
@@ -88,7 +97,9 @@ def main():
     writer = csv.writer(sys.stdout)
     writer.writerow(["trace"] + columns)
     for path in options.traces:
-        for row in metrics(read_trace(path), options.ticks_per_second, int(options.window)):
+        given = options.ticks_per_second
+        rate = given if given is not None else read_clock(path, 16)
+        for row in metrics(read_trace(path), rate, int(options.window)):
             writer.writerow([path] + [f"{row[c]:.3f}" if isinstance(row[c], float) else row[c] for c in columns])
 
 

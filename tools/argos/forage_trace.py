@@ -39,6 +39,7 @@ def main():
     trace = forage.trace(forage.load_strategy(options.strategy), options.distribution, seed=options.seed,
                          interval=1.0 / ticks_per_second, scenario=forage.Scenario(**scenario))
     with open(options.out, "w", newline="") as handle:
+        handle.write(f"# ticks_per_second {ticks_per_second}\n")
         writer = csv.writer(handle)
         writer.writerow(["tick", "robot", "x", "y", "heading", "carrying", "move"])
         for sample, time in enumerate(trace["time"]):

@@ -19,6 +19,14 @@ whose two traces are there is not run again, so a cut run continues.
   paired_layouts.py --forage build/tools/forage --work ~/argos-work --out pairs \\
       --strategy CPFA_c --distribution clustered --seeds 1-20 [--seconds 3600] [--set robots=48 ...]
 
+With --rows-out CSV it also appends each pair's ARGoS run to CSV as a row of
+docs/fidelity-argos-reference.csv's columns with layout "forage", once per
+seed, so that `forage fidelity` compares that cell pair by pair (it runs
+forage's trial of --seed S again for ARGoS's seed S). The scenario column is
+the --set settings and, unless 3600, duration=SECONDS, in the order of
+run_cells.py; argos_seconds is the traced run's CPU time (empty where a kept
+trace has none recorded).
+
 With --placements, it compares the two placements instead, running nothing
 but the first second: forage's layouts of trials --seeds against CPFA-ARGoS's own
 of ARGoS seeds --seeds, by the mean distance of a layout's resources from the
@@ -31,12 +39,12 @@ import csv
 import math
 import os
 import random
+import resource
 import statistics
 import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-TICKS_PER_SECOND = 16
 
 
 def seed_list(text):
@@ -47,10 +55,19 @@ def seed_list(text):
     return seeds
 
 
+def clock(path):
+    """A trace's ticks per second, from its first line (`# ticks_per_second N`);
+    traces from before that line are CPFA's, at 16."""
+    with open(path) as handle:
+        words = handle.readline().split()
+    return float(words[2]) if words[:2] == ["#", "ticks_per_second"] and len(words) == 3 else 16.0
+
+
 def trips(path):
     """Deliveries and trip times of a trace (carrying 0 -> 1 a pickup, 1 -> 0 a delivery)."""
     carrying, picked, delivered = {}, {}, {}
     deliveries, to_delivery, to_pickup = 0, [], []
+    ticks_per_second = clock(path)
     with open(path) as handle:
         for row in csv.DictReader(line for line in handle if not line.startswith("#")):
             robot, tick, now = row["robot"], int(row["tick"]), row["carrying"] == "1"
@@ -58,11 +75,11 @@ def trips(path):
             if now and not before:
                 picked[robot] = tick
                 if robot in delivered:
-                    to_pickup.append((tick - delivered[robot]) / TICKS_PER_SECOND)
+                    to_pickup.append((tick - delivered[robot]) / ticks_per_second)
             if before and not now:
                 deliveries += 1
                 delivered[robot] = tick
-                to_delivery.append((tick - picked[robot]) / TICKS_PER_SECOND)
+                to_delivery.append((tick - picked[robot]) / ticks_per_second)
             carrying[robot] = now
     return deliveries, to_delivery, to_pickup
 
@@ -85,6 +102,11 @@ def run_argos_trace(options, seed, out, seconds, *extra):
                     "--seconds", str(seconds), *extra, *settings(options)], check=True, stdout=subprocess.DEVNULL)
 
 
+def children_cpu_seconds():
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def run_pair(options, seed):
     stem = os.path.join(options.out, f"seed-{seed}")
     forage_trace, argos_trace, layout = stem + "-forage.csv", stem + "-argos.csv", stem + "-layout.csv"
@@ -92,9 +114,39 @@ def run_pair(options, seed):
         run_forage_trace(options, seed, forage_trace + ".tmp", layout, options.seconds)
         os.replace(forage_trace + ".tmp", forage_trace)
     if not os.path.exists(argos_trace):
+        before = children_cpu_seconds()
         run_argos_trace(options, seed, argos_trace + ".tmp", options.seconds, "--resources", layout)
+        with open(stem + "-argos-seconds.txt", "w") as handle:
+            handle.write(f"{children_cpu_seconds() - before:.2f}\n")
         os.replace(argos_trace + ".tmp", argos_trace)
     return trips(argos_trace), trips(forage_trace)
+
+
+def scenario_column(options):
+    """The reference CSV's scenario column of these runs, as run_cells.py writes it."""
+    parts = list(options.set) + ([] if options.seconds == 3600 else [f"duration={options.seconds:g}"])
+    return " ".join(parts) if parts else "default"
+
+
+def append_row(options, seed, delivered):
+    """The pair's ARGoS run as a reference row (layout "forage"), unless the CSV has it."""
+    cell, scenario = f"{options.strategy}/{options.distribution}", scenario_column(options)
+    header = "cell,algorithm,distribution,scenario,layout,seed,resources_delivered,argos_seconds"
+    if os.path.exists(options.rows_out):
+        with open(options.rows_out) as handle:
+            rows = [line.rstrip("\n").split(",") for line in handle if line.strip() and not line.startswith("#")]
+        if rows and ",".join(rows[0]) != header:
+            sys.exit(f"paired_layouts: {options.rows_out}:1: expected the header {header}")
+        if any(row[0] == cell and row[3] == scenario and row[4] == "forage" and row[5] == str(seed) for row in rows[1:]):
+            return
+    seconds_file = os.path.join(options.out, f"seed-{seed}-argos-seconds.txt")
+    seconds = open(seconds_file).read().strip() if os.path.exists(seconds_file) else ""
+    with open(options.rows_out, "a") as handle:
+        if handle.tell() == 0:
+            handle.write(header + "\n")
+        handle.write(f"{cell},{options.strategy},{options.distribution},{scenario},forage,{seed},{delivered},{seconds}\n")
+        handle.flush()
+        os.fsync(handle.fileno())
 
 
 def read_layout(path):
@@ -140,12 +192,13 @@ def main():
     parser.add_argument("--forage", required=True, help="the forage program (for forage argos-xml)")
     parser.add_argument("--work", required=True, help="build.sh's work directory")
     parser.add_argument("--out", required=True, help="directory for the layouts and traces")
-    parser.add_argument("--strategy", default="CPFA_c", help="a CPFA strategy (the tracer wraps CPFA-ARGoS)")
+    parser.add_argument("--strategy", default="CPFA_c", help="a CPFA strategy or ddsa (the tracer wraps the plugin's loop functions)")
     parser.add_argument("--distribution", default="clustered")
     parser.add_argument("--seeds", default="1-20", type=seed_list, help="e.g. 1-20 or 1,4,7")
     parser.add_argument("--seconds", type=float, default=3600)
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="scenario override")
     parser.add_argument("--placements", action="store_true", help="compare the two placements (see above)")
+    parser.add_argument("--rows-out", metavar="CSV", help="append the ARGoS runs as reference rows (see above)")
     options = parser.parse_args()
     os.makedirs(options.out, exist_ok=True)
     if options.placements:
@@ -154,6 +207,8 @@ def main():
     argos, forage, argos_trips, forage_trips = [], [], ([], []), ([], [])
     for seed in options.seeds:
         (a, a_delivery, a_pickup), (f, f_delivery, f_pickup) = run_pair(options, seed)
+        if options.rows_out:
+            append_row(options, seed, a)
         argos.append(a)
         forage.append(f)
         for kept, new in zip(argos_trips + forage_trips, (a_delivery, a_pickup, f_delivery, f_pickup)):

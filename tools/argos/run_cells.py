@@ -3,7 +3,7 @@
 N seeds per cell and appends each run's score to a CSV that
 `forage fidelity --argos CSV` reads:
 
-    cell,algorithm,distribution,scenario,seed,resources_delivered,argos_seconds
+    cell,algorithm,distribution,scenario,layout,seed,resources_delivered,argos_seconds
 
 A cell is STRATEGY/DISTRIBUTION (e.g. CPFA_u/uniform, ddsa/powerlaw). The
 experiment file of every run is written by `forage argos-xml`, so ARGoS runs
@@ -35,7 +35,22 @@ import sys
 import threading
 import time
 
-HEADER = "cell,algorithm,distribution,scenario,seed,resources_delivered,argos_seconds"
+HEADER = "cell,algorithm,distribution,scenario,layout,seed,resources_delivered,argos_seconds"
+# A CSV from before the layout column (every run on the plugin's own layout) is
+# still read, and appended to in its own columns.
+HEADER_WITHOUT_LAYOUT = "cell,algorithm,distribution,scenario,seed,resources_delivered,argos_seconds"
+
+
+def header_of(csv_path):
+    """The CSV's header line, or None for a file that is missing or has none yet."""
+    if not os.path.exists(csv_path):
+        return None
+    with open(csv_path) as stream:
+        for line in stream:
+            line = line.strip()
+            if line and not line.startswith("#"):
+                return line
+    return None
 DEFAULT_CELLS = [f"{s}/{d}" for s in ("CPFA_u", "CPFA_c", "ddsa") for d in ("uniform", "clustered", "powerlaw")]
 # Both plugins print "<simulated seconds>, <resources collected>" when the
 # experiment ends (PrintFinalScore="1"); the last such line is the score.
@@ -65,18 +80,26 @@ def read_score(stdout_text):
 
 
 def read_done(csv_path):
+    """(cell, scenario, seed) of the CSV's runs on the plugin's own layouts."""
     done = set()
-    if not os.path.exists(csv_path):
+    header = header_of(csv_path)
+    if header is None:
         return done
+    if header not in (HEADER, HEADER_WITHOUT_LAYOUT):
+        sys.exit(f"run_cells: {csv_path}: expected the header {HEADER}")
+    columns = header.count(",") + 1
     with open(csv_path) as stream:
         for number, line in enumerate(stream, 1):
             line = line.strip()
-            if not line or line.startswith("#") or line == HEADER:
+            if not line or line.startswith("#") or line == header:
                 continue
             fields = line.split(",")
-            if len(fields) != 7:
-                sys.exit(f"run_cells: {csv_path}:{number}: expected 7 columns ({HEADER})")
-            done.add((fields[0], fields[3], int(fields[4])))
+            if len(fields) != columns:
+                sys.exit(f"run_cells: {csv_path}:{number}: expected {columns} columns ({header})")
+            if columns == 7:
+                fields.insert(4, "own")
+            if fields[4] == "own":
+                done.add((fields[0], fields[3], int(fields[5])))
     return done
 
 
@@ -86,11 +109,14 @@ class Csv:
     def __init__(self, path):
         self.path = path
         self.lock = threading.Lock()
+        self.with_layout = header_of(path) != HEADER_WITHOUT_LAYOUT
         if not os.path.exists(path) or os.path.getsize(path) == 0:
             with open(path, "w") as stream:
                 stream.write(HEADER + "\n")
 
-    def append(self, row):
+    def append(self, cell, strategy, distribution, scenario, seed, score, seconds):
+        layout = ["own"] if self.with_layout else []
+        row = ",".join([cell, strategy, distribution, scenario, *layout, str(seed), f"{score:g}", f"{seconds:.2f}"])
         with self.lock:
             with open(self.path, "a") as stream:
                 stream.write(row + "\n")
@@ -256,7 +282,7 @@ def main():
                 failures.append(f"{cell} seed {seed}: {error}")
                 print(f"run_cells: FAILED {cell} seed {seed}: {error}", file=sys.stderr, flush=True)
             else:
-                csv.append(f"{cell},{strategy},{distribution},{scenario},{seed},{score:g},{seconds:.2f}")
+                csv.append(cell, strategy, distribution, scenario, seed, score, seconds)
                 print(f"run_cells: {cell} seed {seed}: {score:g} resources ({seconds:.1f} s CPU)", flush=True)
             if args.status:
                 write_status(args.status, args.out, cells, seeds, failures, False)

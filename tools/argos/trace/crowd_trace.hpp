@@ -1,14 +1,19 @@
 // forage's tracing loop functions for the ARGoS reference (docs/fidelity.md,
-// "Where the crowd diverges"): CPFA-ARGoS's loop functions, unchanged, plus a
-// line per robot per traced tick with what its body did. Built by
-// tools/argos/build.sh --trace; selected by tools/argos/trace.sh.
+// "Where the crowd diverges"): a plugin's own loop functions, unchanged, plus
+// a line per robot per traced tick with what its body did. One template for
+// CPFA-ARGoS and DDSA-ARGoS (cpfa_crowd_trace.cpp, ddsa_crowd_trace.cpp: the
+// two plugins each have a BaseController of their own, so one library cannot
+// hold both). Built by tools/argos/build.sh --trace; selected by
+// tools/argos/trace.sh.
 //
 // Environment: FORAGE_TRACE_FILE (the CSV to write), FORAGE_TRACE_TICKS (the
-// last tick traced, default 9600 = 10 minutes at 16 ticks/s) and, optionally,
+// last tick traced, default 9600 = 10 minutes at 16 ticks/s; the file's first
+// line gives the clock, `# ticks_per_second N`) and, optionally,
 // FORAGE_TRACE_RESOURCES: a CSV of x,y (forage_trace.py --resources-out) that
-// replaces CPFA-ARGoS's own placement, so both simulators run one layout and
+// replaces the plugin's own placement, so both simulators run one layout and
 // their runs can be compared layout by layout; FORAGE_TRACE_LAYOUT_OUT: where
-// to write the layout the run starts from (x,y), CPFA-ARGoS's own or the above.
+// to write the layout the run starts from (x,y), the plugin's own or the above.
+#pragma once
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -20,12 +25,14 @@
 #include <argos3/plugins/robots/foot-bot/control_interface/ci_footbot_proximity_sensor.h>
 #include <argos3/plugins/robots/foot-bot/simulator/footbot_entity.h>
 
-#include <source/CPFA/CPFA_loop_functions.h>
-
-class CrowdTraceLoopFunctions : public CPFA_loop_functions {
+// Plugin: the plugin's loop functions (FoodList, FoodColoringList and
+// FoodItemCount protected members, as both plugins have them); Controller: its
+// controller (IsHoldingFood, GetMovementState).
+template <class Plugin, class Controller>
+class CrowdTrace : public Plugin {
  public:
   void Init(argos::TConfigurationNode& tree) override {
-    CPFA_loop_functions::Init(tree);
+    Plugin::Init(tree);
     const char* resources = std::getenv("FORAGE_TRACE_RESOURCES");
     if (resources && *resources) place_resources_from(resources);
     const char* layout = std::getenv("FORAGE_TRACE_LAYOUT_OUT");
@@ -34,14 +41,17 @@ class CrowdTraceLoopFunctions : public CPFA_loop_functions {
     const char* ticks = std::getenv("FORAGE_TRACE_TICKS");
     last_tick_ = ticks ? std::strtoul(ticks, nullptr, 10) : 9600;
     file_ = std::fopen(path ? path : "trace.csv", "w");
-    if (file_) std::fputs("tick,robot,x,y,heading,carrying,move,proximity_x,proximity_y,sensors_hit\n", file_);
+    if (!file_) return;
+    // The clock first, so a reader never assumes one: DDSA-ARGoS runs at 32 ticks/s, CPFA-ARGoS at 16.
+    std::fprintf(file_, "# ticks_per_second %g\n", argos::CPhysicsEngine::GetInverseSimulationClockTick());
+    std::fputs("tick,robot,x,y,heading,carrying,move,proximity_x,proximity_y,sensors_hit\n", file_);
   }
 
   void PostStep() override {
-    CPFA_loop_functions::PostStep();
-    const argos::UInt32 tick = GetSpace().GetSimulationClock();
+    Plugin::PostStep();
+    const argos::UInt32 tick = this->GetSpace().GetSimulationClock();
     if (!file_ || tick > last_tick_) return;
-    for (auto& [id, entity] : GetSpace().GetEntitiesByType("foot-bot")) {
+    for (auto& [id, entity] : this->GetSpace().GetEntitiesByType("foot-bot")) {
       auto& footbot = *argos::any_cast<argos::CFootBotEntity*>(entity);
       write_robot(tick, footbot);
     }
@@ -49,7 +59,7 @@ class CrowdTraceLoopFunctions : public CPFA_loop_functions {
   }
 
   void PostExperiment() override {
-    CPFA_loop_functions::PostExperiment();
+    Plugin::PostExperiment();
     if (file_) std::fclose(file_);
     file_ = nullptr;
   }
@@ -58,23 +68,23 @@ class CrowdTraceLoopFunctions : public CPFA_loop_functions {
   void place_resources_from(const char* path) {
     std::ifstream file(path);
     if (!file) throw std::runtime_error(std::string("FORAGE_TRACE_RESOURCES: cannot read ") + path);
-    FoodList.clear();
-    FoodColoringList.clear();
+    this->FoodList.clear();
+    this->FoodColoringList.clear();
     std::string line;
     while (std::getline(file, line)) {
       double x = 0, y = 0;
       if (line.empty() || line[0] == '#' || std::sscanf(line.c_str(), "%lf,%lf", &x, &y) != 2) continue;
-      FoodList.emplace_back(x, y);
-      FoodColoringList.push_back(argos::CColor::BLACK);
+      this->FoodList.emplace_back(x, y);
+      this->FoodColoringList.push_back(argos::CColor::BLACK);
     }
-    FoodItemCount = FoodList.size();
+    this->FoodItemCount = this->FoodList.size();
   }
 
   void write_layout(const char* path) const {
     std::FILE* file = std::fopen(path, "w");
     if (!file) throw std::runtime_error(std::string("FORAGE_TRACE_LAYOUT_OUT: cannot write ") + path);
     std::fputs("x,y\n", file);
-    for (const auto& food : FoodList) std::fprintf(file, "%.9g,%.9g\n", food.GetX(), food.GetY());
+    for (const auto& food : this->FoodList) std::fprintf(file, "%.9g,%.9g\n", food.GetX(), food.GetY());
     std::fclose(file);
   }
 
@@ -82,9 +92,9 @@ class CrowdTraceLoopFunctions : public CPFA_loop_functions {
     const auto& anchor = footbot.GetEmbodiedEntity().GetOriginAnchor();
     argos::CRadians yaw, pitch, roll;
     anchor.Orientation.ToEulerAngles(yaw, pitch, roll);
-    auto& controller = dynamic_cast<CPFA_controller&>(footbot.GetControllableEntity().GetController());
+    auto& controller = dynamic_cast<Controller&>(footbot.GetControllableEntity().GetController());
     const auto& readings =
-        controller.GetSensor<argos::CCI_FootBotProximitySensor>("footbot_proximity")->GetReadings();
+        controller.template GetSensor<argos::CCI_FootBotProximitySensor>("footbot_proximity")->GetReadings();
     argos::CVector2 sum;
     int hit = 0;
     for (const auto& reading : readings) {
@@ -101,5 +111,3 @@ class CrowdTraceLoopFunctions : public CPFA_loop_functions {
   std::FILE* file_ = nullptr;
   argos::UInt32 last_tick_ = 9600;
 };
-
-REGISTER_LOOP_FUNCTIONS(CrowdTraceLoopFunctions, "forage_crowd_trace_loop_functions")
