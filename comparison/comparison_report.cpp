@@ -106,14 +106,17 @@ std::string columns_legend(const ComparisonStatistics& statistics) {
 }
 
 nlohmann::json scenario_json(const std::string& yaml) {
-  // scenario_to_yaml writes "key: number" lines.
+  // scenario_to_yaml writes "key: number" lines, and text for resources_file and its hash.
   nlohmann::json json = nlohmann::json::object();
   const YAML::Node root = YAML::Load(yaml);
+  const auto& text_keys = sim::scenario_text_keys();
   for (const auto& entry : root) {
     const auto key = entry.first.as<std::string>();
     const auto text = entry.second.as<std::string>();
     const bool whole = text.find_first_not_of("-0123456789") == std::string::npos;
-    if (whole)
+    if (std::find(text_keys.begin(), text_keys.end(), key) != text_keys.end())
+      json[key] = text;
+    else if (whole)
       json[key] = entry.second.as<long long>();
     else
       json[key] = entry.second.as<double>();

@@ -29,13 +29,11 @@ using Json = nlohmann::json;
 constexpr int kPlanFormat = 2;
 
 Json scenario_json(const sim::Scenario& scenario) {
-  // scenario_to_yaml's "key: value" lines, values as the exact text it wrote.
+  // scenario_to_yaml's "key: value" lines, values as the exact text it wrote
+  // (a quoted resources_file path unquoted, as the scenario reader takes it).
   Json json = Json::object();
-  std::istringstream lines(sim::scenario_to_yaml(scenario));
-  for (std::string line; std::getline(lines, line);) {
-    const auto colon = line.find(": ");
-    if (colon != std::string::npos) json[line.substr(0, colon)] = line.substr(colon + 2);
-  }
+  for (const auto& entry : YAML::Load(sim::scenario_to_yaml(scenario)))
+    json[entry.first.Scalar()] = entry.second.Scalar();
   return json;
 }
 

@@ -11,7 +11,9 @@ namespace forage::evaluators::wire {
 
 // A new field in one of these structs must be added to the wire format too.
 // The structured bindings in put_* stop compiling when the field count changes.
-static_assert(std::is_trivially_copyable_v<sim::Scenario>, "Scenario is sent as its bytes");
+static_assert(std::is_trivially_copyable_v<sim::ScenarioNumbers>, "the scenario's numbers are sent as their bytes");
+static_assert(sizeof(sim::Scenario) == sizeof(sim::ScenarioNumbers) + sizeof(std::shared_ptr<const sim::ResourceLayout>),
+              "update put_scenario/get_scenario");
 static_assert(std::variant_size_v<sim::Strategy> == 3, "update put_strategy/get_strategy");
 
 void Writer::put_string(const std::string& text) {
@@ -171,6 +173,40 @@ sim::RunResult get_result(Reader& reader) {
   return r;
 }
 
+void put_scenario(Writer& writer, const sim::Scenario& scenario) {
+  writer.put(static_cast<const sim::ScenarioNumbers&>(scenario));
+  const auto& layout = scenario.resource_layout;
+  writer.put(static_cast<std::uint8_t>(layout ? 1 : 0));
+  if (!layout) return;
+  writer.put_string(layout->file);
+  writer.put_string(layout->hash);
+  writer.put(static_cast<std::uint64_t>(layout->x.size()));
+  for (std::size_t i = 0; i < layout->x.size(); ++i) {
+    writer.put(layout->x[i]);
+    writer.put(layout->y[i]);
+  }
+}
+
+sim::Scenario get_scenario(Reader& reader) {
+  sim::Scenario scenario;
+  static_cast<sim::ScenarioNumbers&>(scenario) = reader.get<sim::ScenarioNumbers>();
+  const auto has_layout = reader.get<std::uint8_t>();
+  if (has_layout > 1) throw std::runtime_error("MPI message: bad resource layout flag");
+  if (!has_layout) return scenario;
+  auto layout = std::make_shared<sim::ResourceLayout>();
+  layout->file = reader.get_string();
+  layout->hash = reader.get_string();
+  const auto count = reader.get<std::uint64_t>();
+  if (count != static_cast<std::uint64_t>(scenario.resources))
+    throw std::runtime_error("MPI message: the resource layout's count is not the scenario's");
+  for (std::uint64_t i = 0; i < count; ++i) {
+    layout->x.push_back(reader.get<double>());
+    layout->y.push_back(reader.get<double>());
+  }
+  scenario.resource_layout = std::move(layout);
+  return scenario;
+}
+
 Bytes encode_batch(std::uint64_t id, int threads, const sim::Scenario& scenario, const std::vector<TrialTask>& tasks) {
   std::map<const sim::Strategy*, std::uint32_t> index_of;
   std::vector<const sim::Strategy*> strategies;
@@ -181,7 +217,7 @@ Bytes encode_batch(std::uint64_t id, int threads, const sim::Scenario& scenario,
   Writer writer;
   writer.put(id);
   writer.put(threads);
-  writer.put(scenario);
+  put_scenario(writer, scenario);
   writer.put(static_cast<std::uint64_t>(strategies.size()));
   for (const sim::Strategy* strategy : strategies) put_strategy(writer, *strategy);
   writer.put(static_cast<std::uint64_t>(tasks.size()));
@@ -198,7 +234,7 @@ Batch decode_batch(const unsigned char* data, std::size_t size) {
   Batch batch;
   batch.id = reader.get<std::uint64_t>();
   batch.threads = reader.get<int>();
-  batch.scenario = reader.get<sim::Scenario>();
+  batch.scenario = get_scenario(reader);
   const auto strategy_count = reader.get<std::uint64_t>();
   for (std::uint64_t i = 0; i < strategy_count; ++i) batch.strategies.push_back(get_strategy(reader));
   const auto task_count = reader.get<std::uint64_t>();

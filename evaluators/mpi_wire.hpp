@@ -63,8 +63,8 @@ class Reader {
 // What the ranks of one job must agree on; rank 0 refuses a job whose ranks
 // run a different build (layouts differ, results would not be comparable).
 struct WireFingerprint {
-  std::uint32_t format = 1;
-  std::uint32_t scenario_size = sizeof(sim::Scenario);
+  std::uint32_t format = 2;  // 2: a scenario's resources_file layout follows its numbers
+  std::uint32_t scenario_size = sizeof(sim::ScenarioNumbers);
   std::uint32_t result_size = sizeof(sim::RunResult);
   std::uint32_t endian_probe = 0x01020304;
   bool operator==(const WireFingerprint&) const = default;
@@ -89,6 +89,11 @@ struct Batch {
 Bytes encode_batch(std::uint64_t id, int threads, const sim::Scenario& scenario, const std::vector<TrialTask>& tasks);
 Batch decode_batch(const unsigned char* data, std::size_t size);
 
+// The scenario's numbers as their bytes, then its resources_file layout (the
+// resources themselves: a worker never reads the file, so every rank runs the
+// layout rank 0 read).
+void put_scenario(Writer& writer, const sim::Scenario& scenario);
+sim::Scenario get_scenario(Reader& reader);
 void put_strategy(Writer& writer, const sim::Strategy& strategy);
 sim::Strategy get_strategy(Reader& reader);
 void put_result(Writer& writer, const sim::RunResult& result);

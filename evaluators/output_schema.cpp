@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "core/build_info.hpp"
 #include "core/text.hpp"
@@ -10,23 +11,12 @@ namespace forage::evaluators {
 
 namespace {
 
-// scenario_to_yaml's "key: value" lines as (key, value) pairs.
+// scenario_to_yaml's "key: value" lines as (key, value) pairs, the values as
+// it wrote them (a quoted resources_file path unquoted).
 std::vector<std::pair<std::string, std::string>> scenario_entries(const sim::Scenario& scenario) {
   std::vector<std::pair<std::string, std::string>> entries;
-  const std::string text = sim::scenario_to_yaml(scenario);
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t end = std::min(text.find('\n', start), text.size());
-    const std::string line = text.substr(start, end - start);
-    const std::size_t colon = line.find(": ");
-    if (colon != std::string::npos && line[0] != '#') {
-      std::string value = line.substr(colon + 2);
-      const std::size_t comment = value.find("  #");
-      if (comment != std::string::npos) value.erase(comment);
-      entries.emplace_back(line.substr(0, colon), value);
-    }
-    start = end + 1;
-  }
+  for (const auto& entry : YAML::Load(sim::scenario_to_yaml(scenario)))
+    entries.emplace_back(entry.first.Scalar(), entry.second.Scalar());
   return entries;
 }
 

@@ -41,6 +41,9 @@ void check_expressible(const sim::Scenario& scenario, const sim::StrategyFile& s
       distribution != sim::Distribution::powerlaw)
     refuse("--distribution", fmt::format("the ARGoS plugins place only uniform, clustered and powerlaw resources, not {}",
                                          sim::distribution_name(distribution)));
+  if (scenario.resource_layout)
+    refuse("resources_file", "the ARGoS plugins place their own resources; to run ARGoS on a layout file, use "
+                             "tools/argos/trace.sh --resources FILE (docs/fidelity.md)");
   if (!same(scenario.robot_radius, kFootBotRadius))
     refuse("robot_radius", fmt::format("ARGoS's foot-bot has a radius of {} m, got {}", kFootBotRadius,
                                        scenario.robot_radius));

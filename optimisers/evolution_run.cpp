@@ -191,8 +191,8 @@ std::string describe_scenario(const sim::Scenario& scenario) {
   const auto given = lines(sim::scenario_to_yaml(scenario));
   const auto defaults = lines(sim::scenario_to_yaml(sim::default_scenario()));
   std::string changed;
-  for (std::size_t i = 0; i < given.size() && i < defaults.size(); ++i) {
-    if (given[i] == defaults[i]) continue;
+  for (std::size_t i = 0; i < given.size(); ++i) {  // past the defaults' lines: resources_file and its hash
+    if (i < defaults.size() && given[i] == defaults[i]) continue;
     std::string entry = given[i];
     const std::size_t colon = entry.find(": ");
     if (colon != std::string::npos) entry.replace(colon, 2, "=");

@@ -174,16 +174,13 @@ sim::Scenario make_scenario(const std::string& file, const py::kwargs& settings)
 
 py::dict scenario_settings(const sim::Scenario& scenario) {
   const auto& whole = sim::scenario_whole_number_keys();
+  const auto& text_keys = sim::scenario_text_keys();
   py::dict result;
-  const std::string text = sim::scenario_to_yaml(scenario);
-  for (std::size_t start = 0; start < text.size();) {
-    const std::size_t end = std::min(text.find('\n', start), text.size());
-    const std::string line = text.substr(start, end - start);
-    start = end + 1;
-    const std::size_t colon = line.find(": ");
-    if (colon == std::string::npos) continue;
-    const std::string key = line.substr(0, colon), value = line.substr(colon + 2);
-    if (std::find(whole.begin(), whole.end(), key) != whole.end())
+  for (const auto& entry : YAML::Load(sim::scenario_to_yaml(scenario))) {
+    const std::string key = entry.first.Scalar(), value = entry.second.Scalar();
+    if (std::find(text_keys.begin(), text_keys.end(), key) != text_keys.end())
+      result[key.c_str()] = value;
+    else if (std::find(whole.begin(), whole.end(), key) != whole.end())
       result[key.c_str()] = std::stoll(value);
     else
       result[key.c_str()] = std::stod(value);

@@ -6,6 +6,7 @@ add_library(forage_sim STATIC
   strategy_library.cpp
   resource_field.cpp
   placement.cpp
+  resource_layout.cpp
   pheromone_board.cpp
   robot_index.cpp
   cpfa_controller.cpp

@@ -200,6 +200,13 @@ void check_basic_feasible(const Scenario& scenario, BasicDistribution distributi
 
 void check_placement_feasible(const Scenario& scenario, Distribution distribution) {
   const char* asked = distribution_name(distribution);
+  if (scenario.resource_layout) {
+    if (distribution == Distribution::jumble || distribution == Distribution::mystery)
+      throw InputError(fmt::format("resources_file = {} gives the start layout of uniform, clustered or powerlaw; {} "
+                                   "draws its own layouts (choose another distribution, or leave resources_file out)",
+                                   scenario.resource_layout->file, asked));
+    return;
+  }
   switch (distribution) {
     case Distribution::uniform: check_basic_feasible(scenario, BasicDistribution::uniform, asked); return;
     case Distribution::clustered: check_basic_feasible(scenario, BasicDistribution::clustered, asked); return;
@@ -227,6 +234,29 @@ void place_resources(ResourceField& field, int count, BasicDistribution distribu
   std::vector<double> dx, dy;
   for (const int size : piles)
     if (size > 0) place_pile(field, size, region, scenario.pile_grid, clearance, random, dx, dy);
+}
+
+BasicDistribution place_start_resources(ResourceField& field, Distribution distribution, const Scenario& scenario,
+                                        Random& random) {
+  BasicDistribution basic = BasicDistribution::uniform;
+  switch (distribution) {
+    case Distribution::uniform: basic = BasicDistribution::uniform; break;
+    case Distribution::clustered: basic = BasicDistribution::clustered; break;
+    case Distribution::powerlaw: basic = BasicDistribution::powerlaw; break;
+    case Distribution::jumble:
+    case Distribution::mystery:
+      if (scenario.resource_layout)
+        throw std::invalid_argument(fmt::format("resources_file: {} draws its own layouts", distribution_name(distribution)));
+      basic = static_cast<BasicDistribution>(random.below(3));
+      break;
+  }
+  if (const auto& layout = scenario.resource_layout) {
+    for (int i = 0; i < layout->count(); ++i)
+      field.add(layout->x[static_cast<std::size_t>(i)], layout->y[static_cast<std::size_t>(i)]);
+    return basic;
+  }
+  place_resources(field, scenario.resources, basic, scenario, random);
+  return basic;
 }
 
 }  // namespace forage::sim

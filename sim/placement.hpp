@@ -27,11 +27,23 @@ std::vector<int> cluster_sizes(int total, int clusters);
 // thousands of placement attempts: a pile wider than the placement area, or
 // resources needing more of the free ground than random placement was
 // measured to reach (placement.cpp gives the figures).
+// With a resources_file the layout was checked when it was read, and only
+// the distributions that place once are accepted: jumble and mystery draw
+// their layouts, so they are refused (InputError).
 void check_placement_feasible(const Scenario& scenario, Distribution distribution);
 
 // Adds `count` resources laid out by `distribution`. Throws std::runtime_error
 // when the arena cannot hold them under the spacing rules.
 void place_resources(ResourceField& field, int count, BasicDistribution distribution, const Scenario& scenario,
                      Random& random);
+
+// The start layout of a trial of `distribution`: the scenario's
+// resources_file when it has one (its resources in the file's order, no
+// random draw), otherwise `distribution`'s placement. Returns the basic
+// distribution it stands for (for jumble and mystery, the one drawn).
+// jumble and mystery with a resources_file are std::invalid_argument
+// (check_placement_feasible refuses them first).
+BasicDistribution place_start_resources(ResourceField& field, Distribution distribution, const Scenario& scenario,
+                                        Random& random);
 
 }  // namespace forage::sim

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <utility>
 
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include "core/input_error.hpp"
 
@@ -27,11 +29,12 @@ const char* distribution_name(Distribution distribution) {
   return kDistributionNames[static_cast<std::size_t>(distribution)].c_str();
 }
 
-std::int64_t Scenario::total_ticks() const { return std::llround(duration * ticks_per_second); }
+std::int64_t ScenarioNumbers::total_ticks() const { return std::llround(duration * ticks_per_second); }
 
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr int kMostResources = 10000000;
 
 // One table drives reading, writing and the key list, so they cannot drift.
 struct RealField {
@@ -49,7 +52,7 @@ struct WholeField {
 
 const WholeField kWholeFields[] = {
     {"ticks_per_second", &Scenario::ticks_per_second, 1, 1000},
-    {"resources", &Scenario::resources, 1, 10000000},
+    {"resources", &Scenario::resources, 1, kMostResources},
     {"clusters", &Scenario::clusters, 1, 100000},
     {"robots", &Scenario::robots, 1, 100000},
     {"start_columns", &Scenario::start_columns, 1, 100000},
@@ -80,10 +83,15 @@ const RealField kRealFields[] = {
     {"decision_period", &Scenario::decision_period, 0.001, 1000.0},
 };
 
+constexpr const char* kResourcesFileKey = "resources_file";
+constexpr const char* kResourcesFileHashKey = "resources_file_hash";
+
 std::vector<std::string> make_keys() {
   std::vector<std::string> keys;
   for (const auto& field : kWholeFields) keys.emplace_back(field.key);
   for (const auto& field : kRealFields) keys.emplace_back(field.key);
+  keys.emplace_back(kResourcesFileKey);
+  keys.emplace_back(kResourcesFileHashKey);
   return keys;
 }
 
@@ -131,7 +139,42 @@ void grow_start_grid(Scenario& scenario) {
   scenario.start_rows = std::max(scenario.start_rows, (scenario.robots + scenario.start_columns - 1) / scenario.start_columns);
 }
 
-Scenario read_scenario(YamlReader& reader) {
+// resources_file: the layout it names replaces the distribution's placement,
+// and the resource count is the file's. `directory` is where a relative path
+// given in the scenario file is found from ("" for the working directory).
+void read_resources_file(YamlReader& reader, const std::string& directory, Scenario& scenario) {
+  const std::string hash = reader.text(kResourcesFileHashKey, "");
+  const std::string given = reader.text(kResourcesFileKey, "");
+  if (given.empty()) {
+    if (!hash.empty())
+      throw InputError(fmt::format("{}: {} is the hash of a resources_file's contents, but no resources_file is given",
+                                   reader.where(kResourcesFileHashKey), kResourcesFileHashKey));
+    return;
+  }
+  namespace fs = std::filesystem;
+  fs::path path(given);
+  const bool from_file = reader.where(kResourcesFileKey).rfind("--set ", 0) != 0;
+  if (path.is_relative() && from_file && !directory.empty()) path = fs::path(directory) / path;
+  const std::string file = fs::absolute(path).lexically_normal().string();
+  const LayoutRules rules{scenario.half_size() - scenario.resource_wall_margin, scenario.nest_clearance,
+                          scenario.resource_spacing};
+  if (rules.limit <= 0)
+    throw InputError(fmt::format("{}: resource_wall_margin = {} m leaves no room for resources in arena_size = {} m",
+                                 reader.where(kResourcesFileKey), scenario.resource_wall_margin, scenario.arena_size));
+  auto layout = std::make_shared<ResourceLayout>(read_resource_layout(file, rules, kMostResources));
+  if (!hash.empty() && hash != layout->hash)
+    throw InputError(fmt::format("{}: {} changed since this scenario was written (its contents now hash {}); restore "
+                                 "the file, or start again with the file as it is now",
+                                 reader.where(kResourcesFileHashKey), file, layout->hash));
+  if (reader.given("resources") && scenario.resources != layout->count())
+    throw InputError(fmt::format("{}: resources = {}, but {} holds {} resources (the count is the file's: leave "
+                                 "resources out, or give the file's count)",
+                                 reader.where("resources"), scenario.resources, file, layout->count()));
+  scenario.resources = layout->count();
+  scenario.resource_layout = std::move(layout);
+}
+
+Scenario read_scenario(YamlReader& reader, const std::string& directory) {
   Scenario scenario;
   const bool grid_given = reader.given("start_columns") || reader.given("start_rows");
   for (const auto& field : kWholeFields)
@@ -139,6 +182,7 @@ Scenario read_scenario(YamlReader& reader) {
         static_cast<int>(reader.whole(field.key, field.low, field.high, scenario.*field.member));
   for (const auto& field : kRealFields)
     scenario.*field.member = reader.real(field.key, field.low, field.high, scenario.*field.member);
+  read_resources_file(reader, directory, scenario);
   reader.reject_unknown_keys();
   if (!grid_given) grow_start_grid(scenario);
   check_consistency(scenario, reader.source());
@@ -173,6 +217,11 @@ void check_motion(const Scenario& scenario, int ticks_per_second, double arrival
         source, heading_tolerance, scenario.rotation_speed, scenario.wheel_base, ticks_per_second, turn));
 }
 
+const std::vector<std::string>& scenario_text_keys() {
+  static const std::vector<std::string> keys = {kResourcesFileKey, kResourcesFileHashKey};
+  return keys;
+}
+
 const std::vector<std::string>& scenario_keys() {
   static const std::vector<std::string> keys = make_keys();
   return keys;
@@ -190,18 +239,23 @@ const std::vector<std::string>& scenario_whole_number_keys() {
 Scenario load_scenario(const std::string& path, Overrides* overrides) {
   if (path.empty()) return default_scenario(overrides);
   YamlReader reader = YamlReader::load_file(path, overrides);
-  return read_scenario(reader);
+  return read_scenario(reader, std::filesystem::path(path).parent_path().string());
 }
 
 Scenario default_scenario(Overrides* overrides) {
   YamlReader reader = YamlReader::load_text("{}", "default scenario", overrides);
-  return read_scenario(reader);
+  return read_scenario(reader, "");
 }
 
 std::string scenario_to_yaml(const Scenario& scenario) {
   std::string text;
   for (const auto& field : kWholeFields) text += fmt::format("{}: {}\n", field.key, scenario.*field.member);
   for (const auto& field : kRealFields) text += fmt::format("{}: {}\n", field.key, scenario.*field.member);
+  if (const auto& layout = scenario.resource_layout) {
+    YAML::Emitter file;  // quoted only where YAML needs it (a ': ' or ' #' in the path)
+    file << layout->file;
+    text += fmt::format("{}: {}\n{}: {}\n", kResourcesFileKey, file.c_str(), kResourcesFileHashKey, layout->hash);
+  }
   return text;
 }
 

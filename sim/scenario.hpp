@@ -5,10 +5,12 @@
 // values (a test checks they agree) and every item can be overridden with
 // `--set key=value`. Units: metres, seconds, radians.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/yaml_reader.hpp"
+#include "sim/resource_layout.hpp"
 
 namespace forage::sim {
 
@@ -19,7 +21,8 @@ Distribution parse_distribution(const std::string& name, const std::string& wher
 const char* distribution_name(Distribution distribution);
 const std::vector<std::string>& distribution_names();
 
-struct Scenario {
+// The scenario's numbers: plain data, so the MPI wire sends them as their bytes.
+struct ScenarioNumbers {
   // Time.
   int ticks_per_second = 16;
   double duration = 3600.0;  // simulated seconds
@@ -57,6 +60,14 @@ struct Scenario {
   std::int64_t total_ticks() const;
 };
 
+struct Scenario : ScenarioNumbers {
+  // The starting resources read from a file (the setting resources_file),
+  // which replace the distribution's placement; null: placed by the
+  // distribution. Never changed once read, so the copies of a scenario (one
+  // a trial) share it.
+  std::shared_ptr<const ResourceLayout> resource_layout;
+};
+
 // Driving straight with the heading off by more than 60 degrees ends farther
 // from the target than it started (2 sin(a / 2) > 1), so a robot would never
 // arrive: heading tolerances stay below that.
@@ -74,14 +85,22 @@ void check_motion(const Scenario& scenario, int ticks_per_second, double arrival
 
 // The scenario in `path` with `overrides` applied; unknown keys and bad values
 // are InputErrors naming the file and line. An empty path is the default.
+// A relative resources_file is found from the scenario file's directory when
+// the file gives it, from the working directory when a --set does.
 Scenario load_scenario(const std::string& path, Overrides* overrides);
 // The default scenario with `overrides` applied (nullptr: none).
 Scenario default_scenario(Overrides* overrides = nullptr);
 // The setting names, for --set error messages.
 const std::vector<std::string>& scenario_keys();
-// The settings among scenario_keys() that are whole numbers (the rest are reals).
+// The settings among scenario_keys() that are whole numbers.
 const std::vector<std::string>& scenario_whole_number_keys();
-// The scenario as YAML text, in the format load_scenario reads.
+// The settings among scenario_keys() that are text (resources_file and its
+// hash); the rest are reals.
+const std::vector<std::string>& scenario_text_keys();
+// The scenario as YAML text, in the format load_scenario reads. With a
+// resources_file, its last two lines name the file (absolute) and the hash of
+// its contents, which load_scenario checks when it reads them back: a
+// scenario written before the file changed is refused.
 std::string scenario_to_yaml(const Scenario& scenario);
 
 }  // namespace forage::sim

@@ -256,17 +256,8 @@ void World::place_start_grid() {
 }
 
 void World::place_initial_resources(Distribution distribution) {
-  switch (distribution) {
-    case Distribution::uniform: current_distribution_ = BasicDistribution::uniform; break;
-    case Distribution::clustered: current_distribution_ = BasicDistribution::clustered; break;
-    case Distribution::powerlaw: current_distribution_ = BasicDistribution::powerlaw; break;
-    case Distribution::jumble:
-    case Distribution::mystery:
-      current_distribution_ = static_cast<BasicDistribution>(placement_random_.below(3));
-      break;
-  }
+  current_distribution_ = place_start_resources(resources_, distribution, scenario_, placement_random_);
   initial_distribution_ = current_distribution_;
-  place_resources(resources_, scenario_.resources, current_distribution_, scenario_, placement_random_);
   initial_resources_ = resources_.placed();
   for (int i = 0; i < resources_.placed(); ++i)
     if (resources_.count_within(resources_.x(i), resources_.y(i), scenario_.survey_radius, i) == 0)

@@ -230,6 +230,13 @@ TEST(ArgosExperiment, RefusesWhatThePluginsCannotExpress) {
   auto grid = scenario;
   grid.pile_grid = 0.2;
   expect_refused(grid, "CPFA_u", sim::Distribution::powerlaw, "pile_grid");
+  auto from_file = scenario;  // the plugins would place their own resources instead
+  auto layout = std::make_shared<sim::ResourceLayout>();
+  layout->x = {1.0};
+  layout->y = {1.0};
+  from_file.resources = 1;
+  from_file.resource_layout = layout;
+  expect_refused(from_file, "CPFA_c", sim::Distribution::clustered, "resources_file: the ARGoS plugins place their own");
 }
 
 struct Outcome {

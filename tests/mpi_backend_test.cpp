@@ -199,6 +199,23 @@ TEST_F(MpiBackend, EvaluateMatchesOpenMpAtAnyRankAndThreadCount) {
   }
 }
 
+// resources_file: the workers run rank 0's layout (it travels in the batch),
+// so the trials are the plain run's.
+TEST_F(MpiBackend, AResourcesFileRunsTheSameOnEveryRank) {
+  std::string layout = "x,y\n";
+  for (int i = 0; i < 64; ++i) layout += std::to_string(2.0 + (i % 8) * 0.15) + "," + std::to_string(-3.0 + (i / 8) * 0.15) + "\n";
+  const fs::path file = dir("layout") / "piles.csv";
+  std::ofstream(file) << layout;
+  const std::string args =
+      " evaluate CPFA_c -d clustered --trials 6 --set duration=120 --set robots=6 --json --set resources_file=" + file.string();
+  const auto reference = run(plain() + args, dir("a"));
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+  ASSERT_NE(reference.out.find("resources_file_hash"), std::string::npos) << reference.out;
+  const auto outcome = run(mpirun(3, "FORAGE_MPI_ROOT_THREADS=0") + args, dir("b"));  // every trial on a worker
+  ASSERT_EQ(outcome.exit_code, 0) << outcome.err;
+  EXPECT_EQ(without_command(outcome.out), without_command(reference.out));
+}
+
 TEST_F(MpiBackend, EvolveMatchesOpenMpAndResumesExactly) {
   const std::string args = " evolve -d uniform --out run --seed 7" + kScenario + kGa;
   const auto reference = run(plain() + args + " --set generations=4", dir("openmp"));

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "evaluators/mpi_wire.hpp"
+#include "sim/scenario.hpp"
 #include "sim/trial.hpp"
 
 namespace forage::evaluators {
@@ -126,7 +127,10 @@ TEST(MpiWire, BatchRoundTripSharesStrategies) {
   const wire::Batch batch = wire::decode_batch(bytes.data(), bytes.size());
   EXPECT_EQ(batch.id, 9u);
   EXPECT_EQ(batch.threads, 3);
-  EXPECT_EQ(std::memcmp(&batch.scenario, &scenario, sizeof scenario), 0);
+  EXPECT_EQ(std::memcmp(static_cast<const sim::ScenarioNumbers*>(&batch.scenario),
+                        static_cast<const sim::ScenarioNumbers*>(&scenario), sizeof(sim::ScenarioNumbers)),
+            0);
+  EXPECT_FALSE(batch.scenario.resource_layout);
   ASSERT_EQ(batch.strategies.size(), 2u);  // `first` is sent once
   ASSERT_EQ(batch.tasks.size(), 3u);
   EXPECT_EQ(batch.tasks[0].strategy, batch.tasks[2].strategy);
@@ -134,6 +138,34 @@ TEST(MpiWire, BatchRoundTripSharesStrategies) {
   EXPECT_EQ(batch.tasks[1].distribution, sim::Distribution::jumble);
   EXPECT_EQ(batch.tasks[2].seed, 0xffffffffffffffffULL);
   EXPECT_TRUE(std::holds_alternative<sim::DdsaSettings>(batch.strategies[batch.tasks[1].strategy]));
+}
+
+TEST(MpiWire, AResourceLayoutTravelsWithItsScenario) {
+  sim::Scenario scenario = sim::default_scenario();
+  auto layout = std::make_shared<sim::ResourceLayout>();
+  layout->file = "/maps/field.csv";
+  layout->hash = "xxh64:0123456789abcdef";
+  layout->x = {1.0 / 3, -14.5, 0.1 + 0.2};
+  layout->y = {2.5, 1e-300, -7.25};
+  scenario.resources = 3;
+  scenario.resource_layout = layout;
+  wire::Writer writer;
+  wire::put_scenario(writer, scenario);
+  wire::Reader reader(writer.bytes());
+  const sim::Scenario back = wire::get_scenario(reader);
+  EXPECT_TRUE(reader.at_end());
+  ASSERT_TRUE(back.resource_layout);
+  EXPECT_EQ(back.resource_layout->file, layout->file);
+  EXPECT_EQ(back.resource_layout->hash, layout->hash);
+  EXPECT_EQ(back.resource_layout->x, layout->x);  // bit for bit
+  EXPECT_EQ(back.resource_layout->y, layout->y);
+  EXPECT_EQ(sim::scenario_to_yaml(back), sim::scenario_to_yaml(scenario));
+  // A count that is not the scenario's is a damaged message.
+  scenario.resources = 4;
+  wire::Writer wrong;
+  wire::put_scenario(wrong, scenario);
+  wire::Reader wrong_reader(wrong.bytes());
+  EXPECT_THROW(wire::get_scenario(wrong_reader), std::runtime_error);
 }
 
 TEST(MpiWire, ShortOrPaddedMessagesAreRefused) {

@@ -163,6 +163,21 @@ def test_scenarios_from_default_file_and_keywords(tmp_path):
     assert forage.Scenario(**changed.settings).to_yaml() == changed.to_yaml()
 
 
+def test_a_scenario_starts_from_the_resources_of_a_file(tmp_path):
+    layout = tmp_path / "layout.csv"
+    layout.write_text("x,y\n1.5,1\n-2,3.25\n4,-4\n")
+    scenario = forage.Scenario(resources_file=str(layout), robots=6, arena_size=10, duration=60)
+    assert scenario.settings["resources"] == 3
+    assert scenario.settings["resources_file"] == str(layout)
+    assert scenario.settings["resources_file_hash"].startswith("xxh64:")
+    assert forage.Scenario(**scenario.settings).to_yaml() == scenario.to_yaml()
+    trial = forage.trace(forage.load_strategy("CPFA_c"), "clustered", seed=4, interval=60.0, scenario=scenario)
+    assert [tuple(xy) for xy in trial["resources_start"]] == [(1.5, 1.0), (-2.0, 3.25), (4.0, -4.0)]
+    with pytest.raises(ValueError, match="layout.csv:2: y must be a number"):
+        layout.write_text("x,y\n1,one\n")
+        forage.Scenario(resources_file=str(layout))
+
+
 def test_strategy_files_round_trip(tmp_path):
     genome = forage.initial_genomes(1, seed=8)[0]
     strategy = forage.cpfa_strategy(genome, name="mine", evolved_for="clustered")
