@@ -2,6 +2,7 @@
 paired_layouts.py reads from a trace): a trace must say what forage's robots
 did, or every comparison against ARGoS's trace is wrong where it looks right."""
 import csv
+import json
 import subprocess
 import sys
 import time
@@ -97,3 +98,64 @@ def test_a_sweep_stopped_mid_run_never_gets_a_second_run_in_its_directory(tmp_pa
         time.sleep(0.2)
     assert third.returncode == 0, errors
     assert out.read_text().splitlines()[-1].startswith("CPFA_u/uniform,CPFA_u,uniform,default,own,1,42,")
+
+
+# A stand-in for argos3 under tools/argos/trace.sh: it lays a small layout of
+# its own (its place set by the experiment's seed), writes it where
+# --layout-out asked, and traces SEED + 2 deliveries by robot 0.
+FAKE_TRACED_ARGOS = r"""#!/bin/sh
+echo $$ >> "{work}/started"
+seed=$(sed -n 's/.*random_seed="\([0-9]*\)".*/\1/p' experiment.argos)
+{{
+  echo "x,y"
+  for i in 0 1 2 3 4 5 6 7; do for j in 0 1 2 3; do echo "$seed.$i,-2.$j"; done; done
+}} > "$FORAGE_TRACE_LAYOUT_OUT"
+{{
+  echo "tick,robot,x,y,heading,carrying,move,proximity_x,proximity_y,sensors_hit"
+  tick=0
+  for delivery in $(seq $((seed + 2))); do
+    echo "$((tick + 1)),0,0,0,0,0,0,0,0,0"
+    echo "$((tick + 2)),0,0,0,0,1,0,0,0,0"
+    echo "$((tick + 3)),0,0,0,0,0,0,0,0,0"
+    tick=$((tick + 3))
+  done
+}} > "$FORAGE_TRACE_FILE"
+"""
+
+
+def fake_traced_work(tmp_path):
+    work = tmp_path / "work"
+    (work / "bin").mkdir(parents=True)
+    (work / "trace").mkdir()
+    (work / "trace" / "libforage_crowd_trace.so").touch()
+    argos3 = work / "bin" / "argos3"
+    argos3.write_text(FAKE_TRACED_ARGOS.format(work=work))
+    argos3.chmod(0o755)
+    (work / "env.sh").write_text(f'export PATH="{work}/bin:$PATH"\nexport FORAGE_ARGOS_TRACE_LIB="{work}/trace"\n'
+                                 f'export FORAGE_ARGOS_CPFA_LIB="{work}/cpfa"\n')
+    return work
+
+
+def test_forage_on_argos_layouts_runs_forage_on_each_argos_runs_own_layout_and_resumes(tmp_path):
+    work, out = fake_traced_work(tmp_path), tmp_path / "on-argos"
+    command = [sys.executable, str(SOURCE / "tools" / "argos" / "paired_layouts.py"), "--forage", BINARY,
+               "--work", str(work), "--out", str(out), "--on-argos-layouts", "--seeds", "1-2", "--seconds", "120",
+               "--forage-trials", "3", "--set", "robots=6", "--set", "arena_size=10"]
+    first = subprocess.run(command, check=True, capture_output=True, text=True).stdout
+    for seed in (1, 2):
+        layout = out / f"seed-{seed}-argos-layout.csv"
+        assert layout.read_text().splitlines()[1] == f"{seed}.0,-2.0"  # the layout the ARGoS run wrote
+        assert (out / f"seed-{seed}-argos.txt").read_text() == f"{seed + 2}\n"  # its deliveries, from its trace
+        report = json.loads((out / f"seed-{seed}-forage.json").read_text())
+        runs = report["evaluations"][0]["runs"]
+        assert len(runs) == 3 and all(run["initial_resources"] == 32 for run in runs)
+        assert report["provenance"]["scenario"]["resources_file"] == str(layout)
+        assert report["provenance"]["scenario"]["duration"] == 120
+        mean = sum(run["delivered"] for run in runs) / 3
+        assert f"layout    {seed}: ARGoS {seed + 2:5d}  forage {mean:7.1f}" in first
+    assert "2 of ARGoS's layouts, forage 3 trials each: ARGoS mean 3.5," in first
+    assert not list(out.glob("*.tmp")), "a finished layout left a temporary file"
+    # Run again: nothing is run (argos3 started once a seed), the same summary.
+    again = subprocess.run(command, check=True, capture_output=True, text=True).stdout
+    assert again == first
+    assert len((work / "started").read_text().split()) == 2

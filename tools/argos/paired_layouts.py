@@ -27,15 +27,30 @@ the --set settings and, unless 3600, duration=SECONDS, in the order of
 run_cells.py; argos_seconds is the traced run's CPU time (empty where a kept
 trace has none recorded).
 
+With --on-argos-layouts, the other way round: forage on ARGoS's own layouts.
+For each seed S, ARGoS's run of seed S (the reference run, on the plugin's own
+placement: tools/argos/trace.sh --layout-out) writes the layout it started
+from, and forage runs --forage-trials trials (default 5) on that layout with
+the scenario setting resources_file (forage evaluate --seed S). Each layout's
+ARGoS run is then set against the mean of forage's trials on it, in the same
+summary. Kept in --out: seed-S-argos-layout.csv, seed-S-argos.txt (the run's
+deliveries; its trace is counted and dropped) and seed-S-forage.json (forage
+evaluate's output), so a cut run continues.
+
+  paired_layouts.py --forage build/tools/forage --work ~/argos-work --out on-argos-48 --on-argos-layouts \\
+      --strategy CPFA_c --distribution clustered --seeds 1-20 --seconds 1800 --set robots=48
+
 With --placements, it compares the two placements instead, running nothing
 but the first second: forage's layouts of trials --seeds against CPFA-ARGoS's own
 of ARGoS seeds --seeds, by the mean distance of a layout's resources from the
 nest and of its 64 nearest (the pile a swarm empties first).
 
-Needs tools/argos/build.sh ... --trace and the forage Python module (PYTHONPATH=build/python).
+Needs tools/argos/build.sh ... --trace and the forage Python module (PYTHONPATH=build/python;
+--on-argos-layouts needs only the forage program).
 """
 import argparse
 import csv
+import json
 import math
 import os
 import random
@@ -149,6 +164,65 @@ def append_row(options, seed, delivered):
         os.fsync(handle.fileno())
 
 
+def write_atomically(path, text):
+    with open(path + ".tmp", "w") as handle:
+        handle.write(text)
+    os.replace(path + ".tmp", path)
+
+
+def argos_on_its_layout(options, seed):
+    """ARGoS's run of `seed` on its own placement: its deliveries, and its layout written beside them."""
+    stem = os.path.join(options.out, f"seed-{seed}-argos")
+    layout, result = stem + "-layout.csv", stem + ".txt"
+    if not (os.path.exists(result) and os.path.exists(layout)):
+        trace = stem + "-trace.csv.tmp"
+        run_argos_trace(options, seed, trace, options.seconds, "--layout-out", layout + ".tmp")
+        deliveries, _, _ = trips(trace)
+        os.remove(trace)
+        os.replace(layout + ".tmp", layout)
+        write_atomically(result, f"{deliveries}\n")
+    with open(result) as handle:
+        return int(handle.read()), layout
+
+
+def forage_on_layout(options, seed, layout):
+    """forage's --forage-trials trials (seed `seed`) on `layout`: their deliveries."""
+    result = os.path.join(options.out, f"seed-{seed}-forage.json")
+    if not os.path.exists(result):
+        command = [options.forage, "evaluate", options.strategy, "-d", options.distribution,
+                   "--trials", str(options.forage_trials), "--seed", str(seed), "--json", *settings(options),
+                   "--set", f"duration={options.seconds:g}", "--set", f"resources_file={os.path.abspath(layout)}"]
+        if options.threads is not None:
+            command += ["--threads", str(options.threads)]
+        run = subprocess.run(command, check=True, capture_output=True, text=True)
+        write_atomically(result, run.stdout)
+    with open(result) as handle:
+        report = json.load(handle)
+    return [run["delivered"] for run in report["evaluations"][0]["runs"]]
+
+
+def compare_on_argos_layouts(options):
+    argos, forage = [], []
+    for seed in options.seeds:
+        a, layout = argos_on_its_layout(options, seed)
+        trials = forage_on_layout(options, seed, layout)
+        argos.append(a)
+        forage.append(mean(trials))
+        spread = statistics.stdev(trials) if len(trials) > 1 else math.nan
+        print(f"layout {seed:>4}: ARGoS {a:5d}  forage {mean(trials):7.1f} (SD {spread:.1f}, {len(trials)} trials)",
+              flush=True)
+    print_summary(argos, forage, f"{len(argos)} of ARGoS's layouts, forage {options.forage_trials} trials each")
+
+
+def print_summary(argos, forage, what):
+    differences = [f - a for a, f in zip(argos, forage)]
+    low, high = ratio_interval(argos, forage)
+    error = statistics.stdev(differences) / math.sqrt(len(differences)) if len(differences) > 1 else math.nan
+    print(f"{what}: ARGoS mean {mean(argos):.1f}, forage mean {mean(forage):.1f}, "
+          f"forage / ARGoS {sum(forage) / max(sum(argos), 1):.3f} (95% CI [{low:.3f}, {high:.3f}]), "
+          f"paired difference {mean(differences):+.1f} (SE {error:.1f})")
+
+
 def read_layout(path):
     with open(path) as handle:
         return [(float(row["x"]), float(row["y"])) for row in csv.DictReader(handle)]
@@ -199,10 +273,23 @@ def main():
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="scenario override")
     parser.add_argument("--placements", action="store_true", help="compare the two placements (see above)")
     parser.add_argument("--rows-out", metavar="CSV", help="append the ARGoS runs as reference rows (see above)")
+    parser.add_argument("--on-argos-layouts", action="store_true", help="forage on ARGoS's own layouts (see above)")
+    parser.add_argument("--forage-trials", type=int, default=5, help="forage's trials a layout (--on-argos-layouts)")
+    parser.add_argument("--threads", type=int, help="forage evaluate's --threads (--on-argos-layouts)")
     options = parser.parse_args()
+    if options.placements and options.on_argos_layouts:
+        parser.error("--placements and --on-argos-layouts are two different comparisons: give one")
+    if options.on_argos_layouts and options.rows_out:
+        parser.error("--rows-out writes ARGoS's runs on forage's layouts; --on-argos-layouts runs ARGoS on its own "
+                     "(its reference runs, which run_cells.py writes)")
+    if options.forage_trials < 1:
+        parser.error("--forage-trials must be at least 1")
     os.makedirs(options.out, exist_ok=True)
     if options.placements:
         compare_placements(options)
+        return
+    if options.on_argos_layouts:
+        compare_on_argos_layouts(options)
         return
     argos, forage, argos_trips, forage_trips = [], [], ([], []), ([], [])
     for seed in options.seeds:
@@ -215,12 +302,7 @@ def main():
             kept.extend(new)
         print(f"layout {seed:>4}: ARGoS {a:5d}  forage {f:5d}  pickup->delivery {mean(a_delivery):6.1f} / "
               f"{mean(f_delivery):6.1f} s  delivery->pickup {mean(a_pickup):6.1f} / {mean(f_pickup):6.1f} s", flush=True)
-    differences = [f - a for a, f in zip(argos, forage)]
-    low, high = ratio_interval(argos, forage)
-    error = statistics.stdev(differences) / math.sqrt(len(differences)) if len(differences) > 1 else math.nan
-    print(f"{len(argos)} layouts: ARGoS mean {mean(argos):.1f}, forage mean {mean(forage):.1f}, "
-          f"forage / ARGoS {sum(forage) / max(sum(argos), 1):.3f} (95% CI [{low:.3f}, {high:.3f}]), "
-          f"paired difference {mean(differences):+.1f} (SE {error:.1f})")
+    print_summary(argos, forage, f"{len(argos)} layouts")
     print(f"trips (ARGoS / forage): pickup->delivery {mean(argos_trips[0]):.1f} / {mean(forage_trips[0]):.1f} s, "
           f"delivery->pickup {mean(argos_trips[1]):.1f} / {mean(forage_trips[1]):.1f} s")
 
