@@ -161,7 +161,12 @@ void read_resources_file(YamlReader& reader, const std::string& directory, Scena
   if (rules.limit <= 0)
     throw InputError(fmt::format("{}: resource_wall_margin = {} m leaves no room for resources in arena_size = {} m",
                                  reader.where(kResourcesFileKey), scenario.resource_wall_margin, scenario.arena_size));
-  auto layout = std::make_shared<ResourceLayout>(read_resource_layout(file, rules, kMostResources));
+  std::shared_ptr<ResourceLayout> layout;
+  try {
+    layout = std::make_shared<ResourceLayout>(read_resource_layout(file, rules, kMostResources));
+  } catch (const InputError& error) {  // say which setting named the file
+    throw InputError(fmt::format("{}: {}", reader.where(kResourcesFileKey), error.what()));
+  }
   if (!hash.empty() && hash != layout->hash)
     throw InputError(fmt::format("{}: {} changed since this scenario was written (its contents now hash {}); restore "
                                  "the file, or start again with the file as it is now",

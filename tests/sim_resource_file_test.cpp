@@ -194,6 +194,17 @@ TEST_F(ResourcesFile, ARelativePathIsFoundFromTheScenarioFileOrTheWorkingDirecto
   fs::current_path(here);
   ASSERT_TRUE(from_set.resource_layout);
   EXPECT_EQ(from_set.resource_layout->file, from_file.resource_layout->file);
+  // A missing file is named with the line that gave it.
+  const std::string wrong = write("maps/wrong.yaml", "robots: 6\nresources_file: piles.cvs\n");
+  try {
+    sim::load_scenario(wrong, nullptr);
+    ADD_FAILURE() << "a missing layout file was accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what())
+                  .find(wrong + ":2: " + (directory_ / "maps" / "piles.cvs").string() + ": cannot open the file"),
+              std::string::npos)
+        << error.what();
+  }
 }
 
 TEST_F(ResourcesFile, BadFilesAreRefusedNamingTheFileTheLineAndWhatWasExpected) {
@@ -240,7 +251,11 @@ TEST_F(ResourcesFile, TheSettingsAroundTheFileAreChecked) {
     }
     return "accepted";
   };
-  EXPECT_NE(message({"resources_file=" + (directory_ / "absent.csv").string()}).find("absent.csv"), std::string::npos);
+  const std::string absent = (directory_ / "absent.csv").string();
+  EXPECT_NE(message({"resources_file=" + absent})
+                .find("--set resources_file=" + absent + ": " + absent + ": cannot open the file (no such file)"),
+            std::string::npos)
+      << message({"resources_file=" + absent});
   EXPECT_NE(message({"resources_file=" + file, "resources=1280"})
                 .find("--set resources=1280: resources = 1280, but " + file + " holds 48 resources"),
             std::string::npos);
