@@ -186,6 +186,48 @@ TEST_F(ShipReproduction, ShippedStrategiesRunByNameToTheStudysNumbers) {
             fs::canonical(library / "CPFA_u.yaml"));
 }
 
+// A section written by hand in docs/reproduction.md (between the kept lines) is
+// not the study's: shipping another study keeps it, once, before "## Cost".
+TEST_F(ShipReproduction, KeepsTheHandWrittenSectionsOfThePageItReplaces) {
+  const fs::path repository = make_repository("repository_kept");
+  const fs::path page = repository / "docs" / "reproduction.md";
+  const std::string kept =
+      "<!-- kept by tools/ship_reproduction.sh: written by hand -->\n"
+      "## Why it is so\n\nBecause. ![picture](elsewhere/why.png)\n"
+      "<!-- end of the section kept by tools/ship_reproduction.sh -->\n";
+  const std::string second =
+      "<!-- kept by tools/ship_reproduction.sh -->\nA second one.\n"
+      "<!-- end of the section kept by tools/ship_reproduction.sh -->\n";
+  write_file_atomically(page.string(), "# the old report\n\nold figures\n\n" + kept + "\n## Cost\n\nold cost\n\n" +
+                                           second + "\n## Sessions\n");
+  for (int shipping = 1; shipping <= 2; ++shipping) {  // the second ships onto the page the first wrote
+    const Result run = ship(study_->string() + " --repository " + repository.string() + " --any-scale");
+    ASSERT_EQ(run.status, 0) << run.output;
+    const std::string report = read_whole_file(page.string());
+    const auto at = report.find(kept + "\n" + second);
+    ASSERT_NE(at, std::string::npos) << "shipping " << shipping << ":\n" << report;
+    EXPECT_EQ(report.find(kept, at + 1), std::string::npos) << "kept twice:\n" << report;
+    EXPECT_LT(report.find("## Flexibility"), at) << report;
+    EXPECT_EQ(report.find("\n## Cost\n"), at + kept.size() + second.size() + 1) << report;
+    EXPECT_EQ(report.find("old figures"), std::string::npos) << report;
+    EXPECT_EQ(report.find("old cost"), std::string::npos) << report;
+    EXPECT_EQ(report.rfind("# forage reproduce", 0), 0u) << report;  // the study's own report around it
+  }
+
+  // An unclosed (or nested) section is refused before anything changes.
+  for (const std::string& broken : {std::string("# old\n\n<!-- kept by tools/ship_reproduction.sh -->\nno end\n"),
+                                    kept.substr(0, kept.find('\n') + 1) + kept}) {  // nested
+    write_file_atomically(page.string(), broken);
+    const std::set<std::string> before = files_under(repository);
+    const Result refused = ship(study_->string() + " --repository " + repository.string() + " --any-scale");
+    EXPECT_EQ(refused.status, 2) << refused.output;
+    EXPECT_NE(refused.output.find("docs/reproduction.md: a kept section opens with"), std::string::npos)
+        << refused.output;
+    EXPECT_EQ(read_whole_file(page.string()), broken);
+    EXPECT_EQ(files_under(repository), before);
+  }
+}
+
 TEST_F(ShipReproduction, RefusesAnUnfinishedStudyAnotherScaleAndUnknownLinksChangingNothing) {
   const fs::path repository = make_repository("repository_refused");
   const std::set<std::string> before = files_under(repository);

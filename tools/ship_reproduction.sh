@@ -8,6 +8,9 @@
 # thresholds), and STUDY/report.md docs/reproduction.md with its pictures in
 # docs/reproduction/. The ADMA sensitivity study's page, docs/adma-study.md,
 # is tools/ship_adma_study.sh's: this script links to it and leaves it alone.
+# A section of the docs/reproduction.md being replaced that is written by hand
+# between the two "kept" comment lines below stays in the new page, before its
+# "## Cost" (its pictures live outside docs/reproduction/, which is replaced).
 #
 #   bash tools/ship_reproduction.sh STUDY [--repository DIR] [--any-scale]
 #
@@ -35,6 +38,20 @@ done
 [[ -d $repository/params && -d $repository/docs ]] || fail "$repository: not the forage repository (no params/ and docs/)"
 scale=$(sed -n 's/^scale: //p' "$study/reproduce.yaml")
 [[ $scale == paper || $any_scale == 1 ]] || fail "$study: a study at $scale scale (ship a paper-scale one, or say --any-scale)"
+
+# Hand-written sections of the page being replaced, each from its begin line to its end line.
+kept_begin='<!-- kept by tools/ship_reproduction.sh'
+kept_end='<!-- end of the section kept by tools/ship_reproduction.sh'
+kept_sections() {
+  [[ -f $1 ]] || return 0
+  awk -v begin="$kept_begin" -v end="$kept_end" '
+    index($0, begin) == 1 { if (inside) { problem = 1; exit } inside = 1 }
+    inside { print }
+    index($0, end) == 1 { if (!inside) { problem = 1; exit } inside = 0; print "" }
+    END { exit problem || inside }' "$1"
+}
+kept=$(kept_sections "$repository/docs/reproduction.md") || fail "$repository/docs/reproduction.md:" \
+  "a kept section opens with a line starting '$kept_begin' and closes with one starting '$kept_end', unnested"
 
 distributions=(uniform clustered powerlaw jumble mystery)
 staging=$(mktemp -d "$repository/.ship_reproduction.XXXXXX")
@@ -85,6 +102,15 @@ beside_published_sets "$study/calibrate/paper-published/ADMA_paper.yaml" > "$sta
 # A link the rewriting does not know would point into the study, which a clone has not.
 if grep -o '](\([^)]*\))' "$staging/reproduction.md" | grep -v '^](reproduction/\|^](adma-study\.md)\|^](#\|^](https\?:' > "$staging/unknown"; then
   fail "$study/report.md: links this script does not ship: $(tr '\n' ' ' < "$staging/unknown")"
+fi
+if [[ -n $kept ]]; then
+  printf '%s\n\n' "$kept" > "$staging/kept"
+  awk -v kept="$staging/kept" '
+    function put() { while ((getline line < kept) > 0) print line; done = 1 }
+    /^## Cost$/ && !done { put() }
+    { print }
+    END { if (!done) { print ""; put() } }' "$staging/reproduction.md" > "$staging/with_kept"
+  mv "$staging/with_kept" "$staging/reproduction.md"
 fi
 
 # A shipped file must not name the machine it was made on: the study's own
