@@ -4,6 +4,13 @@
 // size. The table has a power-of-two size >= 16 x robots, so a large arena
 // costs nothing extra; a robot changes bucket only when it crosses a cell
 // edge, which is what makes keeping it current cheap.
+//
+// Optionally it also keeps a cell list of the same buckets: the robots of
+// each bucket side by side in one array, their positions beside them, so
+// that a scan of a crowd reads three or four contiguous runs instead of
+// following a linked list robot by robot. Its buckets are the hash's, so a
+// scan of it visits the same robots as visit_near, false positives included
+// (in another order, which callers must not depend on).
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -13,10 +20,15 @@ namespace forage::sim {
 class RobotIndex {
  public:
   // `cell_size` >= the largest interaction distance.
-  void configure(int robots, double cell_size);
+  // `with_cells`: keep the cell list too (its positions follow every update).
+  void configure(int robots, double cell_size, bool with_cells = false);
   void insert_all(const double* x, const double* y, int robots);
   void update(int robot, double x, double y) {
     const auto i = static_cast<std::size_t>(robot);
+    if (!cell_slot_.empty()) {
+      const auto slot = static_cast<std::size_t>(cell_slot_[i]);
+      cell_x_[slot] = x, cell_y_[slot] = y;
+    }
     const std::int64_t column = cell(x), row = cell(y);
     if (column == column_of_[i] && row == row_of_[i]) return;  // most moves stay in the cell
     column_of_[i] = column;
@@ -47,6 +59,27 @@ class RobotIndex {
   }
   double cell_size() const { return cell_size_; }
 
+  // The cell list: sort_cells(x, y) makes it current if a robot changed bucket since it was last sorted
+  // (x, y: every robot's position; update() keeps the positions current between sorts); visit_cells_near(x, y, visit) then calls
+  // visit(j, x_j, y_j) for the robots visit_near(x, y, ...) visits, in bucket-run order.
+  void sort_cells(const double* x, const double* y) {
+    if (cells_unsorted_) sort_cells_now(x, y);
+  }
+  template <typename Visit>
+  void visit_cells_near(double x, double y, Visit&& visit) const {
+    const std::int64_t column = cell(x);
+    const std::int64_t row = cell(y);
+    for (std::int64_t r = row - 1; r <= row + 1; ++r) {
+      for (std::int64_t c = column - 1; c <= column + 1; ++c) {
+        const CellRun run = cell_runs_[hash(c, r)];
+        for (int k = run.begin; k < run.begin + run.count; ++k) {
+          const auto slot = static_cast<std::size_t>(k);
+          visit(cell_robot_[slot], cell_x_[slot], cell_y_[slot]);
+        }
+      }
+    }
+  }
+
  private:
   // floor() without a libm call: shift into positive range, truncate, shift back.
   std::int64_t cell(double coordinate) const {
@@ -60,6 +93,7 @@ class RobotIndex {
     return static_cast<std::uint32_t>((mixed ^ (mixed >> 29)) & mask_);
   }
   void move(int robot, std::uint32_t bucket);
+  void sort_cells_now(const double* x, const double* y);
 
   double cell_size_ = 1.0;
   double inverse_cell_size_ = 1.0;
@@ -68,6 +102,18 @@ class RobotIndex {
   std::vector<int> next_, previous_;
   std::vector<std::uint32_t> bucket_of_;
   std::vector<std::int64_t> column_of_, row_of_;
+
+  // The cell list (empty unless configured with cells): bucket b's robots are cell_robot_[begin ..
+  // begin + count) of cell_runs_[b], their positions beside them; cell_slot_ is each robot's place and
+  // cell_bucket_of_ its bucket when last sorted.
+  struct CellRun {
+    int begin = 0, count = 0;
+  };
+  std::vector<CellRun> cell_runs_;
+  std::vector<int> cell_robot_, cell_slot_;
+  std::vector<std::uint32_t> cell_bucket_of_;
+  std::vector<double> cell_x_, cell_y_;
+  bool cells_unsorted_ = false;
 };
 
 }  // namespace forage::sim

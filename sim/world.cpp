@@ -226,7 +226,7 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   contact_solver_.configure(contact, scenario_.robots);
   decision_ticks_ = decision_ticks(scenario_);
   const double neighbourhood = sensing_reach_ + 2 * step_per_tick_;
-  robot_index_.configure(scenario_.robots, neighbourhood * 1.05);
+  robot_index_.configure(scenario_.robots, neighbourhood * 1.05, /*with_cells=*/true);
   coarse_robot_index_.configure(scenario_.robots, 3 * neighbourhood * 1.05);
   const double query = std::max({scenario_.survey_radius, scenario_.pickup_range, scenario_.pile_grid,
                                  scenario_.resource_spacing});
@@ -334,6 +334,9 @@ void World::apply_physics() {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     (alone ? profile_.lone_seconds : profile_.crowd_seconds) += std::max(0.0, seconds - clock_cost_);
   }
+  // A crowd's looks scan the cell list: sorting it costs a pass over the robots, which pays only when
+  // most of them look.
+  scan_cells_ = 2 * crowd_.size() > static_cast<std::size_t>(scenario_.robots);
   if (crowd_.empty()) return;
   Stopwatch stopwatch(profiling_);
   move_crowd();
@@ -531,19 +534,32 @@ ProximityVector World::sense_proximity_fast(int robot) {
   refresh_direction(i);
   const double x = x_[i], y = y_[i];
   const double reach_squared = sensing_reach_ * sensing_reach_;
-  double closest_squared = std::numeric_limits<double>::infinity();
   // Without a branch on the distance (in a crowd it mispredicts): every robot visited is written to the
   // next free slot and counted if within reach; the slot past the capacity takes the overflow's writes.
+  // The closest squared distance is kept as its bits: squares are never negative (nor -0, nor NaN), and
+  // non-negative doubles order as their bits do, so an integer minimum (a shorter chain) is the same.
   std::array<int, kNeighbourCapacity + 1> neighbours;
   int count = 0;
-  robot_index_.visit_near(x, y, [&](int other) {
-    const double ox = x_[static_cast<std::size_t>(other)], oy = y_[static_cast<std::size_t>(other)];
+  constexpr std::uint64_t kInfinityBits = std::bit_cast<std::uint64_t>(std::numeric_limits<double>::infinity());
+  std::uint64_t closest_bits = kInfinityBits;
+  const auto visit = [&](int other, double ox, double oy) {
     const double distance_squared = (ox - x) * (ox - x) + (oy - y) * (oy - y);
     const bool other_robot = other != robot;
-    closest_squared = other_robot ? std::min(closest_squared, distance_squared) : closest_squared;
+    closest_bits = std::min(closest_bits, other_robot ? std::bit_cast<std::uint64_t>(distance_squared) : kInfinityBits);
     neighbours[static_cast<std::size_t>(std::min(count, kNeighbourCapacity))] = other;
     count += static_cast<int>(other_robot & (distance_squared < reach_squared));
-  });
+  };
+  // The cell list visits the hash's robots (its buckets are the hash's), in another order, which reaches
+  // nothing: the closest distance, the count and the rays' hits are minima, counts and unions.
+  if (scan_cells_) {
+    robot_index_.sort_cells(x_.data(), y_.data());
+    robot_index_.visit_cells_near(x, y, visit);
+  } else {
+    robot_index_.visit_near(x, y, [&](int other) {
+      visit(other, x_[static_cast<std::size_t>(other)], y_[static_cast<std::size_t>(other)]);
+    });
+  }
+  const double closest_squared = std::bit_cast<double>(closest_bits);
   if (count > kNeighbourCapacity) {
     neighbours_tick_[i] = -1;
     return sense_proximity_reference(robot);

@@ -196,7 +196,8 @@ class World {
 
   ResourceField resources_;
   PheromoneBoard pheromones_;
-  RobotIndex robot_index_;         // cells just wider than the sensing reach
+  RobotIndex robot_index_;         // cells just wider than the sensing reach, with their cell list
+  bool scan_cells_ = false;        // this tick's looks scan robot_index_'s cell list (most robots look)
   RobotIndex coarse_robot_index_;  // cells three times as wide, to prove a robot is alone
 
   BasicDistribution current_distribution_ = BasicDistribution::uniform;
