@@ -3,20 +3,25 @@
 
     PYTHONPATH=build/python python3 examples/adma_first_minutes.py --out DIR
 
-Runs the ADMA file (default examples/adma_first_pickup.yaml, both thresholds 0),
-its clustered strategy (CPFA_c) and that strategy with the uniform strategy's
-uninformed search turn omega (CPFA_c with CPFA_u's search: the cause check) on
-the same trials (`forage record --seed S --trial t`, t = 0..T-1, the trials of
-`forage evaluate --seed S --trials T`), reads each replay (docs/replay-format.md)
-and writes to DIR:
+Runs four strategies on the same trials:
+- the ADMA file (default examples/adma_first_pickup.yaml, both thresholds 0);
+- its clustered strategy (CPFA_c);
+- that strategy with the uniform strategy's uninformed search turn omega
+  (CPFA_c with CPFA_u's search, the cause check), written as
+  DIR/CPFA_c_uniform_search.yaml (named after the ADMA's clustered set);
+- the ADMA with that set as its clustered strategy (what CPFA_c's own turn
+  does after a first pickup), written as DIR/<ADMA>_on_CPFA_c_uniform_search.yaml.
+
+The trials are `forage record --seed S --trial t`, t = 0..T-1, the trials of
+`forage evaluate --seed S --trials T`. The script reads each replay
+(docs/replay-format.md) and writes to DIR:
 
 - first_minutes.md and first_minutes.json: per strategy, means over the trials
   of what the swarm does in its first minutes and over the run (the table also
   goes to standard output);
 - first_minutes.png: deliveries so far and robots that have made a first
   pickup, minute by minute (for the ADMA also the robots on CPFA_c);
-- arena_<strategy>.png: trial 0 at --at seconds (`forage render`), its trails;
-- CPFA_c_uniform_search.yaml (named after the ADMA's clustered set): the variant.
+- arena_<strategy>.png: trial 0 at --at seconds (`forage render`), its trails.
 
 The share of the search spent turning on the spot comes from every tick of
 the first 10 minutes (`forage.trace`, the same runs).
@@ -234,6 +239,22 @@ def search_variant(adma, out):
     return path
 
 
+def adma_on_variant(adma_path, adma, variant):
+    """The ADMA file with the variant as its clustered strategy: after a first pickup its robots search with
+    CPFA_u's turn too, so against the ADMA it measures what CPFA_c's turn does after the first pickup."""
+    name = f"{adma.name}_on_{variant.stem}"
+    uniform = Path(adma.parameters["uniform_strategy_file"]).resolve()
+    lines = [f"# written by examples/adma_first_minutes.py: {Path(adma_path).resolve()} with {variant.name} as its "
+             "clustered strategy"]
+    for line in Path(adma_path).read_text().splitlines():
+        key = line.split(":", 1)[0].strip()
+        replacement = {"name": name, "uniform_strategy": f'"{uniform}"', "clustered_strategy": f'"{variant.name}"'}
+        lines.append(f"{key}: {replacement[key]}" if key in replacement and not line.startswith((" ", "#")) else line)
+    path = variant.parent / f"{name}.yaml"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
 def table(results, marks):
     """The summary as a Markdown table, one column per strategy."""
     names = list(results)
@@ -329,6 +350,8 @@ def main():
     strategies = {adma.name: options.adma, forage.load_strategy(clustered).name: clustered}
     variant = search_variant(adma, out)
     strategies[variant.stem] = str(variant)
+    both = adma_on_variant(options.adma, adma, variant)
+    strategies[both.stem] = str(both)
     duration = forage.Scenario(**settings).settings["duration"]
     marks = [m for m in (1, 2, 5, 10, 15, 30, 60) if 60 * m <= duration]
 
@@ -354,7 +377,9 @@ def main():
     provenance = provenance_lines(first_runs, options)
     text = table(results, marks) + "\n\nPaired differences on the same trials (mean [95% CI], trials higher):\n\n"
     paired = {}
-    for one, other in ((names[0], names[1]), (names[2], names[1]), (names[0], names[2])):
+    pairs = ((names[0], names[1]), (names[2], names[1]), (names[0], names[2]), (names[0], names[3]),
+             (names[3], names[2]))
+    for one, other in pairs:
         difference = np.array(results[one]["delivered_per_trial"]) - np.array(results[other]["delivered_per_trial"])
         figures = {**forage.summarise(difference), "higher": int((difference > 0).sum())}
         paired[f"{one} - {other}"] = figures

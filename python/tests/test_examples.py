@@ -52,16 +52,17 @@ def test_adma_first_minutes(tmp_path):
     output = run([sys.executable, EXAMPLES / "adma_first_minutes.py", "--quick", "--out", out], FORAGE=BINARY)
     assert "| robots that have made a pickup, minute 5 |" in output and "commit" in output
     result = json.loads((out / "first_minutes.json").read_text())
-    adma, clustered, variant = result["strategies"]
-    assert (adma, clustered, variant) == ("ADMA_first_pickup", "CPFA_c", "CPFA_c_uniform_search")
+    adma, clustered, variant, both = result["strategies"]
+    assert (adma, clustered, variant, both) == ("ADMA_first_pickup", "CPFA_c", "CPFA_c_uniform_search",
+                                                "ADMA_first_pickup_on_CPFA_c_uniform_search")
     # The replays are read right: each trial's deliveries are forage evaluate's on the same trials.
     scenario = forage.Scenario(**{**SMALL, "duration": 300})
     for name, path in ((adma, EXAMPLES / "adma_first_pickup.yaml"), (clustered, "CPFA_c"),
-                       (variant, out / "CPFA_c_uniform_search.yaml")):
+                       (variant, out / "CPFA_c_uniform_search.yaml"), (both, out / f"{both}.yaml")):
         delivered = forage.evaluate(forage.load_strategy(str(path)), "clustered", trials=2, seed=1,
                                     scenario=scenario)["delivered"][0]
         assert result["strategies"][name]["delivered_per_trial"] == delivered.tolist(), name
-    figures = {name: result["strategies"][name] for name in (adma, clustered, variant)}
+    figures = result["strategies"]
     assert sum(figures[adma]["delivered_per_trial"]) > 0
     # The variant is CPFA_c with CPFA_u's uninformed search turn, nothing else.
     parameters = forage.load_strategy(str(EXAMPLES / "adma_first_pickup.yaml")).parameters
@@ -69,9 +70,15 @@ def test_adma_first_minutes(tmp_path):
     omega = forage.genome_spec()["names"].index("omega")
     genome[omega] = parameters["uniform_strategy"][omega]
     assert np.array_equal(forage.load_strategy(str(out / "CPFA_c_uniform_search.yaml")).genome, genome)
+    # The fourth is the ADMA with the variant as its CPFA_c, its thresholds kept.
+    on_variant = forage.load_strategy(str(out / f"{both}.yaml")).parameters
+    assert np.array_equal(on_variant["clustered_strategy"], genome)
+    assert np.array_equal(on_variant["uniform_strategy"], parameters["uniform_strategy"])
+    assert (on_variant["pickup_threshold"], on_variant["nest_threshold"]) == (0, 0)
     # Only the ADMA's robots take CPFA_c, and pickups only accumulate.
     last = str(result["marks"][-1])
     assert figures[adma]["by_mark"][last]["on_cpfa_c"] > 0
+    assert figures[both]["by_mark"][last]["on_cpfa_c"] > 0
     for name in (clustered, variant):
         assert all(mark["on_cpfa_c"] == 0 for mark in figures[name]["by_mark"].values())
     for name in figures:
@@ -84,7 +91,7 @@ def test_adma_first_minutes(tmp_path):
     pair = result["paired_differences"][f"{adma} - {clustered}"]
     expected = np.mean(np.subtract(figures[adma]["delivered_per_trial"], figures[clustered]["delivered_per_trial"]))
     assert pair["mean"] == pytest.approx(expected)
-    for picture in ("first_minutes.png", f"arena_{adma}.png", f"arena_{clustered}.png", f"arena_{variant}.png"):
+    for picture in ["first_minutes.png"] + [f"arena_{name}.png" for name in figures]:
         assert (out / picture).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", picture
 
 
