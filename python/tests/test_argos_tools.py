@@ -12,6 +12,7 @@ import forage
 from conftest import BINARY, SOURCE
 
 sys.path.insert(0, str(SOURCE / "tools" / "argos"))
+import crowd_metrics  # noqa: E402
 import paired_layouts  # noqa: E402  (a script of the harness, not a package)
 
 SCRIPT = SOURCE / "tools" / "argos" / "forage_trace.py"
@@ -159,3 +160,15 @@ def test_forage_on_argos_layouts_runs_forage_on_each_argos_runs_own_layout_and_r
     again = subprocess.run(command, check=True, capture_output=True, text=True).stdout
     assert again == first
     assert len((work / "started").read_text().split()) == 2
+
+
+def test_pressed_bodies_touch_in_both_simulators_whether_or_not_they_overlap():
+    """forage's solver leaves pressed bodies exactly touching, chipmunk's a little inside each other:
+    both are a touching pair, two bodies 1 cm apart are not."""
+    touching = 2 * crowd_metrics.ROBOT_RADIUS
+    ticks = {1: {0: (0.0, 0.0, 0, -1), 1: (touching, 0.0, 0, -1), 2: (5.0, 0.0, 0, -1),
+                 3: (5.0 + touching - 0.00015, 0.0, 0, -1), 4: (-touching - 0.01, 0.0, 0, -1)},
+             0: {0: (0.0, 0.0, 0, -1), 1: (touching, 0.0, 0, -1)}}
+    [window] = crowd_metrics.metrics(ticks, 16, 60)
+    assert window["contacts"] == (2 + 1) / 2, "two touching pairs at tick 1, one at tick 0 (in the first window)"
+    assert abs(window["max_overlap_mm"] - 0.15) < 1e-6

@@ -5,8 +5,9 @@ A trace is a CSV with a line per robot per tick: tick,robot,x,y,heading,carrying
 (ARGoS's from the tracing loop functions of tools/argos/trace/, forage's from
 tools/argos/forage_trace.py; move: 0 stop, 1 left, 2 right, 3 forward, 4 back).
 Prints, per window of simulated time: robots farther than 1.5 m from the nest
-centre, deliveries, touching pairs and their overlap, and how often a robot that
-did not drive was moved by another body (pushed).
+centre, deliveries, touching pairs (within 0.5 mm of contact) and their
+overlap, and how often a robot that did not drive was moved by another body
+(pushed).
 
   crowd_metrics.py TRACE.csv [TRACE.csv ...] [--ticks-per-second N] [--window 60]
 
@@ -20,6 +21,11 @@ import sys
 from collections import defaultdict
 
 ROBOT_RADIUS = 0.085
+# Two bodies count as touching within this much of contact: forage's solver
+# leaves pressed bodies exactly touching, chipmunk's keeps them 0.1-0.2 mm
+# into each other (its collision slop), so "overlapping" alone would count
+# ARGoS's pressed pairs and not forage's.
+TOUCHING = 0.0005
 
 
 def read_clock(path, fallback):
@@ -46,7 +52,7 @@ def metrics(ticks, ticks_per_second, window):
     before = {}
     for tick in ordered:
         robots = ticks[tick]
-        b = bins[(tick - 1) // per_window]
+        b = bins[(max(tick, 1) - 1) // per_window]  # forage traces have tick 0, ARGoS from tick 1
         b["ticks"] += 1
         positions = list(robots.values())
         b["out"] += sum(1 for x, y, _, _ in positions if math.hypot(x, y) > 1.5)
@@ -55,9 +61,9 @@ def metrics(ticks, ticks_per_second, window):
             xi, yi = robots[i][0], robots[i][1]
             for j in ids[n + 1:]:
                 d = math.hypot(robots[j][0] - xi, robots[j][1] - yi)
-                if d < 2 * ROBOT_RADIUS:
+                if d < 2 * ROBOT_RADIUS + TOUCHING:
                     b["contacts"] += 1
-                    b["overlap"] += 2 * ROBOT_RADIUS - d
+                    b["overlap"] += max(0.0, 2 * ROBOT_RADIUS - d)
                     b["max_overlap"] = max(b["max_overlap"], 2 * ROBOT_RADIUS - d)
         for i, (x, y, carrying, move) in robots.items():
             if i in previous:
