@@ -172,3 +172,4 @@ def test_pressed_bodies_touch_in_both_simulators_whether_or_not_they_overlap():
     [window] = crowd_metrics.metrics(ticks, 16, 60)
     assert window["contacts"] == (2 + 1) / 2, "two touching pairs at tick 1, one at tick 0 (in the first window)"
     assert abs(window["max_overlap_mm"] - 0.15) < 1e-6
+    assert abs(window["mean_overlap_mm"] - 0.15) < 1e-6, "the mean overlap is over the pairs that overlap"

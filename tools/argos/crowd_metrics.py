@@ -63,7 +63,9 @@ def metrics(ticks, ticks_per_second, window):
                 d = math.hypot(robots[j][0] - xi, robots[j][1] - yi)
                 if d < 2 * ROBOT_RADIUS + TOUCHING:
                     b["contacts"] += 1
-                    b["overlap"] += max(0.0, 2 * ROBOT_RADIUS - d)
+                    if d < 2 * ROBOT_RADIUS:  # the overlap's mean is over the pairs that overlap
+                        b["overlapping"] += 1
+                        b["overlap"] += 2 * ROBOT_RADIUS - d
                     b["max_overlap"] = max(b["max_overlap"], 2 * ROBOT_RADIUS - d)
         for i, (x, y, carrying, move) in robots.items():
             if i in previous:
@@ -84,7 +86,7 @@ def metrics(ticks, ticks_per_second, window):
         rows.append({
             "from_s": key * window, "robots_out": b["out"] / b["ticks"], "delivered": b["delivered"],
             "contacts": b["contacts"] / b["ticks"],
-            "mean_overlap_mm": 1000 * b["overlap"] / b["contacts"] if b["contacts"] else 0.0,
+            "mean_overlap_mm": 1000 * b["overlap"] / b["overlapping"] if b["overlapping"] else 0.0,
             "max_overlap_mm": 1000 * b["max_overlap"],
             "pushed_share": b["pushed"] / b["still_ticks"] if b["still_ticks"] else 0.0,
             "pushed_mm_per_tick": 1000 * b["pushed_distance"] / b["pushed"] if b["pushed"] else 0.0,
