@@ -59,6 +59,9 @@ import statistics
 import subprocess
 import sys
 
+import crowd_metrics  # the harness's scripts, beside this one
+import run_cells
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
@@ -70,19 +73,11 @@ def seed_list(text):
     return seeds
 
 
-def clock(path):
-    """A trace's ticks per second, from its first line (`# ticks_per_second N`);
-    traces from before that line are CPFA's, at 16."""
-    with open(path) as handle:
-        words = handle.readline().split()
-    return float(words[2]) if words[:2] == ["#", "ticks_per_second"] and len(words) == 3 else 16.0
-
-
 def trips(path):
     """Deliveries and trip times of a trace (carrying 0 -> 1 a pickup, 1 -> 0 a delivery)."""
     carrying, picked, delivered = {}, {}, {}
     deliveries, to_delivery, to_pickup = 0, [], []
-    ticks_per_second = clock(path)
+    ticks_per_second = crowd_metrics.read_clock(path, 16)  # traces from before the clock line are CPFA's
     with open(path) as handle:
         for row in csv.DictReader(line for line in handle if not line.startswith("#")):
             robot, tick, now = row["robot"], int(row["tick"]), row["carrying"] == "1"
@@ -146,22 +141,18 @@ def scenario_column(options):
 def append_row(options, seed, delivered):
     """The pair's ARGoS run as a reference row (layout "forage"), unless the CSV has it."""
     cell, scenario = f"{options.strategy}/{options.distribution}", scenario_column(options)
-    header = "cell,algorithm,distribution,scenario,layout,seed,resources_delivered,argos_seconds"
+    header = run_cells.header_of(options.rows_out)
+    if header not in (None, run_cells.HEADER):
+        sys.exit(f"paired_layouts: {options.rows_out}: expected the header {run_cells.HEADER}")
     if os.path.exists(options.rows_out):
         with open(options.rows_out) as handle:
             rows = [line.rstrip("\n").split(",") for line in handle if line.strip() and not line.startswith("#")]
-        if rows and ",".join(rows[0]) != header:
-            sys.exit(f"paired_layouts: {options.rows_out}:1: expected the header {header}")
         if any(row[0] == cell and row[3] == scenario and row[4] == "forage" and row[5] == str(seed) for row in rows[1:]):
             return
     seconds_file = os.path.join(options.out, f"seed-{seed}-argos-seconds.txt")
-    seconds = open(seconds_file).read().strip() if os.path.exists(seconds_file) else ""
-    with open(options.rows_out, "a") as handle:
-        if handle.tell() == 0:
-            handle.write(header + "\n")
-        handle.write(f"{cell},{options.strategy},{options.distribution},{scenario},forage,{seed},{delivered},{seconds}\n")
-        handle.flush()
-        os.fsync(handle.fileno())
+    seconds = float(open(seconds_file).read()) if os.path.exists(seconds_file) else None
+    run_cells.Csv(options.rows_out).append(cell, options.strategy, options.distribution, scenario, seed, delivered,
+                                           seconds, layout="forage")
 
 
 def write_atomically(path, text):

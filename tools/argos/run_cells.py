@@ -114,9 +114,13 @@ class Csv:
             with open(path, "w") as stream:
                 stream.write(HEADER + "\n")
 
-    def append(self, cell, strategy, distribution, scenario, seed, score, seconds):
-        layout = ["own"] if self.with_layout else []
-        row = ",".join([cell, strategy, distribution, scenario, *layout, str(seed), f"{score:g}", f"{seconds:.2f}"])
+    def append(self, cell, strategy, distribution, scenario, seed, score, seconds, layout="own"):
+        """seconds None: not recorded (an empty column); layout other than "own" needs the layout column."""
+        if not self.with_layout and layout != "own":
+            sys.exit(f"run_cells: {self.path}: a run on {layout}'s layout needs the layout column ({HEADER})")
+        columns = [layout] if self.with_layout else []
+        cpu = "" if seconds is None else f"{seconds:.2f}"
+        row = ",".join([cell, strategy, distribution, scenario, *columns, str(seed), f"{score:g}", cpu])
         with self.lock:
             with open(self.path, "a") as stream:
                 stream.write(row + "\n")
