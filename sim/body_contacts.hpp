@@ -55,16 +55,31 @@ class ContactSolver {
   void separate(const std::vector<BodyContact>& contacts, double* x, double* y) const;
 
  private:
-  void apply_contact(const BodyContact& contact, std::size_t index, const double* spin, double* velocity_x,
-                     double* velocity_y);
-  void apply_wheels(int robot, const double* target_x, const double* target_y, double* velocity_x,
-                    double* velocity_y);
+  // A body's velocity, by its place in bodies_ (the solve works on these copies).
+  struct Velocity {
+    double x, y;
+  };
+  // A contact as the iterations use it: its bodies by their place in bodies_ and what stays the same
+  // through the tick's iterations, computed once with the expressions each iteration used to evaluate.
+  struct Prepared {
+    int first, second;
+    double normal_x, normal_y;
+    double allowed_approach;  // max(gap, 0) / tick: how fast the rims may close in
+    double rim_spin;          // (spin[first] + spin[second]) x radius: the rims' speed from the turns
+  };
+  void apply_contact(const Prepared& contact, double& normal_impulse, double& friction_impulse);
+  void apply_wheels(std::size_t body, double target_x, double target_y);
 
   ContactSettings settings_;
-  std::vector<int> bodies_;                              // the robots in some contact, once each
-  std::vector<std::uint8_t> listed_;                     // by robot: in bodies_
-  std::vector<double> wheel_impulse_x_, wheel_impulse_y_;  // by robot, accumulated this tick
+  std::vector<int> bodies_;                 // the robots in some contact, once each, in order of first contact
+  std::vector<int> place_;                  // by robot: its place in bodies_ (valid while listed_)
+  std::vector<std::uint8_t> listed_;        // by robot: in bodies_
+  std::vector<Velocity> velocity_;          // by place in bodies_
+  std::vector<Velocity> wheel_impulse_;     // by place in bodies_, accumulated this tick
+  std::vector<Prepared> prepared_;          // by contact
   std::vector<double> normal_impulse_, friction_impulse_;  // by contact, accumulated this tick
+  // The settings' constants, once.
+  double inverse_mass_ = 0, pair_mass_ = 0, wheel_limit_ = 0;
 };
 
 }  // namespace forage::sim
