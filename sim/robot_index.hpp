@@ -11,6 +11,12 @@
 // following a linked list robot by robot. Its buckets are the hash's, so a
 // scan of it visits the same robots as visit_near, false positives included
 // (in another order, which callers must not depend on).
+//
+// For a crowd it also finds every pair of robots within a distance below
+// the cell size at once (pairs_within): the robots sorted by cell, each pair
+// tested once from one side, so a tick's neighbours cost half the distance
+// tests of one scan a robot and no walk through buckets.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -20,8 +26,16 @@ namespace forage::sim {
 class RobotIndex {
  public:
   // `cell_size` >= the largest interaction distance.
-  // `with_cells`: keep the cell list too (its positions follow every update).
+  // `with_cells`: keep the cell list too (its positions follow every update), and room for pairs_within
+  // and near_buckets_distinct (which need it).
   void configure(int robots, double cell_size, bool with_cells = false);
+  // The pairs of robots whose squared distance, (x_j - x_i)^2 + (y_j - y_i)^2 rounded as written (the same
+  // from either side), is below `reach_squared`, each pair once as {i, j} in no particular order;
+  // reach_squared below the cell size squared. x, y: every robot's position, as last given to update().
+  const std::vector<std::array<int, 2>>& pairs_within(const double* x, const double* y, double reach_squared);
+  // Whether visit_near at the robot's position (as last given to update()) visits each robot of its 3 x 3
+  // cells once: the nine cells' buckets are distinct. When two share a bucket its robots are visited twice.
+  bool near_buckets_distinct(int robot);
   void insert_all(const double* x, const double* y, int robots);
   void update(int robot, double x, double y) {
     const auto i = static_cast<std::size_t>(robot);
@@ -94,6 +108,14 @@ class RobotIndex {
   }
   void move(int robot, std::uint32_t bucket);
   void sort_cells_now(const double* x, const double* y);
+  std::uint64_t cell_key(std::size_t robot) const {
+    // Row-major with the column in the low half: the cell one column on is the key plus one, the cell one
+    // row on the key plus 2^32.
+    return static_cast<std::uint64_t>(row_of_[robot] + kKeyOffset) << 32 |
+           static_cast<std::uint64_t>(column_of_[robot] + kKeyOffset);
+  }
+  static constexpr std::int64_t kKeyOffset = std::int64_t{1} << 31;
+  void sort_by_cell();
 
   double cell_size_ = 1.0;
   double inverse_cell_size_ = 1.0;
@@ -114,6 +136,16 @@ class RobotIndex {
   std::vector<std::uint32_t> cell_bucket_of_;
   std::vector<double> cell_x_, cell_y_;
   bool cells_unsorted_ = false;
+
+  // The pair search: every robot by cell key (kept from one search to the next, which changes it little),
+  // the keys and positions in that order, and the pairs found.
+  std::vector<int> by_cell_;
+  std::vector<std::uint64_t> sorted_key_;
+  std::vector<double> sorted_x_, sorted_y_;
+  std::vector<std::array<int, 2>> pairs_;
+  // near_buckets_distinct's answer for the cell it was last asked about, by robot.
+  std::vector<std::int64_t> distinct_column_, distinct_row_;
+  std::vector<std::uint8_t> distinct_;
 };
 
 }  // namespace forage::sim

@@ -340,7 +340,26 @@ void World::apply_physics() {
   if (crowd_.empty()) return;
   Stopwatch stopwatch(profiling_);
   move_crowd();
+  if (scan_cells_ && fast()) find_crowd_neighbours();
   stopwatch.lap(profile_.crowd_seconds);
+}
+
+// Every robot's neighbours within sensing reach for this tick's looks, from one search for the pairs
+// (bodies do not move again before the looks). A look takes its list as it is where the hash's scan
+// would find the same robots once each: the count, the rays' hits and the contacts do not depend on
+// the order.
+void World::find_crowd_neighbours() {
+  std::fill(neighbour_count_.begin(), neighbour_count_.end(), 0);
+  const auto add = [&](int robot, int other) {
+    const auto i = static_cast<std::size_t>(robot);
+    const int n = neighbour_count_[i]++;
+    if (n < kNeighbourCapacity) neighbours_[i * kNeighbourCapacity + static_cast<std::size_t>(n)] = other;
+  };
+  for (const auto& [first, second] : robot_index_.pairs_within(x_.data(), y_.data(), sensing_reach_ * sensing_reach_)) {
+    add(first, second);
+    add(second, first);
+  }
+  neighbours_found_tick_ = tick_;
 }
 
 // This tick's wheel command, taken up one tenth of a tick late: the planned
@@ -533,6 +552,21 @@ ProximityVector World::sense_proximity_fast(int robot) {
   if (tick_ <= robot_clear_until_[i]) return reading;
   refresh_direction(i);
   const double x = x_[i], y = y_[i];
+  static_assert(kProximitySensors == kRingRays);
+  std::array<double, kProximitySensors> hit;
+  hit.fill(std::numeric_limits<double>::infinity());
+  // This tick's neighbours found already (find_crowd_neighbours), as the scan below would find them: no
+  // robot of the 3 x 3 cells visited twice, and not so many that the reference must look. With some
+  // robot in reach the closest distance cannot prove the robot alone, so it is not needed.
+  const int listed = neighbour_count_[i];
+  if (neighbours_found_tick_ == tick_ && listed > 0 && listed <= kNeighbourCapacity &&
+      robot_index_.near_buckets_distinct(robot)) {
+    neighbours_tick_[i] = tick_;
+    const std::uint32_t seen = cast_ring_at_neighbours(robot, neighbours_.data() + i * kNeighbourCapacity, listed, hit);
+    if (seen == 0) return reading;
+    robot_clear_until_[i] = -1;
+    return reading_of(hit, seen);
+  }
   const double reach_squared = sensing_reach_ * sensing_reach_;
   // Without a branch on the distance (in a crowd it mispredicts): every robot visited is written to the
   // next free slot and counted if within reach; the slot past the capacity takes the overflow's writes.
@@ -569,9 +603,6 @@ ProximityVector World::sense_proximity_fast(int robot) {
   neighbours_tick_[i] = tick_;
   // Each ray keeps its nearest hit: a minimum, the same in any order. Every ray is cast at every
   // neighbour in reach, as the reference would without its sensor window.
-  static_assert(kProximitySensors == kRingRays);
-  std::array<double, kProximitySensors> hit;
-  hit.fill(std::numeric_limits<double>::infinity());
   const std::uint32_t seen = count > 0 ? cast_ring_at_neighbours(robot, neighbours.data(), count, hit) : 0;
   if (seen != 0) {
     robot_clear_until_[i] = -1;

@@ -129,6 +129,7 @@ class World {
   void move_crowd();            // the robots that may touch: contacts solved, then moved
   void move_freely(int robot);  // a robot touching no one: as commanded
   void find_contacts();
+  void find_crowd_neighbours();
   template <typename Visit>
   void visit_contact_candidates(int robot, Visit&& visit) const;
   double clock_cost_ = 0.0;    // seconds one clock reading pair costs (profiling)
@@ -191,6 +192,9 @@ class World {
   // sensing reach exceeds the contact reach: every body it can touch is in the list.
   std::vector<int> neighbours_, neighbour_count_;
   std::vector<std::int64_t> neighbours_tick_;
+  // The tick whose neighbour lists find_crowd_neighbours made for every robot after the physics (counts
+  // past the capacity included), -1: none.
+  std::int64_t neighbours_found_tick_ = -1;
 
   RobotArrays robot_arrays_;  // the view of the arrays above that RobotIo reads and writes
 

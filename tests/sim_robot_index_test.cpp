@@ -2,7 +2,9 @@
 // visits: the same robots, false positives and repeats included, at the
 // positions last given, while robots move within cells, across them and
 // far away, and whether or not the list was sorted since the last move that
-// stayed in a bucket.
+// stayed in a bucket. Its pair search finds every pair within a reach, each
+// once, as a search over all pairs does, and it tells where the hash visits
+// robots twice.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -90,6 +92,105 @@ TEST(RobotIndexCells, PositionsFollowUpdatesWithinABucket) {
   x[1] = 0.7, y[1] = 0.45;
   EXPECT_EQ(cell_visits(index, 0.5, 0.5), hash_visits(index, x, y, 0.5, 0.5));
   EXPECT_EQ(cell_visits(index, 0.5, 0.5).size(), 2u);
+}
+
+// Every pair {i < j} whose squared distance, rounded as the look computes it, is below reach_squared.
+std::vector<std::array<int, 2>> all_pairs_within(const std::vector<double>& x, const std::vector<double>& y,
+                                                 double reach_squared) {
+  std::vector<std::array<int, 2>> pairs;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = i + 1; j < x.size(); ++j)
+      if ((x[j] - x[i]) * (x[j] - x[i]) + (y[j] - y[i]) * (y[j] - y[i]) < reach_squared)
+        pairs.push_back({static_cast<int>(i), static_cast<int>(j)});
+  return pairs;
+}
+
+std::vector<std::array<int, 2>> ordered(std::vector<std::array<int, 2>> pairs) {
+  for (auto& pair : pairs)
+    if (pair[0] > pair[1]) std::swap(pair[0], pair[1]);
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+// Robots crowded in a few metres (many pairs, several a cell, pairs at exactly the reach's distance along
+// a row and a column) or spread wide (hash buckets shared by far cells), moved between searches.
+void expect_pairs_of_a_search_over_all_pairs(int robots, double side, std::uint32_t seed, std::size_t least_pairs) {
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> anywhere(-side / 2, side / 2), nudge(-0.1, 0.1);
+  constexpr double kCell = 0.3, kReach = 0.27;
+  RobotIndex index;
+  index.configure(robots, kCell, /*with_cells=*/true);
+  std::vector<double> x(static_cast<std::size_t>(robots)), y(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = anywhere(random), y[i] = anywhere(random);
+  // Pairs exactly at the reach, and two robots at one place.
+  x[1] = x[0] + kReach, y[1] = y[0];
+  x[2] = x[0], y[2] = y[0] + kReach;
+  x[3] = x[4], y[3] = y[4];
+  index.insert_all(x.data(), y.data(), robots);
+  std::size_t pairs = 0;
+  for (int round = 0; round < 50; ++round) {
+    const auto expected = all_pairs_within(x, y, kReach * kReach);
+    EXPECT_EQ(ordered(index.pairs_within(x.data(), y.data(), kReach * kReach)), expected) << "round " << round;
+    pairs += expected.size();
+    for (std::size_t i = 5; i < x.size(); ++i) {
+      if (random() % 40 == 0) {
+        x[i] = anywhere(random), y[i] = anywhere(random);
+      } else {
+        x[i] += nudge(random), y[i] += nudge(random);
+      }
+      index.update(static_cast<int>(i), x[i], y[i]);
+    }
+  }
+  EXPECT_GT(pairs, least_pairs);
+}
+
+TEST(RobotIndexPairs, FindEveryPairWithinReachOnceInACrowd) { expect_pairs_of_a_search_over_all_pairs(240, 5.0, 3, 10000); }
+
+TEST(RobotIndexPairs, FindEveryPairWithinReachOnceInAWideArena) {
+  expect_pairs_of_a_search_over_all_pairs(400, 60.0, 4, 100);
+}
+
+// near_buckets_distinct says whether visit_near visits some robot twice: robots placed over a wide arena
+// (a small table: nine cells sharing a bucket are common) and counted visit by visit.
+TEST(RobotIndexPairs, TellWhereTheHashVisitsARobotTwice) {
+  constexpr int kRobots = 2000;
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> anywhere(-500.0, 500.0);
+  RobotIndex index;
+  index.configure(kRobots, 1.0, /*with_cells=*/true);
+  std::vector<double> x(kRobots), y(kRobots);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = anywhere(random), y[i] = anywhere(random);
+  index.insert_all(x.data(), y.data(), kRobots);
+  int twice = 0, once = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (int robot = 0; robot < kRobots; ++robot) {
+      // A robot of every bucket the nine cells hold, placed in each of the nine cells in turn, so that a
+      // shared bucket shows as a robot visited twice.
+      const auto i = static_cast<std::size_t>(robot);
+      std::vector<int> visits(kRobots, 0);
+      index.visit_near(x[i], y[i], [&](int other) { ++visits[static_cast<std::size_t>(other)]; });
+      bool repeated = false;
+      for (int dx = -1; dx <= 1 && !repeated; ++dx)
+        for (int dy = -1; dy <= 1 && !repeated; ++dy) {
+          // The cell (dx, dy) away shares a bucket with another of the nine if a robot there is visited
+          // twice: check with the robot itself moved there and back.
+          index.update(robot, x[i] + dx, y[i] + dy);
+          int seen = 0;
+          index.visit_near(x[i], y[i], [&](int other) { seen += other == robot; });
+          repeated = seen > 1;
+        }
+      index.update(robot, x[i], y[i]);
+      EXPECT_EQ(index.near_buckets_distinct(robot), !repeated) << "robot " << robot << " round " << round;
+      (repeated ? twice : once) += 1;
+    }
+    // Asked again after a move, the answer is the new cell's.
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      x[i] = anywhere(random), y[i] = anywhere(random);
+      index.update(static_cast<int>(i), x[i], y[i]);
+    }
+  }
+  EXPECT_GT(twice, 0);
+  EXPECT_GT(once, twice);
 }
 
 }  // namespace
