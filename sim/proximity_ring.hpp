@@ -29,6 +29,14 @@ struct RingRays {
 std::uint32_t cast_ring_at_disc(const RingRays& rays, double centre_x, double centre_y, double radius, double range,
                        std::array<double, kRingRays>& hit);
 
+// The ring's rays of a robot at (x, y) heading (heading_x, heading_y): sensor_ray of each sensor k,
+// pointing along sensors[k] in the robot's frame, from the rim of a body of `radius`; all 24 at once.
+void build_ring_rays(double x, double y, double heading_x, double heading_y,
+                     const std::array<std::array<double, 2>, kRingRays>& sensors, double radius, RingRays& rays);
+// Each sensor's reading of its nearest hit (footbot_proximity_reading; infinity, no hit, reads 0), all 24
+// at once, without a branch on the saturation.
+void ring_readings(const std::array<double, kRingRays>& hit, std::array<double, kRingRays>& reading);
+
 // The body of every build of cast_ring_at_disc, for the compiler to vectorise
 // (and for the tests, built for the baseline instruction set).
 inline std::uint32_t cast_ring_at_disc_rays(const RingRays& rays, double centre_x, double centre_y, double radius,

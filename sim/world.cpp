@@ -618,12 +618,7 @@ std::uint32_t World::cast_ring_at_neighbours(int robot, const int* neighbours, i
   const auto i = static_cast<std::size_t>(robot);
   const double body = scenario_.robot_radius;
   RingRays rays;
-  for (std::size_t k = 0; k < kProximitySensors; ++k) {
-    const SensorRay ray = sensor_ray(x_[i], y_[i], direction_x_[i], direction_y_[i], sensor_directions_[k][0],
-                                     sensor_directions_[k][1], body);
-    rays.origin_x[k] = ray.origin_x, rays.origin_y[k] = ray.origin_y;
-    rays.direction_x[k] = ray.direction_x, rays.direction_y[k] = ray.direction_y;
-  }
+  build_ring_rays(x_[i], y_[i], direction_x_[i], direction_y_[i], sensor_directions_, body, rays);
   std::uint32_t seen = 0;
   for (int n = 0; n < count; ++n) {
     const auto j = static_cast<std::size_t>(neighbours[n]);
@@ -649,9 +644,11 @@ bool World::cast_ray(int k, double x, double y, double ux0, double uy0, double o
 // whose hit is within range), in sensor order.
 ProximityVector World::reading_of(const std::array<double, kProximitySensors>& hit, std::uint32_t seen) const {
   ProximityVector reading;
+  std::array<double, kProximitySensors> values;
+  ring_readings(hit, values);
   for (; seen != 0; seen &= seen - 1) {
     const auto k = static_cast<std::size_t>(std::countr_zero(seen));
-    const double value = footbot_proximity_reading(hit[k]);
+    const double value = values[k];
     reading.x += value * sensor_directions_[k][0];
     reading.y += value * sensor_directions_[k][1];
   }

@@ -1,6 +1,7 @@
 // The ring's 24 rays cast at once (sim/proximity_ring.hpp) against ray_to_disc
 // ray by ray: the same hits to the bit, on this machine's widest build and on
-// the baseline build of the same body.
+// the baseline build of the same body; the rays built and the readings taken
+// all 24 at once against sensor_ray and footbot_proximity_reading, to the bit.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -94,6 +95,54 @@ TEST(ProximityRing, ARayStartingInsideTheDiscOrPointingAwaySeesNothing) {
   EXPECT_EQ(cast_ring_at_disc(rays, cx, cy, kRadius, kRange, nearer) & 1u, 0u);
   EXPECT_EQ(nearer[0], 0.01);
   EXPECT_EQ(nearer[1], hit[1]);
+}
+
+TEST(ProximityRing, RaysBuiltAtOnceAreSensorRaysToTheBit) {
+  std::mt19937_64 random(20261221);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::array<std::array<double, 2>, kRingRays> sensors;
+  for (std::size_t k = 0; k < kRingRays; ++k) {
+    const double angle = 7.5 * std::numbers::pi / 180 + static_cast<double>(k) * std::numbers::pi / 12;
+    sensors[k] = {std::cos(angle), std::sin(angle)};
+  }
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double x = 100 * unit(random) - 50, y = 100 * unit(random) - 50, heading = 2 * std::numbers::pi * unit(random);
+    const double hx = std::cos(heading), hy = std::sin(heading);
+    RingRays rays;
+    build_ring_rays(x, y, hx, hy, sensors, kRadius, rays);
+    for (std::size_t k = 0; k < kRingRays; ++k) {
+      const SensorRay ray = sensor_ray(x, y, hx, hy, sensors[k][0], sensors[k][1], kRadius);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(rays.origin_x[k]), std::bit_cast<std::uint64_t>(ray.origin_x));
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(rays.origin_y[k]), std::bit_cast<std::uint64_t>(ray.origin_y));
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(rays.direction_x[k]), std::bit_cast<std::uint64_t>(ray.direction_x));
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(rays.direction_y[k]), std::bit_cast<std::uint64_t>(ray.direction_y));
+    }
+  }
+}
+
+TEST(ProximityRing, ReadingsTakenAtOnceAreEachSensorsToTheBit) {
+  std::mt19937_64 random(20261222);
+  std::uniform_real_distribution<double> along(0.0, 0.1), near_saturation(0.0098, 0.0100);
+  int saturated = 0, falling = 0, none = 0;
+  for (int trial = 0; trial < 5000; ++trial) {
+    std::array<double, kRingRays> hit, reading;
+    for (auto& distance : hit) {
+      const auto kind = random() % 4;
+      distance = kind == 0   ? std::numeric_limits<double>::infinity()
+                 : kind == 1 ? near_saturation(random)
+                             : along(random);
+    }
+    hit[0] = 0.009889556;  // the saturation's edge itself
+    ring_readings(hit, reading);
+    for (std::size_t k = 0; k < kRingRays; ++k) {
+      const double expected = footbot_proximity_reading(hit[k]);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(reading[k]), std::bit_cast<std::uint64_t>(expected)) << hit[k];
+      (std::isinf(hit[k]) ? none : expected == 1.0 ? saturated : falling) += 1;
+    }
+  }
+  EXPECT_GT(saturated, 10000);
+  EXPECT_GT(falling, 40000);
+  EXPECT_GT(none, 20000);
 }
 
 }  // namespace
