@@ -91,14 +91,14 @@ bool RobotIndex::near_buckets_distinct(int robot) {
   const auto i = static_cast<std::size_t>(robot);
   const std::int64_t column = column_of_[i], row = row_of_[i];
   if (column == distinct_column_[i] && row == distinct_row_[i]) return distinct_[i] != 0;
-  std::array<std::uint32_t, 9> buckets;
-  std::size_t n = 0;
-  for (std::int64_t r = row - 1; r <= row + 1; ++r)
-    for (std::int64_t c = column - 1; c <= column + 1; ++c) buckets[n++] = hash(c, r);
-  std::sort(buckets.begin(), buckets.end());
   distinct_column_[i] = column, distinct_row_[i] = row;
-  distinct_[i] = std::adjacent_find(buckets.begin(), buckets.end()) == buckets.end();
+  distinct_[i] = buckets_distinct(buckets_around(column, row));
   return distinct_[i] != 0;
+}
+
+bool RobotIndex::buckets_distinct(std::array<std::uint32_t, 9> buckets) {
+  std::sort(buckets.begin(), buckets.end());
+  return std::adjacent_find(buckets.begin(), buckets.end()) == buckets.end();
 }
 
 // Insertion sort of the last order by the robots' keys now: robots change cell seldom, so it is nearly

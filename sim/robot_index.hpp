@@ -72,6 +72,12 @@ class RobotIndex {
     visit_ring(x, y, 1, visit);
   }
   double cell_size() const { return cell_size_; }
+  // The bucket of (x, y)'s cell, and the buckets of the 3 x 3 cells visit_near(x, y) walks (one bucket
+  // more than once where two of the cells share it, and then its robots are visited as often).
+  std::uint32_t bucket_at(double x, double y) const { return hash(cell(x), cell(y)); }
+  std::array<std::uint32_t, 9> buckets_near(double x, double y) const { return buckets_around(cell(x), cell(y)); }
+  // Whether nine buckets (buckets_near's) are nine different ones.
+  static bool buckets_distinct(std::array<std::uint32_t, 9> buckets);
 
   // The cell list: sort_cells(x, y) makes it current if a robot changed bucket since it was last sorted
   // (x, y: every robot's position; update() keeps the positions current between sorts); visit_cells_near(x, y, visit) then calls
@@ -107,6 +113,13 @@ class RobotIndex {
     return static_cast<std::uint32_t>((mixed ^ (mixed >> 29)) & mask_);
   }
   void move(int robot, std::uint32_t bucket);
+  std::array<std::uint32_t, 9> buckets_around(std::int64_t column, std::int64_t row) const {
+    std::array<std::uint32_t, 9> buckets{};
+    std::size_t k = 0;
+    for (std::int64_t r = row - 1; r <= row + 1; ++r)
+      for (std::int64_t c = column - 1; c <= column + 1; ++c) buckets[k++] = hash(c, r);
+    return buckets;
+  }
   void sort_cells_now(const double* x, const double* y);
   std::uint64_t cell_key(std::size_t robot) const {
     // Row-major with the column in the low half: the cell one column on is the key plus one, the cell one

@@ -236,6 +236,7 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   place_start_grid();
   robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
   coarse_robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
+  all_pairs_ = scenario_.robots <= kAllPairsRobots;
   place_initial_resources(distribution);
   robot_arrays_ = {x_.data(), y_.data(), heading_.data(), carrying_.data(), wheels_.data(), activity_.data(),
                    robot_clear_until_.data(), &proximity_shortcuts_, &tick_, scenario_.ticks_per_second,
@@ -280,6 +281,11 @@ void World::run_until(std::int64_t tick) {
 void World::step() {
   Stopwatch stopwatch(profiling_);
   ++tick_;
+  if (!indexes_current_ && !all_pairs()) {
+    robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
+    coarse_robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
+    indexes_current_ = true;
+  }
   apply_physics();
   stopwatch.lap(profile_.physics);
   run_loop_functions();
@@ -340,7 +346,7 @@ void World::apply_physics() {
   if (crowd_.empty()) return;
   Stopwatch stopwatch(profiling_);
   move_crowd();
-  if (scan_cells_ && fast()) find_crowd_neighbours();
+  if (scan_cells_ && fast() && !all_pairs()) find_crowd_neighbours();  // all_pairs() keeps no index
   stopwatch.lap(profile_.crowd_seconds);
 }
 
@@ -486,7 +492,44 @@ void World::visit_contact_candidates(int robot, Visit&& visit) const {
     for (int n = 0; n < neighbour_count_[i]; ++n) visit(list[n]);
     return;
   }
+  if (all_pairs()) return visit_robots_within_as_index(robot, contact_reach_, visit);
   robot_index_.visit_near(x_[i], y_[i], visit);
+}
+
+// The robots within `reach` (less than a cell) of `robot`, each as often as the robot index's
+// visit_near would visit it: once, or as many times as its bucket occurs among the nine cells' buckets.
+template <typename Visit>
+void World::visit_robots_within_as_index(int robot, double reach, Visit&& visit) const {
+  const auto i = static_cast<std::size_t>(robot);
+  std::array<std::uint32_t, 9> near{};
+  bool repeats = false, near_known = false;
+  for (std::size_t other = 0; other < x_.size(); ++other) {
+    const double dx = x_[other] - x_[i], dy = y_[other] - y_[i];
+    if (other == i || dx * dx + dy * dy >= reach * reach) continue;
+    if (!near_known) {
+      near = robot_index_.buckets_near(x_[i], y_[i]);
+      repeats = !RobotIndex::buckets_distinct(near);
+      near_known = true;
+    }
+    const auto times = repeats ? std::count(near.begin(), near.end(), robot_index_.bucket_at(x_[other], y_[other])) : 1;
+    for (auto time = times; time > 0; --time) visit(static_cast<int>(other));
+  }
+}
+
+// A look that read every robot found `count` neighbours within reach, each once; the index's nine
+// cells around (x, y) would have given each as often as its bucket occurs among theirs: the copies are
+// added (the list has kNeighbourCapacity + 1 slots, the last for overflow). Returns the new count.
+int World::repeat_as_index(double x, double y, int* neighbours, int count) const {
+  const auto near = robot_index_.buckets_near(x, y);
+  if (RobotIndex::buckets_distinct(near) || count > kNeighbourCapacity) return count;
+  int total = count;
+  for (int n = 0; n < count; ++n) {
+    const auto j = static_cast<std::size_t>(neighbours[n]);
+    const std::uint32_t bucket = robot_index_.bucket_at(x_[j], y_[j]);
+    for (auto times = std::count(near.begin(), near.end(), bucket); times > 1; --times)
+      neighbours[std::min(total++, kNeighbourCapacity)] = neighbours[n];
+  }
+  return total;
 }
 
 void World::enable_profiling(bool on) {
@@ -534,9 +577,13 @@ void World::place(int robot, double x, double y, double distance) {
   const auto i = static_cast<std::size_t>(robot);
   x_[i] = x;
   y_[i] = y;
+  driven_[i] += distance;
+  if (all_pairs()) {
+    indexes_current_ = false;
+    return;
+  }
   robot_index_.update(robot, x, y);
   coarse_robot_index_.update(robot, x, y);
-  driven_[i] += distance;
 }
 
 ProximityVector World::sense_proximity(int robot) {
@@ -550,7 +597,6 @@ ProximityVector World::sense_proximity_fast(int robot) {
   const auto i = static_cast<std::size_t>(robot);
   ProximityVector reading;
   if (tick_ <= robot_clear_until_[i]) return reading;
-  refresh_direction(i);
   const double x = x_[i], y = y_[i];
   static_assert(kProximitySensors == kRingRays);
   std::array<double, kProximitySensors> hit;
@@ -562,6 +608,7 @@ ProximityVector World::sense_proximity_fast(int robot) {
   if (neighbours_found_tick_ == tick_ && listed > 0 && listed <= kNeighbourCapacity &&
       robot_index_.near_buckets_distinct(robot)) {
     neighbours_tick_[i] = tick_;
+    refresh_direction(i);
     const std::uint32_t seen = cast_ring_at_neighbours(robot, neighbours_.data() + i * kNeighbourCapacity, listed, hit);
     if (seen == 0) return reading;
     robot_clear_until_[i] = -1;
@@ -585,7 +632,10 @@ ProximityVector World::sense_proximity_fast(int robot) {
   };
   // The cell list visits the hash's robots (its buckets are the hash's), in another order, which reaches
   // nothing: the closest distance, the count and the rays' hits are minima, counts and unions.
-  if (scan_cells_) {
+  if (all_pairs()) {
+    for (std::size_t other = 0; other < x_.size(); ++other) visit(static_cast<int>(other), x_[other], y_[other]);
+    if (count > 0) count = repeat_as_index(x, y, neighbours.data(), count);
+  } else if (scan_cells_) {
     robot_index_.sort_cells(x_.data(), y_.data());
     robot_index_.visit_cells_near(x, y, visit);
   } else {
@@ -603,7 +653,11 @@ ProximityVector World::sense_proximity_fast(int robot) {
   neighbours_tick_[i] = tick_;
   // Each ray keeps its nearest hit: a minimum, the same in any order. Every ray is cast at every
   // neighbour in reach, as the reference would without its sensor window.
-  const std::uint32_t seen = count > 0 ? cast_ring_at_neighbours(robot, neighbours.data(), count, hit) : 0;
+  std::uint32_t seen = 0;
+  if (count > 0) {
+    refresh_direction(i);  // the rays need the heading's direction; a look that finds no one does not
+    seen = cast_ring_at_neighbours(robot, neighbours.data(), count, hit);
+  }
   if (seen != 0) {
     robot_clear_until_[i] = -1;
     return reading_of(hit, seen);
@@ -668,7 +722,12 @@ ProximityVector World::sense_proximity_reference(int robot) {
   std::array<double, kProximitySensors> hit;
   hit.fill(std::numeric_limits<double>::infinity());
   std::uint32_t seen = 0;
-  robot_index_.visit_near(x, y, [&](int other) {
+  // A small swarm's fast engine keeps no index: every robot, once (the reading takes minima and unions).
+  const auto visit_near = [&](auto&& visit) {
+    if (!all_pairs()) return robot_index_.visit_near(x, y, visit);
+    for (int other = 0; other < scenario_.robots; ++other) visit(other);
+  };
+  visit_near([&](int other) {
     if (other == robot) return;
     const double ox = x_[static_cast<std::size_t>(other)], oy = y_[static_cast<std::size_t>(other)];
     const double distance_squared = (ox - x) * (ox - x) + (oy - y) * (oy - y);
@@ -693,18 +752,24 @@ ProximityVector World::sense_proximity_reference(int robot) {
 void World::remember_robot_clearance(int robot, double closest_squared) {
   const auto i = static_cast<std::size_t>(robot);
   const double x = x_[i], y = y_[i];
-  // The fine scan proved nothing within one fine cell; the coarse index (cells
-  // three times as wide) finds every robot within one coarse cell.
-  const double fine_bound = robot_index_.cell_size();
-  if (closest_squared >= fine_bound * fine_bound) {
-    coarse_robot_index_.visit_near(x, y, [&](int other) {
-      if (other == robot) return;
-      const double dx = x_[static_cast<std::size_t>(other)] - x;
-      const double dy = y_[static_cast<std::size_t>(other)] - y;
-      closest_squared = std::min(closest_squared, dx * dx + dy * dy);
-    });
+  double closest = 0.0;
+  if (all_pairs()) {
+    // The look saw every robot, so the nearest is known (bounded, for a swarm of one).
+    closest = std::min(std::sqrt(closest_squared), 2 * scenario_.arena_size);
+  } else {
+    // The fine scan proved nothing within one fine cell; the coarse index (cells
+    // three times as wide) finds every robot within one coarse cell.
+    const double fine_bound = robot_index_.cell_size();
+    if (closest_squared >= fine_bound * fine_bound) {
+      coarse_robot_index_.visit_near(x, y, [&](int other) {
+        if (other == robot) return;
+        const double dx = x_[static_cast<std::size_t>(other)] - x;
+        const double dy = y_[static_cast<std::size_t>(other)] - y;
+        closest_squared = std::min(closest_squared, dx * dx + dy * dy);
+      });
+    }
+    closest = std::min(std::sqrt(closest_squared), coarse_robot_index_.cell_size());
   }
-  const double closest = std::min(std::sqrt(closest_squared), coarse_robot_index_.cell_size());
   // Two robots close in by at most two drive steps a tick: until the gap can
   // have shrunk to the sensing reach, the ring reads zero and no drive can
   // touch anyone. Exact, not an approximation.

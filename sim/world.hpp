@@ -132,6 +132,10 @@ class World {
   void find_crowd_neighbours();
   template <typename Visit>
   void visit_contact_candidates(int robot, Visit&& visit) const;
+  bool all_pairs() const { return all_pairs_ && fast(); }
+  template <typename Visit>
+  void visit_robots_within_as_index(int robot, double reach, Visit&& visit) const;
+  int repeat_as_index(double x, double y, int* neighbours, int count) const;
   double clock_cost_ = 0.0;    // seconds one clock reading pair costs (profiling)
   void run_loop_functions();
   void run_controllers();
@@ -203,6 +207,14 @@ class World {
   RobotIndex robot_index_;         // cells just wider than the sensing reach, with their cell list
   bool scan_cells_ = false;        // this tick's looks scan robot_index_'s cell list (most robots look)
   RobotIndex coarse_robot_index_;  // cells three times as wide, to prove a robot is alone
+  // A small swarm's fast engine reads every robot's position instead of the indexes (a pass over a few
+  // dozen positions), and then does not keep them current: a look's neighbours are the robots within
+  // reach, each as often as the index's nine cells would give it (a bucket two cells share gives its
+  // robots twice, and the contacts count them twice), and a robot is proved alone from its nearest
+  // robot of all. The indexes are brought up to date at the first step of another engine.
+  static constexpr int kAllPairsRobots = 32;
+  bool all_pairs_ = false;       // robots <= kAllPairsRobots
+  bool indexes_current_ = true;  // both indexes hold every robot's position
 
   BasicDistribution current_distribution_ = BasicDistribution::uniform;
   BasicDistribution initial_distribution_ = BasicDistribution::uniform;

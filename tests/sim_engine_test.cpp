@@ -117,6 +117,36 @@ TEST(FastEngine, EqualsReferenceInALargeSwarm) {
   expect_same_run(scenario, "ddsa", Distribution::jumble, 6);
 }
 
+// The engine may be switched between any two steps, and the proximity shortcuts turned off and on: a
+// small swarm's fast engine keeps no robot index, so the reference engine must find it brought up to
+// date. Checked tick by tick against a world on the reference engine all along, for a small swarm and
+// one that keeps its indexes.
+TEST(FastEngine, SwitchingEnginesMidRunChangesNothing) {
+  for (const int robots : {24, 48}) {
+    Scenario scenario = default_scenario();
+    scenario.robots = robots;
+    scenario.start_columns = robots / 4;
+    scenario.duration = 600;
+    SCOPED_TRACE(std::to_string(robots) + " robots");
+    const Strategy strategy = shipped("CPFA_c");
+    World switching(scenario, strategy, Distribution::clustered, 12);
+    World reference(scenario, strategy, Distribution::clustered, 12);
+    reference.set_engine(Engine::reference);
+    while (!reference.finished()) {
+      // 40 ticks on each engine in turn, and every fifth turn of the reference without its shortcuts.
+      const std::int64_t turn = reference.tick() / 40;
+      switching.set_engine(turn % 2 == 0 ? Engine::fast : Engine::reference);
+      switching.set_proximity_shortcuts(turn % 10 != 9);
+      reference.step();
+      switching.step();
+      const int robot = first_difference(switching, reference);
+      ASSERT_EQ(robot, -1) << "the worlds differ at tick " << reference.tick();
+    }
+    test_support::expect_same_result(final_result(switching), final_result(reference));
+    EXPECT_GT(reference.result().collisions, 0) << "the robots met each other";
+  }
+}
+
 // run_trial runs either engine; both equal the reference without its
 // proximity shortcuts (the plain full ring on every robot every tick).
 TEST(FastEngine, RunTrialRunsEitherEngineAndBothEqualTheUnprunedRing) {

@@ -193,5 +193,37 @@ TEST(RobotIndexPairs, TellWhereTheHashVisitsARobotTwice) {
   EXPECT_GT(once, twice);
 }
 
+// buckets_near gives the buckets visit_near walks and bucket_at a robot's: visit_near visits each robot as
+// often as its bucket occurs among the nine (twice where two of the cells share a bucket), robots of other
+// cells in a shared bucket included. The small world's fast engine rebuilds visit_near's repeats from them.
+TEST(RobotIndex, VisitNearVisitsEachRobotAsOftenAsItsBucketIsAmongTheNine) {
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> anywhere(-40.0, 40.0);
+  constexpr int kRobots = 24;
+  RobotIndex index;
+  index.configure(kRobots, 0.3);  // 512 buckets for some 70,000 cells: shared buckets are common
+  std::vector<double> x(kRobots), y(kRobots);
+  int repeated = 0, points = 0;
+  for (int round = 0; round < 400; ++round) {
+    const double spread = round % 4 == 0 ? 1.0 / 40 : 1.0;  // every fourth round a crowd within 2 m
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = anywhere(random) * spread, y[i] = anywhere(random) * spread;
+    index.insert_all(x.data(), y.data(), kRobots);
+    for (int point = 0; point < 10; ++point) {
+      const double at_x = x[static_cast<std::size_t>(point)], at_y = y[static_cast<std::size_t>(point)];
+      std::vector<int> visits(kRobots, 0);
+      index.visit_near(at_x, at_y, [&](int robot) { ++visits[static_cast<std::size_t>(robot)]; });
+      const auto near = index.buckets_near(at_x, at_y);
+      for (std::size_t j = 0; j < x.size(); ++j)
+        ASSERT_EQ(visits[j], std::count(near.begin(), near.end(), index.bucket_at(x[j], y[j])))
+            << "robot " << j << " seen from (" << at_x << ", " << at_y << ")";
+      repeated += std::any_of(near.begin(), near.end(),
+                              [&](std::uint32_t b) { return std::count(near.begin(), near.end(), b) > 1; });
+      ++points;
+    }
+  }
+  // The comparison covered what it is for: nine cells with a bucket among them twice.
+  EXPECT_GT(repeated, 20) << "of " << points;
+}
+
 }  // namespace
 }  // namespace forage::sim
