@@ -96,9 +96,12 @@ bool RobotIndex::near_buckets_distinct(int robot) {
   return distinct_[i] != 0;
 }
 
+// Every pair compared, without a branch (cheaper than sorting nine).
 bool RobotIndex::buckets_distinct(std::array<std::uint32_t, 9> buckets) {
-  std::sort(buckets.begin(), buckets.end());
-  return std::adjacent_find(buckets.begin(), buckets.end()) == buckets.end();
+  bool repeats = false;
+  for (std::size_t k = 1; k < buckets.size(); ++k)
+    for (std::size_t l = 0; l < k; ++l) repeats |= buckets[k] == buckets[l];
+  return !repeats;
 }
 
 // Insertion sort of the last order by the robots' keys now: robots change cell seldom, so it is nearly
