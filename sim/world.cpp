@@ -377,35 +377,40 @@ void World::plan_motion(int robot) {
   const TickMotion motion = motion_by_commands_[static_cast<std::size_t>(before)][static_cast<std::size_t>(now)];
   const double distance = motion.distance, angle = motion.angle;
   const double per_second = scenario_.ticks_per_second;
+  double velocity_x = 0.0, velocity_y = 0.0;
   if (distance == 0.0 && direction_stale_[i]) {
     // Turning in place: a zero velocity along the heading, its sign known without the sines
     // (sim/signed_zero.hpp), so the heading's direction stays stale until a drive or a look needs it.
-    velocity_x_[i] = zero_times_cos(distance * per_second, heading_[i]);
-    velocity_y_[i] = zero_times_sin(distance * per_second, heading_[i]);
+    velocity_x = zero_times_cos(distance * per_second, heading_[i]);
+    velocity_y = zero_times_sin(distance * per_second, heading_[i]);
   } else {
     refresh_direction(i);
-    velocity_x_[i] = distance * per_second * direction_x_[i];
-    velocity_y_[i] = distance * per_second * direction_y_[i];
+    velocity_x = distance * per_second * direction_x_[i];
+    velocity_y = distance * per_second * direction_y_[i];
   }
+  const bool alone = proximity_shortcuts_ && tick_ <= robot_clear_until_[i];
+  if (alone) return move_freely(robot, distance, angle, velocity_x, velocity_y);
+  velocity_x_[i] = velocity_x, velocity_y_[i] = velocity_y;
   turn_[i] = angle;
   distance_[i] = distance;
-  const bool alone = proximity_shortcuts_ && tick_ <= robot_clear_until_[i];
-  if (!alone) {
-    target_x_[i] = velocity_x_[i], target_y_[i] = velocity_y_[i];
-    spin_[i] = angle * per_second;
-    crowd_.push_back(robot);
-    return;
-  }
-  move_freely(robot);
+  target_x_[i] = velocity_x, target_y_[i] = velocity_y;
+  spin_[i] = angle * per_second;
+  crowd_.push_back(robot);
 }
 
 // A robot that touches no one this tick: it drives and turns as commanded
 // (the same arithmetic whether it was proved alone or found no contact).
+void World::move_freely(int robot, double distance, double angle, double velocity_x, double velocity_y) {
+  const auto i = static_cast<std::size_t>(robot);
+  if (distance != 0.0 && !drive(robot, distance)) velocity_x = velocity_y = 0.0;  // the arena's edge
+  body_velocity_x_[i] = velocity_x, body_velocity_y_[i] = velocity_y;
+  if (angle != 0.0) rotate(robot, angle);
+}
+
+// A crowd robot without contacts this tick: as commanded.
 void World::move_freely(int robot) {
   const auto i = static_cast<std::size_t>(robot);
-  if (distance_[i] != 0.0) drive(robot, distance_[i]);
-  body_velocity_x_[i] = velocity_x_[i], body_velocity_y_[i] = velocity_y_[i];
-  if (turn_[i] != 0.0) rotate(robot, turn_[i]);
+  move_freely(robot, distance_[i], turn_[i], velocity_x_[i], velocity_y_[i]);
 }
 
 // The robots that may touch another this tick: their contacts are solved from
@@ -560,17 +565,15 @@ void World::refresh_direction(std::size_t robot) {
   direction_stale_[robot] = 0;
 }
 
-// A robot that no other body can reach this tick drives as commanded (the
-// arena's edge stops it).
-void World::drive(int robot, double distance) {
+// A robot that no other body can reach this tick drives as commanded; false
+// when the arena's edge stops it (it stays where it is).
+bool World::drive(int robot, double distance) {
   const auto i = static_cast<std::size_t>(robot);
   const double x = x_[i] + direction_x_[i] * distance;
   const double y = y_[i] + direction_y_[i] * distance;
-  if (std::abs(x) > body_limit_ || std::abs(y) > body_limit_) {
-    velocity_x_[i] = velocity_y_[i] = 0.0;
-  } else {
-    place(robot, x, y, std::abs(distance));
-  }
+  if (std::abs(x) > body_limit_ || std::abs(y) > body_limit_) return false;
+  place(robot, x, y, std::abs(distance));
+  return true;
 }
 
 void World::place(int robot, double x, double y, double distance) {

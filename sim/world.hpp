@@ -127,7 +127,8 @@ class World {
   void apply_physics();
   void plan_motion(int robot);  // this tick's command as a velocity and a turn; moves a lone robot
   void move_crowd();            // the robots that may touch: contacts solved, then moved
-  void move_freely(int robot);  // a robot touching no one: as commanded
+  void move_freely(int robot);  // a crowd robot touching no one: as commanded
+  void move_freely(int robot, double distance, double angle, double velocity_x, double velocity_y);
   void find_contacts();
   void find_crowd_neighbours();
   template <typename Visit>
@@ -143,7 +144,7 @@ class World {
   double drive_per_tick(Wheels wheels) const;
   double turn_per_tick(Wheels wheels) const;
   void tabulate_motion();
-  void drive(int robot, double distance);  // a lone robot's drive (the arena's edge stops it)
+  bool drive(int robot, double distance);  // a lone robot's drive (false: the arena's edge stopped it)
   void place(int robot, double x, double y, double distance);
   void rotate(int robot, double angle);
   void refresh_direction(std::size_t robot);
