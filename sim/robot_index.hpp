@@ -76,6 +76,8 @@ class RobotIndex {
   // more than once where two of the cells share it, and then its robots are visited as often).
   std::uint32_t bucket_at(double x, double y) const { return hash(cell(x), cell(y)); }
   std::array<std::uint32_t, 9> buckets_near(double x, double y) const { return buckets_around(cell(x), cell(y)); }
+  // The key of (x, y)'s cell: two points have the same key exactly when they are in the same cell.
+  std::uint64_t cell_key_at(double x, double y) const { return key_of(cell(x), cell(y)); }
   // Whether nine buckets (buckets_near's) are nine different ones.
   static bool buckets_distinct(std::array<std::uint32_t, 9> buckets);
 
@@ -121,11 +123,11 @@ class RobotIndex {
     return buckets;
   }
   void sort_cells_now(const double* x, const double* y);
-  std::uint64_t cell_key(std::size_t robot) const {
+  std::uint64_t cell_key(std::size_t robot) const { return key_of(column_of_[robot], row_of_[robot]); }
+  static std::uint64_t key_of(std::int64_t column, std::int64_t row) {
     // Row-major with the column in the low half: the cell one column on is the key plus one, the cell one
     // row on the key plus 2^32.
-    return static_cast<std::uint64_t>(row_of_[robot] + kKeyOffset) << 32 |
-           static_cast<std::uint64_t>(column_of_[robot] + kKeyOffset);
+    return static_cast<std::uint64_t>(row + kKeyOffset) << 32 | static_cast<std::uint64_t>(column + kKeyOffset);
   }
   static constexpr std::int64_t kKeyOffset = std::int64_t{1} << 31;
   void sort_by_cell();

@@ -237,6 +237,8 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
   coarse_robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
   all_pairs_ = scenario_.robots <= kAllPairsRobots;
+  near_cell_key_.assign(robots, std::numeric_limits<std::uint64_t>::max());  // no cell's
+  near_distinct_.assign(robots, 0);
   place_initial_resources(distribution);
   robot_arrays_ = {x_.data(), y_.data(), heading_.data(), carrying_.data(), wheels_.data(), activity_.data(),
                    robot_clear_until_.data(), &proximity_shortcuts_, &tick_, scenario_.ticks_per_second,
@@ -490,7 +492,7 @@ void World::find_contacts() {
 // look was at the last tick (the fast engine), else those in the index's 3 x 3 cells. Either way a
 // superset of the bodies within contact reach; the contacts are sorted, so the order does not matter.
 template <typename Visit>
-void World::visit_contact_candidates(int robot, Visit&& visit) const {
+void World::visit_contact_candidates(int robot, Visit&& visit) {
   const auto i = static_cast<std::size_t>(robot);
   if (fast() && neighbours_tick_[i] == tick_ - 1 && looks_cover_contacts_) {
     const int* list = neighbours_.data() + i * kNeighbourCapacity;
@@ -504,7 +506,7 @@ void World::visit_contact_candidates(int robot, Visit&& visit) const {
 // The robots within `reach` (less than a cell) of `robot`, each as often as the robot index's
 // visit_near would visit it: once, or as many times as its bucket occurs among the nine cells' buckets.
 template <typename Visit>
-void World::visit_robots_within_as_index(int robot, double reach, Visit&& visit) const {
+void World::visit_robots_within_as_index(int robot, double reach, Visit&& visit) {
   const auto i = static_cast<std::size_t>(robot);
   std::array<std::uint32_t, 9> near{};
   bool repeats = false, near_known = false;
@@ -512,8 +514,8 @@ void World::visit_robots_within_as_index(int robot, double reach, Visit&& visit)
     const double dx = x_[other] - x_[i], dy = y_[other] - y_[i];
     if (other == i || dx * dx + dy * dy >= reach * reach) continue;
     if (!near_known) {
-      near = robot_index_.buckets_near(x_[i], y_[i]);
-      repeats = !RobotIndex::buckets_distinct(near);
+      repeats = !near_buckets_distinct(i);
+      if (repeats) near = robot_index_.buckets_near(x_[i], y_[i]);
       near_known = true;
     }
     const auto times = repeats ? std::count(near.begin(), near.end(), robot_index_.bucket_at(x_[other], y_[other])) : 1;
@@ -521,12 +523,13 @@ void World::visit_robots_within_as_index(int robot, double reach, Visit&& visit)
   }
 }
 
-// A look that read every robot found `count` neighbours within reach, each once; the index's nine
-// cells around (x, y) would have given each as often as its bucket occurs among theirs: the copies are
+// A look of `robot` that read every robot found `count` neighbours within reach, each once; the index's
+// nine cells around it would have given each as often as its bucket occurs among theirs: the copies are
 // added (the list has kNeighbourCapacity + 1 slots, the last for overflow). Returns the new count.
-int World::repeat_as_index(double x, double y, int* neighbours, int count) const {
-  const auto near = robot_index_.buckets_near(x, y);
-  if (RobotIndex::buckets_distinct(near) || count > kNeighbourCapacity) return count;
+int World::repeat_as_index(int robot, int* neighbours, int count) {
+  const auto i = static_cast<std::size_t>(robot);
+  if (count > kNeighbourCapacity || near_buckets_distinct(i)) return count;
+  const auto near = robot_index_.buckets_near(x_[i], y_[i]);
   int total = count;
   for (int n = 0; n < count; ++n) {
     const auto j = static_cast<std::size_t>(neighbours[n]);
@@ -535,6 +538,17 @@ int World::repeat_as_index(double x, double y, int* neighbours, int count) const
       neighbours[std::min(total++, kNeighbourCapacity)] = neighbours[n];
   }
   return total;
+}
+
+// Whether the robot index's nine cells around the robot's position have nine buckets (asked again only
+// when the robot is in another cell).
+bool World::near_buckets_distinct(std::size_t robot) {
+  const std::uint64_t key = robot_index_.cell_key_at(x_[robot], y_[robot]);
+  if (key != near_cell_key_[robot]) {
+    near_cell_key_[robot] = key;
+    near_distinct_[robot] = RobotIndex::buckets_distinct(robot_index_.buckets_near(x_[robot], y_[robot]));
+  }
+  return near_distinct_[robot] != 0;
 }
 
 void World::enable_profiling(bool on) {
@@ -637,7 +651,7 @@ ProximityVector World::sense_proximity_fast(int robot) {
   // nothing: the closest distance, the count and the rays' hits are minima, counts and unions.
   if (all_pairs()) {
     for (std::size_t other = 0; other < x_.size(); ++other) visit(static_cast<int>(other), x_[other], y_[other]);
-    if (count > 0) count = repeat_as_index(x, y, neighbours.data(), count);
+    if (count > 0) count = repeat_as_index(robot, neighbours.data(), count);
   } else if (scan_cells_) {
     robot_index_.sort_cells(x_.data(), y_.data());
     robot_index_.visit_cells_near(x, y, visit);

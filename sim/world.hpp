@@ -132,11 +132,12 @@ class World {
   void find_contacts();
   void find_crowd_neighbours();
   template <typename Visit>
-  void visit_contact_candidates(int robot, Visit&& visit) const;
+  void visit_contact_candidates(int robot, Visit&& visit);
   bool all_pairs() const { return all_pairs_ && fast(); }
   template <typename Visit>
-  void visit_robots_within_as_index(int robot, double reach, Visit&& visit) const;
-  int repeat_as_index(double x, double y, int* neighbours, int count) const;
+  void visit_robots_within_as_index(int robot, double reach, Visit&& visit);
+  int repeat_as_index(int robot, int* neighbours, int count);
+  bool near_buckets_distinct(std::size_t robot);
   double clock_cost_ = 0.0;    // seconds one clock reading pair costs (profiling)
   void run_loop_functions();
   void run_controllers();
@@ -216,6 +217,9 @@ class World {
   static constexpr int kAllPairsRobots = 32;
   bool all_pairs_ = false;       // robots <= kAllPairsRobots
   bool indexes_current_ = true;  // both indexes hold every robot's position
+  // Whether the nine cells around a robot have nine buckets, for the cell (key) it was last asked at.
+  std::vector<std::uint64_t> near_cell_key_;
+  std::vector<std::uint8_t> near_distinct_;
 
   BasicDistribution current_distribution_ = BasicDistribution::uniform;
   BasicDistribution initial_distribution_ = BasicDistribution::uniform;
