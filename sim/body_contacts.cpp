@@ -1,6 +1,9 @@
 #include "sim/body_contacts.hpp"
 
+#include <immintrin.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "sim/length_bounds.hpp"
@@ -13,16 +16,25 @@ void ContactSolver::configure(const ContactSettings& settings, int robots) {
   bodies_.reserve(count);
   place_.assign(count, 0);
   listed_.assign(count, 0);
-  velocity_.reserve(count);
-  wheel_impulse_.reserve(count);
+  velocity_.reserve(2 * count);
+  wheel_impulse_.reserve(2 * count);
+  last_wave_.reserve(count);
   // A body touches at most six others of its size without overlapping; a
   // crowd pressed together may hold a few more.
-  prepared_.reserve(8 * count);
-  normal_impulse_.reserve(8 * count);
-  friction_impulse_.reserve(8 * count);
+  const std::size_t slots = 8 * count + 7;
+  for (auto* array : {&first_, &second_}) array->reserve(slots);
+  for (auto* array : {&normal_x_, &normal_y_, &allowed_approach_, &rim_spin_, &normal_impulse_, &friction_impulse_})
+    array->reserve(slots);
+  wave_of_.reserve(8 * count);
+  wave_begin_.reserve(8 * count + 1);
   inverse_mass_ = 1.0 / settings_.mass;
   pair_mass_ = settings_.mass / 2;  // the pair's effective mass along any line
   wheel_limit_ = settings_.wheel_force * settings_.tick_seconds;
+}
+
+bool ContactSolver::vectors_available() {
+  static const bool available = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  return available;
 }
 
 // The iterations run on copies of the bodies' velocities side by side (by place in bodies_) and on the
@@ -32,30 +44,31 @@ void ContactSolver::solve(const std::vector<BodyContact>& contacts, const double
                           const double* spin, double* velocity_x, double* velocity_y) {
   bodies_.clear();
   velocity_.clear();
-  prepared_.clear();
-  const auto place_of = [&](int robot) {
-    const auto i = static_cast<std::size_t>(robot);
-    if (!listed_[i]) {
+  for (const auto& contact : contacts) {
+    for (const int robot : {contact.first, contact.second}) {
+      const auto i = static_cast<std::size_t>(robot);
+      if (listed_[i]) continue;
       listed_[i] = 1;
       place_[i] = static_cast<int>(bodies_.size());
       bodies_.push_back(robot);
-      velocity_.push_back({velocity_x[i], velocity_y[i]});
+      velocity_.push_back(velocity_x[i]), velocity_.push_back(velocity_y[i]);
     }
-    return place_[i];
-  };
-  for (const auto& contact : contacts) {
-    const int first = place_of(contact.first), second = place_of(contact.second);
-    const auto a = static_cast<std::size_t>(contact.first), b = static_cast<std::size_t>(contact.second);
-    prepared_.push_back({first, second, contact.normal_x, contact.normal_y,
-                         std::max(contact.gap, 0.0) / settings_.tick_seconds, (spin[a] + spin[b]) * settings_.radius});
   }
-  wheel_impulse_.assign(bodies_.size(), Velocity{0.0, 0.0});
-  normal_impulse_.assign(contacts.size(), 0.0);
-  friction_impulse_.assign(contacts.size(), 0.0);
+  wheel_impulse_.assign(velocity_.size(), 0.0);
+  // Waves pay where there are enough contacts to fill the vectors.
+  const bool waves = use_vectors_ && contacts.size() >= 16;
+  arrange(contacts, spin, waves);
+  const auto contact_pass = [&] {
+    if (waves) {
+      apply_contacts_in_waves();
+      return;
+    }
+    for (std::size_t c = 0; c < contacts.size(); ++c) apply_contact(c);
+  };
   // chipmunk's order: every contact, then every wheel constraint, per iteration.
-  const std::size_t contact_count = prepared_.size(), body_count = bodies_.size();
+  const std::size_t body_count = bodies_.size();
   for (int iteration = 0; iteration < settings_.iterations; ++iteration) {
-    for (std::size_t c = 0; c < contact_count; ++c) apply_contact(prepared_[c], normal_impulse_[c], friction_impulse_[c]);
+    contact_pass();
     for (std::size_t k = 0; k < body_count; ++k) {
       const auto i = static_cast<std::size_t>(bodies_[k]);
       apply_wheels(k, target_x[i], target_y[i]);
@@ -64,11 +77,56 @@ void ContactSolver::solve(const std::vector<BodyContact>& contacts, const double
   // One more pass over the contacts, so that the velocities the wheels left
   // do not carry bodies into each other: chipmunk would let them overlap by
   // a fraction of a millimetre per sub-step and never push them apart.
-  for (std::size_t c = 0; c < contact_count; ++c) apply_contact(prepared_[c], normal_impulse_[c], friction_impulse_[c]);
+  contact_pass();
   for (std::size_t k = 0; k < body_count; ++k) {
     const auto i = static_cast<std::size_t>(bodies_[k]);
-    velocity_x[i] = velocity_[k].x, velocity_y[i] = velocity_[k].y;
+    velocity_x[i] = velocity_[2 * k], velocity_y[i] = velocity_[2 * k + 1];
     listed_[i] = 0;
+  }
+}
+
+// The contacts into their slots: in contact order, or wave by wave, a contact's wave one past the latest
+// wave of either body's earlier contacts (a counting sort, contact order within a wave).
+void ContactSolver::arrange(const std::vector<BodyContact>& contacts, const double* spin, bool waves) {
+  const std::size_t count = contacts.size(), room = count + 7;
+  for (auto* array : {&first_, &second_}) array->assign(room, 0);
+  for (auto* array : {&normal_x_, &normal_y_, &allowed_approach_, &rim_spin_, &normal_impulse_, &friction_impulse_})
+    array->assign(room, 0.0);
+  const auto place = [&](std::size_t c) {
+    const BodyContact& contact = contacts[c];
+    const std::array<int, 2> places = {place_[static_cast<std::size_t>(contact.first)],
+                                       place_[static_cast<std::size_t>(contact.second)]};
+    return places;
+  };
+  wave_begin_.assign(2, 0);
+  wave_begin_[1] = static_cast<int>(count);
+  wave_of_.assign(count, 0);
+  if (waves) {
+    last_wave_.assign(bodies_.size(), -1);
+    int wave_count = 0;
+    for (std::size_t c = 0; c < count; ++c) {
+      const auto [a, b] = place(c);
+      const auto first = static_cast<std::size_t>(a), second = static_cast<std::size_t>(b);
+      const int wave = std::max(last_wave_[first], last_wave_[second]) + 1;
+      wave_of_[c] = last_wave_[first] = last_wave_[second] = wave;
+      wave_count = std::max(wave_count, wave + 1);
+    }
+    wave_begin_.assign(static_cast<std::size_t>(wave_count) + 1, 0);
+    for (const int wave : wave_of_) ++wave_begin_[static_cast<std::size_t>(wave) + 1];
+    for (std::size_t w = 0; w < static_cast<std::size_t>(wave_count); ++w) wave_begin_[w + 1] += wave_begin_[w];
+    last_wave_.assign(wave_begin_.begin(), wave_begin_.end() - 1);  // reused: each wave's next slot
+  } else {
+    last_wave_.assign(1, 0);
+  }
+  for (std::size_t c = 0; c < count; ++c) {
+    const auto slot = static_cast<std::size_t>(last_wave_[static_cast<std::size_t>(wave_of_[c])]++);
+    const BodyContact& contact = contacts[c];
+    const auto [a, b] = place(c);
+    first_[slot] = 2 * a, second_[slot] = 2 * b;
+    normal_x_[slot] = contact.normal_x, normal_y_[slot] = contact.normal_y;
+    allowed_approach_[slot] = std::max(contact.gap, 0.0) / settings_.tick_seconds;
+    rim_spin_[slot] = (spin[static_cast<std::size_t>(contact.first)] + spin[static_cast<std::size_t>(contact.second)]) *
+                      settings_.radius;
   }
 }
 
@@ -94,44 +152,103 @@ void ContactSolver::separate(const std::vector<BodyContact>& contacts, double* x
 // The bodies may close the gap between their rims within the tick but not
 // overlap further; an overlap is not pushed apart (chipmunk corrects overlaps
 // only beyond its 10 cm slop, which foot-bots never reach).
-void ContactSolver::apply_contact(const Prepared& contact, double& normal_impulse, double& friction_impulse) {
-  Velocity& first = velocity_[static_cast<std::size_t>(contact.first)];
-  Velocity& second = velocity_[static_cast<std::size_t>(contact.second)];
-  const double nx = contact.normal_x, ny = contact.normal_y;
-  const double separating = (second.x - first.x) * nx + (second.y - first.y) * ny;
-  const double old_normal = normal_impulse;
-  normal_impulse = std::max(old_normal - (separating + contact.allowed_approach) * pair_mass_, 0.0);
-  const double normal = normal_impulse - old_normal;
-  first.x -= normal * nx * inverse_mass_, first.y -= normal * ny * inverse_mass_;
-  second.x += normal * nx * inverse_mass_, second.y += normal * ny * inverse_mass_;
+void ContactSolver::apply_contact(std::size_t slot) {
+  double* first = velocity_.data() + first_[slot];
+  double* second = velocity_.data() + second_[slot];
+  const double nx = normal_x_[slot], ny = normal_y_[slot];
+  const double separating = (second[0] - first[0]) * nx + (second[1] - first[1]) * ny;
+  const double old_normal = normal_impulse_[slot];
+  normal_impulse_[slot] = std::max(old_normal - (separating + allowed_approach_[slot]) * pair_mass_, 0.0);
+  const double normal = normal_impulse_[slot] - old_normal;
+  first[0] -= normal * nx * inverse_mass_, first[1] -= normal * ny * inverse_mass_;
+  second[0] += normal * nx * inverse_mass_, second[1] += normal * ny * inverse_mass_;
   // Friction along the tangent (-ny, nx): the rims' relative speed there,
   // each rim moving with its body and its turn.
   const double tx = -ny, ty = nx;
-  const double sliding = (second.x - first.x) * tx + (second.y - first.y) * ty - contact.rim_spin;
-  const double limit = settings_.friction * normal_impulse;
-  const double old_friction = friction_impulse;
-  friction_impulse = std::clamp(old_friction - sliding * pair_mass_, -limit, limit);
-  const double friction = friction_impulse - old_friction;
-  first.x -= friction * tx * inverse_mass_, first.y -= friction * ty * inverse_mass_;
-  second.x += friction * tx * inverse_mass_, second.y += friction * ty * inverse_mass_;
+  const double sliding = (second[0] - first[0]) * tx + (second[1] - first[1]) * ty - rim_spin_[slot];
+  const double limit = settings_.friction * normal_impulse_[slot];
+  const double old_friction = friction_impulse_[slot];
+  friction_impulse_[slot] = std::clamp(old_friction - sliding * pair_mass_, -limit, limit);
+  const double friction = friction_impulse_[slot] - old_friction;
+  first[0] -= friction * tx * inverse_mass_, first[1] -= friction * ty * inverse_mass_;
+  second[0] += friction * tx * inverse_mass_, second[1] += friction * ty * inverse_mass_;
 }
 
 // The wheels pull the body towards its commanded velocity with a bounded
 // force (dynamics2d's pivot joint to a control body, its impulse clamped).
 void ContactSolver::apply_wheels(std::size_t body, double target_x, double target_y) {
-  Velocity& velocity = velocity_[body];
-  Velocity& accumulated = wheel_impulse_[body];
+  double* velocity = velocity_.data() + 2 * body;
+  double* accumulated = wheel_impulse_.data() + 2 * body;
   const double limit = wheel_limit_;
-  double impulse_x = accumulated.x + (target_x - velocity.x) * settings_.mass;
-  double impulse_y = accumulated.y + (target_y - velocity.y) * settings_.mass;
+  double impulse_x = accumulated[0] + (target_x - velocity[0]) * settings_.mass;
+  double impulse_y = accumulated[1] + (target_y - velocity[1]) * settings_.mass;
   if (impulse_x * impulse_x + impulse_y * impulse_y > limit * limit * kClearlyInside) {
     const double length = std::hypot(impulse_x, impulse_y);
     if (length > limit) impulse_x *= limit / length, impulse_y *= limit / length;
   }
-  velocity.x += (impulse_x - accumulated.x) / settings_.mass;
-  velocity.y += (impulse_y - accumulated.y) / settings_.mass;
-  accumulated.x = impulse_x;
-  accumulated.y = impulse_y;
+  velocity[0] += (impulse_x - accumulated[0]) / settings_.mass;
+  velocity[1] += (impulse_y - accumulated[1]) / settings_.mass;
+  accumulated[0] = impulse_x;
+  accumulated[1] = impulse_y;
+}
+
+// apply_contact's operations, in its order, on eight contacts of a wave at once (their bodies' velocities
+// gathered and scattered back: no two share a body). std::max(v, 0) is (v < 0 ? 0 : v), std::clamp(v,
+// lo, hi) is min(max(v, lo), hi) with std::max(v, lo) = (v < lo ? lo : v) and std::min(m, hi) = (hi < m ?
+// hi : m): the same blends here; -x flips the sign bit, as negation does.
+__attribute__((target("avx512f,avx512dq"))) void ContactSolver::apply_contacts_in_waves() {
+  double* velocity = velocity_.data();
+  const __m512d inverse_mass = _mm512_set1_pd(inverse_mass_), pair_mass = _mm512_set1_pd(pair_mass_);
+  const __m512d friction_coefficient = _mm512_set1_pd(settings_.friction), zero = _mm512_setzero_pd();
+  const __m512d sign = _mm512_set1_pd(-0.0);
+  const __m256i one = _mm256_set1_epi32(1);
+  for (std::size_t w = 0; w + 1 < wave_begin_.size(); ++w) {
+    const int end = wave_begin_[w + 1];
+    for (int c = wave_begin_[w]; c < end; c += 8) {
+      const __mmask8 lanes = end - c >= 8 ? 0xff : static_cast<__mmask8>((1u << (end - c)) - 1);
+      const __m256i first = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(first_.data() + c));
+      const __m256i second = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(second_.data() + c));
+      const __m256i first_y = _mm256_add_epi32(first, one), second_y = _mm256_add_epi32(second, one);
+      __m512d ax = _mm512_mask_i32gather_pd(zero, lanes, first, velocity, 8);
+      __m512d ay = _mm512_mask_i32gather_pd(zero, lanes, first_y, velocity, 8);
+      __m512d bx = _mm512_mask_i32gather_pd(zero, lanes, second, velocity, 8);
+      __m512d by = _mm512_mask_i32gather_pd(zero, lanes, second_y, velocity, 8);
+      const __m512d nx = _mm512_loadu_pd(normal_x_.data() + c), ny = _mm512_loadu_pd(normal_y_.data() + c);
+      const __m512d old_normal = _mm512_loadu_pd(normal_impulse_.data() + c);
+      const __m512d separating = _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(bx, ax), nx),
+                                               _mm512_mul_pd(_mm512_sub_pd(by, ay), ny));
+      const __m512d pressed = _mm512_sub_pd(
+          old_normal, _mm512_mul_pd(_mm512_add_pd(separating, _mm512_loadu_pd(allowed_approach_.data() + c)), pair_mass));
+      const __m512d new_normal = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(pressed, zero, _CMP_LT_OQ), pressed, zero);
+      const __m512d normal = _mm512_sub_pd(new_normal, old_normal);
+      const __m512d push_x = _mm512_mul_pd(_mm512_mul_pd(normal, nx), inverse_mass);
+      const __m512d push_y = _mm512_mul_pd(_mm512_mul_pd(normal, ny), inverse_mass);
+      ax = _mm512_sub_pd(ax, push_x), ay = _mm512_sub_pd(ay, push_y);
+      bx = _mm512_add_pd(bx, push_x), by = _mm512_add_pd(by, push_y);
+      const __m512d tx = _mm512_xor_pd(ny, sign), ty = nx;
+      const __m512d sliding = _mm512_sub_pd(_mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(bx, ax), tx),
+                                                          _mm512_mul_pd(_mm512_sub_pd(by, ay), ty)),
+                                            _mm512_loadu_pd(rim_spin_.data() + c));
+      const __m512d limit = _mm512_mul_pd(friction_coefficient, new_normal);
+      const __m512d low = _mm512_xor_pd(limit, sign);
+      const __m512d old_friction = _mm512_loadu_pd(friction_impulse_.data() + c);
+      const __m512d wanted = _mm512_sub_pd(old_friction, _mm512_mul_pd(sliding, pair_mass));
+      const __m512d at_least = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(wanted, low, _CMP_LT_OQ), wanted, low);
+      const __m512d new_friction =
+          _mm512_mask_blend_pd(_mm512_cmp_pd_mask(limit, at_least, _CMP_LT_OQ), at_least, limit);
+      const __m512d friction = _mm512_sub_pd(new_friction, old_friction);
+      const __m512d drag_x = _mm512_mul_pd(_mm512_mul_pd(friction, tx), inverse_mass);
+      const __m512d drag_y = _mm512_mul_pd(_mm512_mul_pd(friction, ty), inverse_mass);
+      ax = _mm512_sub_pd(ax, drag_x), ay = _mm512_sub_pd(ay, drag_y);
+      bx = _mm512_add_pd(bx, drag_x), by = _mm512_add_pd(by, drag_y);
+      _mm512_mask_i32scatter_pd(velocity, lanes, first, ax, 8);
+      _mm512_mask_i32scatter_pd(velocity, lanes, first_y, ay, 8);
+      _mm512_mask_i32scatter_pd(velocity, lanes, second, bx, 8);
+      _mm512_mask_i32scatter_pd(velocity, lanes, second_y, by, 8);
+      _mm512_mask_storeu_pd(normal_impulse_.data() + c, lanes, new_normal);
+      _mm512_mask_storeu_pd(friction_impulse_.data() + c, lanes, new_friction);
+    }
+  }
 }
 
 }  // namespace forage::sim

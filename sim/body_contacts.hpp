@@ -54,30 +54,37 @@ class ContactSolver {
   // this forage's would sink centimetres into each other.
   void separate(const std::vector<BodyContact>& contacts, double* x, double* y) const;
 
+  // Where the machine has AVX-512 (on by default there), a tick's contacts are solved eight at once:
+  // each pass runs the contacts in waves, a contact in the wave after the last earlier contact of either
+  // of its bodies, so a wave's contacts share no body and every body still takes its contacts' impulses
+  // in the contacts' order, with the same operations: the same velocities to the bit as one contact
+  // after another (tests compare the two). Off: one after another.
+  void use_vectors(bool on) { use_vectors_ = on && vectors_available(); }
+  static bool vectors_available();
+
  private:
-  // A body's velocity, by its place in bodies_ (the solve works on these copies).
-  struct Velocity {
-    double x, y;
-  };
-  // A contact as the iterations use it: its bodies by their place in bodies_ and what stays the same
-  // through the tick's iterations, computed once with the expressions each iteration used to evaluate.
-  struct Prepared {
-    int first, second;
-    double normal_x, normal_y;
-    double allowed_approach;  // max(gap, 0) / tick: how fast the rims may close in
-    double rim_spin;          // (spin[first] + spin[second]) x radius: the rims' speed from the turns
-  };
-  void apply_contact(const Prepared& contact, double& normal_impulse, double& friction_impulse);
+  void arrange(const std::vector<BodyContact>& contacts, const double* spin, bool waves);
+  void apply_contact(std::size_t slot);
+  void apply_contacts_in_waves();
   void apply_wheels(std::size_t body, double target_x, double target_y);
 
   ContactSettings settings_;
-  std::vector<int> bodies_;                 // the robots in some contact, once each, in order of first contact
-  std::vector<int> place_;                  // by robot: its place in bodies_ (valid while listed_)
-  std::vector<std::uint8_t> listed_;        // by robot: in bodies_
-  std::vector<Velocity> velocity_;          // by place in bodies_
-  std::vector<Velocity> wheel_impulse_;     // by place in bodies_, accumulated this tick
-  std::vector<Prepared> prepared_;          // by contact
-  std::vector<double> normal_impulse_, friction_impulse_;  // by contact, accumulated this tick
+  std::vector<int> bodies_;           // the robots in some contact, once each, in order of first contact
+  std::vector<int> place_;            // by robot: its place in bodies_ (valid while listed_)
+  std::vector<std::uint8_t> listed_;  // by robot: in bodies_
+  // By place in bodies_, x then y: the copies of the velocities the solve works on, and the wheels'
+  // impulses accumulated this tick.
+  std::vector<double> velocity_, wheel_impulse_;
+  // The contacts as the passes read them, side by side, slot by slot: in contact order, or wave by wave
+  // (use_vectors); their bodies as indices of velocity_ (x; y is the next), what stays the same through
+  // the tick's iterations computed once with the expressions each iteration used to evaluate (the
+  // allowed approach max(gap, 0) / tick, the rims' speed from the turns (spin_a + spin_b) x radius), and
+  // the impulses accumulated this tick. Seven spare slots let a wave's last vector read past its end.
+  std::vector<std::int32_t> first_, second_;
+  std::vector<double> normal_x_, normal_y_, allowed_approach_, rim_spin_, normal_impulse_, friction_impulse_;
+  // Wave w is slots wave_begin_[w] .. wave_begin_[w + 1]; each contact's wave, each body's latest.
+  std::vector<int> wave_begin_, wave_of_, last_wave_;
+  bool use_vectors_ = vectors_available();
   // The settings' constants, once.
   double inverse_mass_ = 0, pair_mass_ = 0, wheel_limit_ = 0;
 };

@@ -13,13 +13,14 @@ std::int64_t trial_memory_bytes(const Scenario& scenario) {
   const auto robots = static_cast<std::int64_t>(scenario.robots);
   const auto resources = static_cast<std::int64_t>(scenario.resources);
   // Per robot: state arrays, motion, the last look's 16 neighbours, the
-  // contacts reserved (8 a robot), random stream and controller state, with
-  // room to spare (about 830 bytes with the hashes' buckets, counted by
-  // tests/sim_allocation_test.cpp); two robot hashes of >= 16 buckets a
+  // contacts reserved (8 a robot, with the solver's slots for them and its
+  // waves), random stream and controller state, with room to spare (about
+  // 1,690 bytes a robot with the hashes' buckets and the pair search, counted
+  // by tests/sim_allocation_test.cpp on 240 robots); two robot hashes of >= 16 buckets a
   // robot, rounded up to a power of two (so up to 32), 4 bytes each, and
   // the fine one's cell list: 8 bytes a bucket, 28 a robot, and its pair
   // search: 80 a robot (its order, keys and positions, 4 pairs, a cache).
-  constexpr std::int64_t kPerRobot = 1024;
+  constexpr std::int64_t kPerRobot = 1536;
   constexpr std::int64_t kBase = 1 << 20;
   const std::int64_t robot_index = (2 * 32 * 4 + 32 * 8 + 28 + 80) * std::max<std::int64_t>(robots, 16);
   const std::int64_t pheromones = (resources + robots) * static_cast<std::int64_t>(sizeof(Pheromone));

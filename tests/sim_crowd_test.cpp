@@ -3,7 +3,11 @@
 // proximity sensor reads of a neighbour (sim/proximity_sensor.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <numbers>
+#include <random>
 #include <vector>
 
 #include "sim/body_contacts.hpp"
@@ -146,6 +150,57 @@ TEST(ProximitySensor, ARayStartingInsideABodyDoesNotSeeIt) {
   EXPECT_EQ(ray_to_disc(-0.085, 0.0, 1.0, 0.0, 0.0, 0.0, kRadius), 0.0) << "origin on the rim, entering: a hit at 0";
   EXPECT_EQ(ray_to_disc(-0.1, 0.0, -1.0, 0.0, 0.0, 0.0, kRadius), INFINITY) << "pointing away";
   EXPECT_EQ(ray_to_disc(-0.1, 0.09, 1.0, 0.0, 0.0, 0.0, kRadius), INFINITY) << "passing beside";
+}
+
+// The solve in waves of eight contacts (AVX-512) against one contact after another: the same velocities to
+// the bit, for crowds pressed together (several contacts a body, long chains of them), driving, stopped
+// and turning in every direction.
+TEST(BodyContacts, ContactsSolvedEightAtOnceGiveTheSameVelocitiesToTheBit) {
+  if (!ContactSolver::vectors_available()) GTEST_SKIP() << "no AVX-512 on this machine: only one solve to check";
+  std::mt19937_64 random(29);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int contacts_solved = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    Bodies bodies;
+    const int side = 6 + static_cast<int>(random() % 10);
+    for (int row = 0; row < side; ++row)
+      for (int column = 0; column < side; ++column) {
+        // Nearly touching neighbours on a grid, some pressed into each other.
+        const double x = column * 2 * kRadius * (0.99 + 0.03 * unit(random)), y = row * 2 * kRadius * (0.99 + 0.03 * unit(random));
+        const double heading = 2 * std::numbers::pi * unit(random), speed = random() % 3 == 0 ? 0.0 : kSpeed;
+        const int body = bodies.add(x, y, speed * std::cos(heading) * unit(random), speed * std::cos(heading),
+                                    speed * std::sin(heading));
+        bodies.velocity_y[static_cast<std::size_t>(body)] = speed * std::sin(heading) * unit(random);
+        bodies.spin[static_cast<std::size_t>(body)] = random() % 2 == 0 ? 0.0 : (unit(random) - 0.5) * 4;
+      }
+    std::vector<BodyContact> contacts;
+    const int count = static_cast<int>(bodies.x.size());
+    for (int a = 0; a < count; ++a)
+      for (int b = a + 1; b < count; ++b) {
+        const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>(b);
+        if (std::hypot(bodies.x[j] - bodies.x[i], bodies.y[j] - bodies.y[i]) < 2 * kRadius + 0.02)
+          contacts.push_back(bodies.contact(a, b));
+      }
+    ASSERT_GE(contacts.size(), 16u);  // enough for the waves
+    contacts_solved += static_cast<int>(contacts.size());
+    Bodies in_waves = bodies, one_by_one = bodies;
+    for (auto* solved : {&in_waves, &one_by_one}) {
+      ContactSolver solver;
+      ContactSettings settings;
+      settings.radius = kRadius;
+      solver.configure(settings, count);
+      solver.use_vectors(solved == &in_waves);
+      solver.solve(contacts, solved->target_x.data(), solved->target_y.data(), solved->spin.data(),
+                   solved->velocity_x.data(), solved->velocity_y.data());
+    }
+    for (std::size_t i = 0; i < bodies.x.size(); ++i) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(in_waves.velocity_x[i]), std::bit_cast<std::uint64_t>(one_by_one.velocity_x[i]))
+          << "trial " << trial << " body " << i;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(in_waves.velocity_y[i]), std::bit_cast<std::uint64_t>(one_by_one.velocity_y[i]))
+          << "trial " << trial << " body " << i;
+    }
+  }
+  EXPECT_GT(contacts_solved, 5000);
 }
 
 }  // namespace
