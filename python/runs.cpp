@@ -3,6 +3,7 @@
 // trial step by step, the swarm sampled for plotting).
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <fmt/format.h>
@@ -134,17 +135,18 @@ py::array_t<double> resource_positions(const sim::ResourceField& resources) {
 }
 
 py::dict trace(const py::object& given, const std::string& distribution_name, std::uint64_t seed, int trial,
-               double interval, const py::object& scenario_object) {
+               std::optional<double> interval, const py::object& scenario_object) {
   if (trial < 0) throw py::value_error(fmt::format("trial = {}: expected 0 or more (the first trial is 0)", trial));
   const sim::Distribution distribution = sim::parse_distribution(distribution_name, "distribution");
   const std::vector<sim::Strategy> strategies = strategies_from(given);
   if (strategies.size() != 1) throw py::value_error("trace: expected one strategy (or one genome)");
   // The clock the run uses: DDSA brings its own.
   const sim::Scenario scenario = sim::effective_scenario(scenario_or_default(scenario_object), strategies[0]);
-  const auto every = static_cast<std::int64_t>(std::llround(interval * scenario.ticks_per_second));
-  if (!(interval > 0) || every < 1)
-    throw py::value_error(fmt::format("interval = {}: expected at least one tick ({} s)", interval,
-                                      1.0 / scenario.ticks_per_second));
+  const auto every =
+      interval ? static_cast<std::int64_t>(std::llround(*interval * scenario.ticks_per_second)) : std::int64_t{1};
+  if (interval && (!(*interval > 0) || every < 1))
+    throw py::value_error(fmt::format("interval = {}: expected at least one tick ({} s), or None for every tick",
+                                      *interval, 1.0 / scenario.ticks_per_second));
 
   // `seed` is a base seed, as everywhere else: the run is evaluate()'s trial `trial`.
   sim::World world(scenario, strategies[0], distribution, evaluators::trial_seeds(seed, trial + 1).back());
@@ -189,6 +191,7 @@ py::dict trace(const py::object& given, const std::string& distribution_name, st
   trace["state"] = matrix(state);
   trace["delivered"] = py::array_t<std::int64_t>(samples, delivered.data());
   trace["resources_end"] = resource_positions(world.resources());
+  trace["ticks_per_second"] = scenario.ticks_per_second;
   trace["arena_size"] = scenario.arena_size;
   trace["nest_radius"] = scenario.nest_radius;
   trace["result"] = result_as_dict(sim::final_result(world));
@@ -207,10 +210,11 @@ void bind_runs(py::module_& module) {
   module.def("trace", &trace, py::arg("strategy"), py::arg("distribution"), py::arg("seed") = 1,
              py::arg("trial") = 0, py::arg("interval") = 1.0, py::arg("scenario") = py::none(),
              "Trial `trial` (0-based) of evaluate(strategy, distribution, seed=seed), the same run, sampled every "
-             "`interval` simulated seconds (and at the end): "
+             "`interval` simulated seconds, or every tick with interval=None (and at the end): "
              "time (T), x, y, heading, state (T x robots; as a replay's: 0 searching, 1 travelling, 2 returning, 3 carrying), "
              "delivered (T), "
-             "resources_start and resources_end (K x 2), arena_size, nest_radius, and the run's result (as "
+             "resources_start and resources_end (K x 2), ticks_per_second (the run's clock: DDSA brings its own), "
+             "arena_size, nest_radius, and the run's result (as "
              "evaluate()'s columns).");
 }
 

@@ -50,6 +50,30 @@ def test_the_layout_is_the_trials_starting_resources(tmp_path):
     assert resources == [tuple(float(f"{v:.9g}") for v in xy) for xy in trial["resources_start"]]
 
 
+def test_a_ddsa_trace_has_every_tick_of_ddsas_own_clock(tmp_path):
+    trace, _ = run_trace(tmp_path, "ddsa", "uniform", 2)
+    with open(trace) as handle:
+        assert handle.readline() == "# ticks_per_second 32\n"
+        ticks = sorted({int(row["tick"]) for row in csv.DictReader(handle)})
+    assert ticks == list(range(SCENARIO["duration"] * 32 + 1))
+    assert crowd_metrics.read_clock(trace, 16) == 32
+
+
+def test_a_layout_written_by_one_trace_is_the_start_of_a_trace_given_it_as_resources_file(tmp_path):
+    _, resources = run_trace(tmp_path, "CPFA_c", "clustered", 5)
+    layout = tmp_path / "layout.csv"
+    again = tmp_path / "again"
+    again.mkdir()
+    out = again / "trace.csv"
+    subprocess.run([sys.executable, str(SCRIPT), "CPFA_c", "clustered", "9", str(out), "--seconds", "60",
+                    "--resources-out", str(again / "layout.csv"), "--set", f"resources_file={layout}",
+                    *[argument for key, value in SCENARIO.items() if key != "duration"
+                      for argument in ("--set", f"{key}={value}")]],
+                   check=True, capture_output=True, text=True)
+    with open(again / "layout.csv") as handle:
+        assert [(float(row["x"]), float(row["y"])) for row in csv.DictReader(handle)] == resources
+
+
 FAKE_ARGOS = """#!/bin/sh
 # A stand-in for argos3: it says it started, waits to be let go, prints a score.
 echo $$ >> "{work}/started"

@@ -33,11 +33,12 @@ def main():
     scenario = {}
     for item in options.set:
         key, value = item.split("=", 1)
-        scenario[key] = int(value) if value.isdigit() else float(value)
+        scenario[key] = value  # forage.Scenario reads a keyword's text as --set does (resources_file=PATH too)
     scenario["duration"] = options.seconds
-    ticks_per_second = scenario.get("ticks_per_second", 16)
+    # Every tick of the run's own clock (DDSA brings its own, 32 ticks a second), as ARGoS's tracer.
     trace = forage.trace(forage.load_strategy(options.strategy), options.distribution, seed=options.seed,
-                         interval=1.0 / ticks_per_second, scenario=forage.Scenario(**scenario))
+                         interval=None, scenario=forage.Scenario(**scenario))
+    ticks_per_second = trace["ticks_per_second"]
     with open(options.out, "w", newline="") as handle:
         handle.write(f"# ticks_per_second {ticks_per_second}\n")
         writer = csv.writer(handle)
