@@ -32,7 +32,6 @@ The forage binary is $FORAGE, else build/tools/forage of this repository.
 import argparse
 import json
 import os
-import struct
 import subprocess
 import sys
 import tempfile
@@ -48,54 +47,21 @@ import forage  # noqa: E402
 
 REPOSITORY = Path(__file__).resolve().parents[1]
 FAR_FROM_RESOURCES = 2.0  # metres: a robot this far from every resource of the start is not at a pile
-FRAME_RECORD = np.dtype([("x", "<u2"), ("y", "<u2"), ("heading", "<u2"), ("state", "u1"), ("strategy", "u1")])
-EVENT_RECORD = np.dtype([("tick", "<u4"), ("robot", "<u4"), ("resource", "<i4")])
 CARRYING, SEARCHING = 3, 0  # the replay's shown states
 CLUSTERED_STRATEGY = 1  # the replay's ADMA strategy byte: 0 CPFA_u, 1 CPFA_c
 
 
 def read_replay(path):
-    """A replay file's header, first placement, pickup/delivery events and frames (docs/replay-format.md)."""
-    data = Path(path).read_bytes()
-    if data[:8] != b"FORAGERP" or data[-8:] != b"FORAGEND":
-        raise ValueError(f"{path}: not a complete forage replay file")
-    version, header_length = struct.unpack_from("<II", data, 8)
-    if version not in (1, 2):
-        raise ValueError(f"{path}: replay format version {version}, this reader knows 1 and 2")
-    offset = 16 + header_length
-    header = json.loads(data[16:offset])
-    world = header["world"]
-    (placements,) = struct.unpack_from("<I", data, offset)
-    offset += 4
-    first_placement = None
-    for _ in range(placements):
-        _tick, count = struct.unpack_from("<II", data, offset)
-        positions = np.frombuffer(data, "<f4", 2 * count, offset + 8).reshape(count, 2)
-        first_placement = positions if first_placement is None else first_placement
-        offset += 8 + 8 * count
-    (events,) = struct.unpack_from("<I", data, offset)
-    event_rows = np.frombuffer(data, EVENT_RECORD, events, offset + 4)
-    offset += 4 + EVENT_RECORD.itemsize * events
-    (frames,) = struct.unpack_from("<I", data, offset)
-    offset += 4
-    robots, side = world["robots"], world["arena_size"]
-    ticks, delivered, pheromones, rows = [], [], [], []
-    for _ in range(frames):
-        tick, done, active = struct.unpack_from("<III", data, offset)
-        rows.append(np.frombuffer(data, FRAME_RECORD, robots, offset + 12))
-        offset += 12 + FRAME_RECORD.itemsize * robots + 6 * active
-        ticks.append(tick)
-        delivered.append(done)
-        pheromones.append(active)
-    frame = np.stack(rows)
-    per_second = world["ticks_per_second"]
+    """A replay's first placement, pickups and frames, from forage's own reader (forage.read_replay)."""
+    replay = forage.read_replay(str(path))
+    per_second = replay["ticks_per_second"]
+    events = replay["events"]
+    pickups = events["resource"] >= 0
     return {
-        "header": header, "resources": first_placement, "time": np.array(ticks) / per_second,
-        "delivered": np.array(delivered), "pheromones": np.array(pheromones),
-        "x": frame["x"] / 65535 * side - side / 2, "y": frame["y"] / 65535 * side - side / 2,
-        "state": frame["state"], "strategy": frame["strategy"],
-        "pickup_robot": event_rows["robot"][event_rows["resource"] >= 0],
-        "pickup_time": event_rows["tick"][event_rows["resource"] >= 0] / per_second,
+        "header": replay["header"], "resources": replay["placements"][0]["resources"],
+        "time": replay["tick"] / per_second, "delivered": replay["delivered"], "pheromones": replay["pheromones"],
+        "x": replay["x"], "y": replay["y"], "state": replay["state"], "strategy": replay["strategy"],
+        "pickup_robot": events["robot"][pickups], "pickup_time": events["tick"][pickups] / per_second,
     }
 
 

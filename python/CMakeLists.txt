@@ -5,13 +5,14 @@
 pybind11_add_module(forage_python MODULE NO_EXTRAS  # no LTO: the libraries are already optimised
   module.cpp
   inputs.cpp
+  replays.cpp
   runs.cpp
   statistics.cpp
 )
 set_target_properties(forage_python PROPERTIES
   OUTPUT_NAME forage
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(forage_python PRIVATE forage_evaluators forage_analysis forage_sim forage_ga
+target_link_libraries(forage_python PRIVATE forage_evaluators forage_analysis forage_replay forage_sim forage_ga
   forage_core fmt::fmt)
 
 set(FORAGE_PYTHON_INSTALL_DIR

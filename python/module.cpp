@@ -28,4 +28,5 @@ PYBIND11_MODULE(forage, module) {
   forage::python::bind_inputs(module);
   forage::python::bind_runs(module);
   forage::python::bind_statistics(module);
+  forage::python::bind_replays(module);
 }

@@ -15,6 +15,8 @@ void bind_inputs(pybind11::module_& module);
 void bind_runs(pybind11::module_& module);
 // The comparison statistics.
 void bind_statistics(pybind11::module_& module);
+// read_replay().
+void bind_replays(pybind11::module_& module);
 
 // The scenario a Python call runs on: a forage.Scenario, or None for the default.
 const sim::Scenario& scenario_or_default(const pybind11::object& scenario);

@@ -248,6 +248,34 @@ def test_trace_is_the_same_trial_as_evaluate(small):
         forage.trace(strategy, "clustered", seed=7, trial=-1, scenario=small)
 
 
+def test_a_replay_read_back_is_the_trial_it_recorded(small, tmp_path):
+    replay = tmp_path / "run.replay"
+    run_forage("record", "CPFA_c", "-d", "clustered", "--seed", 7, "--trial", 2, "--every", 2, "-o", replay,
+               *small_settings_arguments())
+    read = forage.read_replay(replay)
+    trace = forage.trace(forage.load_strategy("CPFA_c"), "clustered", seed=7, trial=2, interval=2.0, scenario=small)
+    assert read["ticks_per_second"] == trace["ticks_per_second"]
+    assert np.array_equal(read["tick"] / read["ticks_per_second"], trace["time"])
+    assert np.array_equal(read["delivered"], trace["delivered"])
+    assert np.array_equal(read["state"], trace["state"])
+    # Positions are stored in 16 bits: within one step of the arena's 65535.
+    assert np.abs(read["x"] - trace["x"]).max() <= SMALL["arena_size"] / 65535
+    assert np.abs(read["y"] - trace["y"]).max() <= SMALL["arena_size"] / 65535
+    assert np.allclose(read["placements"][0]["resources"], trace["resources_start"], atol=1e-6)
+    deliveries = read["events"]["resource"] < 0
+    assert deliveries.sum() == trace["delivered"][-1] > 0
+    assert (~deliveries).sum() >= deliveries.sum()
+    assert read["header"]["world"]["robots"] == SMALL["robots"]
+
+
+def test_a_cut_replay_is_refused_naming_the_file(small, tmp_path):
+    replay = tmp_path / "run.replay"
+    run_forage("record", "CPFA_u", "-d", "uniform", "-o", replay, *small_settings_arguments())
+    replay.write_bytes(replay.read_bytes()[:-20])
+    with pytest.raises(ValueError, match="run.replay"):
+        forage.read_replay(replay)
+
+
 def test_statistics_match_numpy():
     rng = np.random.default_rng(3)
     a, b = rng.normal(10, 2, 30), rng.normal(11, 3, 25)
