@@ -212,16 +212,16 @@ TEST_F(Fidelity, OneArgosRunHasNoSpreadAndNoTest) {
 }
 
 // The shipped reference is data the docs' tables are made from: it must read, and hold 20 runs a cell at 12 to 48 robots.
-TEST(FidelityReference, TheShippedReferenceReadsAndHoldsTwentyRunsACellUpToFortyEightRobots) {
+TEST(FidelityReference, TheShippedReferenceReadsAndHoldsTwentyRunsInEveryCellOnArgossOwnLayouts) {
   const std::string path = std::string(FORAGE_SOURCE_DIR) + "/docs/fidelity-argos-reference.csv";
   const auto cells = evaluators::group_cells(evaluators::read_argos_runs(path), path);
   int own = 0;
   for (const auto& cell : cells) {
-    if (cell.layout != evaluators::ArgosLayout::own || cell.scenario.robots > 48) continue;
+    if (cell.layout != evaluators::ArgosLayout::own) continue;
     ++own;
     EXPECT_GE(cell.delivered.size(), 20u) << cell.cell << " in scenario " << cell.scenario_column;
   }
-  EXPECT_GE(own, 9 + 4 + 4) << "the default nine cells and four at 12 and at 48 robots";
+  EXPECT_GE(own, 9 + 4 + 4 + 4) << "the default nine cells and four each at 12, 48 and 96 robots";
 }
 
 TEST(FidelitySeeds, RunsOfConsecutiveSeedsAreJoined) {
