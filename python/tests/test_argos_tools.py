@@ -3,6 +3,7 @@ paired_layouts.py reads from a trace): a trace must say what forage's robots
 did, or every comparison against ARGoS's trace is wrong where it looks right."""
 import csv
 import json
+import os
 import subprocess
 import sys
 import time
@@ -48,6 +49,23 @@ def test_the_layout_is_the_trials_starting_resources(tmp_path):
                          scenario=forage.Scenario(**SCENARIO))
     assert len(resources) == SCENARIO["resources"]
     assert resources == [tuple(float(f"{v:.9g}") for v in xy) for xy in trial["resources_start"]]
+
+
+def test_a_traces_trip_counts_are_kept_beside_it_while_it_is_the_same_file(tmp_path):
+    trace, _ = run_trace(tmp_path, "CPFA_u", "uniform", 3)
+    counted = paired_layouts.trips(str(trace))
+    kept = tmp_path / "trace.csv.trips.json"
+    assert kept.exists() and counted[0] > 5
+    # Same size and time stamp: the kept counts are read, not the trace (here cut to its header and padded with empty lines).
+    stamp = trace.stat()
+    data = trace.read_bytes()
+    header = b"".join(data.splitlines(keepends=True)[:2])
+    trace.write_bytes(header + b"\n" * (len(data) - len(header)))
+    os.utime(trace, ns=(stamp.st_atime_ns, stamp.st_mtime_ns))
+    assert paired_layouts.trips(str(trace)) == counted
+    # Another time stamp: counted again, from what the file now holds.
+    os.utime(trace, ns=(stamp.st_atime_ns, stamp.st_mtime_ns + 1_000_000_000))
+    assert paired_layouts.trips(str(trace)) == (0, [], [])
 
 
 def test_a_ddsa_trace_has_every_tick_of_ddsas_own_clock(tmp_path):

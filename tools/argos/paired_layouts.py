@@ -14,7 +14,8 @@ Prints each layout's deliveries in both and their trips (seconds from a pickup
 to its delivery, from a delivery to the robot's next pickup), then the means,
 the ratio of the means with a bootstrap 95% CI over layouts, and the mean
 paired difference with its standard error. Traces are kept in --out; a layout
-whose two traces are there is not run again, so a cut run continues.
+whose two traces are there is not run again, so a cut run continues, and a
+trace's counts are kept beside it (TRACE.trips.json), so it is not counted again.
 
   paired_layouts.py --forage build/tools/forage --work ~/argos-work --out pairs \\
       --strategy CPFA_c --distribution clustered --seeds 1-20 [--seconds 3600] [--set robots=48 ...]
@@ -74,7 +75,31 @@ def seed_list(text):
 
 
 def trips(path):
-    """Deliveries and trip times of a trace (carrying 0 -> 1 a pickup, 1 -> 0 a delivery)."""
+    """Deliveries and trip times of a trace (carrying 0 -> 1 a pickup, 1 -> 0 a delivery).
+
+    Counting a whole trace takes tens of seconds, so the counts are kept beside
+    it (TRACE.trips.json) and read back while the trace's size and time stamp
+    are those they were counted from."""
+    path = os.fspath(path)
+    kept = path + ".trips.json"
+    stamp = os.stat(path)
+    stamp = [stamp.st_size, stamp.st_mtime_ns]
+    try:
+        with open(kept) as handle:
+            counts = json.load(handle)
+        if counts["trace"] == stamp:
+            return counts["deliveries"], counts["to_delivery"], counts["to_pickup"]
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
+    deliveries, to_delivery, to_pickup = count_trips(path)
+    with open(kept + ".tmp", "w") as handle:
+        json.dump({"trace": stamp, "deliveries": deliveries, "to_delivery": to_delivery, "to_pickup": to_pickup},
+                  handle)
+    os.replace(kept + ".tmp", kept)
+    return deliveries, to_delivery, to_pickup
+
+
+def count_trips(path):
     carrying, picked, delivered = {}, {}, {}
     deliveries, to_delivery, to_pickup = 0, [], []
     ticks_per_second = crowd_metrics.read_clock(path, 16)  # traces from before the clock line are CPFA's
