@@ -37,11 +37,26 @@ std::vector<Visit> cell_visits(const RobotIndex& index, double at_x, double at_y
   return visits;
 }
 
+// Robots from `first` on nudged (within their cell or into the next), about one in `far` thrown anywhere
+// in `side` metres; the index told of every move.
+void move_robots(std::mt19937_64& random, RobotIndex& index, std::vector<double>& x, std::vector<double>& y,
+                 std::size_t first, double side, double nudge_size, unsigned far) {
+  std::uniform_real_distribution<double> anywhere(-side / 2, side / 2), nudge(-nudge_size, nudge_size);
+  for (std::size_t i = first; i < x.size(); ++i) {
+    if (random() % far == 0) {
+      x[i] = anywhere(random), y[i] = anywhere(random);
+    } else {
+      x[i] += nudge(random), y[i] += nudge(random);
+    }
+    index.update(static_cast<int>(i), x[i], y[i]);
+  }
+}
+
 // Robots spread over `side` metres in cells of one metre: with many cells a bucket, the hash's buckets hold
 // robots from far away (false positives the cell list must repeat).
 void expect_cells_follow_the_hash(int robots, double side, std::uint32_t seed) {
   std::mt19937_64 random(seed);
-  std::uniform_real_distribution<double> anywhere(-side / 2, side / 2), nudge(-0.2, 0.2);
+  std::uniform_real_distribution<double> anywhere(-side / 2, side / 2);
   RobotIndex index;
   index.configure(robots, 1.0, /*with_cells=*/true);
   std::vector<double> x(static_cast<std::size_t>(robots)), y(x.size());
@@ -49,15 +64,7 @@ void expect_cells_follow_the_hash(int robots, double side, std::uint32_t seed) {
   index.insert_all(x.data(), y.data(), robots);
   int false_positives = 0, compared = 0;
   for (int round = 0; round < 200; ++round) {
-    // Most robots nudged (within their cell or into the next), a few thrown far away.
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      if (random() % 50 == 0) {
-        x[i] = anywhere(random), y[i] = anywhere(random);
-      } else {
-        x[i] += nudge(random), y[i] += nudge(random);
-      }
-      index.update(static_cast<int>(i), x[i], y[i]);
-    }
+    move_robots(random, index, x, y, 0, side, 0.2, 50);
     // Every other round the list is sorted only now and then: positions must follow the updates anyway
     // while no robot changes bucket, and a sort must catch up with those that did.
     if (round % 2 != 0 && random() % 3 != 0) continue;
@@ -116,7 +123,7 @@ std::vector<std::array<int, 2>> ordered(std::vector<std::array<int, 2>> pairs) {
 // a row and a column) or spread wide (hash buckets shared by far cells), moved between searches.
 void expect_pairs_of_a_search_over_all_pairs(int robots, double side, std::uint32_t seed, std::size_t least_pairs) {
   std::mt19937_64 random(seed);
-  std::uniform_real_distribution<double> anywhere(-side / 2, side / 2), nudge(-0.1, 0.1);
+  std::uniform_real_distribution<double> anywhere(-side / 2, side / 2);
   constexpr double kCell = 0.3, kReach = 0.27;
   RobotIndex index;
   index.configure(robots, kCell, /*with_cells=*/true);
@@ -132,14 +139,7 @@ void expect_pairs_of_a_search_over_all_pairs(int robots, double side, std::uint3
     const auto expected = all_pairs_within(x, y, kReach * kReach);
     EXPECT_EQ(ordered(index.pairs_within(x.data(), y.data(), kReach * kReach)), expected) << "round " << round;
     pairs += expected.size();
-    for (std::size_t i = 5; i < x.size(); ++i) {
-      if (random() % 40 == 0) {
-        x[i] = anywhere(random), y[i] = anywhere(random);
-      } else {
-        x[i] += nudge(random), y[i] += nudge(random);
-      }
-      index.update(static_cast<int>(i), x[i], y[i]);
-    }
+    move_robots(random, index, x, y, 5, side, 0.1, 40);  // the first five keep their exact distances
   }
   EXPECT_GT(pairs, least_pairs);
 }
