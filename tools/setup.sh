@@ -15,8 +15,9 @@ packages=(
 )
 # The browser viewer's tests (tools/run_tests.sh sets FORAGE_TEST_DEPS=1):
 # Debian's chromium, driven by playwright-core from tests/viewer/package-lock.json.
+# qemu-user runs the build on an emulated CPU without AVX (tests/cpu_without_avx_test.cpp).
 if [[ ${FORAGE_TEST_DEPS:-0} == 1 ]]; then
-  packages+=(chromium)
+  packages+=(chromium qemu-user)
   # A Node.js from elsewhere (nodesource's bundles npm) conflicts with Debian's npm package.
   command -v npm > /dev/null || packages+=(nodejs npm)
 fi

@@ -1,0 +1,74 @@
+// The build must run, and give the same results, on a CPU without AVX: the
+// ray casts and readings have AVX-512 and AVX2 clones beside a plain one,
+// chosen when the program loads, and the contact solver an AVX-512 path beside
+// the one-at-a-time solve. On an AVX machine only the vector paths run, so
+// this test runs the same binary under qemu's x86-64 emulation of a Westmere
+// (SSE4.2, no AVX), where the loader picks the plain ones, and asks for the
+// same runs to the bit. tools/setup.sh installs qemu-user for the tests.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+std::string output_of(const std::string& command) {
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  EXPECT_EQ(pclose(pipe), 0) << command;
+  return output;
+}
+
+bool qemu_available() { return std::system("command -v qemu-x86_64 > /dev/null 2>&1") == 0; }
+
+// The runs' rows, without the provenance (which names the machine's time).
+nlohmann::json runs_of(const std::string& prefix, const std::string& arguments) {
+  const std::string command = prefix + std::string(FORAGE_BINARY) + " evaluate " + arguments + " --json --threads 1";
+  const nlohmann::json result = nlohmann::json::parse(output_of(command));
+  return result.at("evaluations");
+}
+
+void expect_same_without_avx(const std::string& arguments) {
+  if (!qemu_available()) GTEST_SKIP() << "qemu-x86_64 (Debian's qemu-user) is not installed";
+  const nlohmann::json native = runs_of("", arguments);
+  const nlohmann::json plain = runs_of("qemu-x86_64 -cpu Westmere ", arguments);
+  ASSERT_FALSE(native.empty());
+  EXPECT_EQ(native, plain) << arguments;
+}
+
+}  // namespace
+
+// Run only under qemu, by the test below: the CPU it sees has no AVX.
+TEST(CpuWithoutAvx, DISABLED_SeesNoAvx) {
+  EXPECT_FALSE(__builtin_cpu_supports("avx"));
+  EXPECT_FALSE(__builtin_cpu_supports("avx2"));
+  EXPECT_FALSE(__builtin_cpu_supports("avx512f"));
+}
+
+TEST(CpuWithoutAvx, TheQemuCpuHasNoAvx) {
+  if (!qemu_available()) GTEST_SKIP() << "qemu-x86_64 (Debian's qemu-user) is not installed";
+  // Otherwise the comparisons below would run the vector paths twice.
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+  output_of("qemu-x86_64 -cpu Westmere " + self +
+            " --gtest_also_run_disabled_tests --gtest_filter=CpuWithoutAvx.DISABLED_SeesNoAvx > /dev/null");
+}
+
+TEST(CpuWithoutAvx, ACrowdAtTheNestGivesTheSameRuns) {
+  // 48 robots for two minutes: every look casts rays at neighbours, bodies press.
+  expect_same_without_avx("CPFA_u -d uniform --trials 2 --set robots=48 --set duration=120");
+}
+
+TEST(CpuWithoutAvx, ALargeJamGivesTheSameRuns) {
+  // 240 robots in the default arena: the tick's pair search and contacts in waves.
+  expect_same_without_avx("CPFA_c -d clustered --trials 1 --set robots=240 --set duration=30");
+}
+
+TEST(CpuWithoutAvx, DdsaAndAdmaGiveTheSameRuns) {
+  expect_same_without_avx("DDSA -d powerlaw --trials 1 --set duration=300");
+  expect_same_without_avx("ADMA -d clustered --trials 1 --set duration=300");
+}
