@@ -212,12 +212,21 @@ TEST_F(Fidelity, OneArgosRunHasNoSpreadAndNoTest) {
 }
 
 // The shipped reference is data the docs' tables are made from: it must read, and hold 20 runs a cell at 12 to 48 robots.
-TEST(FidelityReference, TheShippedReferenceReadsAndHoldsTwentyRunsInEveryCellOnArgossOwnLayouts) {
+// A cell of the swarm-size table: the default scenario, or it with only the
+// swarm size and the duration changed (the reference also holds other starts).
+static bool in_swarm_size_table(const std::string& scenario_column) {
+  std::istringstream settings(scenario_column);
+  for (std::string setting; settings >> setting;)
+    if (setting != "default" && setting.rfind("robots=", 0) != 0 && setting.rfind("duration=", 0) != 0) return false;
+  return true;
+}
+
+TEST(FidelityReference, TheShippedReferenceReadsAndHoldsTwentyRunsInEveryCellOfTheSwarmSizeTable) {
   const std::string path = std::string(FORAGE_SOURCE_DIR) + "/docs/fidelity-argos-reference.csv";
   const auto cells = evaluators::group_cells(evaluators::read_argos_runs(path), path);
   int own = 0;
   for (const auto& cell : cells) {
-    if (cell.layout != evaluators::ArgosLayout::own) continue;
+    if (cell.layout != evaluators::ArgosLayout::own || !in_swarm_size_table(cell.scenario_column)) continue;
     ++own;
     EXPECT_GE(cell.delivered.size(), 20u) << cell.cell << " in scenario " << cell.scenario_column;
   }
