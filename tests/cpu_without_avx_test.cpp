@@ -1,10 +1,10 @@
 // The build must run, and give the same results, on a CPU without AVX: the
 // ray casts and readings have AVX-512 and AVX2 clones beside a plain one,
 // chosen when the program loads, and the contact solver an AVX-512 path beside
-// the one-at-a-time solve. On an AVX machine only the vector paths run, so
-// this test runs the same binary under qemu's x86-64 emulation of a Westmere
-// (SSE4.2, no AVX), where the loader picks the plain ones, and asks for the
-// same runs to the bit. tools/setup.sh installs qemu-user for the tests.
+// the one-at-a-time solve. On an AVX-512 machine only the widest paths run,
+// so this test runs the same binary under qemu's x86-64 emulation of a
+// Westmere (SSE4.2, no AVX), where the loader picks the plain ones, and of a
+// Haswell (AVX2), and asks for the same runs to the bit. tools/setup.sh installs qemu-user for the tests.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -33,12 +33,14 @@ nlohmann::json runs_of(const std::string& prefix, const std::string& arguments) 
   return result.at("evaluations");
 }
 
+// Westmere (no AVX) runs the plain paths; Haswell (AVX2, no AVX-512) the AVX2
+// clones and the one-at-a-time contact solve.
 void expect_same_without_avx(const std::string& arguments) {
   if (!qemu_available()) GTEST_SKIP() << "qemu-x86_64 (Debian's qemu-user) is not installed";
   const nlohmann::json native = runs_of("", arguments);
-  const nlohmann::json plain = runs_of("qemu-x86_64 -cpu Westmere ", arguments);
   ASSERT_FALSE(native.empty());
-  EXPECT_EQ(native, plain) << arguments;
+  for (const char* cpu : {"Westmere", "Haswell"})
+    EXPECT_EQ(native, runs_of(std::string("qemu-x86_64 -cpu ") + cpu + " ", arguments)) << cpu << ": " << arguments;
 }
 
 }  // namespace
@@ -50,12 +52,18 @@ TEST(CpuWithoutAvx, DISABLED_SeesNoAvx) {
   EXPECT_FALSE(__builtin_cpu_supports("avx512f"));
 }
 
-TEST(CpuWithoutAvx, TheQemuCpuHasNoAvx) {
+TEST(CpuWithoutAvx, DISABLED_SeesAvx2ButNoAvx512) {
+  EXPECT_TRUE(__builtin_cpu_supports("avx2"));
+  EXPECT_FALSE(__builtin_cpu_supports("avx512f"));
+}
+
+TEST(CpuWithoutAvx, TheQemuCpusHaveWhatTheComparisonsNeed) {
   if (!qemu_available()) GTEST_SKIP() << "qemu-x86_64 (Debian's qemu-user) is not installed";
-  // Otherwise the comparisons below would run the vector paths twice.
+  // Otherwise the comparisons below would run the same paths twice.
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
-  output_of("qemu-x86_64 -cpu Westmere " + self +
-            " --gtest_also_run_disabled_tests --gtest_filter=CpuWithoutAvx.DISABLED_SeesNoAvx > /dev/null");
+  const std::string probe = " --gtest_also_run_disabled_tests --gtest_filter=CpuWithoutAvx.";
+  output_of("qemu-x86_64 -cpu Westmere " + self + probe + "DISABLED_SeesNoAvx > /dev/null 2>&1");
+  output_of("qemu-x86_64 -cpu Haswell " + self + probe + "DISABLED_SeesAvx2ButNoAvx512 > /dev/null 2>&1");
 }
 
 TEST(CpuWithoutAvx, ACrowdAtTheNestGivesTheSameRuns) {
