@@ -33,9 +33,6 @@ void RobotIndex::configure(int robots, double cell_size, bool with_cells) {
   sorted_y_.assign(cell_robots, 0.0);
   pairs_.clear();
   pairs_.reserve(4 * cell_robots);
-  distinct_column_.assign(cell_robots, INT64_MIN);
-  distinct_row_.assign(cell_robots, INT64_MIN);
-  distinct_.assign(cell_robots, 0);
 }
 
 void RobotIndex::insert_all(const double* x, const double* y, int robots) {
@@ -86,23 +83,6 @@ void RobotIndex::sort_cells_now(const double* x, const double* y) {
 }  // namespace forage::sim
 
 namespace forage::sim {
-
-bool RobotIndex::near_buckets_distinct(int robot) {
-  const auto i = static_cast<std::size_t>(robot);
-  const std::int64_t column = column_of_[i], row = row_of_[i];
-  if (column == distinct_column_[i] && row == distinct_row_[i]) return distinct_[i] != 0;
-  distinct_column_[i] = column, distinct_row_[i] = row;
-  distinct_[i] = buckets_distinct(buckets_around(column, row));
-  return distinct_[i] != 0;
-}
-
-// Every pair compared, without a branch (cheaper than sorting nine).
-bool RobotIndex::buckets_distinct(std::array<std::uint32_t, 9> buckets) {
-  bool repeats = false;
-  for (std::size_t k = 1; k < buckets.size(); ++k)
-    for (std::size_t l = 0; l < k; ++l) repeats |= buckets[k] == buckets[l];
-  return !repeats;
-}
 
 // Insertion sort of the last order by the robots' keys now: robots change cell seldom, so it is nearly
 // sorted already; a sort from scratch if it is not (the first search, robots thrown far).

@@ -10,7 +10,9 @@
 // that a scan of a crowd reads three or four contiguous runs instead of
 // following a linked list robot by robot. Its buckets are the hash's, so a
 // scan of it visits the same robots as visit_near, false positives included
-// (in another order, which callers must not depend on).
+// (in another order, which callers must not depend on). Two of a position's
+// nine cells may share a bucket, and then both walks visit its robots twice:
+// callers take minima and unions, and a contact is a pair however often found.
 //
 // For a crowd it also finds every pair of robots within a distance below
 // the cell size at once (pairs_within): the robots sorted by cell, each pair
@@ -27,15 +29,12 @@ class RobotIndex {
  public:
   // `cell_size` >= the largest interaction distance.
   // `with_cells`: keep the cell list too (its positions follow every update), and room for pairs_within
-  // and near_buckets_distinct (which need it).
+  // (which needs it).
   void configure(int robots, double cell_size, bool with_cells = false);
   // The pairs of robots whose squared distance, (x_j - x_i)^2 + (y_j - y_i)^2 rounded as written (the same
   // from either side), is below `reach_squared`, each pair once as {i, j} in no particular order;
   // reach_squared below the cell size squared. x, y: every robot's position, as last given to update().
   const std::vector<std::array<int, 2>>& pairs_within(const double* x, const double* y, double reach_squared);
-  // Whether visit_near at the robot's position (as last given to update()) visits each robot of its 3 x 3
-  // cells once: the nine cells' buckets are distinct. When two share a bucket its robots are visited twice.
-  bool near_buckets_distinct(int robot);
   void insert_all(const double* x, const double* y, int robots);
   void update(int robot, double x, double y) {
     const auto i = static_cast<std::size_t>(robot);
@@ -72,14 +71,6 @@ class RobotIndex {
     visit_ring(x, y, 1, visit);
   }
   double cell_size() const { return cell_size_; }
-  // The bucket of (x, y)'s cell, and the buckets of the 3 x 3 cells visit_near(x, y) walks (one bucket
-  // more than once where two of the cells share it, and then its robots are visited as often).
-  std::uint32_t bucket_at(double x, double y) const { return hash(cell(x), cell(y)); }
-  std::array<std::uint32_t, 9> buckets_near(double x, double y) const { return buckets_around(cell(x), cell(y)); }
-  // The key of (x, y)'s cell: two points have the same key exactly when they are in the same cell.
-  std::uint64_t cell_key_at(double x, double y) const { return key_of(cell(x), cell(y)); }
-  // Whether nine buckets (buckets_near's) are nine different ones.
-  static bool buckets_distinct(std::array<std::uint32_t, 9> buckets);
 
   // The cell list: sort_cells(x, y) makes it current if a robot changed bucket since it was last sorted
   // (x, y: every robot's position; update() keeps the positions current between sorts); visit_cells_near(x, y, visit) then calls
@@ -115,13 +106,6 @@ class RobotIndex {
     return static_cast<std::uint32_t>((mixed ^ (mixed >> 29)) & mask_);
   }
   void move(int robot, std::uint32_t bucket);
-  std::array<std::uint32_t, 9> buckets_around(std::int64_t column, std::int64_t row) const {
-    std::array<std::uint32_t, 9> buckets{};
-    std::size_t k = 0;
-    for (std::int64_t r = row - 1; r <= row + 1; ++r)
-      for (std::int64_t c = column - 1; c <= column + 1; ++c) buckets[k++] = hash(c, r);
-    return buckets;
-  }
   void sort_cells_now(const double* x, const double* y);
   std::uint64_t cell_key(std::size_t robot) const { return key_of(column_of_[robot], row_of_[robot]); }
   static std::uint64_t key_of(std::int64_t column, std::int64_t row) {
@@ -158,9 +142,6 @@ class RobotIndex {
   std::vector<std::uint64_t> sorted_key_;
   std::vector<double> sorted_x_, sorted_y_;
   std::vector<std::array<int, 2>> pairs_;
-  // near_buckets_distinct's answer for the cell it was last asked about, by robot.
-  std::vector<std::int64_t> distinct_column_, distinct_row_;
-  std::vector<std::uint8_t> distinct_;
 };
 
 }  // namespace forage::sim

@@ -237,8 +237,6 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
   coarse_robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
   all_pairs_ = scenario_.robots <= kAllPairsRobots;
-  near_cell_key_.assign(robots, std::numeric_limits<std::uint64_t>::max());  // no cell's
-  near_distinct_.assign(robots, 0);
   place_initial_resources(distribution);
   robot_arrays_ = {x_.data(), y_.data(), heading_.data(), carrying_.data(), wheels_.data(), activity_.data(),
                    robot_clear_until_.data(), &proximity_shortcuts_, &tick_, scenario_.ticks_per_second,
@@ -486,6 +484,12 @@ void World::find_contacts() {
   std::sort(contacts_.begin(), contacts_.end(), [](const BodyContact& a, const BodyContact& b) {
     return a.first != b.first ? a.first < b.first : a.second < b.second;
   });
+  // A pair is one contact however often the candidates gave it (the index walks a bucket two of its
+  // nine cells share twice).
+  const auto same_pair = [](const BodyContact& a, const BodyContact& b) {
+    return a.first == b.first && a.second == b.second;
+  };
+  contacts_.erase(std::unique(contacts_.begin(), contacts_.end(), same_pair), contacts_.end());
 }
 
 // The robots a crowd robot may touch this tick: those its last look found within sensing reach when that
@@ -499,56 +503,18 @@ void World::visit_contact_candidates(int robot, Visit&& visit) {
     for (int n = 0; n < neighbour_count_[i]; ++n) visit(list[n]);
     return;
   }
-  if (all_pairs()) return visit_robots_within_as_index(robot, contact_reach_, visit);
+  if (all_pairs()) return visit_robots_within(robot, contact_reach_, visit);
   robot_index_.visit_near(x_[i], y_[i], visit);
 }
 
-// The robots within `reach` (less than a cell) of `robot`, each as often as the robot index's
-// visit_near would visit it: once, or as many times as its bucket occurs among the nine cells' buckets.
+// The robots within `reach` of `robot`, each once.
 template <typename Visit>
-void World::visit_robots_within_as_index(int robot, double reach, Visit&& visit) {
+void World::visit_robots_within(int robot, double reach, Visit&& visit) {
   const auto i = static_cast<std::size_t>(robot);
-  std::array<std::uint32_t, 9> near{};
-  bool repeats = false, near_known = false;
   for (std::size_t other = 0; other < x_.size(); ++other) {
     const double dx = x_[other] - x_[i], dy = y_[other] - y_[i];
-    if (other == i || dx * dx + dy * dy >= reach * reach) continue;
-    if (!near_known) {
-      repeats = !near_buckets_distinct(i);
-      if (repeats) near = robot_index_.buckets_near(x_[i], y_[i]);
-      near_known = true;
-    }
-    const auto times = repeats ? std::count(near.begin(), near.end(), robot_index_.bucket_at(x_[other], y_[other])) : 1;
-    for (auto time = times; time > 0; --time) visit(static_cast<int>(other));
+    if (other != i && dx * dx + dy * dy < reach * reach) visit(static_cast<int>(other));
   }
-}
-
-// A look of `robot` that read every robot found `count` neighbours within reach, each once; the index's
-// nine cells around it would have given each as often as its bucket occurs among theirs: the copies are
-// added (the list has kNeighbourCapacity + 1 slots, the last for overflow). Returns the new count.
-int World::repeat_as_index(int robot, int* neighbours, int count) {
-  const auto i = static_cast<std::size_t>(robot);
-  if (count > kNeighbourCapacity || near_buckets_distinct(i)) return count;
-  const auto near = robot_index_.buckets_near(x_[i], y_[i]);
-  int total = count;
-  for (int n = 0; n < count; ++n) {
-    const auto j = static_cast<std::size_t>(neighbours[n]);
-    const std::uint32_t bucket = robot_index_.bucket_at(x_[j], y_[j]);
-    for (auto times = std::count(near.begin(), near.end(), bucket); times > 1; --times)
-      neighbours[std::min(total++, kNeighbourCapacity)] = neighbours[n];
-  }
-  return total;
-}
-
-// Whether the robot index's nine cells around the robot's position have nine buckets (asked again only
-// when the robot is in another cell).
-bool World::near_buckets_distinct(std::size_t robot) {
-  const std::uint64_t key = robot_index_.cell_key_at(x_[robot], y_[robot]);
-  if (key != near_cell_key_[robot]) {
-    near_cell_key_[robot] = key;
-    near_distinct_[robot] = RobotIndex::buckets_distinct(robot_index_.buckets_near(x_[robot], y_[robot]));
-  }
-  return near_distinct_[robot] != 0;
 }
 
 void World::enable_profiling(bool on) {
@@ -618,12 +584,10 @@ ProximityVector World::sense_proximity_fast(int robot) {
   static_assert(kProximitySensors == kRingRays);
   std::array<double, kProximitySensors> hit;
   hit.fill(std::numeric_limits<double>::infinity());
-  // This tick's neighbours found already (find_crowd_neighbours), as the scan below would find them: no
-  // robot of the 3 x 3 cells visited twice, and not so many that the reference must look. With some
-  // robot in reach the closest distance cannot prove the robot alone, so it is not needed.
+  // This tick's neighbours found already (find_crowd_neighbours), if not so many that the reference must
+  // look. With some robot in reach the closest distance cannot prove the robot alone, so it is not needed.
   const int listed = neighbour_count_[i];
-  if (neighbours_found_tick_ == tick_ && listed > 0 && listed <= kNeighbourCapacity &&
-      robot_index_.near_buckets_distinct(robot)) {
+  if (neighbours_found_tick_ == tick_ && listed > 0 && listed <= kNeighbourCapacity) {
     neighbours_tick_[i] = tick_;
     refresh_direction(i);
     const std::uint32_t seen = cast_ring_at_neighbours(robot, neighbours_.data() + i * kNeighbourCapacity, listed, hit);
@@ -651,7 +615,6 @@ ProximityVector World::sense_proximity_fast(int robot) {
   // nothing: the closest distance, the count and the rays' hits are minima, counts and unions.
   if (all_pairs()) {
     for (std::size_t other = 0; other < x_.size(); ++other) visit(static_cast<int>(other), x_[other], y_[other]);
-    if (count > 0) count = repeat_as_index(robot, neighbours.data(), count);
   } else if (scan_cells_) {
     robot_index_.sort_cells(x_.data(), y_.data());
     robot_index_.visit_cells_near(x, y, visit);

@@ -135,9 +135,7 @@ class World {
   void visit_contact_candidates(int robot, Visit&& visit);
   bool all_pairs() const { return all_pairs_ && fast(); }
   template <typename Visit>
-  void visit_robots_within_as_index(int robot, double reach, Visit&& visit);
-  int repeat_as_index(int robot, int* neighbours, int count);
-  bool near_buckets_distinct(std::size_t robot);
+  void visit_robots_within(int robot, double reach, Visit&& visit);
   double clock_cost_ = 0.0;    // seconds one clock reading pair costs (profiling)
   void run_loop_functions();
   void run_controllers();
@@ -211,15 +209,11 @@ class World {
   RobotIndex coarse_robot_index_;  // cells three times as wide, to prove a robot is alone
   // A small swarm's fast engine reads every robot's position instead of the indexes (a pass over a few
   // dozen positions), and then does not keep them current: a look's neighbours are the robots within
-  // reach, each as often as the index's nine cells would give it (a bucket two cells share gives its
-  // robots twice, and the contacts count them twice), and a robot is proved alone from its nearest
-  // robot of all. The indexes are brought up to date at the first step of another engine.
+  // reach, and a robot is proved alone from its nearest robot of all. The indexes are brought up to date
+  // at the first step of another engine.
   static constexpr int kAllPairsRobots = 32;
   bool all_pairs_ = false;       // robots <= kAllPairsRobots
   bool indexes_current_ = true;  // both indexes hold every robot's position
-  // Whether the nine cells around a robot have nine buckets, for the cell (key) it was last asked at.
-  std::vector<std::uint64_t> near_cell_key_;
-  std::vector<std::uint8_t> near_distinct_;
 
   BasicDistribution current_distribution_ = BasicDistribution::uniform;
   BasicDistribution initial_distribution_ = BasicDistribution::uniform;
