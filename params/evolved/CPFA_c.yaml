@@ -14,9 +14,9 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "21"
 provenance_fitness: "349.25"
-provenance_source: "forage export STUDY/evolve/clustered (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 72 candidates (best of generation 21)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 343.55 on the model it was evolved on)"
-provenance_rescored_mean: "349"  # resources delivered on fresh seeds
-provenance_rescored_ci95_low: "333.925"
-provenance_rescored_ci95_high: "364.500625"
+provenance_source: "forage export STUDY/evolve/clustered (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 72 candidates (best of generation 21)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 343.55 on the model it was evolved on); re-scored again with one contact a pair of touching bodies at 10ba0e1 on the same seeds (it was 349 on the crowd model)"
+provenance_rescored_mean: "350.8"  # resources delivered on fresh seeds
+provenance_rescored_ci95_low: "335.375"
+provenance_rescored_ci95_high: "366.35062500000004"
 provenance_rescored_trials: "40"
 provenance_rescored_seed: "17079737626245797153"  # trial t: derive_seed(this, t)

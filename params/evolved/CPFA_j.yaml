@@ -14,9 +14,9 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "51"
 provenance_fitness: "442.25"
-provenance_source: "forage export STUDY/evolve/jumble (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 83 candidates (best of generation 51)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 420.25 on the model it was evolved on)"
-provenance_rescored_mean: "403.825"  # resources delivered on fresh seeds
-provenance_rescored_ci95_low: "367.546875"
-provenance_rescored_ci95_high: "439.425625"
+provenance_source: "forage export STUDY/evolve/jumble (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 83 candidates (best of generation 51)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 420.25 on the model it was evolved on); re-scored again with one contact a pair of touching bodies at 10ba0e1 on the same seeds (it was 403.825 on the crowd model)"
+provenance_rescored_mean: "413.425"  # resources delivered on fresh seeds
+provenance_rescored_ci95_low: "377.175"
+provenance_rescored_ci95_high: "450.05249999999995"
 provenance_rescored_trials: "40"
 provenance_rescored_seed: "17079737626245797153"  # trial t: derive_seed(this, t)

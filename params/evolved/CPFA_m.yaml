@@ -14,9 +14,9 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "92"
 provenance_fitness: "398.75"
-provenance_source: "forage export STUDY/evolve/mystery (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 63 candidates (best of generation 92)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 387.575 on the model it was evolved on)"
-provenance_rescored_mean: "391.075"  # resources delivered on fresh seeds
-provenance_rescored_ci95_low: "355.95"
-provenance_rescored_ci95_high: "424.550625"
+provenance_source: "forage export STUDY/evolve/mystery (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 63 candidates (best of generation 92)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 387.575 on the model it was evolved on); re-scored again with one contact a pair of touching bodies at 10ba0e1 on the same seeds (it was 391.075 on the crowd model)"
+provenance_rescored_mean: "388.425"  # resources delivered on fresh seeds
+provenance_rescored_ci95_low: "352.199375"
+provenance_rescored_ci95_high: "422.076875"
 provenance_rescored_trials: "40"
 provenance_rescored_seed: "17079737626245797153"  # trial t: derive_seed(this, t)

@@ -14,9 +14,9 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "97"
 provenance_fitness: "415.375"
-provenance_source: "forage export STUDY/evolve/powerlaw (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 78 candidates (best of generation 97)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 402.35 on the model it was evolved on)"
-provenance_rescored_mean: "408.75"  # resources delivered on fresh seeds
-provenance_rescored_ci95_low: "398.775"
-provenance_rescored_ci95_high: "419.050625"
+provenance_source: "forage export STUDY/evolve/powerlaw (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 78 candidates (best of generation 97)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 402.35 on the model it was evolved on); re-scored again with one contact a pair of touching bodies at 10ba0e1 on the same seeds (it was 408.75 on the crowd model)"
+provenance_rescored_mean: "405.675"  # resources delivered on fresh seeds
+provenance_rescored_ci95_low: "394.824375"
+provenance_rescored_ci95_high: "417.15"
 provenance_rescored_trials: "40"
 provenance_rescored_seed: "17079737626245797153"  # trial t: derive_seed(this, t)

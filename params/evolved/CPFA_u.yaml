@@ -14,9 +14,9 @@ provenance_scenario: "default scenario"
 provenance_seed: "1"
 provenance_generation: "63"
 provenance_fitness: "492.1875"
-provenance_source: "forage export STUDY/evolve/uniform (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 87 candidates (best of generation 63)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 493.325 on the model it was evolved on)"
-provenance_rescored_mean: "503.025"  # resources delivered on fresh seeds
-provenance_rescored_ci95_low: "500.525"
-provenance_rescored_ci95_high: "505.65"
+provenance_source: "forage export STUDY/evolve/uniform (optimizer ga, 100 generations of population 100 completed, fitness = mean resources delivered over 8 trials of its generation; chosen by the best re-scored mean of 87 candidates (best of generation 63)); evolved on the model before the crowd model, re-scored on the crowd model at eb15140 on the same seeds (it was 493.325 on the model it was evolved on); re-scored again with one contact a pair of touching bodies at 10ba0e1 on the same seeds (it was 503.025 on the crowd model)"
+provenance_rescored_mean: "503.425"  # resources delivered on fresh seeds
+provenance_rescored_ci95_low: "500.39937499999996"
+provenance_rescored_ci95_high: "506.375"
 provenance_rescored_trials: "40"
 provenance_rescored_seed: "17079737626245797153"  # trial t: derive_seed(this, t)
