@@ -5,6 +5,12 @@
 // so this test runs the same binary under qemu's x86-64 emulation of a
 // Westmere (SSE4.2, no AVX), where the loader picks the plain ones, and of a
 // Haswell (AVX2), and asks for the same runs to the bit. tools/setup.sh installs qemu-user for the tests.
+//
+// glibc's libm has its own variants: on a CPU with FMA it runs exp, log, sin,
+// cos, atan2, pow... compiled with FMA, whose last bits differ from the plain
+// ones now and then (docs/performance.md, "On other CPUs"). So the Westmere
+// run is compared with a native run told by GLIBC_TUNABLES not to use them:
+// what differs then is forage's own code.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -39,8 +45,9 @@ void expect_same_without_avx(const std::string& arguments) {
   if (!qemu_available()) GTEST_SKIP() << "qemu-x86_64 (Debian's qemu-user) is not installed";
   const nlohmann::json native = runs_of("", arguments);
   ASSERT_FALSE(native.empty());
-  for (const char* cpu : {"Westmere", "Haswell"})
-    EXPECT_EQ(native, runs_of(std::string("qemu-x86_64 -cpu ") + cpu + " ", arguments)) << cpu << ": " << arguments;
+  EXPECT_EQ(native, runs_of("qemu-x86_64 -cpu Haswell ", arguments)) << "Haswell: " << arguments;
+  const nlohmann::json native_plain_libm = runs_of("GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA ", arguments);
+  EXPECT_EQ(native_plain_libm, runs_of("qemu-x86_64 -cpu Westmere ", arguments)) << "Westmere: " << arguments;
 }
 
 }  // namespace
