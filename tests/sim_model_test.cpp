@@ -145,11 +145,18 @@ TEST(Pickup, OnlyWhileSearchingAndTheSurveyCountsTheOthersNearby) {
   World world(scenario, shipped("adma"), Distribution::clustered, 4);
   world.record_decisions(true);
   world.run_to_end();
+  // The survey is centred on the robot, which is within pickup_range of the resource it picked: the
+  // others it can count are the grid's points within survey_radius + pickup_range of that one.
+  int countable = 0;
+  const double reach = scenario.survey_radius + scenario.pickup_range;
+  for (int column = -4; column <= 4; ++column)
+    for (int row = -4; row <= 4; ++row)
+      countable += (column != 0 || row != 0) && std::hypot(column * scenario.pile_grid, row * scenario.pile_grid) <= reach;
   int pickups = 0, dense = 0;
   for (const Decision& decision : world.decisions()) {
     if (decision.point != DecisionPoint::pickup) continue;
     ++pickups;
-    EXPECT_LE(decision.stimulus, 8) << "a 0.15 m grid holds at most 8 others within 0.283 m";
+    EXPECT_LE(decision.stimulus, countable) << "on a " << scenario.pile_grid << " m grid";
     dense += decision.stimulus >= 3;
   }
   int carrying = 0;
