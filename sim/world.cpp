@@ -205,6 +205,7 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   in_contact_.assign(robots, 0);
   crowd_.reserve(robots);
   contacts_.reserve(8 * robots);
+  partners_.resize(2 * kNeighbourCapacity);
   activity_.assign(robots, Activity::departing);
   carrying_.assign(robots, 0);
   robot_clear_until_.assign(robots, -1);
@@ -465,36 +466,43 @@ void World::move_crowd() {
 }
 
 // Pairs of crowd robots whose bodies can meet within the tick (their rims
-// closer than two drive steps), in robot order.
+// closer than two drive steps), in robot order: the crowd is in robot order,
+// and each robot's partners above it are sorted, each once (the index visits
+// a bucket two of its nine cells share twice).
 void World::find_contacts() {
   contacts_.clear();
   const double radius = scenario_.robot_radius;
+  const double reach_squared = contact_reach_ * contact_reach_;
   for (const int robot : crowd_) {
     const auto i = static_cast<std::size_t>(robot);
+    // Every candidate is written to the next free place and kept if it is a partner: no branch on the
+    // distance, which mispredicts in a crowd.
+    std::size_t found = 0;
     visit_contact_candidates(robot, [&](int other) {
-      if (other <= robot) return;
+      if (found == partners_.size()) partners_.resize(2 * found + 8);
       const auto j = static_cast<std::size_t>(other);
       const double dx = x_[j] - x_[i], dy = y_[j] - y_[i];
       const double distance_squared = dx * dx + dy * dy;
-      if (distance_squared >= contact_reach_ * contact_reach_ || distance_squared == 0) return;
-      const double distance = std::sqrt(distance_squared);
-      contacts_.push_back({robot, other, dx / distance, dy / distance, distance - 2 * radius});
+      partners_[found] = other;
+      found += static_cast<std::size_t>((other > robot) & (distance_squared < reach_squared) & (distance_squared != 0));
     });
+    if (found == 0) continue;
+    const auto first = partners_.begin(), last = first + static_cast<std::ptrdiff_t>(found);
+    for (auto p = first + 1; p < last; ++p)  // insertion sort: a robot has a few partners
+      for (auto q = p; q > first && *(q - 1) > *q; --q) std::iter_swap(q - 1, q);
+    for (auto p = first; p < last; ++p) {
+      if (p > first && *p == *(p - 1)) continue;
+      const auto j = static_cast<std::size_t>(*p);
+      const double dx = x_[j] - x_[i], dy = y_[j] - y_[i];
+      const double distance = std::sqrt(dx * dx + dy * dy);
+      contacts_.push_back({robot, *p, dx / distance, dy / distance, distance - 2 * radius});
+    }
   }
-  std::sort(contacts_.begin(), contacts_.end(), [](const BodyContact& a, const BodyContact& b) {
-    return a.first != b.first ? a.first < b.first : a.second < b.second;
-  });
-  // A pair is one contact however often the candidates gave it (the index walks a bucket two of its
-  // nine cells share twice).
-  const auto same_pair = [](const BodyContact& a, const BodyContact& b) {
-    return a.first == b.first && a.second == b.second;
-  };
-  contacts_.erase(std::unique(contacts_.begin(), contacts_.end(), same_pair), contacts_.end());
 }
 
 // The robots a crowd robot may touch this tick: those its last look found within sensing reach when that
 // look was at the last tick (the fast engine), else those in the index's 3 x 3 cells. Either way a
-// superset of the bodies within contact reach; the contacts are sorted, so the order does not matter.
+// superset of the bodies within contact reach, in any order (find_contacts sorts them).
 template <typename Visit>
 void World::visit_contact_candidates(int robot, Visit&& visit) {
   const auto i = static_cast<std::size_t>(robot);

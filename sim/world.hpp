@@ -187,6 +187,7 @@ class World {
   std::vector<std::uint8_t> in_contact_;
   std::vector<int> crowd_;  // this tick's robots not provably alone, in index order
   std::vector<BodyContact> contacts_;
+  std::vector<int> partners_;  // find_contacts' room for one robot's candidates
   ContactSolver contact_solver_;
   // The fast engine keeps at most this many neighbours a look (more: the reference's look).
   static constexpr int kNeighbourCapacity = 16;
