@@ -29,6 +29,15 @@ struct RingRays {
 std::uint32_t cast_ring_at_disc(const RingRays& rays, double centre_x, double centre_y, double radius, double range,
                        std::array<double, kRingRays>& hit);
 
+// cast_ring_at_disc at each of `count` discs of `radius`, disc n centred at (x[discs[n]], y[discs[n]]),
+// in that order; returns the rays whose hit changed at any of them. With AVX-512 (chosen when the program
+// starts) the rays and their hits stay in vector registers through all the discs; without, one
+// cast_ring_at_disc after another.
+std::uint32_t cast_ring_at_discs(const RingRays& rays, const double* x, const double* y, const int* discs, int count,
+                                 double radius, double range, std::array<double, kRingRays>& hit);
+// Whether cast_ring_at_discs runs on AVX-512 on this machine.
+bool ring_vectors_available();
+
 // The ring's rays of a robot at (x, y) heading (heading_x, heading_y): sensor_ray of each sensor k,
 // pointing along sensors[k] in the robot's frame, from the rim of a body of `radius`; all 24 at once.
 void build_ring_rays(double x, double y, double heading_x, double heading_y,

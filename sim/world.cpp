@@ -661,12 +661,7 @@ std::uint32_t World::cast_ring_at_neighbours(int robot, const int* neighbours, i
   const double body = scenario_.robot_radius;
   RingRays rays;
   build_ring_rays(x_[i], y_[i], direction_x_[i], direction_y_[i], sensor_directions_, body, rays);
-  std::uint32_t seen = 0;
-  for (int n = 0; n < count; ++n) {
-    const auto j = static_cast<std::size_t>(neighbours[n]);
-    seen |= cast_ring_at_disc(rays, x_[j], y_[j], body, scenario_.obstacle_range, hit);
-  }
-  return seen;
+  return cast_ring_at_discs(rays, x_.data(), y_.data(), neighbours, count, body, scenario_.obstacle_range, hit);
 }
 
 // Sensor k's ray from a robot at (x, y) heading (ux0, uy0) against the body

@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "sim/proximity_ring.hpp"
 #include "sim/proximity_sensor.hpp"
@@ -71,6 +73,46 @@ TEST(ProximityRing, EveryRayHitsWhereRayToDiscSaysToTheBit) {
   EXPECT_GT(hits, 10000);
   EXPECT_GT(misses, 100000);
   EXPECT_GT(inside, 5000);
+}
+
+// A look's neighbours all at once (with AVX-512 the rays and hits stay in registers) against one disc after
+// another, from none to more than a look keeps, bodies pressed into the robot and each other included.
+TEST(ProximityRing, RaysCastAtManyDiscsAtOnceHitAsDiscByDiscToTheBit) {
+  std::mt19937_64 random(20261223);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> xs(40), ys(40);
+  std::vector<int> discs(20);
+  int hits = 0, misses = 0, changed_rays = 0;
+  for (int trial = 0; trial < 5000; ++trial) {
+    const double x = 10 * unit(random) - 5, y = 10 * unit(random) - 5, heading = 2 * std::numbers::pi * unit(random);
+    const RingRays rays = rays_of(x, y, heading);
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      const double distance = 0.05 + 0.25 * unit(random), bearing = 2 * std::numbers::pi * unit(random);
+      xs[k] = x + distance * std::cos(bearing), ys[k] = y + distance * std::sin(bearing);
+    }
+    const int count = trial % 21;
+    for (int n = 0; n < count; ++n) discs[static_cast<std::size_t>(n)] = static_cast<int>(random() % xs.size());
+    std::array<double, kRingRays> expected, at_once;
+    expected.fill(std::numeric_limits<double>::infinity());
+    if (trial % 3 == 0) expected[random() % kRingRays] = 0.02 * unit(random);  // a hit from before
+    at_once = expected;
+    std::uint32_t changed = 0;
+    for (int n = 0; n < count; ++n) {
+      const auto disc = static_cast<std::size_t>(discs[static_cast<std::size_t>(n)]);
+      changed |= cast_one_by_one(rays, xs[disc], ys[disc], expected);
+    }
+    ASSERT_EQ(cast_ring_at_discs(rays, xs.data(), ys.data(), discs.data(), count, kRadius, kRange, at_once), changed)
+        << trial;
+    for (int k = 0; k < kRingRays; ++k) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(at_once[k]), std::bit_cast<std::uint64_t>(expected[k])) << trial << " " << k;
+      (std::isinf(expected[k]) ? misses : hits) += 1;
+    }
+    changed_rays += std::popcount(changed);
+  }
+  EXPECT_GT(hits, 20000);
+  EXPECT_GT(misses, 20000);
+  EXPECT_GT(changed_rays, 20000);
+  std::printf("cast_ring_at_discs on %s\n", ring_vectors_available() ? "AVX-512" : "one disc at a time");
 }
 
 TEST(ProximityRing, ARayStartingInsideTheDiscOrPointingAwaySeesNothing) {
