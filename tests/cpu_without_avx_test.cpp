@@ -19,15 +19,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/forage_process.hpp"
+
 namespace {
 
+// The command's standard output (its progress lines on standard error are left out).
 std::string output_of(const std::string& command) {
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  EXPECT_EQ(pclose(pipe), 0) << command;
-  return output;
+  const auto run = forage::test_support::run_shell("{ " + command + " 2> /dev/null; }");
+  EXPECT_EQ(run.status, 0) << command;
+  return run.output;
 }
 
 bool qemu_available() { return std::system("command -v qemu-x86_64 > /dev/null 2>&1") == 0; }

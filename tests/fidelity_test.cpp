@@ -19,6 +19,7 @@
 #include "evaluators/strategy_evaluation.hpp"
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
+#include "tests/support/forage_process.hpp"
 
 namespace forage {
 namespace {
@@ -239,20 +240,10 @@ TEST(FidelitySeeds, RunsOfConsecutiveSeedsAreJoined) {
   EXPECT_EQ(evaluators::describe_seeds({}), "");
 }
 
-struct Outcome {
-  int status;
-  std::string output;
-};
+using Outcome = test_support::Result;
 
 Outcome run_forage(const std::string& arguments, const fs::path& directory) {
-  const std::string command =
-      "cd " + directory.string() + " && " + std::string(FORAGE_BINARY) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  return test_support::run_shell("cd " + directory.string() + " && " + test_support::forage_binary() + " " + arguments);
 }
 
 TEST_F(Fidelity, HelpExampleWritesTableCsvAndPicture) {

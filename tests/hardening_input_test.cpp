@@ -22,41 +22,25 @@
 #include "sim/resource_field.hpp"
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
+#include "tests/support/forage_process.hpp"
 
 namespace forage {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int status;
-  std::string output;  // stdout and stderr
-};
+using Outcome = test_support::Result;
 
 // `timeout` turns a hang (the old reading of a FIFO) into a failure, not a stuck suite.
 Outcome run_forage(const std::string& arguments) {
-  const std::string command = "timeout -s KILL 60 " + std::string(FORAGE_BINARY) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int status = pclose(pipe);
-  if (WIFSIGNALED(status)) return {128 + WTERMSIG(status), output};
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  return test_support::run_shell("timeout -s KILL 60 " + test_support::forage_binary() + " " + arguments);
 }
 
 // With environment assignments before the command ("" for none); a command
 // starting with "bash" is run as given, otherwise it is forage's arguments.
 Outcome run_forage_with(const std::string& environment, const std::string& command) {
-  const std::string line = environment + " timeout -s KILL 60 " +
-                           (command.rfind("bash", 0) == 0 ? command : std::string(FORAGE_BINARY) + " " + command) +
-                           " 2>&1";
-  FILE* pipe = popen(line.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  const std::string program = command.rfind("bash", 0) == 0 ? command : test_support::forage_binary() + " " + command;
+  return test_support::run_shell(environment + " timeout -s KILL 60 " + program);
 }
 
 class Refusal : public ::testing::Test {

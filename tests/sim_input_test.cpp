@@ -15,25 +15,17 @@
 #include "evaluators/strategy_evaluation.hpp"
 #include "sim/scenario.hpp"
 #include "sim/strategy.hpp"
+#include "tests/support/forage_process.hpp"
 
 namespace forage {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int status;
-  std::string output;  // stdout and stderr
-};
+using Outcome = test_support::Result;
 
 Outcome run_forage(const std::string& arguments) {
-  const std::string command = std::string(FORAGE_BINARY) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  return test_support::run_shell(test_support::forage_binary() + " " + arguments);
 }
 
 class BadInput : public ::testing::Test {

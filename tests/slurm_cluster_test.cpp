@@ -46,6 +46,7 @@
 #include "core/input_error.hpp"
 #include "ga/checkpoint.hpp"
 #include "tests/support/csv_rows.hpp"
+#include "tests/support/forage_process.hpp"
 
 namespace forage {
 namespace {
@@ -88,24 +89,9 @@ std::string read_text(const fs::path& path) {
   return text.str();
 }
 
-struct ShellResult {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
+using ShellResult = test_support::Result;
 
-ShellResult shell(const std::string& command) {
-  ShellResult result;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  for (std::size_t count; (count = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) result.output.append(buffer, count);
-  const int raw = ::pclose(pipe);
-  result.status = raw != -1 && WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  if (result.status == -1)  // say why, for the failure message
-    result.output += raw == -1 ? "\n(pclose failed: " + std::string(std::strerror(errno)) + ")"
-                               : "\n(ended by signal " + std::to_string(WTERMSIG(raw)) + ")";
-  return result;
-}
+ShellResult shell(const std::string& command) { return test_support::run_shell(command); }
 
 std::string history_without_timing(const fs::path& path) {
   return test_support::history_without_clock(read_text(path));

@@ -11,7 +11,9 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -44,9 +46,28 @@ inline std::string forage_binary() {
 }
 
 struct Result {
-  int status = -1;     // exit status; -1 when ended by a signal
+  int status = -1;     // exit status; 128 + N when ended by signal N (as the shell says), -1 if it did not run
   std::string output;  // stdout and stderr
 };
+
+// Runs COMMAND through the shell to its end, its standard error with its output.
+inline Result run_shell(const std::string& command) {
+  Result result;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return {-1, "(popen failed: " + std::string(std::strerror(errno)) + ")"};
+  char buffer[4096];
+  for (std::size_t count; (count = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) result.output.append(buffer, count);
+  const int raw = ::pclose(pipe);
+  if (raw == -1) {
+    result.output += "\n(pclose failed: " + std::string(std::strerror(errno)) + ")";
+  } else if (WIFSIGNALED(raw)) {
+    result.status = 128 + WTERMSIG(raw);
+    result.output += "\n(ended by signal " + std::to_string(WTERMSIG(raw)) + ")";
+  } else {
+    result.status = WEXITSTATUS(raw);
+  }
+  return result;
+}
 
 // Runs `forage ARGUMENTS` (through the shell, so redirections work) to its end.
 inline Result forage(const std::string& arguments) {
@@ -54,7 +75,8 @@ inline Result forage(const std::string& arguments) {
   const fs::path log = process_directory() / "last_command.log";
   const std::string command = forage_binary() + " " + arguments + " > " + log.string() + " 2>&1";
   const int raw = std::system(command.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_whole_file(log.string())};
+  const int status = raw == -1 ? -1 : WIFSIGNALED(raw) ? 128 + WTERMSIG(raw) : WEXITSTATUS(raw);
+  return {status, read_whole_file(log.string())};
 }
 
 // Starts `forage ARGUMENTS` with its output in LOG and returns at once; the
