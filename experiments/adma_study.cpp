@@ -192,20 +192,17 @@ std::vector<std::string> draw_ratios(const AdmaStudyRequest& request, const std:
   return pictures;
 }
 
-// The verdict in plain words: per library and objective, the readings under
-// which ADMA is within kAdmaWithinBest of the best everywhere, and where the
-// others fall short.
-std::string verdict_markdown(const AdmaStudyRequest& request, const std::vector<AdmaStudyRow>& rows) {
-  std::string text = fmt::format(
-      "## Verdict\n\nADMA's flexibility holds under a reading when its mean is at least {:.0f}% of the best non-ADMA "
-      "algorithm's on every distribution ({} runs a cell; \"told apart\": Holm-adjusted p < {}).\n\n",
-      100 * (1 - kAdmaWithinBest), request.compare_runs, kAlpha);
+// Per library and objective, the readings under which ADMA is within kAdmaWithinBest of `ratio_of`'s
+// denominator everywhere, and where the others fall short ("- LIBRARY library, OBJECTIVE calibration
+// LABEL: holds under ..."); the readings that hold for every library and objective are kept in `everywhere`.
+std::string verdict_lines(const AdmaStudyRequest& request, const std::vector<AdmaStudyRow>& rows, const std::string& label,
+                          double (*ratio_of)(const AdmaStudyRow&), const std::string& (*best_of)(const AdmaStudyRow&),
+                          std::vector<std::string>& everywhere) {
   const auto joined = [](const std::vector<std::string>& items) {
-    std::string list;
-    for (const auto& item : items) list += (list.empty() ? "" : ", ") + item;
-    return list.empty() ? std::string("none") : list;
+    return items.empty() ? std::string("none") : fmt::format("{}", fmt::join(items, ", "));
   };
-  std::vector<std::string> everywhere = request.readings;  // holding for every library and objective
+  std::string text;
+  everywhere = request.readings;
   for (const auto& library : request.libraries)
     for (const auto objective : request.objectives) {
       std::vector<std::string> holds, short_of;
@@ -216,24 +213,52 @@ std::string verdict_markdown(const AdmaStudyRequest& request, const std::vector<
           if (row.library == library.name && row.objective == objective_tag(objective) && row.reading == reading) {
             ++cells;
             told_apart += row.p_holm < kAlpha ? 1 : 0;
-            if (!worst || row.ratio < worst->ratio) worst = &row;
+            if (!worst || ratio_of(row) < ratio_of(*worst)) worst = &row;
           }
-        if (worst && worst->ratio >= 1 - kAdmaWithinBest) {
+        if (worst && ratio_of(*worst) >= 1 - kAdmaWithinBest) {
           holds.push_back(reading);
           continue;
         }
         everywhere.erase(std::remove(everywhere.begin(), everywhere.end(), reading), everywhere.end());
         if (worst)
-          short_of.push_back(fmt::format("{} ({:.3f} of {} on {}; told apart on {} of {})", reading, worst->ratio,
-                                         worst->best, worst->distribution, told_apart, cells));
+          short_of.push_back(fmt::format("{} ({:.3f} of {} on {}; told apart from the best of all on {} of {})",
+                                         reading, ratio_of(*worst), best_of(*worst), worst->distribution, told_apart,
+                                         cells));
       }
-      text += fmt::format("- {} library, {} calibration: holds under {}; falls short under {}.\n", library.name,
-                          objective_tag(objective), joined(holds), joined(short_of));
+      text += fmt::format("- {} library, {} calibration{}: holds under {}; falls short under {}.\n", library.name,
+                          objective_tag(objective), label, joined(holds), joined(short_of));
     }
+  return text;
+}
+
+// The verdict in plain words, twice: against the best non-ADMA algorithm (the issue's "the best algorithm",
+// DDSA included) and against the best CPFA set alone (the paper's "the best specialist": ADMA chooses
+// between CPFA sets, and DDSA leads on piles).
+std::string verdict_markdown(const AdmaStudyRequest& request, const std::vector<AdmaStudyRow>& rows) {
+  std::string text = fmt::format(
+      "## Verdict\n\nADMA's flexibility holds under a reading when its mean is at least {:.0f}% of the best non-ADMA "
+      "algorithm's on every distribution ({} runs a cell; \"told apart\": Holm-adjusted p < {}).\n\n",
+      100 * (1 - kAdmaWithinBest), request.compare_runs, kAlpha);
+  std::vector<std::string> everywhere;
+  text += verdict_lines(
+      request, rows, "", [](const AdmaStudyRow& row) { return row.ratio; },
+      [](const AdmaStudyRow& row) -> const std::string& { return row.best; }, everywhere);
   text += everywhere.empty()
               ? std::string("\nNo reading keeps ADMA within that margin of the best for every library and objective "
                             "studied.\n")
-              : fmt::format("\nFor every library and objective studied, ADMA holds under: {}.\n", joined(everywhere));
+              : fmt::format("\nFor every library and objective studied, ADMA holds under: {}.\n",
+                            fmt::join(everywhere, ", "));
+  text += fmt::format("\nAgainst the best CPFA set alone (the paper's \"best specialist\"), at least {:.0f}% of its "
+                      "mean on every distribution:\n\n",
+                      100 * (1 - kAdmaWithinBest));
+  text += verdict_lines(
+      request, rows, " against the best CPFA set", [](const AdmaStudyRow& row) { return row.ratio_to_best_cpfa; },
+      [](const AdmaStudyRow& row) -> const std::string& { return row.best_cpfa; }, everywhere);
+  text += everywhere.empty()
+              ? std::string("\nNo reading keeps ADMA within that margin of the best CPFA set for every library and "
+                            "objective studied.\n")
+              : fmt::format("\nFor every library and objective studied, ADMA holds against the best CPFA set under: {}.\n",
+                            fmt::join(everywhere, ", "));
   return text + "\n";
 }
 

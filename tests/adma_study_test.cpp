@@ -326,27 +326,31 @@ TEST(AdmaStudy, RunsEveryReadingAndResumesToTheSameTable) {
     EXPECT_EQ(rows[r][column(rows, "best_cpfa")].rfind("CPFA_", 0), 0u) << rows[r][column(rows, "best_cpfa")];
     EXPECT_LE(cpfa_mean, best);
     EXPECT_NEAR(to_cpfa, cpfa_mean > 0 ? mean / cpfa_mean : 1.0, 1e-9);
-    if (rows[r][column(rows, "best")].rfind("CPFA_", 0) == 0) EXPECT_EQ(rows[r][column(rows, "best_cpfa")], rows[r][column(rows, "best")]);
-  }
-  // The verdict: a reading is said to hold exactly when its worst ratio is within kAdmaWithinBest of the best.
-  const std::string report_text = read_whole_file((dir / "report.md").string());
-  for (const char* library : {"published", "evolved"})
-    for (const char* objective : {"ratio", "shares"}) {
-      const std::string head = fmt::format("- {} library, {} calibration: holds under ", library, objective);
-      const std::size_t at = report_text.find(head);
-      ASSERT_NE(at, std::string::npos) << head << "\n" << report_text;
-      const std::string line = report_text.substr(at, report_text.find('\n', at) - at);
-      const std::string holds = line.substr(head.size(), line.find("; falls short under ") - head.size());
-      for (const char* reading : {"today", "gate"}) {
-        double worst = 1e300;
-        for (std::size_t r = 1; r < rows.size(); ++r)
-          if (rows[r][column(rows, "library")] == library && rows[r][column(rows, "objective")] == objective &&
-              rows[r][column(rows, "reading")] == reading)
-            worst = std::min(worst, std::stod(rows[r][column(rows, "ratio")]));
-        const bool listed = (", " + holds + ",").find(std::string(", ") + reading + ",") != std::string::npos;
-        EXPECT_EQ(listed, worst >= 1 - experiments::kAdmaWithinBest) << line << " worst " << worst;
-      }
+    if (rows[r][column(rows, "best")].rfind("CPFA_", 0) == 0) {
+      EXPECT_EQ(rows[r][column(rows, "best_cpfa")], rows[r][column(rows, "best")]);
     }
+  }
+  // The verdict: a reading is said to hold exactly when its worst ratio is within kAdmaWithinBest of the best,
+  // once against the best of all and once against the best CPFA set.
+  const std::string report_text = read_whole_file((dir / "report.md").string());
+  for (const auto& [label, ratio_column] : {std::pair{"", "ratio"}, std::pair{" against the best CPFA set", "ratio_to_best_cpfa"}})
+    for (const char* library : {"published", "evolved"})
+      for (const char* objective : {"ratio", "shares"}) {
+        const std::string head = fmt::format("- {} library, {} calibration{}: holds under ", library, objective, label);
+        const std::size_t at = report_text.find(head);
+        ASSERT_NE(at, std::string::npos) << head << "\n" << report_text;
+        const std::string line = report_text.substr(at, report_text.find('\n', at) - at);
+        const std::string holds = line.substr(head.size(), line.find("; falls short under ") - head.size());
+        for (const char* reading : {"today", "gate"}) {
+          double worst = 1e300;
+          for (std::size_t r = 1; r < rows.size(); ++r)
+            if (rows[r][column(rows, "library")] == library && rows[r][column(rows, "objective")] == objective &&
+                rows[r][column(rows, "reading")] == reading)
+              worst = std::min(worst, std::stod(rows[r][column(rows, ratio_column)]));
+          const bool listed = (", " + holds + ",").find(std::string(", ") + reading + ",") != std::string::npos;
+          EXPECT_EQ(listed, worst >= 1 - experiments::kAdmaWithinBest) << line << " worst " << worst;
+        }
+      }
   EXPECT_NE(report_text.find("## Verdict"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "ratio_to_best_published_shares.png"));
   EXPECT_EQ(read_whole_file((dir / "table.csv").string()).rfind("# forage ", 0), 0u) << "no provenance";
