@@ -9,6 +9,7 @@ add_library(forage_sim STATIC
   resource_layout.cpp
   pheromone_board.cpp
   robot_index.cpp
+  robots_within.cpp
   cpfa_controller.cpp
   navigation.cpp
   ddsa_controller.cpp

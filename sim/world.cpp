@@ -2,6 +2,7 @@
 
 #include "sim/proximity_ring.hpp"
 #include "sim/proximity_sensor.hpp"
+#include "sim/robots_within.hpp"
 #include "sim/signed_zero.hpp"
 
 #include <algorithm>
@@ -237,6 +238,7 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   place_start_grid();
   robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
   coarse_robot_index_.insert_all(x_.data(), y_.data(), scenario_.robots);
+  static_assert(kAllPairsRobots <= kRobotsWithinLimit);
   all_pairs_ = scenario_.robots <= kAllPairsRobots;
   place_initial_resources(distribution);
   robot_arrays_ = {x_.data(), y_.data(), heading_.data(), carrying_.data(), wheels_.data(), activity_.data(),
@@ -515,14 +517,11 @@ void World::visit_contact_candidates(int robot, Visit&& visit) {
   robot_index_.visit_near(x_[i], y_[i], visit);
 }
 
-// The robots within `reach` of `robot`, each once.
+// The robots within `reach` of `robot`, each once, in index order.
 template <typename Visit>
 void World::visit_robots_within(int robot, double reach, Visit&& visit) {
-  const auto i = static_cast<std::size_t>(robot);
-  for (std::size_t other = 0; other < x_.size(); ++other) {
-    const double dx = x_[other] - x_[i], dy = y_[other] - y_[i];
-    if (other != i && dx * dx + dy * dy < reach * reach) visit(static_cast<int>(other));
-  }
+  const RobotsWithin near = robots_within(x_.data(), y_.data(), scenario_.robots, robot, reach * reach);
+  for (std::uint64_t bits = near.robots; bits != 0; bits &= bits - 1) visit(std::countr_zero(bits));
 }
 
 void World::enable_profiling(bool on) {
@@ -622,7 +621,13 @@ ProximityVector World::sense_proximity_fast(int robot) {
   // The cell list visits the hash's robots (its buckets are the hash's), in another order, which reaches
   // nothing: the closest distance, the count and the rays' hits are minima, counts and unions.
   if (all_pairs()) {
-    for (std::size_t other = 0; other < x_.size(); ++other) visit(static_cast<int>(other), x_[other], y_[other]);
+    const RobotsWithin near = robots_within(x_.data(), y_.data(), scenario_.robots, robot, reach_squared);
+    closest_bits = std::bit_cast<std::uint64_t>(near.closest_squared);
+    count = std::popcount(near.robots);
+    if (count <= kNeighbourCapacity) {
+      int n = 0;
+      for (std::uint64_t bits = near.robots; bits != 0; bits &= bits - 1) neighbours[n++] = std::countr_zero(bits);
+    }
   } else if (scan_cells_) {
     robot_index_.sort_cells(x_.data(), y_.data());
     robot_index_.visit_cells_near(x, y, visit);
