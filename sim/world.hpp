@@ -211,8 +211,9 @@ class World {
   // A small swarm's fast engine reads every robot's position instead of the indexes (a pass over a few
   // dozen positions), and then does not keep them current: a look's neighbours are the robots within
   // reach, and a robot is proved alone from its nearest robot of all. The indexes are brought up to date
-  // at the first step of another engine.
-  static constexpr int kAllPairsRobots = 32;
+  // at the first step of another engine. 48 robots at the default density measured 0.93 of the indexes'
+  // engine (64 robots 0.96; 48 in an 8 m arena, a crowd all along, 1.02), so the fidelity table's 48 pay.
+  static constexpr int kAllPairsRobots = 48;
   bool all_pairs_ = false;       // robots <= kAllPairsRobots
   bool indexes_current_ = true;  // both indexes hold every robot's position
 

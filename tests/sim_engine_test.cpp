@@ -122,7 +122,7 @@ TEST(FastEngine, EqualsReferenceInALargeSwarm) {
 // date. Checked tick by tick against a world on the reference engine all along, for a small swarm and
 // one that keeps its indexes.
 TEST(FastEngine, SwitchingEnginesMidRunChangesNothing) {
-  for (const int robots : {24, 48}) {
+  for (const int robots : {24, 60}) {  // the fast engine of 48 robots or fewer keeps no index
     Scenario scenario = default_scenario();
     scenario.robots = robots;
     scenario.start_columns = robots / 4;
