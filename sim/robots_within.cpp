@@ -13,16 +13,16 @@ namespace {
 constexpr std::uint64_t kInfinityBits = std::bit_cast<std::uint64_t>(std::numeric_limits<double>::infinity());
 
 bool vectors_available() {
-  static const bool available = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  static const bool available = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                                __builtin_cpu_supports("avx512vl");
   return available;
 }
 
 // Eight robots a vector; the lanes past the count and self's own lane take no part. The closest distance is
 // an unsigned minimum of the squares' bits: squares are never negative (nor -0, nor NaN), and non-negative
 // doubles order as their bits do.
-__attribute__((target("avx512f,avx512dq"))) RobotsWithin robots_within_in_vectors(const double* x, const double* y,
-                                                                                  int count, int self,
-                                                                                  double reach_squared) {
+__attribute__((target("avx512f,avx512dq,avx512vl"))) RobotsWithin robots_within_in_vectors(
+    const double* x, const double* y, int count, int self, double reach_squared) {
   const __m512d own_x = _mm512_set1_pd(x[self]), own_y = _mm512_set1_pd(y[self]);
   const __m512d reach = _mm512_set1_pd(reach_squared);
   __m512i closest = _mm512_set1_epi64(static_cast<long long>(kInfinityBits));
@@ -37,9 +37,12 @@ __attribute__((target("avx512f,avx512dq"))) RobotsWithin robots_within_in_vector
     closest = _mm512_mask_min_epu64(closest, lanes, closest, _mm512_castpd_si512(squared));
     robots |= static_cast<std::uint64_t>(_mm512_mask_cmp_pd_mask(lanes, squared, reach, _CMP_LT_OQ)) << j;
   }
-  alignas(64) std::uint64_t lane_closest[8];
-  _mm512_store_si512(lane_closest, closest);
-  return {robots, std::bit_cast<double>(*std::min_element(lane_closest, lane_closest + 8))};
+  // The eight lanes' minimum in halves: 8 -> 4 -> 2 -> 1.
+  const __m256i low = _mm512_maskz_extracti64x4_epi64(0xf, closest, 0);
+  const __m256i four = _mm256_min_epu64(low, _mm512_maskz_extracti64x4_epi64(0xf, closest, 1));
+  const __m128i two = _mm_min_epu64(_mm256_castsi256_si128(four), _mm256_extracti128_si256(four, 1));
+  const __m128i one = _mm_min_epu64(two, _mm_unpackhi_epi64(two, two));
+  return {robots, std::bit_cast<double>(static_cast<std::uint64_t>(_mm_cvtsi128_si64(one)))};
 }
 
 }  // namespace

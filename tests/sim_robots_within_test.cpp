@@ -16,7 +16,8 @@ namespace forage::sim {
 namespace {
 
 // What a look computed robot by robot before: its expression, its comparison.
-RobotsWithin robot_by_robot(const std::vector<double>& x, const std::vector<double>& y, int self, double reach_squared) {
+RobotsWithin robot_by_robot(const std::vector<double>& x, const std::vector<double>& y, int self,
+                            double reach_squared) {
   RobotsWithin expected;
   expected.closest_squared = std::numeric_limits<double>::infinity();
   for (int j = 0; j < static_cast<int>(x.size()); ++j) {
@@ -62,7 +63,8 @@ TEST(RobotsWithin, NameEveryOtherRobotCloserThanTheReachAndTheNearestToTheBit) {
     for (const RobotsWithin& found : {robots_within(x.data(), y.data(), count, self, reach_squared),
                                       robots_within_one_by_one(x.data(), y.data(), count, self, reach_squared)}) {
       ASSERT_EQ(found.robots, expected.robots) << "trial " << trial << ", " << count << " robots";
-      ASSERT_EQ(std::bit_cast<std::uint64_t>(found.closest_squared), std::bit_cast<std::uint64_t>(expected.closest_squared))
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(found.closest_squared),
+                std::bit_cast<std::uint64_t>(expected.closest_squared))
           << "trial " << trial << ", " << count << " robots";
     }
   }
