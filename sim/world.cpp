@@ -373,7 +373,9 @@ void World::find_crowd_neighbours() {
 
 // This tick's wheel command, taken up one tenth of a tick late: the planned
 // velocity and turn. A robot that no other can touch this tick moves now.
-void World::plan_motion(int robot) {
+// A lone robot's physics is this and the few functions it calls, all inlined
+// into the physics loop (GCC kept them calls: 0.95-0.97 of the default hour).
+[[gnu::always_inline]] inline void World::plan_motion(int robot) {
   const auto i = static_cast<std::size_t>(robot);
   const Wheels now = wheels_[i], before = previous_wheels_[i];
   previous_wheels_[i] = now;
@@ -403,7 +405,7 @@ void World::plan_motion(int robot) {
 
 // A robot that touches no one this tick: it drives and turns as commanded
 // (the same arithmetic whether it was proved alone or found no contact).
-void World::move_freely(int robot, double distance, double angle, double velocity_x, double velocity_y) {
+[[gnu::always_inline]] inline void World::move_freely(int robot, double distance, double angle, double velocity_x, double velocity_y) {
   const auto i = static_cast<std::size_t>(robot);
   if (distance != 0.0 && !drive(robot, distance)) velocity_x = velocity_y = 0.0;  // the arena's edge
   body_velocity_x_[i] = velocity_x, body_velocity_y_[i] = velocity_y;
@@ -536,13 +538,13 @@ void World::enable_profiling(bool on) {
   clock_cost_ = cheapest;
 }
 
-void World::rotate(int robot, double angle) {
+[[gnu::always_inline]] inline void World::rotate(int robot, double angle) {
   const auto i = static_cast<std::size_t>(robot);
   heading_[i] = wrap_angle(heading_[i] + angle);
   direction_stale_[i] = 1;  // recomputed when next needed: turns come in runs
 }
 
-void World::refresh_direction(std::size_t robot) {
+[[gnu::always_inline]] inline void World::refresh_direction(std::size_t robot) {
   if (!direction_stale_[robot]) return;
   // One read of the heading, so the compiler makes both of one sincos call (glibc's sincos gives
   // cos's and sin's results to the bit).
@@ -554,7 +556,7 @@ void World::refresh_direction(std::size_t robot) {
 
 // A robot that no other body can reach this tick drives as commanded; false
 // when the arena's edge stops it (it stays where it is).
-bool World::drive(int robot, double distance) {
+[[gnu::always_inline]] inline bool World::drive(int robot, double distance) {
   const auto i = static_cast<std::size_t>(robot);
   const double x = x_[i] + direction_x_[i] * distance;
   const double y = y_[i] + direction_y_[i] * distance;
@@ -563,7 +565,7 @@ bool World::drive(int robot, double distance) {
   return true;
 }
 
-void World::place(int robot, double x, double y, double distance) {
+[[gnu::always_inline]] inline void World::place(int robot, double x, double y, double distance) {
   const auto i = static_cast<std::size_t>(robot);
   x_[i] = x;
   y_[i] = y;
