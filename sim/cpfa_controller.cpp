@@ -74,7 +74,7 @@ void CpfaController::step(int index, RobotIo& io) {
   switch (robot.state) {
     case State::departing: depart(robot, io); break;
     case State::searching:
-      if (io.tick() % settings_.decision_ticks == 0) search(robot, io);
+      if (decision_tick(io)) search(robot, io);
       break;
     case State::surveying: survey(robot, io); break;
     case State::returning: go_home(robot, io); break;
@@ -86,10 +86,10 @@ void CpfaController::step(int index, RobotIo& io) {
 // Every robot starts here with the nest centre as its target, so it first
 // drives there and only then picks a wall to head for (CPFA-ARGoS's start).
 void CpfaController::depart(Robot& robot, RobotIo& io) {
-  const bool decision_tick = io.tick() % settings_.decision_ticks == 0;
-  if (!robot.informed && !decision_tick) return;
+  const bool decision = decision_tick(io);
+  if (!robot.informed && !decision) return;
   const bool arrived = navigation_.at_target(robot.navigator, io);
-  if (decision_tick && !robot.informed) {
+  if (decision && !robot.informed) {
     const bool heading_for_nest = robot.navigator.target_x == 0.0 && robot.navigator.target_y == 0.0;
     if (!heading_for_nest && io.random().uniform() < parameters(robot).probability_of_switching_to_search) {
       navigation_.stop(robot.navigator);

@@ -58,6 +58,15 @@ class CpfaController {
   };
 
   const CpfaParameters& parameters(const Robot& robot) const;
+  // Whether this tick is a decision tick, worked out at the first robot's step of the tick (a division, not
+  // one for each robot).
+  bool decision_tick(const RobotIo& io) {
+    if (io.tick() != decision_checked_tick_) {
+      decision_checked_tick_ = io.tick();
+      is_decision_tick_ = io.tick() % settings_.decision_ticks == 0;
+    }
+    return is_decision_tick_;
+  }
   void depart(Robot& robot, RobotIo& io);
   void search(Robot& robot, RobotIo& io);
   void survey(Robot& robot, RobotIo& io);
@@ -82,6 +91,8 @@ class CpfaController {
   static SurveyHeadings survey_headings();
   SurveyHeadings survey_headings_;
   std::vector<Robot> robots_;
+  std::int64_t decision_checked_tick_ = -1;
+  bool is_decision_tick_ = false;
 };
 
 }  // namespace forage::sim

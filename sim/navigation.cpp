@@ -19,17 +19,6 @@ constexpr double kOutsideConeSlope = 0.7812856265067174;
 // CPFA-ARGoS's turn-time estimate: arc length = 0.105 m x angle in degrees.
 constexpr double kTurnArcPerDegree = 0.105;
 
-Wheels wheels_for(Move move) {
-  switch (move) {
-    case Move::left: return Wheels::turn_left;
-    case Move::right: return Wheels::turn_right;
-    case Move::forward: return Wheels::forward;
-    case Move::backward: return Wheels::backward;
-    case Move::stop: break;
-  }
-  return Wheels::stopped;
-}
-
 }  // namespace
 
 double signed_normalize(double angle) {
@@ -50,39 +39,16 @@ void Navigation::set_target(Navigator& navigator, RobotIo& io, double x, double 
   navigator.target_y = y;
 }
 
-void Navigation::stop(Navigator& navigator) const {
-  navigator.move = Move::stop;
-  navigator.ticks_left = 0;
-}
-
 bool Navigation::at_target(const Navigator& navigator, const RobotIo& io) const {
   return length_below(navigator.target_x - io.x(), navigator.target_y - io.y(), settings_.arrival_tolerance);
 }
 
-void Navigation::step(Navigator& navigator, RobotIo& io) const {
-  avoid_collision(navigator, io);
-  if (navigator.move == Move::stop) {
-    io.set_wheels(Wheels::stopped);
-    plan_next_move(navigator, io);
-    return;
-  }
-  // The wheels are not touched on the tick a move runs out: they keep their
-  // speed one more tick, as CPFA-ARGoS's do.
-  if (navigator.ticks_left-- <= 0) {
-    stop(navigator);
-    return;
-  }
-  io.set_wheels(wheels_for(navigator.move));
-}
-
-bool Navigation::avoid_collision(Navigator& navigator, RobotIo& io) const {
-  const ProximityVector reading = io.proximity();
-  if (reading.x == 0.0 && reading.y == 0.0) return false;
+void Navigation::avoid_collision(Navigator& navigator, RobotIo& io, ProximityVector reading) const {
   // Outside the cone for certain (the angle is 90 degrees or more, or clearly
   // beyond 37.5): the atan2 below would say so too, so it is skipped.
-  if (reading.x <= 0.0 || std::abs(reading.y) > kOutsideConeSlope * reading.x) return false;
+  if (reading.x <= 0.0 || std::abs(reading.y) > kOutsideConeSlope * reading.x) return;
   const double angle = std::atan2(reading.y, reading.x) * kDegreesPerRadian;
-  if (angle < -kAvoidanceConeDegrees || angle > kAvoidanceConeDegrees) return false;
+  if (angle < -kAvoidanceConeDegrees || angle > kAvoidanceConeDegrees) return;
   stop(navigator);
   navigator.has_pending = true;
   navigator.pending = Move::forward;
@@ -92,7 +58,6 @@ bool Navigation::avoid_collision(Navigator& navigator, RobotIo& io) const {
   else
     turn_right(navigator, kAvoidanceConeDegrees + angle);
   io.record_collision();
-  return true;
 }
 
 void Navigation::plan_next_move(Navigator& navigator, RobotIo& io) const {

@@ -62,14 +62,44 @@ class Navigation {
   // position as the target and turns right 37.5 degrees (CPFA-ARGoS's rule).
   void set_target(Navigator& navigator, RobotIo& io, double x, double y) const;
   // Ends the current move (the wheels keep turning until the next step sets them).
-  void stop(Navigator& navigator) const;
+  void stop(Navigator& navigator) const {
+    navigator.move = Move::stop;
+    navigator.ticks_left = 0;
+  }
   // Closer to the target than the arrival tolerance.
   bool at_target(const Navigator& navigator, const RobotIo& io) const;
-  // One tick: proximity check, then the current move (sets the wheels).
-  void step(Navigator& navigator, RobotIo& io) const;
+  // One tick: proximity check, then the current move (sets the wheels). Inline: a robot on its own
+  // spends most of its ticks here, counting its move down.
+  void step(Navigator& navigator, RobotIo& io) const {
+    const ProximityVector reading = io.proximity();
+    if (reading.x != 0.0 || reading.y != 0.0) avoid_collision(navigator, io, reading);
+    if (navigator.move == Move::stop) {
+      io.set_wheels(Wheels::stopped);
+      plan_next_move(navigator, io);
+      return;
+    }
+    // The wheels are not touched on the tick a move runs out: they keep their
+    // speed one more tick, as CPFA-ARGoS's do.
+    if (navigator.ticks_left-- <= 0) {
+      stop(navigator);
+      return;
+    }
+    io.set_wheels(wheels_for(navigator.move));
+  }
 
  private:
-  bool avoid_collision(Navigator& navigator, RobotIo& io) const;
+  static Wheels wheels_for(Move move) {
+    switch (move) {
+      case Move::left: return Wheels::turn_left;
+      case Move::right: return Wheels::turn_right;
+      case Move::forward: return Wheels::forward;
+      case Move::backward: return Wheels::backward;
+      case Move::stop: break;
+    }
+    return Wheels::stopped;
+  }
+  // A reading other than zero: turns away when it points into the cone ahead.
+  void avoid_collision(Navigator& navigator, RobotIo& io, ProximityVector reading) const;
   void plan_next_move(Navigator& navigator, RobotIo& io) const;
   void take_up(Navigator& navigator, Move move, double size) const;
   void turn_left(Navigator& navigator, double degrees) const;
