@@ -16,8 +16,8 @@ void ContactSolver::configure(const ContactSettings& settings, int robots) {
   bodies_.reserve(count);
   place_.assign(count, 0);
   listed_.assign(count, 0);
-  velocity_.reserve(2 * count);
-  wheel_impulse_.reserve(2 * count);
+  velocity_.reserve(2 * count + 2);  // and the waves' spare body
+  wheel_impulse_.reserve(2 * count + 2);
   last_wave_.reserve(count);
   // A body touches at most six others of its size without overlapping; a
   // crowd pressed together may hold a few more.
@@ -54,9 +54,11 @@ void ContactSolver::solve(const std::vector<BodyContact>& contacts, const double
       velocity_.push_back(velocity_x[i]), velocity_.push_back(velocity_y[i]);
     }
   }
-  wheel_impulse_.assign(velocity_.size(), 0.0);
   // Waves pay where there are enough contacts to fill the vectors.
   const bool waves = use_vectors_ && contacts.size() >= 16;
+  // The waves' padding contacts act on a body of their own past the others, never read.
+  if (waves) velocity_.push_back(0.0), velocity_.push_back(0.0);
+  wheel_impulse_.assign(velocity_.size(), 0.0);
   arrange(contacts, spin, waves);
   const auto contact_pass = [&] {
     if (waves) {
@@ -88,10 +90,7 @@ void ContactSolver::solve(const std::vector<BodyContact>& contacts, const double
 // The contacts into their slots: in contact order, or wave by wave, a contact's wave one past the latest
 // wave of either body's earlier contacts (a counting sort, contact order within a wave).
 void ContactSolver::arrange(const std::vector<BodyContact>& contacts, const double* spin, bool waves) {
-  const std::size_t count = contacts.size(), room = count + 7;
-  for (auto* array : {&first_, &second_}) array->assign(room, 0);
-  for (auto* array : {&normal_x_, &normal_y_, &allowed_approach_, &rim_spin_, &normal_impulse_, &friction_impulse_})
-    array->assign(room, 0.0);
+  const std::size_t count = contacts.size();
   const auto place = [&](std::size_t c) {
     const BodyContact& contact = contacts[c];
     const std::array<int, 2> places = {place_[static_cast<std::size_t>(contact.first)],
@@ -111,13 +110,21 @@ void ContactSolver::arrange(const std::vector<BodyContact>& contacts, const doub
       wave_of_[c] = last_wave_[first] = last_wave_[second] = wave;
       wave_count = std::max(wave_count, wave + 1);
     }
+    // Each wave padded to whole vectors of eight.
     wave_begin_.assign(static_cast<std::size_t>(wave_count) + 1, 0);
     for (const int wave : wave_of_) ++wave_begin_[static_cast<std::size_t>(wave) + 1];
-    for (std::size_t w = 0; w < static_cast<std::size_t>(wave_count); ++w) wave_begin_[w + 1] += wave_begin_[w];
+    for (std::size_t w = 0; w < static_cast<std::size_t>(wave_count); ++w)
+      wave_begin_[w + 1] = wave_begin_[w] + (wave_begin_[w + 1] + 7) / 8 * 8;
     last_wave_.assign(wave_begin_.begin(), wave_begin_.end() - 1);  // reused: each wave's next slot
   } else {
     last_wave_.assign(1, 0);
   }
+  // Slots no contact takes (a wave's padding) act on the spare body past the others, with no impulse.
+  const auto room = static_cast<std::size_t>(wave_begin_.back());
+  const int spare = 2 * static_cast<int>(bodies_.size());
+  for (auto* array : {&first_, &second_}) array->assign(room, spare);
+  for (auto* array : {&normal_x_, &normal_y_, &allowed_approach_, &rim_spin_, &normal_impulse_, &friction_impulse_})
+    array->assign(room, 0.0);
   for (std::size_t c = 0; c < count; ++c) {
     const auto slot = static_cast<std::size_t>(last_wave_[static_cast<std::size_t>(wave_of_[c])]++);
     const BodyContact& contact = contacts[c];
@@ -192,62 +199,85 @@ void ContactSolver::apply_wheels(std::size_t body, double target_x, double targe
   accumulated[1] = impulse_y;
 }
 
+namespace {
+
+// Eight bodies' velocities, each an (x, y) pair at velocity + body[k], as their x and y: four pairs in each
+// of two vectors, then the x's and the y's picked out; and back.
+__attribute__((target("avx512f,avx512dq"), always_inline)) inline void load_velocities(
+    const double* velocity, const std::int32_t* body, __m512d& x, __m512d& y) {
+  __m512d first_four = _mm512_zextpd128_pd512(_mm_loadu_pd(velocity + body[0]));
+  first_four = _mm512_insertf64x2(first_four, _mm_loadu_pd(velocity + body[1]), 1);
+  first_four = _mm512_insertf64x2(first_four, _mm_loadu_pd(velocity + body[2]), 2);
+  first_four = _mm512_insertf64x2(first_four, _mm_loadu_pd(velocity + body[3]), 3);
+  __m512d last_four = _mm512_zextpd128_pd512(_mm_loadu_pd(velocity + body[4]));
+  last_four = _mm512_insertf64x2(last_four, _mm_loadu_pd(velocity + body[5]), 1);
+  last_four = _mm512_insertf64x2(last_four, _mm_loadu_pd(velocity + body[6]), 2);
+  last_four = _mm512_insertf64x2(last_four, _mm_loadu_pd(velocity + body[7]), 3);
+  x = _mm512_permutex2var_pd(first_four, _mm512_setr_epi64(0, 2, 4, 6, 8, 10, 12, 14), last_four);
+  y = _mm512_permutex2var_pd(first_four, _mm512_setr_epi64(1, 3, 5, 7, 9, 11, 13, 15), last_four);
+}
+
+__attribute__((target("avx512f,avx512dq"), always_inline)) inline void store_velocities(
+    double* velocity, const std::int32_t* body, __m512d x, __m512d y) {
+  const __m512d first_four = _mm512_permutex2var_pd(x, _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11), y);
+  const __m512d last_four = _mm512_permutex2var_pd(x, _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15), y);
+  _mm_storeu_pd(velocity + body[0], _mm512_extractf64x2_pd(first_four, 0));
+  _mm_storeu_pd(velocity + body[1], _mm512_extractf64x2_pd(first_four, 1));
+  _mm_storeu_pd(velocity + body[2], _mm512_extractf64x2_pd(first_four, 2));
+  _mm_storeu_pd(velocity + body[3], _mm512_extractf64x2_pd(first_four, 3));
+  _mm_storeu_pd(velocity + body[4], _mm512_extractf64x2_pd(last_four, 0));
+  _mm_storeu_pd(velocity + body[5], _mm512_extractf64x2_pd(last_four, 1));
+  _mm_storeu_pd(velocity + body[6], _mm512_extractf64x2_pd(last_four, 2));
+  _mm_storeu_pd(velocity + body[7], _mm512_extractf64x2_pd(last_four, 3));
+}
+
+}  // namespace
+
 // apply_contact's operations, in its order, on eight contacts of a wave at once (their bodies' velocities
-// gathered and scattered back: no two share a body). std::max(v, 0) is (v < 0 ? 0 : v), std::clamp(v,
-// lo, hi) is min(max(v, lo), hi) with std::max(v, lo) = (v < lo ? lo : v) and std::min(m, hi) = (hi < m ?
-// hi : m): the same blends here; -x flips the sign bit, as negation does.
+// loaded and stored back pair by pair: no two share a body but the padding's spare). std::max(v, 0) is
+// (v < 0 ? 0 : v), std::clamp(v, lo, hi) is min(max(v, lo), hi) with std::max(v, lo) = (v < lo ? lo : v)
+// and std::min(m, hi) = (hi < m ? hi : m): the same blends here; -x flips the sign bit, as negation does.
 __attribute__((target("avx512f,avx512dq"))) void ContactSolver::apply_contacts_in_waves() {
   double* velocity = velocity_.data();
   const __m512d inverse_mass = _mm512_set1_pd(inverse_mass_), pair_mass = _mm512_set1_pd(pair_mass_);
   const __m512d friction_coefficient = _mm512_set1_pd(settings_.friction), zero = _mm512_setzero_pd();
   const __m512d sign = _mm512_set1_pd(-0.0);
-  const __m256i one = _mm256_set1_epi32(1);
-  for (std::size_t w = 0; w + 1 < wave_begin_.size(); ++w) {
-    const int end = wave_begin_[w + 1];
-    for (int c = wave_begin_[w]; c < end; c += 8) {
-      const __mmask8 lanes = end - c >= 8 ? 0xff : static_cast<__mmask8>((1u << (end - c)) - 1);
-      const __m256i first = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(first_.data() + c));
-      const __m256i second = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(second_.data() + c));
-      const __m256i first_y = _mm256_add_epi32(first, one), second_y = _mm256_add_epi32(second, one);
-      __m512d ax = _mm512_mask_i32gather_pd(zero, lanes, first, velocity, 8);
-      __m512d ay = _mm512_mask_i32gather_pd(zero, lanes, first_y, velocity, 8);
-      __m512d bx = _mm512_mask_i32gather_pd(zero, lanes, second, velocity, 8);
-      __m512d by = _mm512_mask_i32gather_pd(zero, lanes, second_y, velocity, 8);
-      const __m512d nx = _mm512_loadu_pd(normal_x_.data() + c), ny = _mm512_loadu_pd(normal_y_.data() + c);
-      const __m512d old_normal = _mm512_loadu_pd(normal_impulse_.data() + c);
-      const __m512d separating = _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(bx, ax), nx),
-                                               _mm512_mul_pd(_mm512_sub_pd(by, ay), ny));
-      const __m512d pressed = _mm512_sub_pd(
-          old_normal, _mm512_mul_pd(_mm512_add_pd(separating, _mm512_loadu_pd(allowed_approach_.data() + c)), pair_mass));
-      const __m512d new_normal = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(pressed, zero, _CMP_LT_OQ), pressed, zero);
-      const __m512d normal = _mm512_sub_pd(new_normal, old_normal);
-      const __m512d push_x = _mm512_mul_pd(_mm512_mul_pd(normal, nx), inverse_mass);
-      const __m512d push_y = _mm512_mul_pd(_mm512_mul_pd(normal, ny), inverse_mass);
-      ax = _mm512_sub_pd(ax, push_x), ay = _mm512_sub_pd(ay, push_y);
-      bx = _mm512_add_pd(bx, push_x), by = _mm512_add_pd(by, push_y);
-      const __m512d tx = _mm512_xor_pd(ny, sign), ty = nx;
-      const __m512d sliding = _mm512_sub_pd(_mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(bx, ax), tx),
-                                                          _mm512_mul_pd(_mm512_sub_pd(by, ay), ty)),
-                                            _mm512_loadu_pd(rim_spin_.data() + c));
-      const __m512d limit = _mm512_mul_pd(friction_coefficient, new_normal);
-      const __m512d low = _mm512_xor_pd(limit, sign);
-      const __m512d old_friction = _mm512_loadu_pd(friction_impulse_.data() + c);
-      const __m512d wanted = _mm512_sub_pd(old_friction, _mm512_mul_pd(sliding, pair_mass));
-      const __m512d at_least = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(wanted, low, _CMP_LT_OQ), wanted, low);
-      const __m512d new_friction =
-          _mm512_mask_blend_pd(_mm512_cmp_pd_mask(limit, at_least, _CMP_LT_OQ), at_least, limit);
-      const __m512d friction = _mm512_sub_pd(new_friction, old_friction);
-      const __m512d drag_x = _mm512_mul_pd(_mm512_mul_pd(friction, tx), inverse_mass);
-      const __m512d drag_y = _mm512_mul_pd(_mm512_mul_pd(friction, ty), inverse_mass);
-      ax = _mm512_sub_pd(ax, drag_x), ay = _mm512_sub_pd(ay, drag_y);
-      bx = _mm512_add_pd(bx, drag_x), by = _mm512_add_pd(by, drag_y);
-      _mm512_mask_i32scatter_pd(velocity, lanes, first, ax, 8);
-      _mm512_mask_i32scatter_pd(velocity, lanes, first_y, ay, 8);
-      _mm512_mask_i32scatter_pd(velocity, lanes, second, bx, 8);
-      _mm512_mask_i32scatter_pd(velocity, lanes, second_y, by, 8);
-      _mm512_mask_storeu_pd(normal_impulse_.data() + c, lanes, new_normal);
-      _mm512_mask_storeu_pd(friction_impulse_.data() + c, lanes, new_friction);
-    }
+  const int end = wave_begin_.back();
+  for (int c = 0; c < end; c += 8) {
+    __m512d ax, ay, bx, by;
+    load_velocities(velocity, first_.data() + c, ax, ay);
+    load_velocities(velocity, second_.data() + c, bx, by);
+    const __m512d nx = _mm512_loadu_pd(normal_x_.data() + c), ny = _mm512_loadu_pd(normal_y_.data() + c);
+    const __m512d old_normal = _mm512_loadu_pd(normal_impulse_.data() + c);
+    const __m512d separating = _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(bx, ax), nx),
+                                             _mm512_mul_pd(_mm512_sub_pd(by, ay), ny));
+    const __m512d pressed = _mm512_sub_pd(
+        old_normal, _mm512_mul_pd(_mm512_add_pd(separating, _mm512_loadu_pd(allowed_approach_.data() + c)), pair_mass));
+    const __m512d new_normal = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(pressed, zero, _CMP_LT_OQ), pressed, zero);
+    const __m512d normal = _mm512_sub_pd(new_normal, old_normal);
+    const __m512d push_x = _mm512_mul_pd(_mm512_mul_pd(normal, nx), inverse_mass);
+    const __m512d push_y = _mm512_mul_pd(_mm512_mul_pd(normal, ny), inverse_mass);
+    ax = _mm512_sub_pd(ax, push_x), ay = _mm512_sub_pd(ay, push_y);
+    bx = _mm512_add_pd(bx, push_x), by = _mm512_add_pd(by, push_y);
+    const __m512d tx = _mm512_xor_pd(ny, sign), ty = nx;
+    const __m512d sliding = _mm512_sub_pd(_mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(bx, ax), tx),
+                                                        _mm512_mul_pd(_mm512_sub_pd(by, ay), ty)),
+                                          _mm512_loadu_pd(rim_spin_.data() + c));
+    const __m512d limit = _mm512_mul_pd(friction_coefficient, new_normal);
+    const __m512d lowest = _mm512_xor_pd(limit, sign);
+    const __m512d old_friction = _mm512_loadu_pd(friction_impulse_.data() + c);
+    const __m512d wanted = _mm512_sub_pd(old_friction, _mm512_mul_pd(sliding, pair_mass));
+    const __m512d at_least = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(wanted, lowest, _CMP_LT_OQ), wanted, lowest);
+    const __m512d new_friction = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(limit, at_least, _CMP_LT_OQ), at_least, limit);
+    const __m512d friction = _mm512_sub_pd(new_friction, old_friction);
+    const __m512d drag_x = _mm512_mul_pd(_mm512_mul_pd(friction, tx), inverse_mass);
+    const __m512d drag_y = _mm512_mul_pd(_mm512_mul_pd(friction, ty), inverse_mass);
+    ax = _mm512_sub_pd(ax, drag_x), ay = _mm512_sub_pd(ay, drag_y);
+    bx = _mm512_add_pd(bx, drag_x), by = _mm512_add_pd(by, drag_y);
+    store_velocities(velocity, first_.data() + c, ax, ay);
+    store_velocities(velocity, second_.data() + c, bx, by);
+    _mm512_storeu_pd(normal_impulse_.data() + c, new_normal);
+    _mm512_storeu_pd(friction_impulse_.data() + c, new_friction);
   }
 }
 

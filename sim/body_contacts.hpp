@@ -79,7 +79,8 @@ class ContactSolver {
   // (use_vectors); their bodies as indices of velocity_ (x; y is the next), what stays the same through
   // the tick's iterations computed once with the expressions each iteration used to evaluate (the
   // allowed approach max(gap, 0) / tick, the rims' speed from the turns (spin_a + spin_b) x radius), and
-  // the impulses accumulated this tick. Seven spare slots let a wave's last vector read past its end.
+  // the impulses accumulated this tick. In waves each wave fills whole vectors of eight slots: the
+  // padding's slots act on a spare body past the others (velocity_'s last pair), with no impulse.
   std::vector<std::int32_t> first_, second_;
   std::vector<double> normal_x_, normal_y_, allowed_approach_, rim_spin_, normal_impulse_, friction_impulse_;
   // Wave w is slots wave_begin_[w] .. wave_begin_[w + 1]; each contact's wave, each body's latest.
