@@ -18,6 +18,7 @@ void ContactSolver::configure(const ContactSettings& settings, int robots) {
   listed_.assign(count, 0);
   velocity_.reserve(2 * count + 2);  // and the waves' spare body
   wheel_impulse_.reserve(2 * count + 2);
+  target_.reserve(2 * count);
   last_wave_.reserve(count);
   // A body touches at most six others of its size without overlapping; a
   // crowd pressed together may hold a few more.
@@ -44,6 +45,7 @@ void ContactSolver::solve(const std::vector<BodyContact>& contacts, const double
                           const double* spin, double* velocity_x, double* velocity_y) {
   bodies_.clear();
   velocity_.clear();
+  target_.clear();
   for (const auto& contact : contacts) {
     for (const int robot : {contact.first, contact.second}) {
       const auto i = static_cast<std::size_t>(robot);
@@ -52,6 +54,7 @@ void ContactSolver::solve(const std::vector<BodyContact>& contacts, const double
       place_[i] = static_cast<int>(bodies_.size());
       bodies_.push_back(robot);
       velocity_.push_back(velocity_x[i]), velocity_.push_back(velocity_y[i]);
+      target_.push_back(target_x[i]), target_.push_back(target_y[i]);
     }
   }
   // Waves pay where there are enough contacts to fill the vectors.
@@ -71,10 +74,11 @@ void ContactSolver::solve(const std::vector<BodyContact>& contacts, const double
   const std::size_t body_count = bodies_.size();
   for (int iteration = 0; iteration < settings_.iterations; ++iteration) {
     contact_pass();
-    for (std::size_t k = 0; k < body_count; ++k) {
-      const auto i = static_cast<std::size_t>(bodies_[k]);
-      apply_wheels(k, target_x[i], target_y[i]);
+    if (use_vectors_) {
+      apply_wheels_in_vectors();
+      continue;
     }
+    for (std::size_t k = 0; k < body_count; ++k) apply_wheels(k);
   }
   // One more pass over the contacts, so that the velocities the wheels left
   // do not carry bodies into each other: chipmunk would let them overlap by
@@ -183,16 +187,14 @@ void ContactSolver::apply_contact(std::size_t slot) {
 
 // The wheels pull the body towards its commanded velocity with a bounded
 // force (dynamics2d's pivot joint to a control body, its impulse clamped).
-void ContactSolver::apply_wheels(std::size_t body, double target_x, double target_y) {
+void ContactSolver::apply_wheels(std::size_t body) {
   double* velocity = velocity_.data() + 2 * body;
   double* accumulated = wheel_impulse_.data() + 2 * body;
-  const double limit = wheel_limit_;
-  double impulse_x = accumulated[0] + (target_x - velocity[0]) * settings_.mass;
-  double impulse_y = accumulated[1] + (target_y - velocity[1]) * settings_.mass;
-  if (impulse_x * impulse_x + impulse_y * impulse_y > limit * limit * kClearlyInside) {
-    const double length = std::hypot(impulse_x, impulse_y);
-    if (length > limit) impulse_x *= limit / length, impulse_y *= limit / length;
-  }
+  const double* target = target_.data() + 2 * body;
+  double impulse_x = accumulated[0] + (target[0] - velocity[0]) * settings_.mass;
+  double impulse_y = accumulated[1] + (target[1] - velocity[1]) * settings_.mass;
+  if (impulse_x * impulse_x + impulse_y * impulse_y > wheel_limit_ * wheel_limit_ * kClearlyInside)
+    limit_wheel_impulse(impulse_x, impulse_y);
   velocity[0] += (impulse_x - accumulated[0]) / settings_.mass;
   velocity[1] += (impulse_y - accumulated[1]) / settings_.mass;
   accumulated[0] = impulse_x;
@@ -232,6 +234,45 @@ __attribute__((target("avx512f,avx512dq"), always_inline)) inline void store_vel
 }
 
 }  // namespace
+
+void ContactSolver::limit_wheel_impulse(double& impulse_x, double& impulse_y) const {
+  const double limit = wheel_limit_;
+  const double length = std::hypot(impulse_x, impulse_y);
+  if (length > limit) impulse_x *= limit / length, impulse_y *= limit / length;
+}
+
+// apply_wheels on four bodies at once, their (x, y) pairs side by side: the same operations in the same
+// order (x * x + y * y is y * y + x * x to the bit), the bodies whose impulse may exceed the limit limited
+// one by one.
+__attribute__((target("avx512f,avx512dq"))) void ContactSolver::apply_wheels_in_vectors() {
+  const __m512d mass = _mm512_set1_pd(settings_.mass);
+  const __m512d limit_squared = _mm512_set1_pd(wheel_limit_ * wheel_limit_ * kClearlyInside);
+  const std::size_t count = 2 * bodies_.size();
+  for (std::size_t k = 0; k < count; k += 8) {
+    const auto lanes = static_cast<__mmask8>(count - k >= 8 ? 0xff : (1u << (count - k)) - 1);
+    double* velocity = velocity_.data() + k;
+    double* accumulated = wheel_impulse_.data() + k;
+    const __m512d speed = _mm512_maskz_loadu_pd(lanes, velocity);
+    const __m512d before = _mm512_maskz_loadu_pd(lanes, accumulated);
+    __m512d impulse = _mm512_add_pd(
+        before, _mm512_mul_pd(_mm512_sub_pd(_mm512_maskz_loadu_pd(lanes, target_.data() + k), speed), mass));
+    const __m512d squares = _mm512_mul_pd(impulse, impulse);
+    // Each pair's y * y beside its x * x and the other way round (all lanes kept: the masked form only
+    // spares GCC 12's warning about the plain form's undefined source).
+    const __m512d swapped = _mm512_maskz_permute_pd(0xff, squares, 0x55);
+    const __m512d length_squared = _mm512_add_pd(squares, swapped);
+    const auto over = static_cast<unsigned>(_mm512_cmp_pd_mask(length_squared, limit_squared, _CMP_GT_OQ) & lanes);
+    if (over != 0) {
+      alignas(64) std::array<double, 8> limited;
+      _mm512_store_pd(limited.data(), impulse);
+      for (unsigned pair = 0; pair < 4; ++pair)
+        if (over & (1u << (2 * pair))) limit_wheel_impulse(limited[2 * pair], limited[2 * pair + 1]);
+      impulse = _mm512_load_pd(limited.data());
+    }
+    _mm512_mask_storeu_pd(velocity, lanes, _mm512_add_pd(speed, _mm512_div_pd(_mm512_sub_pd(impulse, before), mass)));
+    _mm512_mask_storeu_pd(accumulated, lanes, impulse);
+  }
+}
 
 // apply_contact's operations, in its order, on eight contacts of a wave at once (their bodies' velocities
 // loaded and stored back pair by pair: no two share a body but the padding's spare). std::max(v, 0) is

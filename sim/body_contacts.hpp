@@ -58,7 +58,7 @@ class ContactSolver {
   // each pass runs the contacts in waves, a contact in the wave after the last earlier contact of either
   // of its bodies, so a wave's contacts share no body and every body still takes its contacts' impulses
   // in the contacts' order, with the same operations: the same velocities to the bit as one contact
-  // after another (tests compare the two). Off: one after another.
+  // after another (tests compare the two); the wheels pull four bodies at once. Off: one after another.
   void use_vectors(bool on) { use_vectors_ = on && vectors_available(); }
   static bool vectors_available();
 
@@ -66,15 +66,17 @@ class ContactSolver {
   void arrange(const std::vector<BodyContact>& contacts, const double* spin, bool waves);
   void apply_contact(std::size_t slot);
   void apply_contacts_in_waves();
-  void apply_wheels(std::size_t body, double target_x, double target_y);
+  void apply_wheels(std::size_t body);
+  void apply_wheels_in_vectors();
+  void limit_wheel_impulse(double& impulse_x, double& impulse_y) const;
 
   ContactSettings settings_;
   std::vector<int> bodies_;           // the robots in some contact, once each, in order of first contact
   std::vector<int> place_;            // by robot: its place in bodies_ (valid while listed_)
   std::vector<std::uint8_t> listed_;  // by robot: in bodies_
-  // By place in bodies_, x then y: the copies of the velocities the solve works on, and the wheels'
-  // impulses accumulated this tick.
-  std::vector<double> velocity_, wheel_impulse_;
+  // By place in bodies_, x then y: the copies of the velocities the solve works on, the wheels'
+  // impulses accumulated this tick, and the velocities the wheels command.
+  std::vector<double> velocity_, wheel_impulse_, target_;
   // The contacts as the passes read them, side by side, slot by slot: in contact order, or wave by wave
   // (use_vectors); their bodies as indices of velocity_ (x; y is the next), what stays the same through
   // the tick's iterations computed once with the expressions each iteration used to evaluate (the
