@@ -193,16 +193,16 @@ std::vector<std::string> draw_ratios(const AdmaStudyRequest& request, const std:
 }
 
 // Per library and objective, the readings under which ADMA is within kAdmaWithinBest of `ratio_of`'s
-// denominator everywhere, and where the others fall short ("- LIBRARY library, OBJECTIVE calibration
-// LABEL: holds under ..."); the readings that hold for every library and objective are kept in `everywhere`.
-std::string verdict_lines(const AdmaStudyRequest& request, const std::vector<AdmaStudyRow>& rows, const std::string& label,
-                          double (*ratio_of)(const AdmaStudyRow&), const std::string& (*best_of)(const AdmaStudyRow&),
-                          std::vector<std::string>& everywhere) {
+// denominator (`denominator`: "the best", ...) everywhere, and where the others fall short ("- LIBRARY
+// library, OBJECTIVE calibration AGAINST: holds under ..."), then the readings that hold for them all.
+std::string verdict_lines(const AdmaStudyRequest& request, const std::vector<AdmaStudyRow>& rows,
+                          const std::string& against, const std::string& denominator,
+                          double (*ratio_of)(const AdmaStudyRow&), const std::string& (*best_of)(const AdmaStudyRow&)) {
   const auto joined = [](const std::vector<std::string>& items) {
     return items.empty() ? std::string("none") : fmt::format("{}", fmt::join(items, ", "));
   };
   std::string text;
-  everywhere = request.readings;
+  std::vector<std::string> everywhere = request.readings;  // holding for every library and objective
   for (const auto& library : request.libraries)
     for (const auto objective : request.objectives) {
       std::vector<std::string> holds, short_of;
@@ -226,9 +226,14 @@ std::string verdict_lines(const AdmaStudyRequest& request, const std::vector<Adm
                                          cells));
       }
       text += fmt::format("- {} library, {} calibration{}: holds under {}; falls short under {}.\n", library.name,
-                          objective_tag(objective), label, joined(holds), joined(short_of));
+                          objective_tag(objective), against, joined(holds), joined(short_of));
     }
-  return text;
+  return text + (everywhere.empty()
+                     ? fmt::format("\nNo reading keeps ADMA within that margin of {} for every library and objective "
+                                   "studied.\n",
+                                   denominator)
+                     : fmt::format("\nFor every library and objective studied, ADMA holds{} under: {}.\n", against,
+                                   joined(everywhere)));
 }
 
 // The verdict in plain words, twice: against the best non-ADMA algorithm (the issue's "the best algorithm",
@@ -239,26 +244,16 @@ std::string verdict_markdown(const AdmaStudyRequest& request, const std::vector<
       "## Verdict\n\nADMA's flexibility holds under a reading when its mean is at least {:.0f}% of the best non-ADMA "
       "algorithm's on every distribution ({} runs a cell; \"told apart\": Holm-adjusted p < {}).\n\n",
       100 * (1 - kAdmaWithinBest), request.compare_runs, kAlpha);
-  std::vector<std::string> everywhere;
   text += verdict_lines(
-      request, rows, "", [](const AdmaStudyRow& row) { return row.ratio; },
-      [](const AdmaStudyRow& row) -> const std::string& { return row.best; }, everywhere);
-  text += everywhere.empty()
-              ? std::string("\nNo reading keeps ADMA within that margin of the best for every library and objective "
-                            "studied.\n")
-              : fmt::format("\nFor every library and objective studied, ADMA holds under: {}.\n",
-                            fmt::join(everywhere, ", "));
+      request, rows, "", "the best", [](const AdmaStudyRow& row) { return row.ratio; },
+      [](const AdmaStudyRow& row) -> const std::string& { return row.best; });
   text += fmt::format("\nAgainst the best CPFA set alone (the paper's \"best specialist\"), at least {:.0f}% of its "
                       "mean on every distribution:\n\n",
                       100 * (1 - kAdmaWithinBest));
   text += verdict_lines(
-      request, rows, " against the best CPFA set", [](const AdmaStudyRow& row) { return row.ratio_to_best_cpfa; },
-      [](const AdmaStudyRow& row) -> const std::string& { return row.best_cpfa; }, everywhere);
-  text += everywhere.empty()
-              ? std::string("\nNo reading keeps ADMA within that margin of the best CPFA set for every library and "
-                            "objective studied.\n")
-              : fmt::format("\nFor every library and objective studied, ADMA holds against the best CPFA set under: {}.\n",
-                            fmt::join(everywhere, ", "));
+      request, rows, " against the best CPFA set", "the best CPFA set",
+      [](const AdmaStudyRow& row) { return row.ratio_to_best_cpfa; },
+      [](const AdmaStudyRow& row) -> const std::string& { return row.best_cpfa; });
   return text + "\n";
 }
 

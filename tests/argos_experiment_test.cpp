@@ -240,19 +240,15 @@ TEST(ArgosExperiment, RefusesWhatThePluginsCannotExpress) {
   expect_refused(from_file, "CPFA_c", sim::Distribution::clustered, "resources_file: the ARGoS plugins place their own");
 }
 
-using Outcome = test_support::Result;
-
-Outcome run_forage(const std::string& arguments, const fs::path& directory) {
-  return test_support::run_shell("cd " + directory.string() + " && " + test_support::forage_binary() + " " + arguments);
-}
+using test_support::forage_in;
 
 TEST(ArgosXmlCommand, HelpExampleWritesAParsableFile) {
   const auto directory = fs::temp_directory_path() / ("forage_argos_xml_" + std::to_string(::getpid()));
   fs::create_directories(directory);
-  const auto help = run_forage("argos-xml --help", directory);
+  const auto help = forage_in("argos-xml --help", directory);
   const std::string example = "forage argos-xml CPFA_u -d clustered --seed 3 --out cpfa_u_clustered_3.argos";
   ASSERT_NE(help.output.find(example), std::string::npos) << help.output;
-  const auto outcome = run_forage(example.substr(std::string("forage ").size()), directory);
+  const auto outcome = forage_in(example.substr(std::string("forage ").size()), directory);
   ASSERT_EQ(outcome.status, 0) << outcome.output;
   pugi::xml_document document;
   ASSERT_TRUE(document.load_file((directory / "cpfa_u_clustered_3.argos").c_str()));
@@ -260,7 +256,7 @@ TEST(ArgosXmlCommand, HelpExampleWritesAParsableFile) {
   EXPECT_EQ(std::string(root.child("framework").child("experiment").attribute("random_seed").value()), "3");
   EXPECT_EQ(std::string(root.child("loop_functions").child("settings").attribute("FoodDistribution").value()), "1");
 
-  const auto refused = run_forage("argos-xml adma -d uniform --out adma.argos", directory);
+  const auto refused = forage_in("argos-xml adma -d uniform --out adma.argos", directory);
   EXPECT_EQ(refused.status, 2) << refused.output;
   EXPECT_NE(refused.output.find("ADMA has no ARGoS plugin"), std::string::npos) << refused.output;
   EXPECT_FALSE(fs::exists(directory / "adma.argos"));

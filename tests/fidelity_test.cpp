@@ -240,20 +240,16 @@ TEST(FidelitySeeds, RunsOfConsecutiveSeedsAreJoined) {
   EXPECT_EQ(evaluators::describe_seeds({}), "");
 }
 
-using Outcome = test_support::Result;
-
-Outcome run_forage(const std::string& arguments, const fs::path& directory) {
-  return test_support::run_shell("cd " + directory.string() + " && " + test_support::forage_binary() + " " + arguments);
-}
+using test_support::forage_in;
 
 TEST_F(Fidelity, HelpExampleWritesTableCsvAndPicture) {
   write("reference.csv", std::string(kHeader) + "CPFA_u/uniform,CPFA_u,uniform,default,1,500,30\n"
                                                 "CPFA_u/uniform,CPFA_u,uniform,default,2,510,31\n"
                                                 "CPFA_u/uniform,CPFA_u,uniform,default,3,505,29\n");
-  const auto help = run_forage("fidelity --help", directory_);
+  const auto help = forage_in("fidelity --help", directory_);
   const std::string example = "forage fidelity --argos reference.csv --out fidelity --forage-trials 10";
   ASSERT_NE(help.output.find(example), std::string::npos) << help.output;
-  const auto outcome = run_forage(example.substr(std::string("forage ").size()), directory_);
+  const auto outcome = forage_in(example.substr(std::string("forage ").size()), directory_);
   ASSERT_EQ(outcome.status, 0) << outcome.output;
 
   const auto md = read_whole_file((directory_ / "fidelity" / "fidelity.md").string());
@@ -274,16 +270,16 @@ TEST_F(Fidelity, HelpExampleWritesTableCsvAndPicture) {
 
   // A second run refuses to replace the result unless told to.
   const auto before = read_whole_file((directory_ / "fidelity" / "fidelity.md").string());
-  const auto again = run_forage(example.substr(std::string("forage ").size()), directory_);
+  const auto again = forage_in(example.substr(std::string("forage ").size()), directory_);
   EXPECT_EQ(again.status, 2) << again.output;
   EXPECT_NE(again.output.find("--force"), std::string::npos) << again.output;
   EXPECT_EQ(read_whole_file((directory_ / "fidelity" / "fidelity.md").string()), before);
-  EXPECT_EQ(run_forage(example.substr(std::string("forage ").size()) + " --force", directory_).status, 0);
+  EXPECT_EQ(forage_in(example.substr(std::string("forage ").size()) + " --force", directory_).status, 0);
 }
 
 TEST_F(Fidelity, UnknownStrategyOrDistributionIsRefusedBeforeAnyTrial) {
   write("bad.csv", std::string(kHeader) + "x,CPFA_u,sideways,default,1,500,30\nx,CPFA_u,sideways,default,2,500,30\n");
-  const auto outcome = run_forage("fidelity --argos bad.csv --out out", directory_);
+  const auto outcome = forage_in("fidelity --argos bad.csv --out out", directory_);
   EXPECT_EQ(outcome.status, 2) << outcome.output;
   EXPECT_NE(outcome.output.find("bad.csv: cell 'x'"), std::string::npos) << outcome.output;
   EXPECT_FALSE(fs::exists(directory_ / "out"));
@@ -296,7 +292,7 @@ TEST_F(Fidelity, SeveralSwarmSizesGetTheirOwnTablesAndAPictureAgainstSwarmSize) 
     csv += fmt::format("CPFA_u/uniform,CPFA_u,uniform,robots=12 duration=120,{},{},1\n", seed, 40 + seed);
   }
   write("sizes.csv", csv);
-  const auto outcome = run_forage("fidelity --argos sizes.csv --out sizes --forage-trials 3", directory_);
+  const auto outcome = forage_in("fidelity --argos sizes.csv --out sizes --forage-trials 3", directory_);
   ASSERT_EQ(outcome.status, 0) << outcome.output;
   const auto md = read_whole_file((directory_ / "sizes" / "fidelity.md").string());
   EXPECT_NE(md.find("### Scenario: robots=6 duration=120 (6 robots, 120 s)"), std::string::npos) << md;
@@ -304,7 +300,7 @@ TEST_F(Fidelity, SeveralSwarmSizesGetTheirOwnTablesAndAPictureAgainstSwarmSize) 
   EXPECT_LT(md.find("robots=6 duration"), md.find("robots=12 duration")) << "smaller swarms first";
   EXPECT_GT(fs::file_size(directory_ / "sizes" / "fidelity-by-swarm-size.png"), 1000u);
   // There is no --set: the CSV says each run's scenario.
-  const auto with_set = run_forage("fidelity --argos sizes.csv --out other --set robots=6", directory_);
+  const auto with_set = forage_in("fidelity --argos sizes.csv --out other --set robots=6", directory_);
   EXPECT_NE(with_set.status, 0);
   EXPECT_FALSE(fs::exists(directory_ / "other"));
 }

@@ -23,10 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 
 using Outcome = test_support::Result;
-
-Outcome run_forage(const std::string& arguments) {
-  return test_support::run_shell(test_support::forage_binary() + " " + arguments);
-}
+using test_support::forage;
 
 class BadInput : public ::testing::Test {
  protected:
@@ -52,13 +49,13 @@ class BadInput : public ::testing::Test {
 
 TEST_F(BadInput, MisspelledScenarioKeyNamesFileLineAndSuggestion) {
   const auto scenario = write("scenario.yaml", "robots: 24\nrobtos: 30\n");
-  const auto outcome = run_forage("evaluate CPFA_u -d uniform --scenario " + scenario + " --csv " + csv());
+  const auto outcome = forage("evaluate CPFA_u -d uniform --scenario " + scenario + " --csv " + csv());
   expect_refused(outcome, scenario + ":2: unknown key 'robtos' (did you mean 'robots'?)");
 }
 
 TEST_F(BadInput, MalformedYamlNamesFileAndLine) {
   const auto scenario = write("scenario.yaml", "robots: 24\nduration: [1, 2\n");
-  const auto outcome = run_forage("evaluate CPFA_u -d uniform --scenario " + scenario + " --csv " + csv());
+  const auto outcome = forage("evaluate CPFA_u -d uniform --scenario " + scenario + " --csv " + csv());
   expect_refused(outcome, scenario + ":");
   EXPECT_NE(outcome.output.find("malformed YAML"), std::string::npos) << outcome.output;
 }
@@ -68,46 +65,46 @@ TEST_F(BadInput, ProbabilityOutOfRangeNamesFileLineAndRange) {
                               "name: bad\nprobability_of_switching_to_search: 1.5\nprobability_of_returning_to_nest: 0\n"
                               "uninformed_search_variation: 0.1\nrate_of_informed_search_decay: 0.1\n"
                               "rate_of_site_fidelity: 1\nrate_of_laying_pheromone: 1\nrate_of_pheromone_decay: 1\n");
-  const auto outcome = run_forage("evaluate " + strategy + " -d uniform --csv " + csv());
+  const auto outcome = forage("evaluate " + strategy + " -d uniform --csv " + csv());
   expect_refused(outcome, strategy + ":2: 'probability_of_switching_to_search' must be in [0, 1], got 1.5");
 }
 
 TEST_F(BadInput, MissingParameterIsNamed) {
   const auto strategy = write("short.yaml", "name: short\nprobability_of_switching_to_search: 1\n");
-  expect_refused(run_forage("evaluate " + strategy + " -d uniform --csv " + csv()),
+  expect_refused(forage("evaluate " + strategy + " -d uniform --csv " + csv()),
                  "missing 'probability_of_returning_to_nest'");
 }
 
 TEST_F(BadInput, NegativeCountFromTheCommandLine) {
-  expect_refused(run_forage("evaluate CPFA_u -d uniform --set resources=-5 --csv " + csv()),
+  expect_refused(forage("evaluate CPFA_u -d uniform --set resources=-5 --csv " + csv()),
                  "--set resources=-5: 'resources' must be a whole number in [1, 10000000], got -5");
 }
 
 TEST_F(BadInput, NegativeCountInAFile) {
   const auto scenario = write("scenario.yaml", "# a comment\nrobots: -3\n");
-  expect_refused(run_forage("evaluate CPFA_u -d uniform --scenario " + scenario + " --csv " + csv()),
+  expect_refused(forage("evaluate CPFA_u -d uniform --scenario " + scenario + " --csv " + csv()),
                  scenario + ":2: 'robots' must be a whole number in [1, 100000], got -3");
 }
 
 TEST_F(BadInput, UnknownDistribution) {
-  expect_refused(run_forage("evaluate CPFA_u -d clusterd --csv " + csv()),
+  expect_refused(forage("evaluate CPFA_u -d clusterd --csv " + csv()),
                  "unknown distribution 'clusterd' (did you mean 'clustered'?)");
 }
 
 TEST_F(BadInput, MissingFile) {
   const std::string missing = (directory_ / "nowhere.yaml").string();
-  expect_refused(run_forage("evaluate " + missing + " -d uniform --csv " + csv()), missing + ": cannot open the file");
-  expect_refused(run_forage("evaluate CPFA_u -d uniform --scenario " + missing + " --csv " + csv()),
+  expect_refused(forage("evaluate " + missing + " -d uniform --csv " + csv()), missing + ": cannot open the file");
+  expect_refused(forage("evaluate CPFA_u -d uniform --scenario " + missing + " --csv " + csv()),
                  missing + ": cannot open the file");
 }
 
 TEST_F(BadInput, UnknownSetKey) {
-  expect_refused(run_forage("evaluate CPFA_u -d uniform --set robts=4 --csv " + csv()),
+  expect_refused(forage("evaluate CPFA_u -d uniform --set robts=4 --csv " + csv()),
                  "unknown setting 'robts' (did you mean 'robots'?)");
 }
 
 TEST_F(BadInput, GoodRunWritesOneCsvRowPerTrial) {
-  const auto outcome = run_forage("evaluate CPFA_u -d uniform --trials 3 --set duration=60 --csv " + csv());
+  const auto outcome = forage("evaluate CPFA_u -d uniform --trials 3 --set duration=60 --csv " + csv());
   ASSERT_EQ(outcome.status, 0) << outcome.output;
   std::ifstream file(csv());
   std::string line;
@@ -155,8 +152,8 @@ TEST(Threads, OneAndTwoThreadsGiveIdenticalTrials) {
 }
 
 TEST(Threads, CommandLineCsvIsTheSameAtOneAndTwoThreads) {
-  const auto one = run_forage("evaluate CPFA_p -d powerlaw --trials 4 --set duration=300 --threads 1 --json");
-  const auto two = run_forage("evaluate CPFA_p -d powerlaw --trials 4 --set duration=300 --threads 2 --json");
+  const auto one = forage("evaluate CPFA_p -d powerlaw --trials 4 --set duration=300 --threads 1 --json");
+  const auto two = forage("evaluate CPFA_p -d powerlaw --trials 4 --set duration=300 --threads 2 --json");
   ASSERT_EQ(one.status, 0) << one.output;
   // Everything but the provenance (whose command line names --threads) is identical.
   const auto a = nlohmann::json::parse(one.output), b = nlohmann::json::parse(two.output);

@@ -89,9 +89,7 @@ std::string read_text(const fs::path& path) {
   return text.str();
 }
 
-using ShellResult = test_support::Result;
-
-ShellResult shell(const std::string& command) { return test_support::run_shell(command); }
+using test_support::run_shell;
 
 std::string history_without_timing(const fs::path& path) {
   return test_support::history_without_clock(read_text(path));
@@ -129,7 +127,7 @@ struct Job {
 
 Job show_job(const std::string& id) {
   Job job{id, {}};
-  std::istringstream words(shell("scontrol show job -o " + id).output);
+  std::istringstream words(run_shell("scontrol show job -o " + id).output);
   for (std::string word; words >> word;) {
     const auto equals = word.find('=');
     if (equals != std::string::npos) job.fields[word.substr(0, equals)] = word.substr(equals + 1);
@@ -166,7 +164,7 @@ std::string missing_cluster() {
 #ifndef FORAGE_HAVE_MPI
   return "forage was built without MPI, and the job scripts run it under srun --mpi=pmix";
 #endif
-  if (shell("command -v sbatch && command -v scontrol && command -v srun").status != 0)
+  if (run_shell("command -v sbatch && command -v scontrol && command -v srun").status != 0)
     return "Slurm's commands (sbatch, scontrol, srun) are not installed";
   std::string conf;
   if (const char* given = std::getenv("SLURM_CONF"); given != nullptr && *given != '\0') {
@@ -177,13 +175,13 @@ std::string missing_cluster() {
   }
   if (!fs::exists(conf)) return "no Slurm configuration at " + conf + " (SLURM_CONF)";
   ::setenv("SLURM_CONF", conf.c_str(), 1);
-  if (shell("scontrol ping").output.find("is UP") == std::string::npos)
+  if (run_shell("scontrol ping").output.find("is UP") == std::string::npos)
     return "the Slurm controller of " + conf + " does not answer (scontrol ping)";
-  const std::string states = shell("sinfo -h -o %t").output;
+  const std::string states = run_shell("sinfo -h -o %t").output;
   if (states.find("idle") == std::string::npos && states.find("mix") == std::string::npos &&
       states.find("alloc") == std::string::npos)
     return "no node of " + conf + " is up (sinfo: " + states + ")";
-  if (shell("srun --mpi=list").output.find("pmix") == std::string::npos)
+  if (run_shell("srun --mpi=list").output.find("pmix") == std::string::npos)
     return "this Slurm has no PMIx plugin (srun --mpi=list)";
   return "";
 }
@@ -206,7 +204,7 @@ class SlurmCluster : public testing::Test {
     fs::create_directories(root_);
   }
   void TearDown() override {
-    for (const auto& id : jobs_) shell("scancel " + id);  // nothing is left queued or running
+    for (const auto& id : jobs_) run_shell("scancel " + id);  // nothing is left queued or running
     if (!root_.empty() && !HasFailure()) fs::remove_all(root_);
   }
 
@@ -223,7 +221,7 @@ class SlurmCluster : public testing::Test {
                                 " FORAGE_MPI_STATS=1 ASAN_OPTIONS=detect_leaks=0 sbatch --parsable --output=" +
                                 (directory / (name + ".out")).string() + " " + options + " " +
                                 (kScripts / script).string() + " " + arguments;
-    const ShellResult result = shell(command);
+    const test_support::Result result = run_shell(command);
     std::string id = result.output.substr(0, result.output.find_first_of(";\n"));
     if (result.status != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
       ADD_FAILURE() << "sbatch failed: " << command << "\n" << result.output;
@@ -244,8 +242,8 @@ class SlurmCluster : public testing::Test {
   // The OpenMP run of `config`, uninterrupted: its run directory.
   fs::path reference(const std::string& config, const std::string& name = "reference") {
     const fs::path where = dir(name);
-    const ShellResult result =
-        shell("cd " + where.string() + " && " + kForage + " evolve -d uniform --out run --threads 2" + config);
+    const test_support::Result result =
+        run_shell("cd " + where.string() + " && " + kForage + " evolve -d uniform --out run --threads 2" + config);
     EXPECT_EQ(result.status, 0) << result.output;
     return where / "run";
   }
@@ -301,7 +299,7 @@ TEST_F(SlurmCluster, EvolutionUnderSrunPmixWithTwoRanksEqualsTheOpenMpRun) {
 TEST_F(SlurmCluster, LeftoverPmixDirectoriesInTmpDoNotStopALaunch) {
   const fs::path expected = reference(kShort);
   const fs::path where = dir("job");
-  const ShellResult probe = shell("cd " + where.string() + " && sbatch --parsable --output=/dev/null --wrap true");
+  const test_support::Result probe = run_shell("cd " + where.string() + " && sbatch --parsable --output=/dev/null --wrap true");
   ASSERT_EQ(probe.status, 0) << probe.output;
   const long probe_id = std::stol(probe.output);
   jobs_.push_back(std::to_string(probe_id));
@@ -336,7 +334,7 @@ TEST_F(SlurmCluster, CancelledJobIsContinuedByAFollowUpJobToTheUninterruptedResu
   ASSERT_TRUE(wait_until([&] { return saved_generation(where / "run") >= 2; }, 300)) << describe(show_job(first));
   const int before = saved_generation(where / "run");
   ASSERT_LT(before, kMediumGenerations) << "the run ended before it could be cancelled";
-  ASSERT_EQ(shell("scancel " + first).status, 0);
+  ASSERT_EQ(run_shell("scancel " + first).status, 0);
 
   const Job cancelled = wait_for_end(first);
   const std::string log = read_text(where / "first.out");
@@ -369,7 +367,7 @@ TEST_F(SlurmCluster, JobAtItsTimeLimitStopsWithinKillWaitAndAFollowUpJobContinue
   // The uninterrupted run meanwhile, beside the one-core job.
   auto expected = std::async(std::launch::async, [&] {
     const fs::path place = dir("reference");
-    return shell("cd " + place.string() + " && exec " + kForage + " evolve -d uniform --out run --threads 2" + kLong);
+    return run_shell("cd " + place.string() + " && exec " + kForage + " evolve -d uniform --out run --threads 2" + kLong);
   });
 
   const Job limited = wait_for_end(first, 300);
@@ -387,7 +385,7 @@ TEST_F(SlurmCluster, JobAtItsTimeLimitStopsWithinKillWaitAndAFollowUpJobContinue
   const Job follow_up = wait_for_end(second, 900);
   ASSERT_EQ(follow_up.state(), "COMPLETED") << describe(follow_up) << "\n" << read_text(where / "second.out");
   ASSERT_TRUE(tasks_launched(read_text(where / "second.out")));
-  const ShellResult uninterrupted = expected.get();
+  const test_support::Result uninterrupted = expected.get();
   ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.output;
   expect_same_run(where / "run", root_ / "reference" / "run");
 }
@@ -406,7 +404,7 @@ TEST_F(SlurmCluster, WarningSignalStopsTheJobBeforeItsTimeLimit) {
   ASSERT_FALSE(second.empty());
   auto expected = std::async(std::launch::async, [&] {
     const fs::path place = dir("reference");
-    return shell("cd " + place.string() + " && exec " + kForage + " evolve -d uniform --out run --threads 2" + kWarned);
+    return run_shell("cd " + place.string() + " && exec " + kForage + " evolve -d uniform --out run --threads 2" + kWarned);
   });
 
   const Job warned = wait_for_end(first, 300);
@@ -425,7 +423,7 @@ TEST_F(SlurmCluster, WarningSignalStopsTheJobBeforeItsTimeLimit) {
   const Job follow_up = wait_for_end(second, 900);
   ASSERT_EQ(follow_up.state(), "COMPLETED") << describe(follow_up) << "\n" << read_text(where / "second.out");
   ASSERT_TRUE(tasks_launched(read_text(where / "second.out")));
-  const ShellResult uninterrupted = expected.get();
+  const test_support::Result uninterrupted = expected.get();
   ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.output;
   expect_same_run(where / "run", root_ / "reference" / "run");
 }
@@ -437,7 +435,7 @@ TEST_F(SlurmCluster, RequeuedJobContinuesFromItsCheckpoint) {
   ASSERT_FALSE(id.empty());
   ASSERT_TRUE(wait_until([&] { return saved_generation(where / "run") >= 2; }, 300)) << describe(show_job(id));
   ASSERT_LT(saved_generation(where / "run"), kMediumGenerations) << "the run ended before it could be requeued";
-  ASSERT_EQ(shell("scontrol requeue " + id).status, 0);
+  ASSERT_EQ(run_shell("scontrol requeue " + id).status, 0);
   // Slurm holds a requeued job for a while (BeginTime); release it now.
   ASSERT_TRUE(wait_until([&] { return show_job(id).state() == "PENDING"; }, 120)) << describe(show_job(id));
   const int saved = saved_generation(where / "run");
@@ -446,7 +444,7 @@ TEST_F(SlurmCluster, RequeuedJobContinuesFromItsCheckpoint) {
   // second ("Job credential revoked", the job then FAILED with exit 1), and a
   // fast requeue reaches PENDING within that second: let two seconds pass.
   std::this_thread::sleep_for(std::chrono::seconds(2));
-  ASSERT_EQ(shell("scontrol update jobid=" + id + " StartTime=now").status, 0);
+  ASSERT_EQ(run_shell("scontrol update jobid=" + id + " StartTime=now").status, 0);
 
   const Job job = wait_for_end(id);
   const std::string log = read_text(where / "evolve.out");  // both runs: --open-mode=append
@@ -523,8 +521,8 @@ TEST_F(SlurmCluster, CompareJobCancelledAndSubmittedAgainWritesTheUninterruptedF
       "out --distributions uniform,clustered --algorithms ADMA,CPFA_u,DDSA --runs 200 --set duration=1800 "
       "--set robots=6 --set resources=200 --set arena_size=10";
   const fs::path reference_place = dir("reference");
-  const ShellResult uninterrupted =
-      shell("cd " + reference_place.string() + " && " + kForage + " compare --threads 2 --out " + arguments);
+  const test_support::Result uninterrupted =
+      run_shell("cd " + reference_place.string() + " && " + kForage + " compare --threads 2 --out " + arguments);
   ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.output;
 
   const fs::path where = dir("job");
@@ -533,7 +531,7 @@ TEST_F(SlurmCluster, CompareJobCancelledAndSubmittedAgainWritesTheUninterruptedF
   ASSERT_TRUE(wait_until([&] { return show_job(first).state() == "RUNNING"; }, 120)) << describe(show_job(first));
   std::this_thread::sleep_for(std::chrono::seconds(3));  // in the middle of its 22 core-seconds of trials
   ASSERT_FALSE(fs::exists(where / "out" / "report.md")) << "the comparison ended before it could be cancelled";
-  ASSERT_EQ(shell("scancel " + first).status, 0);
+  ASSERT_EQ(run_shell("scancel " + first).status, 0);
   const Job cancelled = wait_for_end(first);
   EXPECT_EQ(cancelled.state(), "CANCELLED") << describe(cancelled);
   EXPECT_FALSE(fs::exists(where / "out" / "report.md"));
@@ -570,8 +568,8 @@ TEST_F(SlurmCluster, StudyAsAJobArrayWritesTheOneMachineReport) {
     return report.substr(0, report.find("\n## Cost"));
   };
   const fs::path reference_place = dir("reference");
-  const ShellResult one_machine =
-      shell("cd " + reference_place.string() + " && " + kForage + " reproduce --out study --scale tiny --threads 2");
+  const test_support::Result one_machine =
+      run_shell("cd " + reference_place.string() + " && " + kForage + " reproduce --out study --scale tiny --threads 2");
   ASSERT_EQ(one_machine.status, 0) << one_machine.output;
   // The study's stages, as the one-machine run counts them: the array runs five, the dependent job the rest.
   const int stages = std::atoi(one_machine.output.substr(one_machine.output.rfind('\n', one_machine.output.find(" stages run")) + 1).c_str());
@@ -581,8 +579,8 @@ TEST_F(SlurmCluster, StudyAsAJobArrayWritesTheOneMachineReport) {
 
   const fs::path where = dir("cluster");
   const auto submit_study = [&] {
-    const ShellResult submitted =
-        shell("cd " + where.string() + " && env FORAGE=" + kForage + " ASAN_OPTIONS=detect_leaks=0 bash " +
+    const test_support::Result submitted =
+        run_shell("cd " + where.string() + " && env FORAGE=" + kForage + " ASAN_OPTIONS=detect_leaks=0 bash " +
               (kScripts / "reproduce.sh").string() + " study --scale tiny -- --cpus-per-task=1");
     EXPECT_EQ(submitted.status, 0) << submitted.output;
     std::string array, rest;

@@ -50,6 +50,13 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
+// The status a shell gives for a wait status (std::system's, pclose's): the exit status, 128 + N for signal
+// N, -1 if the command did not run.
+inline int shell_status(int raw) {
+  if (raw == -1) return -1;
+  return WIFSIGNALED(raw) ? 128 + WTERMSIG(raw) : WEXITSTATUS(raw);
+}
+
 // Runs COMMAND through the shell to its end, its standard error with its output.
 inline Result run_shell(const std::string& command) {
   Result result;
@@ -58,14 +65,9 @@ inline Result run_shell(const std::string& command) {
   char buffer[4096];
   for (std::size_t count; (count = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) result.output.append(buffer, count);
   const int raw = ::pclose(pipe);
-  if (raw == -1) {
-    result.output += "\n(pclose failed: " + std::string(std::strerror(errno)) + ")";
-  } else if (WIFSIGNALED(raw)) {
-    result.status = 128 + WTERMSIG(raw);
-    result.output += "\n(ended by signal " + std::to_string(WTERMSIG(raw)) + ")";
-  } else {
-    result.status = WEXITSTATUS(raw);
-  }
+  result.status = shell_status(raw);
+  if (raw == -1) result.output += "\n(pclose failed: " + std::string(std::strerror(errno)) + ")";
+  if (raw != -1 && WIFSIGNALED(raw)) result.output += "\n(ended by signal " + std::to_string(WTERMSIG(raw)) + ")";
   return result;
 }
 
@@ -74,9 +76,12 @@ inline Result forage(const std::string& arguments) {
   fs::create_directories(process_directory());
   const fs::path log = process_directory() / "last_command.log";
   const std::string command = forage_binary() + " " + arguments + " > " + log.string() + " 2>&1";
-  const int raw = std::system(command.c_str());
-  const int status = raw == -1 ? -1 : WIFSIGNALED(raw) ? 128 + WTERMSIG(raw) : WEXITSTATUS(raw);
-  return {status, read_whole_file(log.string())};
+  return {shell_status(std::system(command.c_str())), read_whole_file(log.string())};
+}
+
+// Runs `forage ARGUMENTS` in DIRECTORY to its end (relative paths in ARGUMENTS are DIRECTORY's).
+inline Result forage_in(const std::string& arguments, const fs::path& directory) {
+  return run_shell("cd " + directory.string() + " && " + forage_binary() + " " + arguments);
 }
 
 // Starts `forage ARGUMENTS` with its output in LOG and returns at once; the
