@@ -4,11 +4,21 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 
 #include "sim/length_bounds.hpp"
 
 namespace forage::sim {
+
+namespace {
+
+// Non-zero when a and b differ in any bit (the sign of a zero included).
+[[gnu::always_inline]] inline std::uint64_t bits_differ(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) ^ std::bit_cast<std::uint64_t>(b);
+}
+
+}  // namespace
 
 void ContactSolver::configure(const ContactSettings& settings, int robots) {
   settings_ = settings;
@@ -72,13 +82,19 @@ void ContactSolver::solve(const std::vector<BodyContact>& contacts, const double
   };
   // chipmunk's order: every contact, then every wheel constraint, per iteration.
   const std::size_t body_count = bodies_.size();
+  iterations_run_ = 0;
   for (int iteration = 0; iteration < settings_.iterations; ++iteration) {
+    ++iterations_run_;
+    changed_ = 0;
     contact_pass();
     if (use_vectors_) {
       apply_wheels_in_vectors();
-      continue;
+    } else {
+      for (std::size_t k = 0; k < body_count; ++k) apply_wheels(k);
     }
-    for (std::size_t k = 0; k < body_count; ++k) apply_wheels(k);
+    // An iteration is a function of the velocities and the impulses alone: one that left every bit of
+    // them as it found them would be repeated, to the bit, by each iteration after it.
+    if (changed_ == 0 && stop_when_settled_) break;
   }
   // One more pass over the contacts, so that the velocities the wheels left
   // do not carry bodies into each other: chipmunk would let them overlap by
@@ -166,6 +182,7 @@ void ContactSolver::separate(const std::vector<BodyContact>& contacts, double* x
 void ContactSolver::apply_contact(std::size_t slot) {
   double* first = velocity_.data() + first_[slot];
   double* second = velocity_.data() + second_[slot];
+  const double first_x = first[0], first_y = first[1], second_x = second[0], second_y = second[1];
   const double nx = normal_x_[slot], ny = normal_y_[slot];
   const double separating = (second[0] - first[0]) * nx + (second[1] - first[1]) * ny;
   const double old_normal = normal_impulse_[slot];
@@ -183,6 +200,9 @@ void ContactSolver::apply_contact(std::size_t slot) {
   const double friction = friction_impulse_[slot] - old_friction;
   first[0] -= friction * tx * inverse_mass_, first[1] -= friction * ty * inverse_mass_;
   second[0] += friction * tx * inverse_mass_, second[1] += friction * ty * inverse_mass_;
+  changed_ |= bits_differ(first[0], first_x) | bits_differ(first[1], first_y) | bits_differ(second[0], second_x) |
+              bits_differ(second[1], second_y) | bits_differ(normal_impulse_[slot], old_normal) |
+              bits_differ(friction_impulse_[slot], old_friction);
 }
 
 // The wheels pull the body towards its commanded velocity with a bounded
@@ -195,8 +215,11 @@ void ContactSolver::apply_wheels(std::size_t body) {
   double impulse_y = accumulated[1] + (target[1] - velocity[1]) * settings_.mass;
   if (impulse_x * impulse_x + impulse_y * impulse_y > wheel_limit_ * wheel_limit_ * kClearlyInside)
     limit_wheel_impulse(impulse_x, impulse_y);
+  const double velocity_x = velocity[0], velocity_y = velocity[1];
   velocity[0] += (impulse_x - accumulated[0]) / settings_.mass;
   velocity[1] += (impulse_y - accumulated[1]) / settings_.mass;
+  changed_ |= bits_differ(velocity[0], velocity_x) | bits_differ(velocity[1], velocity_y) |
+              bits_differ(impulse_x, accumulated[0]) | bits_differ(impulse_y, accumulated[1]);
   accumulated[0] = impulse_x;
   accumulated[1] = impulse_y;
 }
@@ -233,6 +256,11 @@ __attribute__((target("avx512f,avx512dq"), always_inline)) inline void store_vel
   _mm_storeu_pd(velocity + body[7], _mm512_extractf64x2_pd(last_four, 3));
 }
 
+// bits_differ lane by lane.
+__attribute__((target("avx512f,avx512dq"), always_inline)) inline __m512i bits_differ(__m512d a, __m512d b) {
+  return _mm512_xor_si512(_mm512_castpd_si512(a), _mm512_castpd_si512(b));
+}
+
 }  // namespace
 
 void ContactSolver::limit_wheel_impulse(double& impulse_x, double& impulse_y) const {
@@ -248,6 +276,7 @@ __attribute__((target("avx512f,avx512dq"))) void ContactSolver::apply_wheels_in_
   const __m512d mass = _mm512_set1_pd(settings_.mass);
   const __m512d limit_squared = _mm512_set1_pd(wheel_limit_ * wheel_limit_ * kClearlyInside);
   const std::size_t count = 2 * bodies_.size();
+  __m512i changed = _mm512_setzero_si512();
   for (std::size_t k = 0; k < count; k += 8) {
     const auto lanes = static_cast<__mmask8>(count - k >= 8 ? 0xff : (1u << (count - k)) - 1);
     double* velocity = velocity_.data() + k;
@@ -269,9 +298,14 @@ __attribute__((target("avx512f,avx512dq"))) void ContactSolver::apply_wheels_in_
         if (over & (1u << (2 * pair))) limit_wheel_impulse(limited[2 * pair], limited[2 * pair + 1]);
       impulse = _mm512_load_pd(limited.data());
     }
-    _mm512_mask_storeu_pd(velocity, lanes, _mm512_add_pd(speed, _mm512_div_pd(_mm512_sub_pd(impulse, before), mass)));
+    const __m512d new_speed = _mm512_add_pd(speed, _mm512_div_pd(_mm512_sub_pd(impulse, before), mass));
+    _mm512_mask_storeu_pd(velocity, lanes, new_speed);
     _mm512_mask_storeu_pd(accumulated, lanes, impulse);
+    // The lanes past the bodies hold zeros on both sides (masked loads), so they never count as changed.
+    changed = _mm512_or_si512(changed, bits_differ(new_speed, speed));
+    changed = _mm512_or_si512(changed, bits_differ(impulse, before));
   }
+  changed_ |= _mm512_test_epi64_mask(changed, changed);
 }
 
 // apply_contact's operations, in its order, on eight contacts of a wave at once (their bodies' velocities
@@ -284,10 +318,12 @@ __attribute__((target("avx512f,avx512dq"))) void ContactSolver::apply_contacts_i
   const __m512d friction_coefficient = _mm512_set1_pd(settings_.friction), zero = _mm512_setzero_pd();
   const __m512d sign = _mm512_set1_pd(-0.0);
   const int end = wave_begin_.back();
+  __m512i changed = _mm512_setzero_si512();
   for (int c = 0; c < end; c += 8) {
     __m512d ax, ay, bx, by;
     load_velocities(velocity, first_.data() + c, ax, ay);
     load_velocities(velocity, second_.data() + c, bx, by);
+    const __m512d first_x = ax, first_y = ay, second_x = bx, second_y = by;
     const __m512d nx = _mm512_loadu_pd(normal_x_.data() + c), ny = _mm512_loadu_pd(normal_y_.data() + c);
     const __m512d old_normal = _mm512_loadu_pd(normal_impulse_.data() + c);
     const __m512d separating = _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(bx, ax), nx),
@@ -319,7 +355,12 @@ __attribute__((target("avx512f,avx512dq"))) void ContactSolver::apply_contacts_i
     store_velocities(velocity, second_.data() + c, bx, by);
     _mm512_storeu_pd(normal_impulse_.data() + c, new_normal);
     _mm512_storeu_pd(friction_impulse_.data() + c, new_friction);
+    for (const auto& [now, before] : {std::pair{ax, first_x}, std::pair{ay, first_y}, std::pair{bx, second_x},
+                                      std::pair{by, second_y}, std::pair{new_normal, old_normal},
+                                      std::pair{new_friction, old_friction}})
+      changed = _mm512_or_si512(changed, bits_differ(now, before));
   }
+  changed_ |= _mm512_test_epi64_mask(changed, changed);
 }
 
 }  // namespace forage::sim

@@ -61,6 +61,11 @@ class ContactSolver {
   // after another (tests compare the two); the wheels pull four bodies at once. Off: one after another.
   void use_vectors(bool on) { use_vectors_ = on && vectors_available(); }
   static bool vectors_available();
+  // The iterations stop early once one changes nothing (on by default: the same velocities to the bit,
+  // which tests check with it off).
+  void stop_when_settled(bool on) { stop_when_settled_ = on; }
+  // The iterations the last solve ran (settings().iterations unless it settled earlier).
+  int iterations_run() const { return iterations_run_; }
 
  private:
   void arrange(const std::vector<BodyContact>& contacts, const double* spin, bool waves);
@@ -88,6 +93,9 @@ class ContactSolver {
   // Wave w is slots wave_begin_[w] .. wave_begin_[w + 1]; each contact's wave, each body's latest.
   std::vector<int> wave_begin_, wave_of_, last_wave_;
   bool use_vectors_ = vectors_available();
+  bool stop_when_settled_ = true;
+  int iterations_run_ = 0;
+  std::uint64_t changed_ = 0;  // non-zero once this iteration changed a velocity's or an impulse's bits
   // The settings' constants, once.
   double inverse_mass_ = 0, pair_mass_ = 0, wheel_limit_ = 0;
 };

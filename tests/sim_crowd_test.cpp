@@ -203,5 +203,88 @@ TEST(BodyContacts, ContactsSolvedEightAtOnceGiveTheSameVelocitiesToTheBit) {
   EXPECT_GT(contacts_solved, 5000);
 }
 
+// Bodies scattered near each other: some pressed together, some just apart, driving, stopped or turning;
+// every pair closer than `reach` between rims is a contact.
+Bodies scattered_crowd(std::mt19937_64& random, int count, double reach, std::vector<BodyContact>& contacts) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Bodies bodies;
+  const double side = std::sqrt(static_cast<double>(count)) * (2.4 + 3 * unit(random)) * kRadius;
+  for (int k = 0; k < count; ++k) {
+    const double heading = 2 * std::numbers::pi * unit(random);
+    const int drive = static_cast<int>(random() % 3);  // stopped, driving, driving off at full speed
+    const double speed = drive == 0 ? 0.0 : kSpeed;
+    const int body = bodies.add(side * unit(random), side * unit(random),
+                                drive == 2 ? speed * std::cos(heading) : speed * std::cos(heading) * unit(random),
+                                speed * std::cos(heading), speed * std::sin(heading));
+    bodies.velocity_y[static_cast<std::size_t>(body)] = drive == 2 ? speed * std::sin(heading) : 0.0;
+    bodies.spin[static_cast<std::size_t>(body)] = random() % 2 == 0 ? 0.0 : (unit(random) - 0.5) * 4;
+  }
+  for (int a = 0; a < count; ++a)
+    for (int b = a + 1; b < count; ++b) {
+      const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>(b);
+      if (std::hypot(bodies.x[j] - bodies.x[i], bodies.y[j] - bodies.y[i]) < 2 * kRadius + reach)
+        contacts.push_back(bodies.contact(a, b));
+    }
+  return bodies;
+}
+
+// A solve stops iterating once an iteration changes no bit of the velocities and impulses (every later
+// one would repeat it): the same velocities to the bit as all ten iterations, one contact after another
+// and in waves, on crowds of 2 to 60 bodies; and it does stop early where nothing presses.
+TEST(BodyContacts, IterationsThatChangeNothingAreSkippedWithoutChangingABit) {
+  std::mt19937_64 random(31);
+  int settled_early = 0, ran_all = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<BodyContact> contacts;
+    const int count = 2 + static_cast<int>(random() % (trial % 2 == 0 ? 5 : 59));
+    Bodies bodies = scattered_crowd(random, count, 0.02, contacts);
+    if (contacts.empty()) continue;
+    for (const bool vectors : {false, true}) {
+      Bodies settling = bodies, iterating = bodies;
+      int iterations = 0;
+      for (auto* solved : {&settling, &iterating}) {
+        ContactSolver solver;
+        ContactSettings settings;
+        settings.radius = kRadius;
+        solver.configure(settings, count);
+        solver.use_vectors(vectors);
+        solver.stop_when_settled(solved == &settling);
+        solver.solve(contacts, solved->target_x.data(), solved->target_y.data(), solved->spin.data(),
+                     solved->velocity_x.data(), solved->velocity_y.data());
+        if (solved == &settling) {
+          iterations = solver.iterations_run();
+        } else {
+          ASSERT_EQ(solver.iterations_run(), settings.iterations);
+        }
+      }
+      (iterations < ContactSettings{}.iterations ? settled_early : ran_all) += 1;
+      for (std::size_t i = 0; i < bodies.x.size(); ++i) {
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(settling.velocity_x[i]), std::bit_cast<std::uint64_t>(iterating.velocity_x[i]))
+            << "trial " << trial << " body " << i << (vectors ? " (vectors)" : "");
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(settling.velocity_y[i]), std::bit_cast<std::uint64_t>(iterating.velocity_y[i]))
+            << "trial " << trial << " body " << i << (vectors ? " (vectors)" : "");
+      }
+    }
+  }
+  EXPECT_GT(settled_early, 50);
+  EXPECT_GT(ran_all, 50);
+}
+
+// Two bodies within contact reach that drive apart: nothing presses, so the solve settles at once.
+TEST(BodyContacts, ASolveWhereNothingPressesSettlesAtOnce) {
+  Bodies bodies;
+  bodies.add(0.0, 0.0, -kSpeed, -kSpeed);
+  bodies.add(2 * kRadius + 0.01, 0.0, kSpeed, kSpeed);
+  ContactSolver solver;
+  ContactSettings settings;
+  settings.radius = kRadius;
+  solver.configure(settings, 2);
+  solver.solve({bodies.contact(0, 1)}, bodies.target_x.data(), bodies.target_y.data(), bodies.spin.data(),
+               bodies.velocity_x.data(), bodies.velocity_y.data());
+  EXPECT_EQ(solver.iterations_run(), 1);
+  EXPECT_EQ(bodies.velocity_x[0], -kSpeed);
+  EXPECT_EQ(bodies.velocity_x[1], kSpeed);
+}
+
 }  // namespace
 }  // namespace forage::sim
