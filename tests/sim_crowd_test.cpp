@@ -35,13 +35,17 @@ struct Bodies {
     const double dx = x[b] - x[a], dy = y[b] - y[a], distance = std::hypot(dx, dy);
     return {first, second, dx / distance, dy / distance, distance - 2 * kRadius};
   }
-  // One tick with the given contacts; the velocities become the tick's.
-  void solve(const std::vector<BodyContact>& contacts) {
+  // One tick with the given contacts; the velocities become the tick's. Returns the iterations the solve ran.
+  int solve(const std::vector<BodyContact>& contacts, bool vectors = ContactSolver::vectors_available(),
+            bool stop_when_settled = true) {
     ContactSolver solver;
     ContactSettings settings;
     settings.radius = kRadius;
     solver.configure(settings, static_cast<int>(x.size()));
+    solver.use_vectors(vectors);
+    solver.stop_when_settled(stop_when_settled);
     solver.solve(contacts, target_x.data(), target_y.data(), spin.data(), velocity_x.data(), velocity_y.data());
+    return solver.iterations_run();
   }
 };
 
@@ -241,22 +245,8 @@ TEST(BodyContacts, IterationsThatChangeNothingAreSkippedWithoutChangingABit) {
     if (contacts.empty()) continue;
     for (const bool vectors : {false, true}) {
       Bodies settling = bodies, iterating = bodies;
-      int iterations = 0;
-      for (auto* solved : {&settling, &iterating}) {
-        ContactSolver solver;
-        ContactSettings settings;
-        settings.radius = kRadius;
-        solver.configure(settings, count);
-        solver.use_vectors(vectors);
-        solver.stop_when_settled(solved == &settling);
-        solver.solve(contacts, solved->target_x.data(), solved->target_y.data(), solved->spin.data(),
-                     solved->velocity_x.data(), solved->velocity_y.data());
-        if (solved == &settling) {
-          iterations = solver.iterations_run();
-        } else {
-          ASSERT_EQ(solver.iterations_run(), settings.iterations);
-        }
-      }
+      const int iterations = settling.solve(contacts, vectors, /*stop_when_settled=*/true);
+      ASSERT_EQ(iterating.solve(contacts, vectors, /*stop_when_settled=*/false), ContactSettings{}.iterations);
       (iterations < ContactSettings{}.iterations ? settled_early : ran_all) += 1;
       for (std::size_t i = 0; i < bodies.x.size(); ++i) {
         ASSERT_EQ(std::bit_cast<std::uint64_t>(settling.velocity_x[i]), std::bit_cast<std::uint64_t>(iterating.velocity_x[i]))
@@ -275,13 +265,7 @@ TEST(BodyContacts, ASolveWhereNothingPressesSettlesAtOnce) {
   Bodies bodies;
   bodies.add(0.0, 0.0, -kSpeed, -kSpeed);
   bodies.add(2 * kRadius + 0.01, 0.0, kSpeed, kSpeed);
-  ContactSolver solver;
-  ContactSettings settings;
-  settings.radius = kRadius;
-  solver.configure(settings, 2);
-  solver.solve({bodies.contact(0, 1)}, bodies.target_x.data(), bodies.target_y.data(), bodies.spin.data(),
-               bodies.velocity_x.data(), bodies.velocity_y.data());
-  EXPECT_EQ(solver.iterations_run(), 1);
+  EXPECT_EQ(bodies.solve({bodies.contact(0, 1)}), 1);
   EXPECT_EQ(bodies.velocity_x[0], -kSpeed);
   EXPECT_EQ(bodies.velocity_x[1], kSpeed);
 }
