@@ -21,10 +21,15 @@ namespace forage::sim {
 struct ContactSettings {
   double radius = 0.085;        // m, every body's
   double mass = 1.6;            // kg (dynamics2d's foot-bot)
+  // dynamics2d's foot-bot also carries a gripper body (its own mass, pinned to the front rim): the wheels
+  // accelerate both, so a lone robot's drive ramps up and down with their sum (World's motion table).
+  double gripper_mass = 0.08;   // kg
   double wheel_force = 15.0;    // N, the most the wheels pull with (dynamics2d's foot-bot)
   double friction = 0.7;        // between two foot-bots (dynamics2d's foot-bot)
   double tick_seconds = 1.0 / 16;
   int iterations = 10;          // per tick (dynamics2d's default)
+  int sub_steps = 10;           // physics steps a tick (ARGoS's default): a body moves at the velocity it
+                                // had, and then its wheels pull it, in each
 };
 
 // Two bodies that may touch during the tick: `gap` is the distance between

@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/input_error.hpp"
+#include "sim/body_contacts.hpp"
 
 namespace forage::sim {
 
@@ -57,6 +58,7 @@ const WholeField kWholeFields[] = {
     {"robots", &Scenario::robots, 1, 100000},
     {"start_columns", &Scenario::start_columns, 1, 100000},
     {"start_rows", &Scenario::start_rows, 1, 100000},
+    {"drive_ramp", &Scenario::drive_ramp, 0, 1},
 };
 
 const RealField kRealFields[] = {
@@ -71,6 +73,7 @@ const RealField kRealFields[] = {
     {"jumble_period", &Scenario::jumble_period, 1.0, kInfinity},
     {"start_spacing", &Scenario::start_spacing, 0.0, 100.0},
     {"robot_radius", &Scenario::robot_radius, 0.001, 10.0},
+    {"gripper_radius", &Scenario::gripper_radius, 0.0, 10.0},
     {"wheel_base", &Scenario::wheel_base, 0.001, 10.0},
     {"forward_speed", &Scenario::forward_speed, 0.001, 100.0},
     {"rotation_speed", &Scenario::rotation_speed, 0.001, 100.0},
@@ -209,6 +212,17 @@ void check_motion(const Scenario& scenario, int ticks_per_second, double arrival
         "{:.4g} m); a drive ends one to two steps past its goal, so a robot would never come to rest at a target "
         "(raise arrival_tolerance or ticks_per_second, or lower forward_speed)",
         source, arrival_tolerance, scenario.forward_speed, ticks_per_second, step));
+  // With drive_ramp, a tick's drive ramps from the speed of the last tick's
+  // command to this one's (docs/model.md, "Robots and physics"): the motion
+  // table holds a ramp that ends within the tick, so the wheels must reach
+  // forward_speed from rest in one.
+  const ContactSettings body;
+  const double reached = body.wheel_force / (body.mass + body.gripper_mass) / ticks_per_second;
+  if (scenario.drive_ramp == 1 && scenario.forward_speed > reached)
+    throw InputError(fmt::format(
+        "{}: forward_speed = {} m/s is more than a foot-bot's wheels reach from rest in a tick at {} ticks a second "
+        "({} N on {} kg of body and gripper: {:.4g} m/s); lower forward_speed or ticks_per_second, or set drive_ramp 0",
+        source, scenario.forward_speed, ticks_per_second, body.wheel_force, body.mass + body.gripper_mass, reached));
   // A robot turns a whole number of ticks, each by `turn`: with the gap
   // between the headings it can reach wider than the tolerance band, most
   // bearings can never be faced and the robot turns back and forth in place.

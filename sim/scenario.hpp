@@ -45,6 +45,15 @@ struct ScenarioNumbers {
   int start_rows = 4;
   double start_spacing = 0.30;
   double robot_radius = 0.085;
+  // Two details of ARGoS's foot-bot that are off by default until the crowd
+  // holds with them (docs/fidelity.md, "The foot-bot's gripper, drive ramp and
+  // radius"). dynamics2d's foot-bot carries its gripper as a disc of 0.01 m
+  // centred on the front of its rim; no body collides with it, but the
+  // proximity rays see it (0: no gripper). drive_ramp 1: a drive ramps up and
+  // down as the wheels' 15 N on body and gripper allow; 0: it is taken up a
+  // tenth of a tick late, as a turn is.
+  double gripper_radius = 0.0;
+  int drive_ramp = 0;
   double wheel_base = 0.14;         // m between the wheels
   double forward_speed = 0.16;      // m/s, wheel speed driving straight
   double rotation_speed = 0.08;     // m/s, wheel speed (opposite signs) turning in place

@@ -24,11 +24,29 @@ constexpr double kFirstSensorAngle = kPi / 24;
 constexpr double kSensorSpacing = kPi / 12;
 
 // ARGoS's dynamics2d engine splits a tick into 10 sub-steps and takes up a new
-// wheel command after the first: a tick moves the robot one tenth by the
+// turning rate after the first: a turn moves the robot one tenth by the
 // previous command and nine tenths by the new one (seen in ARGoS's own runs:
 // a turn from rest covers 0.9 of a tick's angle, and one tenth more follows
-// the tick it stops).
+// the tick it stops). The gear joint that turns a foot-bot is far stronger
+// than the pivot that drives it, which ramps (ramped_drive, with drive_ramp).
 constexpr double kCommandLag = 0.1;
+
+// The distance a drive from speed_before to speed_now covers in a tick: each
+// sub-step the body moves at the speed it had (chipmunk moves the bodies before
+// it solves the joints), then the wheels' pivot pulls body and gripper towards
+// the new speed with at most the wheel force. From rest at 16 ticks a second
+// that is 8.046 mm of a full tick's 10 (ARGoS's lone foot-bot: 8.046 mm), and
+// stopping, 1.954 mm more; at DDSA's 32 ticks, 3.308 mm of 5.
+double ramped_drive(double speed_before, double speed_now, const ContactSettings& body) {
+  const double sub_step = body.tick_seconds / body.sub_steps;
+  const double most_change = body.wheel_force / (body.mass + body.gripper_mass) * sub_step;
+  double speed = speed_before, distance = 0.0;
+  for (int step = 0; step < body.sub_steps; ++step) {
+    distance += speed * sub_step;
+    speed += std::clamp(speed_now - speed, -most_change, most_change);
+  }
+  return distance;
+}
 
 double wrap_angle(double angle) {
   if (angle >= -kPi && angle <= kPi) return angle;  // the common case, without fmod
@@ -201,7 +219,7 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   wheels_.assign(robots, Wheels::stopped);
   previous_wheels_.assign(robots, Wheels::stopped);
   for (auto* array : {&velocity_x_, &velocity_y_, &body_velocity_x_, &body_velocity_y_, &target_x_, &target_y_,
-                      &spin_, &turn_, &next_x_, &next_y_, &distance_, &driven_})
+                      &spin_, &turn_, &gripper_x_, &gripper_y_, &next_x_, &next_y_, &distance_, &driven_})
     array->assign(robots, 0.0);
   in_contact_.assign(robots, 0);
   crowd_.reserve(robots);
@@ -217,14 +235,16 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
 
   step_per_tick_ = scenario_.forward_speed / scenario_.ticks_per_second;
   turn_per_tick_ = 2 * scenario_.rotation_speed / scenario_.wheel_base / scenario_.ticks_per_second;
-  tabulate_motion();
-  body_limit_ = scenario_.half_size() - scenario_.robot_radius;
-  sensing_reach_ = 2 * scenario_.robot_radius + scenario_.obstacle_range;
-  contact_reach_ = 2 * scenario_.robot_radius + 2 * step_per_tick_ * (1 + 1e-6) + 1e-9;
-  looks_cover_contacts_ = sensing_reach_ > contact_reach_;
   ContactSettings contact;
   contact.radius = scenario_.robot_radius;
   contact.tick_seconds = 1.0 / scenario_.ticks_per_second;
+  tabulate_motion(contact);
+  body_limit_ = scenario_.half_size() - scenario_.robot_radius;
+  // A ray reaches obstacle_range past its robot's rim; another robot's gripper reaches gripper_radius past
+  // the other's rim.
+  sensing_reach_ = 2 * scenario_.robot_radius + scenario_.obstacle_range + scenario_.gripper_radius;
+  contact_reach_ = 2 * scenario_.robot_radius + 2 * step_per_tick_ * (1 + 1e-6) + 1e-9;
+  looks_cover_contacts_ = sensing_reach_ > contact_reach_;
   contact_solver_.configure(contact, scenario_.robots);
   decision_ticks_ = decision_ticks(scenario_);
   const double neighbourhood = sensing_reach_ + 2 * step_per_tick_;
@@ -310,16 +330,20 @@ double World::turn_per_tick(Wheels wheels) const {
   return 0.0;
 }
 
-// A tick's drive and turn for each pair of commands (the last tick's, this tick's): the new command is
-// taken up one tenth of a tick late. A table, so that a tick's motion is two loads, not a branch per command.
-void World::tabulate_motion() {
+// A tick's drive and turn for each pair of commands (the last tick's, this tick's): the turn is taken up one
+// tenth of a tick late, the drive too or, with drive_ramp, as ramped_drive ramps it. A table, so that a
+// tick's motion is two loads, not a branch per command.
+void World::tabulate_motion(const ContactSettings& body) {
   static_assert(static_cast<std::size_t>(Wheels::turn_right) + 1 == kWheelCommands);
+  const double per_second = scenario_.ticks_per_second;
   for (std::size_t before = 0; before < kWheelCommands; ++before) {
     for (std::size_t now = 0; now < kWheelCommands; ++now) {
       const auto before_wheels = static_cast<Wheels>(before), now_wheels = static_cast<Wheels>(now);
       double distance = drive_per_tick(now_wheels), angle = turn_per_tick(now_wheels);
       if (now != before) {
-        distance = kCommandLag * drive_per_tick(before_wheels) + (1 - kCommandLag) * distance;
+        distance = scenario_.drive_ramp == 1
+                       ? ramped_drive(drive_per_tick(before_wheels) * per_second, distance * per_second, body)
+                       : kCommandLag * drive_per_tick(before_wheels) + (1 - kCommandLag) * distance;
         angle = kCommandLag * turn_per_tick(before_wheels) + (1 - kCommandLag) * angle;
       }
       motion_by_commands_[before][now] = {distance, angle};
@@ -661,24 +685,37 @@ ProximityVector World::sense_proximity_fast(int robot) {
   return reading;
 }
 
-// The robot's 24 rays in the world frame, cast at each neighbour's body; the rays that hit anything.
+// The robot's 24 rays in the world frame, cast at each neighbour's body and gripper; the rays that hit
+// anything.
 std::uint32_t World::cast_ring_at_neighbours(int robot, const int* neighbours, int count,
-                                             std::array<double, kProximitySensors>& hit) const {
+                                             std::array<double, kProximitySensors>& hit) {
   const auto i = static_cast<std::size_t>(robot);
-  const double body = scenario_.robot_radius;
+  const double body = scenario_.robot_radius, range = scenario_.obstacle_range;
   RingRays rays;
   build_ring_rays(x_[i], y_[i], direction_x_[i], direction_y_[i], sensor_directions_, body, rays);
-  return cast_ring_at_discs(rays, x_.data(), y_.data(), neighbours, count, body, scenario_.obstacle_range, hit);
+  std::uint32_t seen = cast_ring_at_discs(rays, x_.data(), y_.data(), neighbours, count, body, range, hit);
+  if (scenario_.gripper_radius == 0.0) return seen;
+  for (int n = 0; n < count; ++n) locate_gripper(neighbours[n]);
+  return seen | cast_ring_at_discs(rays, gripper_x_.data(), gripper_y_.data(), neighbours, count,
+                                   scenario_.gripper_radius, range, hit);
 }
 
-// Sensor k's ray from a robot at (x, y) heading (ux0, uy0) against the body
-// at (ox, oy): keeps the nearer hit within range; true when it hit.
-bool World::cast_ray(int k, double x, double y, double ux0, double uy0, double ox, double oy,
+// The centre of the robot's gripper disc, on the front of its rim, into gripper_x_, gripper_y_.
+void World::locate_gripper(int robot) {
+  const auto i = static_cast<std::size_t>(robot);
+  refresh_direction(i);
+  gripper_x_[i] = x_[i] + scenario_.robot_radius * direction_x_[i];
+  gripper_y_[i] = y_[i] + scenario_.robot_radius * direction_y_[i];
+}
+
+// Sensor k's ray from a robot at (x, y) heading (ux0, uy0) against the disc of
+// radius `disc` at (ox, oy): keeps the nearer hit within range; true when it hit.
+bool World::cast_ray(int k, double x, double y, double ux0, double uy0, double ox, double oy, double disc,
                      std::array<double, kProximitySensors>& hit) const {
   const double body = scenario_.robot_radius;
   const auto& sensor = sensor_directions_[static_cast<std::size_t>(k)];
   const SensorRay ray = sensor_ray(x, y, ux0, uy0, sensor[0], sensor[1], body);
-  const double along = ray_to_disc(ray.origin_x, ray.origin_y, ray.direction_x, ray.direction_y, ox, oy, body);
+  const double along = ray_to_disc(ray.origin_x, ray.origin_y, ray.direction_x, ray.direction_y, ox, oy, disc);
   if (along > scenario_.obstacle_range || along >= hit[static_cast<std::size_t>(k)]) return false;
   hit[static_cast<std::size_t>(k)] = along;
   return true;
@@ -723,13 +760,11 @@ ProximityVector World::sense_proximity_reference(int robot) {
     const double distance_squared = (ox - x) * (ox - x) + (oy - y) * (oy - y);
     closest_squared = std::min(closest_squared, distance_squared);
     if (distance_squared >= sensing_reach_ * sensing_reach_) return;
-    const SensorWindow window = proximity_shortcuts_
-                                    ? sensors_facing(ox - x, oy - y, ux0, uy0, distance_squared, body)
-                                    : SensorWindow{0, kProximitySensors};
-    for (int n = 0; n < window.count; ++n) {
-      const int k = (window.first + n) % kProximitySensors;
-      seen |= static_cast<std::uint32_t>(cast_ray(k, x, y, ux0, uy0, ox, oy, hit)) << k;
-    }
+    seen |= cast_window(x, y, ux0, uy0, ox, oy, body, hit);
+    if (scenario_.gripper_radius == 0.0) return;
+    locate_gripper(other);
+    const auto j = static_cast<std::size_t>(other);
+    seen |= cast_window(x, y, ux0, uy0, gripper_x_[j], gripper_y_[j], scenario_.gripper_radius, hit);
   });
   if (seen != 0) {
     robot_clear_until_[i] = -1;
@@ -737,6 +772,21 @@ ProximityVector World::sense_proximity_reference(int robot) {
   }
   if (proximity_shortcuts_) remember_robot_clearance(robot, closest_squared);
   return reading;
+}
+
+// The rays of a robot at (x, y) heading (ux0, uy0) that can reach the disc of radius `disc` at (ox, oy)
+// (all of them without the proximity shortcuts), cast at it; the rays that hit it nearer than before.
+std::uint32_t World::cast_window(double x, double y, double ux0, double uy0, double ox, double oy, double disc,
+                                 std::array<double, kProximitySensors>& hit) const {
+  const double distance_squared = (ox - x) * (ox - x) + (oy - y) * (oy - y);
+  const SensorWindow window = proximity_shortcuts_ ? sensors_facing(ox - x, oy - y, ux0, uy0, distance_squared, disc)
+                                                   : SensorWindow{0, kProximitySensors};
+  std::uint32_t seen = 0;
+  for (int n = 0; n < window.count; ++n) {
+    const int k = (window.first + n) % kProximitySensors;
+    seen |= static_cast<std::uint32_t>(cast_ray(k, x, y, ux0, uy0, ox, oy, disc, hit)) << k;
+  }
+  return seen;
 }
 
 void World::remember_robot_clearance(int robot, double closest_squared) {

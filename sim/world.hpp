@@ -142,7 +142,7 @@ class World {
 
   double drive_per_tick(Wheels wheels) const;
   double turn_per_tick(Wheels wheels) const;
-  void tabulate_motion();
+  void tabulate_motion(const ContactSettings& body);
   bool drive(int robot, double distance);  // a lone robot's drive (false: the arena's edge stopped it)
   void place(int robot, double x, double y, double distance);
   void rotate(int robot, double angle);
@@ -150,12 +150,15 @@ class World {
   bool fast() const { return engine_ == Engine::fast && proximity_shortcuts_; }
   ProximityVector sense_proximity(int robot);
   ProximityVector sense_proximity_reference(int robot);
-  bool cast_ray(int k, double x, double y, double ux0, double uy0, double ox, double oy,
+  bool cast_ray(int k, double x, double y, double ux0, double uy0, double ox, double oy, double disc,
                 std::array<double, 24>& hit) const;
+  std::uint32_t cast_window(double x, double y, double ux0, double uy0, double ox, double oy, double disc,
+                            std::array<double, 24>& hit) const;
+  void locate_gripper(int robot);
   ProximityVector reading_of(const std::array<double, 24>& hit, std::uint32_t seen) const;
   ProximityVector sense_proximity_fast(int robot);
   std::uint32_t cast_ring_at_neighbours(int robot, const int* neighbours, int count,
-                                        std::array<double, 24>& hit) const;
+                                        std::array<double, 24>& hit);
   void remember_robot_clearance(int robot, double closest_squared);
   int find_resource_in_reach(int robot);
   void record_trail_sample();
@@ -182,6 +185,7 @@ class World {
   // rate and turn (radians) by robot.
   std::vector<double> body_velocity_x_, body_velocity_y_;
   std::vector<double> velocity_x_, velocity_y_, target_x_, target_y_, spin_, turn_;
+  std::vector<double> gripper_x_, gripper_y_;  // a robot's gripper centre, where a look last needed it
   std::vector<double> next_x_, next_y_;  // a crowd robot's position at the end of the tick, before it is placed
   std::vector<double> distance_;  // this tick's commanded drive (metres), by robot
   std::vector<std::uint8_t> in_contact_;

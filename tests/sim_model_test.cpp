@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <set>
 
 #include "core/yaml_reader.hpp"
 #include "sim/cpfa_controller.hpp"
@@ -65,6 +66,56 @@ INSTANTIATE_TEST_SUITE_P(Strategies, WholeDefaultRun,
                                            ModelCase{"adma", Distribution::powerlaw, 1.0},
                                            ModelCase{"ddsa", Distribution::uniform, 0.25}),
                          [](const auto& info) { return std::string(info.param.strategy); });
+
+// The distances one robot drives in its ticks, rounded to the micrometre, over its first `seconds`.
+std::set<long> lone_drive_steps(const Strategy& strategy, int seconds, int drive_ramp) {
+  Scenario scenario = default_scenario();
+  scenario.drive_ramp = drive_ramp;
+  scenario.robots = 1;
+  scenario.start_columns = scenario.start_rows = 1;
+  World world(scenario, strategy, Distribution::uniform, 3);
+  std::set<long> steps;
+  double x = world.robot_x(0), y = world.robot_y(0);
+  while (world.time() < seconds) {
+    world.step();
+    const double step = std::hypot(world.robot_x(0) - x, world.robot_y(0) - y);
+    x = world.robot_x(0), y = world.robot_y(0);
+    if (step > 0) steps.insert(std::lround(step * 1e6));
+  }
+  return steps;
+}
+
+// ARGoS's lone foot-bot, traced: a drive from rest covers 8.046 mm of a full
+// tick's 10 at 16 ticks a second and a stop 1.954 mm more (3.308 and 1.692 of
+// 5 at DDSA's 32); the wheels' 15 N on body and gripper allow no more. A drive
+// taken up a tenth of a tick late, as a turn is, would be 9 and 1 mm.
+TEST(Motion, ADriveRampsUpAndDownAsTheWheelsForceLimitAllows) {
+  EXPECT_EQ(lone_drive_steps(shipped("CPFA_u"), 600, 1), (std::set<long>{1954, 8046, 10000}));
+  EXPECT_EQ(lone_drive_steps(Strategy{DdsaSettings{}}, 600, 1), (std::set<long>{1692, 3308, 5000}));
+  // Off (the default until the crowd holds with it), a drive is a tenth of a tick late.
+  EXPECT_EQ(lone_drive_steps(shipped("CPFA_u"), 600, 0), (std::set<long>{1000, 9000, 10000}));
+}
+
+// The rays see another robot's gripper, a 1 cm disc on the front of its rim
+// (dynamics2d's foot-bot): in the crowd at the nest a ray that passes in front
+// of a body hits it, and the robots turn away where they would have driven on.
+TEST(Sensing, TheRingSeesTheOtherRobotsGrippers) {
+  const auto positions_after = [](double gripper_radius) {
+    Scenario scenario = default_scenario();
+    scenario.robots = 48;
+    scenario.start_columns = 9, scenario.start_rows = 6;  // the grid forage grows for 48 robots
+    scenario.gripper_radius = gripper_radius;
+    World world(scenario, shipped("CPFA_u"), Distribution::uniform, 5);
+    world.run_until(60 * scenario.ticks_per_second);
+    std::vector<double> positions;
+    for (int robot = 0; robot < world.robot_count(); ++robot) positions.push_back(world.robot_x(robot));
+    return std::pair{positions, world.result().collisions};
+  };
+  const auto [with_grippers, collisions_with] = positions_after(0.01);
+  const auto [without, collisions_without] = positions_after(0.0);
+  EXPECT_NE(with_grippers, without);
+  EXPECT_NE(collisions_with, collisions_without);
+}
 
 TEST(Formulas, PoissonCdfAgainstHandComputedValues) {
   // e^-1; e^-1.5 (1 + 1.5 + 1.5^2/2); e^-l (1 + l + l^2/2 + l^3/6) with l = 12.6571.
