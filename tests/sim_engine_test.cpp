@@ -109,6 +109,24 @@ TEST(FastEngine, EqualsReferenceInACrampedArena) {
   for (const char* name : {"CPFA_c", "adma", "ddsa"}) expect_same_run(scenario, name, Distribution::clustered, 9);
 }
 
+// ARGoS's gripper (a disc on the front rim that the rays see) and drive ramp, off by default: the fast
+// engine casts the rays at the grippers too, from the look's neighbours, a small swarm's all-pairs scan
+// and the cell list alike.
+TEST(FastEngine, EqualsReferenceWithTheGripperAndTheDriveRamp) {
+  Scenario cramped = default_scenario();
+  cramped.arena_size = 3.0;
+  cramped.resources = 60;
+  cramped.robots = 48;
+  cramped.start_columns = 8;
+  cramped.start_rows = 6;
+  cramped.start_spacing = 2 * cramped.robot_radius + 0.005;
+  cramped.duration = 240;
+  Scenario large = evaluators::scaled_scenario(default_scenario(), 240, 40);
+  for (Scenario* scenario : {&cramped, &large}) scenario->gripper_radius = 0.01, scenario->drive_ramp = 1;
+  for (const char* name : {"CPFA_c", "ddsa"}) expect_same_run(cramped, name, Distribution::clustered, 9);
+  expect_same_run(large, "CPFA_u", Distribution::uniform, 3);
+}
+
 // The start crowd of 240 robots (40 s: the costly part of a large run).
 TEST(FastEngine, EqualsReferenceInALargeSwarm) {
   const Scenario scenario = evaluators::scaled_scenario(default_scenario(), 240, 40);
