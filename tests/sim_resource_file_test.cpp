@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -175,8 +176,12 @@ TEST_F(ResourcesFile, TheScenarioTextNamesTheFileAndItsHashAndReadsBack) {
     sim::load_scenario((directory_ / "scenario.yaml").string(), nullptr);
     ADD_FAILURE() << "a changed layout file was accepted";
   } catch (const InputError& error) {
+    // The error names the line of resources_file_hash, wherever the scenario text puts it.
+    const auto hash_at = text.find("resources_file_hash: ");
+    const auto line = std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(hash_at), '\n') + 1;
     EXPECT_NE(std::string(error.what())
-                  .find("scenario.yaml:29: " + fs::absolute(file).string() + " changed since this scenario was written"),
+                  .find("scenario.yaml:" + std::to_string(line) + ": " + fs::absolute(file).string() +
+                        " changed since this scenario was written"),
               std::string::npos)
         << error.what();
   }
