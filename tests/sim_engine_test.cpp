@@ -97,7 +97,7 @@ INSTANTIATE_TEST_SUITE_P(Shipped, EveryStrategy,
 // A crowd that never thins: 48 robots started nearly touching in a 3 m arena
 // (a symmetric grid, where exactly equal distances can occur), so slides,
 // blocked drives and walls happen all the time.
-TEST(FastEngine, EqualsReferenceInACrampedArena) {
+Scenario cramped_scenario() {
   Scenario scenario = default_scenario();
   scenario.arena_size = 3.0;
   scenario.resources = 60;
@@ -106,6 +106,11 @@ TEST(FastEngine, EqualsReferenceInACrampedArena) {
   scenario.start_rows = 6;
   scenario.start_spacing = 2 * scenario.robot_radius + 0.005;
   scenario.duration = 240;
+  return scenario;
+}
+
+TEST(FastEngine, EqualsReferenceInACrampedArena) {
+  const Scenario scenario = cramped_scenario();
   for (const char* name : {"CPFA_c", "adma", "ddsa"}) expect_same_run(scenario, name, Distribution::clustered, 9);
 }
 
@@ -113,14 +118,7 @@ TEST(FastEngine, EqualsReferenceInACrampedArena) {
 // engine casts the rays at the grippers too, from the look's neighbours, a small swarm's all-pairs scan
 // and the cell list alike.
 TEST(FastEngine, EqualsReferenceWithTheGripperAndTheDriveRamp) {
-  Scenario cramped = default_scenario();
-  cramped.arena_size = 3.0;
-  cramped.resources = 60;
-  cramped.robots = 48;
-  cramped.start_columns = 8;
-  cramped.start_rows = 6;
-  cramped.start_spacing = 2 * cramped.robot_radius + 0.005;
-  cramped.duration = 240;
+  Scenario cramped = cramped_scenario();
   Scenario large = evaluators::scaled_scenario(default_scenario(), 240, 40);
   for (Scenario* scenario : {&cramped, &large}) scenario->gripper_radius = 0.01, scenario->drive_ramp = 1;
   for (const char* name : {"CPFA_c", "ddsa"}) expect_same_run(cramped, name, Distribution::clustered, 9);
