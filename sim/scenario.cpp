@@ -59,6 +59,7 @@ const WholeField kWholeFields[] = {
     {"start_columns", &Scenario::start_columns, 1, 100000},
     {"start_rows", &Scenario::start_rows, 1, 100000},
     {"drive_ramp", &Scenario::drive_ramp, 0, 1},
+    {"contact_sub_steps", &Scenario::contact_sub_steps, 1, 100},
 };
 
 const RealField kRealFields[] = {

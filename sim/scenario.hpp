@@ -54,6 +54,8 @@ struct ScenarioNumbers {
   // tenth of a tick late, as a turn is.
   double gripper_radius = 0.0;
   int drive_ramp = 0;
+  // Contacts solved this many times a tick, each from where the last left the bodies (dynamics2d: 10).
+  int contact_sub_steps = 1;
   double wheel_base = 0.14;         // m between the wheels
   double forward_speed = 0.16;      // m/s, wheel speed driving straight
   double rotation_speed = 0.08;     // m/s, wheel speed (opposite signs) turning in place

@@ -246,6 +246,9 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   contact_reach_ = 2 * scenario_.robot_radius + 2 * step_per_tick_ * (1 + 1e-6) + 1e-9;
   looks_cover_contacts_ = sensing_reach_ > contact_reach_;
   contact_solver_.configure(contact, scenario_.robots);
+  ContactSettings sub_step = contact;
+  sub_step.tick_seconds = contact.tick_seconds / scenario_.contact_sub_steps;
+  sub_step_solver_.configure(sub_step, scenario_.robots);
   decision_ticks_ = decision_ticks(scenario_);
   const double neighbourhood = sensing_reach_ + 2 * step_per_tick_;
   robot_index_.configure(scenario_.robots, neighbourhood * 1.05, /*with_cells=*/true);
@@ -460,14 +463,19 @@ void World::move_crowd() {
     for (const int robot : crowd_) move_freely(robot);
     return;
   }
-  contact_solver_.solve(contacts_, target_x_.data(), target_y_.data(), spin_.data(), velocity_x_.data(),
-                        velocity_y_.data());
-  const double seconds = 1.0 / scenario_.ticks_per_second;
-  for (const int robot : crowd_) {
-    const auto i = static_cast<std::size_t>(robot);
-    next_x_[i] = x_[i] + velocity_x_[i] * seconds, next_y_[i] = y_[i] + velocity_y_[i] * seconds;
+  if (scenario_.contact_sub_steps > 1) {
+    solve_crowd_in_sub_steps();
+  } else {
+    contact_solver_.solve(contacts_, target_x_.data(), target_y_.data(), spin_.data(), velocity_x_.data(),
+                          velocity_y_.data());
+    const double seconds = 1.0 / scenario_.ticks_per_second;
+    for (const int robot : crowd_) {
+      const auto i = static_cast<std::size_t>(robot);
+      next_x_[i] = x_[i] + velocity_x_[i] * seconds, next_y_[i] = y_[i] + velocity_y_[i] * seconds;
+    }
   }
   contact_solver_.separate(contacts_, next_x_.data(), next_y_.data());
+  const double seconds = 1.0 / scenario_.ticks_per_second;
   for (const int robot : crowd_) {
     const auto i = static_cast<std::size_t>(robot);
     if (!in_contact_[i]) {
@@ -490,6 +498,37 @@ void World::move_crowd() {
       if (dx != 0.0 || dy != 0.0) place(robot, x, y, distance);
     }
     if (turn_[i] != 0.0) rotate(robot, turn_[i]);
+  }
+}
+
+// dynamics2d's sub-steps: the tick's contacts solved and the bodies moved contact_sub_steps times, each
+// time from where the last left them (the pairs' normals and gaps afresh, the wheels' impulse a sub-step's
+// share), as chipmunk steps its space ten times a tick. The pairs are the tick's: no body moves farther
+// than a drive step in the tick, so no other pair can meet.
+void World::solve_crowd_in_sub_steps() {
+  const int steps = scenario_.contact_sub_steps;
+  const double seconds = 1.0 / scenario_.ticks_per_second / steps;
+  const double touching = 2 * scenario_.robot_radius;
+  for (const int robot : crowd_) {
+    const auto i = static_cast<std::size_t>(robot);
+    next_x_[i] = x_[i], next_y_[i] = y_[i];
+  }
+  for (int step = 0; step < steps; ++step) {
+    if (step > 0) {
+      for (auto& contact : contacts_) {
+        const auto a = static_cast<std::size_t>(contact.first), b = static_cast<std::size_t>(contact.second);
+        const double dx = next_x_[b] - next_x_[a], dy = next_y_[b] - next_y_[a];
+        const double distance = std::sqrt(dx * dx + dy * dy);
+        if (distance == 0) continue;  // the last normal stands
+        contact.normal_x = dx / distance, contact.normal_y = dy / distance, contact.gap = distance - touching;
+      }
+    }
+    sub_step_solver_.solve(contacts_, target_x_.data(), target_y_.data(), spin_.data(), velocity_x_.data(),
+                           velocity_y_.data());
+    for (const int robot : crowd_) {
+      const auto i = static_cast<std::size_t>(robot);
+      if (in_contact_[i]) next_x_[i] += velocity_x_[i] * seconds, next_y_[i] += velocity_y_[i] * seconds;
+    }
   }
 }
 

@@ -130,6 +130,7 @@ class World {
   void move_freely(int robot);  // a crowd robot touching no one: as commanded
   void move_freely(int robot, double distance, double angle, double velocity_x, double velocity_y);
   void find_contacts();
+  void solve_crowd_in_sub_steps();
   void find_crowd_neighbours();
   template <typename Visit>
   void visit_contact_candidates(int robot, Visit&& visit);
@@ -193,6 +194,7 @@ class World {
   std::vector<BodyContact> contacts_;
   std::vector<int> partners_;  // find_contacts' room for one robot's candidates
   ContactSolver contact_solver_;
+  ContactSolver sub_step_solver_;  // contact_sub_steps > 1: a sub-step's
   // The fast engine keeps at most this many neighbours a look (more: the reference's look).
   static constexpr int kNeighbourCapacity = 16;
   // The robots within sensing reach at a robot's last look (robot-major, kNeighbourCapacity slots a

@@ -125,6 +125,16 @@ TEST(FastEngine, EqualsReferenceWithTheGripperAndTheDriveRamp) {
   expect_same_run(large, "CPFA_u", Distribution::uniform, 3);
 }
 
+// dynamics2d's sub-steps (contact_sub_steps, 1 by default): both engines solve the crowd the same way,
+// in the cramped arena and at the 240-robot start.
+TEST(FastEngine, EqualsReferenceWithContactSubSteps) {
+  Scenario cramped = cramped_scenario();
+  Scenario large = evaluators::scaled_scenario(default_scenario(), 240, 40);
+  for (Scenario* scenario : {&cramped, &large}) scenario->contact_sub_steps = 10;
+  for (const char* name : {"CPFA_c", "ddsa"}) expect_same_run(cramped, name, Distribution::clustered, 9);
+  expect_same_run(large, "CPFA_u", Distribution::uniform, 3);
+}
+
 // The start crowd of 240 robots (40 s: the costly part of a large run).
 TEST(FastEngine, EqualsReferenceInALargeSwarm) {
   const Scenario scenario = evaluators::scaled_scenario(default_scenario(), 240, 40);

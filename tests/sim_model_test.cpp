@@ -117,6 +117,40 @@ TEST(Sensing, TheRingSeesTheOtherRobotsGrippers) {
   EXPECT_NE(collisions_with, collisions_without);
 }
 
+// dynamics2d steps its bodies ten times a tick (contact_sub_steps 10): a crowd pressed together in a
+// 3 m arena keeps within the 3 mm of the whole default run and inside the arena, and it moves otherwise
+// than with one solve a tick.
+TEST(Bodies, ContactSubStepsKeepACrampedCrowdApartAndChangeHowItMoves) {
+  const auto run = [](int sub_steps, double& deepest) {
+    Scenario scenario = default_scenario();
+    scenario.arena_size = 3.0, scenario.resources = 60, scenario.duration = 240;
+    scenario.robots = 48, scenario.start_columns = 8, scenario.start_rows = 6;
+    scenario.start_spacing = 2 * scenario.robot_radius + 0.005;
+    scenario.contact_sub_steps = sub_steps;
+    World world(scenario, Strategy{DdsaSettings{}}, Distribution::clustered, 9);
+    const double wall = scenario.half_size() - scenario.robot_radius;
+    deepest = 0.0;
+    while (!world.finished()) {
+      world.step();
+      for (int i = 0; i < world.robot_count(); ++i) {
+        EXPECT_LE(std::max(std::abs(world.robot_x(i)), std::abs(world.robot_y(i))), wall + 1e-12);
+        for (int j = i + 1; j < world.robot_count(); ++j)
+          deepest = std::max(deepest, 2 * scenario.robot_radius - std::hypot(world.robot_x(i) - world.robot_x(j),
+                                                                              world.robot_y(i) - world.robot_y(j)));
+      }
+    }
+    std::vector<double> positions;
+    for (int i = 0; i < world.robot_count(); ++i) positions.push_back(world.robot_x(i));
+    return positions;
+  };
+  double deepest_sub_stepped = 0.0, deepest_once = 0.0;
+  const std::vector<double> sub_stepped = run(10, deepest_sub_stepped);
+  const std::vector<double> once = run(1, deepest_once);
+  EXPECT_LT(deepest_sub_stepped, 0.003);
+  EXPECT_GT(deepest_sub_stepped, 0.0) << "the bodies pressed together";
+  EXPECT_NE(sub_stepped, once);
+}
+
 TEST(Formulas, PoissonCdfAgainstHandComputedValues) {
   // e^-1; e^-1.5 (1 + 1.5 + 1.5^2/2); e^-l (1 + l + l^2/2 + l^3/6) with l = 12.6571.
   EXPECT_NEAR(poisson_cdf(0, 1.0), 0.36787944117144233, 1e-15);
