@@ -246,9 +246,11 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   contact_reach_ = 2 * scenario_.robot_radius + 2 * step_per_tick_ * (1 + 1e-6) + 1e-9;
   looks_cover_contacts_ = sensing_reach_ > contact_reach_;
   contact_solver_.configure(contact, scenario_.robots);
-  ContactSettings sub_step = contact;
-  sub_step.tick_seconds = contact.tick_seconds / scenario_.contact_sub_steps;
-  sub_step_solver_.configure(sub_step, scenario_.robots);
+  if (scenario_.contact_sub_steps > 1) {
+    ContactSettings sub_step = contact;
+    sub_step.tick_seconds = contact.tick_seconds / scenario_.contact_sub_steps;
+    sub_step_solver_.configure(sub_step, scenario_.robots);
+  }
   decision_ticks_ = decision_ticks(scenario_);
   const double neighbourhood = sensing_reach_ + 2 * step_per_tick_;
   robot_index_.configure(scenario_.robots, neighbourhood * 1.05, /*with_cells=*/true);
