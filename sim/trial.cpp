@@ -27,9 +27,7 @@ std::int64_t trial_memory_bytes(const Scenario& scenario) {
   // The resource field's cell size, as World sizes it: the largest query radius.
   const double query = std::max({scenario.survey_radius, scenario.pickup_range, scenario.pile_grid,
                                  scenario.resource_spacing});
-  // contact_sub_steps > 1: a second contact solver, its slots and waves (about 600 bytes a robot).
-  const std::int64_t sub_step_solver = scenario.contact_sub_steps > 1 ? 768 * robots : 0;
-  return kBase + kPerRobot * robots + robot_index + sub_step_solver +
+  return kBase + kPerRobot * robots + robot_index +
          ResourceField::bytes_for(scenario.half_size(), query, scenario.resources) + pheromones;
 }
 

@@ -245,12 +245,10 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   sensing_reach_ = 2 * scenario_.robot_radius + scenario_.obstacle_range + scenario_.gripper_radius;
   contact_reach_ = 2 * scenario_.robot_radius + 2 * step_per_tick_ * (1 + 1e-6) + 1e-9;
   looks_cover_contacts_ = sensing_reach_ > contact_reach_;
-  contact_solver_.configure(contact, scenario_.robots);
-  if (scenario_.contact_sub_steps > 1) {
-    ContactSettings sub_step = contact;
-    sub_step.tick_seconds = contact.tick_seconds / scenario_.contact_sub_steps;
-    sub_step_solver_.configure(sub_step, scenario_.robots);
-  }
+  // The solver works a sub-step at a time (the whole tick when contact_sub_steps is 1).
+  ContactSettings sub_step = contact;
+  sub_step.tick_seconds = contact.tick_seconds / scenario_.contact_sub_steps;
+  contact_solver_.configure(sub_step, scenario_.robots);
   decision_ticks_ = decision_ticks(scenario_);
   const double neighbourhood = sensing_reach_ + 2 * step_per_tick_;
   robot_index_.configure(scenario_.robots, neighbourhood * 1.05, /*with_cells=*/true);
@@ -465,17 +463,7 @@ void World::move_crowd() {
     for (const int robot : crowd_) move_freely(robot);
     return;
   }
-  if (scenario_.contact_sub_steps > 1) {
-    solve_crowd_in_sub_steps();
-  } else {
-    contact_solver_.solve(contacts_, target_x_.data(), target_y_.data(), spin_.data(), velocity_x_.data(),
-                          velocity_y_.data());
-    const double seconds = 1.0 / scenario_.ticks_per_second;
-    for (const int robot : crowd_) {
-      const auto i = static_cast<std::size_t>(robot);
-      next_x_[i] = x_[i] + velocity_x_[i] * seconds, next_y_[i] = y_[i] + velocity_y_[i] * seconds;
-    }
-  }
+  solve_crowd_in_sub_steps();
   contact_solver_.separate(contacts_, next_x_.data(), next_y_.data());
   const double seconds = 1.0 / scenario_.ticks_per_second;
   for (const int robot : crowd_) {
@@ -525,8 +513,8 @@ void World::solve_crowd_in_sub_steps() {
         contact.normal_x = dx / distance, contact.normal_y = dy / distance, contact.gap = distance - touching;
       }
     }
-    sub_step_solver_.solve(contacts_, target_x_.data(), target_y_.data(), spin_.data(), velocity_x_.data(),
-                           velocity_y_.data());
+    contact_solver_.solve(contacts_, target_x_.data(), target_y_.data(), spin_.data(), velocity_x_.data(),
+                          velocity_y_.data());
     for (const int robot : crowd_) {
       const auto i = static_cast<std::size_t>(robot);
       if (in_contact_[i]) next_x_[i] += velocity_x_[i] * seconds, next_y_[i] += velocity_y_[i] * seconds;

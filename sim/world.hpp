@@ -193,8 +193,7 @@ class World {
   std::vector<int> crowd_;  // this tick's robots not provably alone, in index order
   std::vector<BodyContact> contacts_;
   std::vector<int> partners_;  // find_contacts' room for one robot's candidates
-  ContactSolver contact_solver_;
-  ContactSolver sub_step_solver_;  // contact_sub_steps > 1: a sub-step's
+  ContactSolver contact_solver_;  // configured for a sub-step (contact_sub_steps a tick)
   // The fast engine keeps at most this many neighbours a look (more: the reference's look).
   static constexpr int kNeighbourCapacity = 16;
   // The robots within sensing reach at a robot's last look (robot-major, kNeighbourCapacity slots a

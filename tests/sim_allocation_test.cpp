@@ -75,11 +75,10 @@ TEST(Allocation, AWorldStaysWithinItsMemoryEstimate) {
   // The per-robot part alone (the estimate's fixed megabyte would hide it in a small swarm): 216 more
   // robots on the same arena and resources.
   EXPECT_LE(used[2] - used[0], trial_memory_bytes(crowd) - trial_memory_bytes(small));
-  // dynamics2d's sub-steps solve the crowd with a second solver of their own.
+  // dynamics2d's sub-steps move the crowd ten times a tick with the same solver and room.
   Scenario sub_stepped = crowd;
   sub_stepped.contact_sub_steps = 10;
   const long sub_stepped_bytes = bytes_for_world(sub_stepped);
-  EXPECT_GT(sub_stepped_bytes, used[2]);
   EXPECT_LE(sub_stepped_bytes - used[0], trial_memory_bytes(sub_stepped) - trial_memory_bytes(small));
 }
 
