@@ -204,6 +204,17 @@ def test_forage_on_argos_layouts_runs_forage_on_each_argos_runs_own_layout_and_r
     assert len((work / "started").read_text().split()) == 2
 
 
+def test_paired_layouts_takes_the_runs_length_from_seconds_not_a_duration_setting(tmp_path):
+    """--set duration= clashed with the one-second placement runs deep inside trace.sh; it is refused up front."""
+    command = [sys.executable, str(SOURCE / "tools" / "argos" / "paired_layouts.py"), "--forage", BINARY,
+               "--work", str(tmp_path), "--out", str(tmp_path / "out"), "--placements", "--set", "robots=96",
+               "--set", "duration=1800"]
+    run = subprocess.run(command, capture_output=True, text=True)
+    assert run.returncode == 2
+    assert "--seconds" in run.stderr and "duration=" in run.stderr
+    assert not (tmp_path / "out").exists(), "a refused command made its output directory"
+
+
 def test_pressed_bodies_touch_in_both_simulators_whether_or_not_they_overlap():
     """forage's solver leaves pressed bodies exactly touching, chipmunk's a little inside each other:
     both are a touching pair, two bodies 1 cm apart are not."""

@@ -298,6 +298,8 @@ def main():
     if options.on_argos_layouts and options.rows_out:
         parser.error("--rows-out writes ARGoS's runs on forage's layouts; --on-argos-layouts runs ARGoS on its own "
                      "(its reference runs, which run_cells.py writes)")
+    if any(item.startswith("duration=") for item in options.set):
+        parser.error("give the runs' length with --seconds (the placements run one second), not --set duration=")
     if options.forage_trials < 1:
         parser.error("--forage-trials must be at least 1")
     os.makedirs(options.out, exist_ok=True)
