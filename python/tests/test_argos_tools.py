@@ -204,6 +204,33 @@ def test_forage_on_argos_layouts_runs_forage_on_each_argos_runs_own_layout_and_r
     assert len((work / "started").read_text().split()) == 2
 
 
+def test_forage_on_argos_layouts_can_take_argos_deliveries_from_the_reference_runs(tmp_path):
+    """--argos-reference: each seed's deliveries are its reference row (this cell and scenario only), its
+    layout a one-second run's; a seed the reference lacks is named, and nothing runs."""
+    work, out = fake_traced_work(tmp_path), tmp_path / "on-reference"
+    reference = tmp_path / "reference.csv"
+    reference.write_text("# a comment line\n"
+                         "cell,algorithm,distribution,scenario,layout,seed,resources_delivered,argos_seconds\n"
+                         "CPFA_c/clustered,CPFA_c,clustered,robots=6 arena_size=10 duration=120,own,1,40,3.0\n"
+                         "CPFA_c/clustered,CPFA_c,clustered,robots=6 arena_size=10 duration=120,own,2,50,3.0\n"
+                         "CPFA_c/clustered,CPFA_c,clustered,robots=6 arena_size=10 duration=120,forage,1,7,3.0\n"
+                         "CPFA_c/clustered,CPFA_c,clustered,default,own,3,60,3.0\n")
+    command = [sys.executable, str(SOURCE / "tools" / "argos" / "paired_layouts.py"), "--forage", BINARY,
+               "--work", str(work), "--out", str(out), "--on-argos-layouts", "--argos-reference", str(reference),
+               "--seconds", "120", "--forage-trials", "2", "--set", "robots=6", "--set", "arena_size=10"]
+    missing = subprocess.run(command + ["--seeds", "1-3"], capture_output=True, text=True)
+    assert missing.returncode != 0 and "reference.csv" in missing.stderr and "seed(s) 3" in missing.stderr
+    assert not (work / "started").exists(), "a refused comparison ran ARGoS"
+    first = subprocess.run(command + ["--seeds", "1-2"], check=True, capture_output=True, text=True).stdout
+    for seed, delivered in ((1, 40), (2, 50)):
+        assert (out / f"seed-{seed}-argos-layout.csv").read_text().splitlines()[1] == f"{seed}.0,-2.0"
+        assert f"layout    {seed}: ARGoS {delivered:5d}" in first
+    assert "ARGoS mean 45.0," in first
+    assert len((work / "started").read_text().split()) == 2, "one short ARGoS run a layout"
+    again = subprocess.run(command + ["--seeds", "1-2"], check=True, capture_output=True, text=True).stdout
+    assert again == first and len((work / "started").read_text().split()) == 2, "a kept layout was run again"
+
+
 def test_paired_layouts_takes_the_runs_length_from_seconds_not_a_duration_setting(tmp_path):
     """--set duration= clashed with the one-second placement runs deep inside trace.sh; it is refused up front."""
     command = [sys.executable, str(SOURCE / "tools" / "argos" / "paired_layouts.py"), "--forage", BINARY,

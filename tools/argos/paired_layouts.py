@@ -36,10 +36,16 @@ the scenario setting resources_file (forage evaluate --seed S). Each layout's
 ARGoS run is then set against the mean of forage's trials on it, in the same
 summary. Kept in --out: seed-S-argos-layout.csv, seed-S-argos.txt (the run's
 deliveries; its trace is counted and dropped) and seed-S-forage.json (forage
-evaluate's output), so a cut run continues.
+evaluate's output), so a cut run continues. With --argos-reference CSV, ARGoS
+is not run again: each seed's deliveries are its row of CSV (this cell and
+scenario, layout "own"; run_cells.py's reference runs) and its layout comes
+from a one-second run of the seed (the plugin places the resources before the
+first tick), so the comparison costs seconds of ARGoS, not hours.
 
   paired_layouts.py --forage build/tools/forage --work ~/argos-work --out on-argos-48 --on-argos-layouts \\
       --strategy CPFA_c --distribution clustered --seeds 1-20 --seconds 1800 --set robots=48
+  paired_layouts.py --forage build/tools/forage --work ~/argos-work --out on-argos-ddsa --on-argos-layouts \\
+      --argos-reference docs/fidelity-argos-reference.csv --strategy ddsa --distribution clustered --seeds 1-60
 
 With --placements, it compares the two placements instead, running nothing
 but the first second: forage's layouts of trials --seeds against CPFA-ARGoS's own
@@ -186,10 +192,36 @@ def write_atomically(path, text):
     os.replace(path + ".tmp", path)
 
 
+def reference_deliveries(options):
+    """{seed: deliveries} of this cell and scenario's runs on the plugin's own layouts in --argos-reference."""
+    cell, scenario = f"{options.strategy}/{options.distribution}", scenario_column(options)
+    path = options.argos_reference
+    if run_cells.header_of(path) != run_cells.HEADER:
+        sys.exit(f"paired_layouts: {path}: expected a reference CSV with the header {run_cells.HEADER}")
+    deliveries = {}
+    with open(path) as handle:
+        rows = csv.DictReader(line for line in handle if line.strip() and not line.startswith("#"))
+        for row in rows:
+            if (row["cell"], row["scenario"], row["layout"]) == (cell, scenario, "own"):
+                deliveries[int(row["seed"])] = int(row["resources_delivered"])
+    missing = [seed for seed in options.seeds if seed not in deliveries]
+    if missing:
+        sys.exit(f"paired_layouts: {path}: no run of {cell} in scenario '{scenario}' on the plugin's own layout "
+                 f"for seed(s) {', '.join(map(str, missing))}")
+    return deliveries
+
+
 def argos_on_its_layout(options, seed):
     """ARGoS's run of `seed` on its own placement: its deliveries, and its layout written beside them."""
     stem = os.path.join(options.out, f"seed-{seed}-argos")
     layout, result = stem + "-layout.csv", stem + ".txt"
+    if options.argos_reference:
+        # The plugin places the resources from the seed before the first tick, so a one-second run lays
+        # the reference run's layout; its deliveries are the reference's.
+        if not os.path.exists(layout):
+            run_argos_trace(options, seed, os.devnull, 1, "--layout-out", layout + ".tmp")
+            os.replace(layout + ".tmp", layout)
+        return options.reference[seed], layout
     if not (os.path.exists(result) and os.path.exists(layout)):
         trace = stem + "-trace.csv.tmp"
         run_argos_trace(options, seed, trace, options.seconds, "--layout-out", layout + ".tmp")
@@ -292,6 +324,9 @@ def main():
     parser.add_argument("--on-argos-layouts", action="store_true", help="forage on ARGoS's own layouts (see above)")
     parser.add_argument("--forage-trials", type=int, default=5, help="forage's trials a layout (--on-argos-layouts)")
     parser.add_argument("--threads", type=int, help="forage evaluate's --threads (--on-argos-layouts)")
+    parser.add_argument("--argos-reference", metavar="CSV",
+                        help="--on-argos-layouts: ARGoS's deliveries from these reference runs, each layout from a "
+                             "one-second run of its seed (see above)")
     options = parser.parse_args()
     if options.placements and options.on_argos_layouts:
         parser.error("--placements and --on-argos-layouts are two different comparisons: give one")
@@ -300,6 +335,8 @@ def main():
                      "(its reference runs, which run_cells.py writes)")
     if any(item.startswith("duration=") for item in options.set):
         parser.error("give the runs' length with --seconds (the placements run one second), not --set duration=")
+    if options.argos_reference and not options.on_argos_layouts:
+        parser.error("--argos-reference goes with --on-argos-layouts")
     if options.forage_trials < 1:
         parser.error("--forage-trials must be at least 1")
     os.makedirs(options.out, exist_ok=True)
@@ -307,6 +344,7 @@ def main():
         compare_placements(options)
         return
     if options.on_argos_layouts:
+        options.reference = reference_deliveries(options) if options.argos_reference else None
         compare_on_argos_layouts(options)
         return
     argos, forage, argos_trips, forage_trips = [], [], ([], []), ([], [])
