@@ -196,14 +196,11 @@ def reference_deliveries(options):
     """{seed: deliveries} of this cell and scenario's runs on the plugin's own layouts in --argos-reference."""
     cell, scenario = f"{options.strategy}/{options.distribution}", scenario_column(options)
     path = options.argos_reference
-    if run_cells.header_of(path) != run_cells.HEADER:
+    if run_cells.header_of(path) is None:
         sys.exit(f"paired_layouts: {path}: expected a reference CSV with the header {run_cells.HEADER}")
-    deliveries = {}
-    with open(path) as handle:
-        rows = csv.DictReader(line for line in handle if line.strip() and not line.startswith("#"))
-        for row in rows:
-            if (row["cell"], row["scenario"], row["layout"]) == (cell, scenario, "own"):
-                deliveries[int(row["seed"])] = int(row["resources_delivered"])
+    runs = run_cells.read_own_runs(path)
+    deliveries = {seed: delivered for (row_cell, row_scenario, seed), delivered in runs.items()
+                  if (row_cell, row_scenario) == (cell, scenario)}
     missing = [seed for seed in options.seeds if seed not in deliveries]
     if missing:
         sys.exit(f"paired_layouts: {path}: no run of {cell} in scenario '{scenario}' on the plugin's own layout "
@@ -211,17 +208,19 @@ def reference_deliveries(options):
     return deliveries
 
 
-def argos_on_its_layout(options, seed):
-    """ARGoS's run of `seed` on its own placement: its deliveries, and its layout written beside them."""
+def argos_on_its_layout(options, seed, reference):
+    """ARGoS's run of `seed` on its own placement: its deliveries, and its layout written beside them.
+
+    With `reference` ({seed: deliveries} of --argos-reference) the deliveries are the reference run's."""
     stem = os.path.join(options.out, f"seed-{seed}-argos")
     layout, result = stem + "-layout.csv", stem + ".txt"
-    if options.argos_reference:
+    if reference is not None:
         # The plugin places the resources from the seed before the first tick, so a one-second run lays
         # the reference run's layout; its deliveries are the reference's.
         if not os.path.exists(layout):
             run_argos_trace(options, seed, os.devnull, 1, "--layout-out", layout + ".tmp")
             os.replace(layout + ".tmp", layout)
-        return options.reference[seed], layout
+        return reference[seed], layout
     if not (os.path.exists(result) and os.path.exists(layout)):
         trace = stem + "-trace.csv.tmp"
         run_argos_trace(options, seed, trace, options.seconds, "--layout-out", layout + ".tmp")
@@ -250,9 +249,10 @@ def forage_on_layout(options, seed, layout):
 
 
 def compare_on_argos_layouts(options):
+    reference = reference_deliveries(options) if options.argos_reference else None
     argos, forage = [], []
     for seed in options.seeds:
-        a, layout = argos_on_its_layout(options, seed)
+        a, layout = argos_on_its_layout(options, seed, reference)
         trials = forage_on_layout(options, seed, layout)
         argos.append(a)
         forage.append(mean(trials))
@@ -344,7 +344,6 @@ def main():
         compare_placements(options)
         return
     if options.on_argos_layouts:
-        options.reference = reference_deliveries(options) if options.argos_reference else None
         compare_on_argos_layouts(options)
         return
     argos, forage, argos_trips, forage_trips = [], [], ([], []), ([], [])

@@ -81,10 +81,15 @@ def read_score(stdout_text):
 
 def read_done(csv_path):
     """(cell, scenario, seed) of the CSV's runs on the plugin's own layouts."""
-    done = set()
+    return set(read_own_runs(csv_path))
+
+
+def read_own_runs(csv_path):
+    """{(cell, scenario, seed): resources delivered} of the CSV's runs on the plugin's own layouts."""
+    runs = {}
     header = header_of(csv_path)
     if header is None:
-        return done
+        return runs
     if header not in (HEADER, HEADER_WITHOUT_LAYOUT):
         sys.exit(f"run_cells: {csv_path}: expected the header {HEADER}")
     columns = header.count(",") + 1
@@ -99,8 +104,8 @@ def read_done(csv_path):
             if columns == 7:
                 fields.insert(4, "own")
             if fields[4] == "own":
-                done.add((fields[0], fields[3], int(fields[5])))
-    return done
+                runs[(fields[0], fields[3], int(fields[5]))] = int(fields[6])
+    return runs
 
 
 class Csv:
