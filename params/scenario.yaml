@@ -28,6 +28,8 @@ robot_radius: 0.085
 gripper_radius: 0            # ARGoS's 0.01: a gripper disc on the front of the rim that the rays see
 drive_ramp: 0                # ARGoS's 1: a drive ramps as the wheels' 15 N allow; 0: a tenth of a tick late
 contact_sub_steps: 1         # ARGoS's 10: the crowd's contacts solved and its bodies moved this many times a tick
+contact_friction: 0.7        # ARGoS's 0.49: between two bodies in contact
+chipmunk_contacts: 0         # ARGoS's 1: a pair pushes once overlapping, impulses carried from step to step
 wheel_base: 0.14             # m between the wheels
 forward_speed: 0.16          # m/s
 rotation_speed: 0.08         # m/s wheel speed turning in place (1.143 rad/s)

@@ -6,6 +6,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <limits>
 
 #include "sim/length_bounds.hpp"
 
@@ -17,6 +18,13 @@ namespace {
 [[gnu::always_inline]] inline std::uint64_t bits_differ(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) ^ std::bit_cast<std::uint64_t>(b);
 }
+
+constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+
+// Contacts (or what is carried of them) in the order of their pairs.
+constexpr auto pair_before = [](const auto& a, const auto& b) {
+  return a.first != b.first ? a.first < b.first : a.second < b.second;
+};
 
 }  // namespace
 
@@ -37,6 +45,14 @@ void ContactSolver::configure(const ContactSettings& settings, int robots) {
   for (auto* array : {&normal_x_, &normal_y_, &allowed_approach_, &rim_spin_, &normal_impulse_, &friction_impulse_})
     array->reserve(slots);
   wave_of_.reserve(8 * count);
+  carried_.clear();
+  carried_step_ = -2;
+  if (settings_.chipmunk) {
+    slot_of_contact_.reserve(slots);
+    carried_.reserve(slots);
+    carried_wheel_.assign(2 * count, 0.0);
+    wheel_carried_at_.assign(count, -2);
+  }
   wave_begin_.reserve(8 * count + 1);
   inverse_mass_ = 1.0 / settings_.mass;
   pair_mass_ = settings_.mass / 2;  // the pair's effective mass along any line
@@ -73,6 +89,7 @@ void ContactSolver::solve(const std::vector<BodyContact>& contacts, const double
   if (waves) velocity_.push_back(0.0), velocity_.push_back(0.0);
   wheel_impulse_.assign(velocity_.size(), 0.0);
   arrange(contacts, spin, waves);
+  if (settings_.chipmunk) apply_carried_impulses(contacts);
   const auto contact_pass = [&] {
     if (waves) {
       apply_contacts_in_waves();
@@ -96,14 +113,62 @@ void ContactSolver::solve(const std::vector<BodyContact>& contacts, const double
     // them as it found them would be repeated, to the bit, by each iteration after it.
     if (changed_ == 0 && stop_when_settled_) break;
   }
-  // One more pass over the contacts, so that the velocities the wheels left
-  // do not carry bodies into each other: chipmunk would let them overlap by
-  // a fraction of a millimetre per sub-step and never push them apart.
-  contact_pass();
+  // forage's own contacts: one more pass over the contacts, so that the velocities the wheels left do not
+  // carry bodies into each other. chipmunk's end with the wheels (its bodies overlap by a fraction of a
+  // millimetre a step and are never pushed apart) and carry their impulses to the next step.
+  if (settings_.chipmunk)
+    carry_impulses(contacts);
+  else
+    contact_pass();
   for (std::size_t k = 0; k < body_count; ++k) {
     const auto i = static_cast<std::size_t>(bodies_[k]);
     velocity_x[i] = velocity_[2 * k], velocity_y[i] = velocity_[2 * k + 1];
     listed_[i] = 0;
+  }
+}
+
+// chipmunk's warm start: a contact that overlapped in the last step and still does starts from the
+// impulses it ended that step with (along its normal and tangent of now), a body's wheels from theirs.
+void ContactSolver::apply_carried_impulses(const std::vector<BodyContact>& contacts) {
+  const bool carried = carried_step_ == step_ - 1;
+  for (std::size_t c = 0; carried && c < contacts.size(); ++c) {
+    const BodyContact& contact = contacts[c];
+    if (contact.gap >= 0) continue;
+    const auto found = std::lower_bound(carried_.begin(), carried_.end(), contact, pair_before);
+    if (found == carried_.end() || found->first != contact.first || found->second != contact.second) continue;
+    const std::size_t slot = slot_of_contact_[c];
+    normal_impulse_[slot] = found->normal_impulse, friction_impulse_[slot] = found->friction_impulse;
+    const double nx = normal_x_[slot], ny = normal_y_[slot];
+    const double impulse_x = found->normal_impulse * nx - found->friction_impulse * ny;
+    const double impulse_y = found->normal_impulse * ny + found->friction_impulse * nx;
+    double* first = velocity_.data() + first_[slot];
+    double* second = velocity_.data() + second_[slot];
+    first[0] -= impulse_x * inverse_mass_, first[1] -= impulse_y * inverse_mass_;
+    second[0] += impulse_x * inverse_mass_, second[1] += impulse_y * inverse_mass_;
+  }
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    const auto i = static_cast<std::size_t>(bodies_[k]);
+    if (wheel_carried_at_[i] != step_ - 1) continue;
+    for (std::size_t axis = 0; axis < 2; ++axis) {
+      wheel_impulse_[2 * k + axis] = carried_wheel_[2 * i + axis];
+      velocity_[2 * k + axis] += carried_wheel_[2 * i + axis] * inverse_mass_;
+    }
+  }
+}
+
+void ContactSolver::carry_impulses(const std::vector<BodyContact>& contacts) {
+  carried_.clear();
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    const std::size_t slot = slot_of_contact_[c];
+    if (contacts[c].gap < 0)
+      carried_.push_back({contacts[c].first, contacts[c].second, normal_impulse_[slot], friction_impulse_[slot]});
+  }
+  std::sort(carried_.begin(), carried_.end(), pair_before);
+  carried_step_ = step_;
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    const auto i = static_cast<std::size_t>(bodies_[k]);
+    carried_wheel_[2 * i] = wheel_impulse_[2 * k], carried_wheel_[2 * i + 1] = wheel_impulse_[2 * k + 1];
+    wheel_carried_at_[i] = step_;
   }
 }
 
@@ -120,6 +185,7 @@ void ContactSolver::arrange(const std::vector<BodyContact>& contacts, const doub
   wave_begin_.assign(2, 0);
   wave_begin_[1] = static_cast<int>(count);
   wave_of_.assign(count, 0);
+  if (settings_.chipmunk) slot_of_contact_.assign(count, 0);
   if (waves) {
     last_wave_.assign(bodies_.size(), -1);
     int wave_count = 0;
@@ -147,11 +213,14 @@ void ContactSolver::arrange(const std::vector<BodyContact>& contacts, const doub
     array->assign(room, 0.0);
   for (std::size_t c = 0; c < count; ++c) {
     const auto slot = static_cast<std::size_t>(last_wave_[static_cast<std::size_t>(wave_of_[c])]++);
+    if (settings_.chipmunk) slot_of_contact_[c] = slot;
     const BodyContact& contact = contacts[c];
     const auto [a, b] = place(c);
     first_[slot] = 2 * a, second_[slot] = 2 * b;
     normal_x_[slot] = contact.normal_x, normal_y_[slot] = contact.normal_y;
-    allowed_approach_[slot] = std::max(contact.gap, 0.0) / settings_.tick_seconds;
+    // chipmunk finds a contact only where two shapes overlap: bodies apart at the step's start may close in.
+    allowed_approach_[slot] = settings_.chipmunk ? (contact.gap < 0 ? 0.0 : kNoLimit)
+                                                 : std::max(contact.gap, 0.0) / settings_.tick_seconds;
     rim_spin_[slot] = (spin[static_cast<std::size_t>(contact.first)] + spin[static_cast<std::size_t>(contact.second)]) *
                       settings_.radius;
   }

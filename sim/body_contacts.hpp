@@ -30,6 +30,12 @@ struct ContactSettings {
   int iterations = 10;          // per tick (dynamics2d's default)
   int sub_steps = 10;           // physics steps a tick (ARGoS's default): a body moves at the velocity it
                                 // had, and then its wheels pull it, in each
+  // Contacts as chipmunk keeps them (docs/model.md, "Bodies"): a pair pushes only once the bodies
+  // overlap, each contact's and each wheel's impulse is carried from one solve to the next (its warm
+  // start), and the solve ends with the wheels, as chipmunk's iterations do. Off: a pair may close its gap
+  // within the solve but not overlap, every solve starts from no impulse and ends with a pass over the
+  // contacts.
+  bool chipmunk = false;
 };
 
 // Two bodies that may touch during the tick: `gap` is the distance between
@@ -51,6 +57,9 @@ class ContactSolver {
   // its wheels command, spin its commanded turning rate (rad/s).
   void solve(const std::vector<BodyContact>& contacts, const double* target_x, const double* target_y,
              const double* spin, double* velocity_x, double* velocity_y);
+  // With settings().chipmunk: the next solve is physics step `step` (counted by the caller, one a
+  // sub-step, solved or not); it starts from the impulses of step - 1's solve, if there was one.
+  void begin_step(std::int64_t step) { step_ = step; }
   // Moves the bodies of `contacts` at the end-of-tick positions x, y (by
   // robot) apart where they overlap, half the overlap each (a few passes).
   // A sequential solve does not converge in one tick where many bodies press
@@ -79,6 +88,8 @@ class ContactSolver {
   void apply_wheels(std::size_t body);
   void apply_wheels_in_vectors();
   void limit_wheel_impulse(double& impulse_x, double& impulse_y) const;
+  void apply_carried_impulses(const std::vector<BodyContact>& contacts);
+  void carry_impulses(const std::vector<BodyContact>& contacts);
 
   ContactSettings settings_;
   std::vector<int> bodies_;           // the robots in some contact, once each, in order of first contact
@@ -97,6 +108,17 @@ class ContactSolver {
   std::vector<double> normal_x_, normal_y_, allowed_approach_, rim_spin_, normal_impulse_, friction_impulse_;
   // Wave w is slots wave_begin_[w] .. wave_begin_[w + 1]; each contact's wave, each body's latest.
   std::vector<int> wave_begin_, wave_of_, last_wave_;
+  std::vector<std::size_t> slot_of_contact_;
+  // With settings_.chipmunk, what the last solve (step carried_step_) leaves the next: its overlapping
+  // contacts' impulses, sorted by pair, and by robot its wheels' impulse and the step it was solved in.
+  struct CarriedContact {
+    int first, second;
+    double normal_impulse, friction_impulse;
+  };
+  std::vector<CarriedContact> carried_;
+  std::int64_t carried_step_ = -2, step_ = 0;
+  std::vector<double> carried_wheel_;          // by robot, x then y
+  std::vector<std::int64_t> wheel_carried_at_;  // by robot: the step of its last solve
   bool use_vectors_ = vectors_available();
   bool stop_when_settled_ = true;
   int iterations_run_ = 0;

@@ -60,6 +60,7 @@ const WholeField kWholeFields[] = {
     {"start_rows", &Scenario::start_rows, 1, 100000},
     {"drive_ramp", &Scenario::drive_ramp, 0, 1},
     {"contact_sub_steps", &Scenario::contact_sub_steps, 1, 100},
+    {"chipmunk_contacts", &Scenario::chipmunk_contacts, 0, 1},
 };
 
 const RealField kRealFields[] = {
@@ -75,6 +76,7 @@ const RealField kRealFields[] = {
     {"start_spacing", &Scenario::start_spacing, 0.0, 100.0},
     {"robot_radius", &Scenario::robot_radius, 0.001, 10.0},
     {"gripper_radius", &Scenario::gripper_radius, 0.0, 10.0},
+    {"contact_friction", &Scenario::contact_friction, 0.0, 10.0},
     {"wheel_base", &Scenario::wheel_base, 0.001, 10.0},
     {"forward_speed", &Scenario::forward_speed, 0.001, 100.0},
     {"rotation_speed", &Scenario::rotation_speed, 0.001, 100.0},

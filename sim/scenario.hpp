@@ -56,6 +56,11 @@ struct ScenarioNumbers {
   int drive_ramp = 0;
   // Contacts solved this many times a tick, each from where the last left the bodies (dynamics2d: 10).
   int contact_sub_steps = 1;
+  // Friction between two bodies in contact. dynamics2d gives the foot-bot's shape 0.7, and chipmunk
+  // takes the product of the two shapes' (0.49).
+  double contact_friction = 0.7;
+  // 1: contacts as chipmunk keeps them (ContactSettings::chipmunk), and overlaps not moved apart.
+  int chipmunk_contacts = 0;
   double wheel_base = 0.14;         // m between the wheels
   double forward_speed = 0.16;      // m/s, wheel speed driving straight
   double rotation_speed = 0.08;     // m/s, wheel speed (opposite signs) turning in place

@@ -237,6 +237,8 @@ World::World(const Scenario& scenario, const Strategy& strategy, Distribution di
   turn_per_tick_ = 2 * scenario_.rotation_speed / scenario_.wheel_base / scenario_.ticks_per_second;
   ContactSettings contact;
   contact.radius = scenario_.robot_radius;
+  contact.friction = scenario_.contact_friction;
+  contact.chipmunk = scenario_.chipmunk_contacts == 1;
   contact.tick_seconds = 1.0 / scenario_.ticks_per_second;
   tabulate_motion(contact);
   body_limit_ = scenario_.half_size() - scenario_.robot_radius;
@@ -464,7 +466,8 @@ void World::move_crowd() {
     return;
   }
   solve_crowd_in_sub_steps();
-  contact_solver_.separate(contacts_, next_x_.data(), next_y_.data());
+  // chipmunk pushes overlapping shapes apart only beyond its 10 cm slop, which foot-bots never reach.
+  if (!scenario_.chipmunk_contacts) contact_solver_.separate(contacts_, next_x_.data(), next_y_.data());
   const double seconds = 1.0 / scenario_.ticks_per_second;
   for (const int robot : crowd_) {
     const auto i = static_cast<std::size_t>(robot);
@@ -513,6 +516,7 @@ void World::solve_crowd_in_sub_steps() {
         contact.normal_x = dx / distance, contact.normal_y = dy / distance, contact.gap = distance - touching;
       }
     }
+    contact_solver_.begin_step(tick_ * steps + step);
     contact_solver_.solve(contacts_, target_x_.data(), target_y_.data(), spin_.data(), velocity_x_.data(),
                           velocity_y_.data());
     for (const int robot : crowd_) {

@@ -28,9 +28,10 @@ void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
 namespace forage::sim {
 namespace {
 
-long allocations_during_steps(const char* strategy, Distribution distribution, int robots) {
+long allocations_during_steps(const char* strategy, Distribution distribution, int robots, bool chipmunk = false) {
   Scenario scenario = default_scenario();
   scenario.robots = robots;
+  if (chipmunk) scenario.contact_sub_steps = 10, scenario.chipmunk_contacts = 1;
   scenario.start_columns = 12;
   scenario.start_rows = (robots + 11) / 12;
   const auto file = load_strategy(std::string(FORAGE_SOURCE_DIR "/params/") + strategy + ".yaml");
@@ -46,6 +47,9 @@ TEST(Allocation, AWarmedUpStepAllocatesNothing) {
   EXPECT_EQ(allocations_during_steps("CPFA_c", Distribution::clustered, 24), 0);
   EXPECT_EQ(allocations_during_steps("adma", Distribution::powerlaw, 48), 0);
   EXPECT_EQ(allocations_during_steps("ddsa", Distribution::uniform, 24), 0);
+  // chipmunk's contacts carry their impulses in room reserved with the solver's.
+  EXPECT_EQ(allocations_during_steps("CPFA_u", Distribution::uniform, 48, /*chipmunk=*/true), 0);
+  EXPECT_EQ(allocations_during_steps("ddsa", Distribution::uniform, 48, /*chipmunk=*/true), 0);
 }
 
 // Everything a world allocates, built and run for two simulated minutes (the crowd at the nest and its
@@ -80,6 +84,10 @@ TEST(Allocation, AWorldStaysWithinItsMemoryEstimate) {
   sub_stepped.contact_sub_steps = 10;
   const long sub_stepped_bytes = bytes_for_world(sub_stepped);
   EXPECT_LE(sub_stepped_bytes - used[0], trial_memory_bytes(sub_stepped) - trial_memory_bytes(small));
+  // chipmunk's contacts keep what one solve leaves the next.
+  Scenario chipmunk = sub_stepped;
+  chipmunk.chipmunk_contacts = 1;
+  EXPECT_LE(bytes_for_world(chipmunk) - used[0], trial_memory_bytes(chipmunk) - trial_memory_bytes(small));
 }
 
 TEST(Allocation, TheCounterSeesAllocations) {

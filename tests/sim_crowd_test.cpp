@@ -138,6 +138,53 @@ TEST(BodyContacts, BodiesCloseTheGapButDoNotOverlap) {
   EXPECT_EQ(apart.velocity_x[1], 0.0);
 }
 
+// chipmunk finds a contact only once two shapes overlap: a drive that would close a gap within the solve is
+// not held back, where forage's own contacts stop it at touching.
+TEST(BodyContacts, ChipmunkContactsActOnlyOnceTheBodiesOverlap) {
+  const auto closing_speed = [](bool chipmunk, double gap) {
+    Bodies bodies;
+    const int driver = bodies.add(0.0, 0.0, kSpeed, kSpeed);
+    const int stopped = bodies.add(2 * kRadius + gap, 0.0, 0.0, 0.0);
+    ContactSolver solver;
+    ContactSettings settings;
+    settings.radius = kRadius, settings.chipmunk = chipmunk;
+    solver.configure(settings, 2);
+    solver.solve({bodies.contact(driver, stopped)}, bodies.target_x.data(), bodies.target_y.data(), bodies.spin.data(),
+                 bodies.velocity_x.data(), bodies.velocity_y.data());
+    return bodies.velocity_x[0] - bodies.velocity_x[1];
+  };
+  const double tick = 1.0 / 16, gap = 0.004;
+  EXPECT_NEAR(closing_speed(false, gap) * tick, gap, 1e-12);
+  EXPECT_EQ(closing_speed(true, gap), kSpeed) << "apart at the step's start: no contact yet";
+  // Overlapping, the same contact in both: the driver pushes the other at half its speed.
+  EXPECT_NEAR(closing_speed(true, -0.0002), 0.0, 1e-9);
+}
+
+// chipmunk carries each contact's and each wheel's impulse into the next step (its warm start), so one
+// iteration a step is enough for two robots pressed head-on to stand; started cold each step, the wheels
+// drive them into each other again in every step.
+TEST(BodyContacts, ChipmunkCarriesTheImpulsesFromOneStepToTheNext) {
+  const auto approach_after = [](int steps, int step_apart) {
+    Bodies bodies;
+    const int left = bodies.add(0.0, 0.0, 0.0, kSpeed);
+    const int right = bodies.add(2 * kRadius - 0.0002, 0.0, 0.0, -kSpeed);
+    ContactSolver solver;
+    ContactSettings settings;
+    settings.radius = kRadius, settings.chipmunk = true, settings.iterations = 1, settings.tick_seconds = 1.0 / 320;
+    solver.configure(settings, 2);
+    for (int step = 0; step < steps; ++step) {
+      solver.begin_step(step * step_apart);
+      solver.solve({bodies.contact(left, right)}, bodies.target_x.data(), bodies.target_y.data(),
+                   bodies.spin.data(), bodies.velocity_x.data(), bodies.velocity_y.data());
+    }
+    return bodies.velocity_x[0] - bodies.velocity_x[1];
+  };
+  const double wheels_alone = 2 * 15.0 / 320 / 1.6;  // both wheels' most in one step, from rest
+  EXPECT_NEAR(approach_after(1, 1), wheels_alone, 1e-12) << "the first step has nothing to carry";
+  EXPECT_NEAR(approach_after(20, 2), wheels_alone, 1e-12) << "steps that do not follow each other carry nothing";
+  EXPECT_LT(std::abs(approach_after(20, 1)), 1e-9);
+}
+
 TEST(ProximitySensor, ReadsTheFootBotsResponseNotTheGenericExponential) {
   EXPECT_EQ(footbot_proximity_reading(0.0), 1.0);
   EXPECT_EQ(footbot_proximity_reading(0.009), 1.0);  // saturated within about a centimetre
@@ -235,6 +282,46 @@ Bodies scattered_crowd(std::mt19937_64& random, int count, double reach, std::ve
 // A solve stops iterating once an iteration changes no bit of the velocities and impulses (every later
 // one would repeat it): the same velocities to the bit as all ten iterations, one contact after another
 // and in waves, on crowds of 2 to 60 bodies; and it does stop early where nothing presses.
+// With chipmunk's warm start the carried impulses find their contacts' slots in waves as one after another:
+// three steps of a pressed grid, the same velocities to the bit.
+TEST(BodyContacts, ChipmunkStepsSolvedEightAtOnceGiveTheSameVelocitiesToTheBit) {
+  if (!ContactSolver::vectors_available()) GTEST_SKIP() << "no AVX-512 on this machine: only one solve to check";
+  Bodies bodies;
+  for (int row = 0; row < 7; ++row)
+    for (int column = 0; column < 7; ++column) {
+      const double heading = 0.7 * (row * 7 + column);
+      bodies.add(column * (2 * kRadius - 0.0003), row * (2 * kRadius - 0.0002), 0.0, kSpeed * std::cos(heading),
+                 kSpeed * std::sin(heading));
+    }
+  std::vector<BodyContact> contacts;
+  const int count = static_cast<int>(bodies.x.size());
+  for (int a = 0; a < count; ++a)
+    for (int b = a + 1; b < count; ++b) {
+      const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>(b);
+      if (std::hypot(bodies.x[j] - bodies.x[i], bodies.y[j] - bodies.y[i]) < 2 * kRadius + 0.02)
+        contacts.push_back(bodies.contact(a, b));
+    }
+  ASSERT_GE(contacts.size(), 16u);
+  Bodies in_waves = bodies, one_by_one = bodies;
+  for (auto* solved : {&in_waves, &one_by_one}) {
+    ContactSolver solver;
+    ContactSettings settings;
+    settings.radius = kRadius, settings.chipmunk = true, settings.tick_seconds = 1.0 / 320;
+    solver.configure(settings, count);
+    solver.use_vectors(solved == &in_waves);
+    for (int step = 0; step < 3; ++step) {
+      solver.begin_step(step);
+      solver.solve(contacts, solved->target_x.data(), solved->target_y.data(), solved->spin.data(),
+                   solved->velocity_x.data(), solved->velocity_y.data());
+    }
+  }
+  for (std::size_t i = 0; i < bodies.x.size(); ++i) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(in_waves.velocity_x[i]), std::bit_cast<std::uint64_t>(one_by_one.velocity_x[i]));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(in_waves.velocity_y[i]), std::bit_cast<std::uint64_t>(one_by_one.velocity_y[i]));
+  }
+  EXPECT_NE(in_waves.velocity_x, bodies.velocity_x) << "the grid moved";
+}
+
 TEST(BodyContacts, IterationsThatChangeNothingAreSkippedWithoutChangingABit) {
   std::mt19937_64 random(31);
   int settled_early = 0, ran_all = 0;

@@ -135,6 +135,17 @@ TEST(FastEngine, EqualsReferenceWithContactSubSteps) {
   expect_same_run(large, "CPFA_u", Distribution::uniform, 3);
 }
 
+// chipmunk's contacts (chipmunk_contacts, off by default), with its sub-steps and friction: both engines
+// carry the same impulses from step to step, in the cramped arena and at the 240-robot start.
+TEST(FastEngine, EqualsReferenceWithChipmunkContacts) {
+  Scenario cramped = cramped_scenario();
+  Scenario large = evaluators::scaled_scenario(default_scenario(), 240, 40);
+  for (Scenario* scenario : {&cramped, &large})
+    scenario->contact_sub_steps = 10, scenario->chipmunk_contacts = 1, scenario->contact_friction = 0.49;
+  for (const char* name : {"CPFA_c", "ddsa"}) expect_same_run(cramped, name, Distribution::clustered, 9);
+  expect_same_run(large, "CPFA_u", Distribution::uniform, 3);
+}
+
 // The start crowd of 240 robots (40 s: the costly part of a large run).
 TEST(FastEngine, EqualsReferenceInALargeSwarm) {
   const Scenario scenario = evaluators::scaled_scenario(default_scenario(), 240, 40);

@@ -151,6 +151,36 @@ TEST(Bodies, ContactSubStepsKeepACrampedCrowdApartAndChangeHowItMoves) {
   EXPECT_NE(sub_stepped, once);
 }
 
+// With chipmunk's contacts the bodies of DDSA's 48-robot start jam stay a fraction of a millimetre into
+// each other, as ARGoS's do (in its trace of this start, 0.13-0.15 mm on average a minute), where forage's
+// own contacts move them apart to touching.
+TEST(Bodies, ChipmunkContactsLeaveAJamOverlappingByAFractionOfAMillimetre) {
+  const auto mean_overlap = [](int chipmunk) {
+    Scenario scenario = default_scenario();
+    scenario.robots = 48, scenario.duration = 120;
+    scenario.contact_sub_steps = 10, scenario.chipmunk_contacts = chipmunk;
+    World world(scenario, Strategy{DdsaSettings{}}, Distribution::uniform, 1);
+    double overlap = 0.0, deepest = 0.0;
+    int overlapping = 0;
+    while (!world.finished()) {
+      world.step();
+      for (int i = 0; i < world.robot_count(); ++i)
+        for (int j = i + 1; j < world.robot_count(); ++j) {
+          const double depth = 2 * scenario.robot_radius - std::hypot(world.robot_x(i) - world.robot_x(j),
+                                                                      world.robot_y(i) - world.robot_y(j));
+          if (depth <= 1e-9) continue;
+          overlap += depth, deepest = std::max(deepest, depth), ++overlapping;
+        }
+    }
+    EXPECT_LT(deepest, 0.01);
+    return overlapping == 0 ? 0.0 : overlap / overlapping;
+  };
+  const double chipmunk = mean_overlap(1), own = mean_overlap(0);
+  EXPECT_GT(chipmunk, 0.00005);
+  EXPECT_LT(chipmunk, 0.0005);
+  EXPECT_LT(own, chipmunk / 10);
+}
+
 TEST(Formulas, PoissonCdfAgainstHandComputedValues) {
   // e^-1; e^-1.5 (1 + 1.5 + 1.5^2/2); e^-l (1 + l + l^2/2 + l^3/6) with l = 12.6571.
   EXPECT_NEAR(poisson_cdf(0, 1.0), 0.36787944117144233, 1e-15);
