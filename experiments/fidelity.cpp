@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "analysis/plots.hpp"
 #include "core/atomic_file.hpp"
@@ -321,20 +322,51 @@ std::string fidelity_markdown(const std::vector<FidelityCell>& cells, const Fide
   return md;
 }
 
+namespace {
+
+std::vector<std::string> scenario_words(const std::string& scenario) {
+  std::vector<std::string> words;
+  std::istringstream text(scenario == kDefaultScenario ? std::string() : scenario);
+  for (std::string word; text >> word;) words.push_back(word);
+  return words;
+}
+
+// The settings every cell's scenario has: said once in the picture's title, not under every box (a
+// reference CSV with a few settings added to every row would otherwise give labels too long to fit).
+std::set<std::string> shared_settings(const std::vector<FidelityCell>& cells) {
+  if (cells.empty()) return {};
+  const auto first = scenario_words(cells.front().scenario);
+  std::set<std::string> shared(first.begin(), first.end());
+  for (const auto& cell : cells) {
+    const auto words = scenario_words(cell.scenario);
+    const std::set<std::string> own(words.begin(), words.end());
+    std::erase_if(shared, [&](const std::string& word) { return !own.contains(word); });
+  }
+  return shared;
+}
+
+}  // namespace
+
 void fidelity_plot(const std::vector<FidelityCell>& cells, const FidelityProvenance& provenance,
                    const std::string& path_png) {
   std::vector<analysis::BoxGroup> groups;
   const bool one_scenario =
       std::all_of(cells.begin(), cells.end(), [&](const FidelityCell& c) { return c.scenario == cells.front().scenario; });
+  const std::set<std::string> shared = shared_settings(cells);
   for (const auto& c : cells) {
-    const std::string label = one_scenario ? c.cell : fmt::format("{} [{}]", c.cell, c.scenario);
+    std::vector<std::string> own;
+    for (const auto& word : scenario_words(c.scenario))
+      if (!shared.contains(word)) own.push_back(word);
+    const std::string scenario = own.empty() ? std::string(kDefaultScenario) : fmt::format("{}", fmt::join(own, " "));
+    const std::string label = one_scenario ? c.cell : fmt::format("{} [{}]", c.cell, scenario);
     groups.push_back({label + " ARGoS", c.argos});
     groups.push_back({label + " forage", c.forage});
   }
   const int width = std::clamp(static_cast<int>(groups.size()) * 110 + 200, 1000, 20000);
-  analysis::box_plot(fmt::format("Resources delivered: ARGoS against forage {} ({})", provenance.forage_version,
-                                 provenance.forage_commit.substr(0, 12)),
-                     "resources delivered per run", groups, path_png, {}, {width, 800});
+  std::string title = fmt::format("Resources delivered: ARGoS against forage {} ({})", provenance.forage_version,
+                                  provenance.forage_commit.substr(0, 12));
+  if (!one_scenario && !shared.empty()) title += fmt::format("; every scenario with {}", fmt::join(shared, " "));
+  analysis::box_plot(title, "resources delivered per run", groups, path_png, {}, {width, 800});
 }
 
 bool fidelity_swarm_size_plot(const std::vector<FidelityCell>& cells, const FidelityProvenance& provenance,

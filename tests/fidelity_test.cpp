@@ -305,5 +305,21 @@ TEST_F(Fidelity, SeveralSwarmSizesGetTheirOwnTablesAndAPictureAgainstSwarmSize) 
   EXPECT_FALSE(fs::exists(directory_ / "other"));
 }
 
+// A reference CSV whose every row carries the same long list of settings (a model setting under study
+// added to each): the box plot says the shared settings once in its title, so its labels still fit.
+TEST_F(Fidelity, SettingsEveryScenarioSharesDoNotCrowdThePictureOut) {
+  const std::string shared =
+      "start_spacing=0.3 gripper_radius=0 drive_ramp=0 contact_sub_steps=1 contact_friction=0.7 chipmunk_contacts=0 "
+      "wheel_base=0.14 search_step=0.08 obstacle_range=0.1";
+  std::string csv = kHeader;
+  for (int seed = 1; seed <= 2; ++seed)
+    for (const char* robots : {"robots=6", "robots=7"})
+      csv += fmt::format("CPFA_u/uniform,CPFA_u,uniform,{} duration=60 {},{},{},1\n", robots, shared, seed, 5 + seed);
+  write("long.csv", csv);
+  const auto outcome = forage_in("fidelity --argos long.csv --out long --forage-trials 2", directory_);
+  ASSERT_EQ(outcome.status, 0) << outcome.output;
+  EXPECT_GT(fs::file_size(directory_ / "long" / "fidelity.png"), 1000u);
+}
+
 }  // namespace
 }  // namespace forage
