@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <set>
@@ -243,9 +244,30 @@ const char* test_name(const FidelityCell& cell) { return cell.layout == ArgosLay
 
 }  // namespace
 
+namespace {
+
+// What a cell's forage trials depend on besides the build: said in full, kept as its hash.
+std::string cell_key(const FidelityInput& input, const std::vector<TrialTask>& tasks) {
+  std::string what = fmt::format("{}\n{}\n{}\n{}\n{}\n{}\n", input.argos.cell, input.strategy.name,
+                                 fmt::join(input.strategy_hashes, " "), sim::distribution_name(input.distribution),
+                                 sim::scenario_to_yaml(input.argos.scenario), layout_name(input.argos.layout));
+  for (const auto& task : tasks) what += fmt::format("{} ", task.seed);
+  return input.argos.cell + " " + content_hash(what);
+}
+
+std::vector<double> delivered_by(const std::vector<TrialTask>& tasks, TrialRunner& runner, const sim::Scenario& scenario,
+                                 const std::function<void()>& on_trial_done) {
+  std::vector<double> delivered;
+  for (const auto& result : runner.run(scenario, tasks, on_trial_done))
+    delivered.push_back(static_cast<double>(result.resources_delivered));
+  return delivered;
+}
+
+}  // namespace
+
 std::vector<FidelityCell> compare_with_argos(const std::vector<FidelityInput>& inputs, int trials,
                                              std::uint64_t seed, TrialRunner& runner,
-                                             const std::function<void()>& on_trial_done) {
+                                             const std::function<void()>& on_trial_done, FidelityTrials* kept) {
   std::vector<FidelityCell> cells;
   for (const auto& input : inputs) {
     const bool paired = input.argos.layout == ArgosLayout::forage;
@@ -253,8 +275,18 @@ std::vector<FidelityCell> compare_with_argos(const std::vector<FidelityInput>& i
     std::vector<TrialTask> tasks;
     for (const std::uint64_t trial_seed : paired ? shared_layout_seeds(input.argos.seeds) : trial_seeds(seed, trials))
       tasks.push_back({&input.strategy.strategy, input.distribution, trial_seed});
-    const auto results = runner.run(input.argos.scenario, tasks, on_trial_done);
+    const std::string key = cell_key(input, tasks);
+    const std::vector<double>* found = kept ? kept->find(key) : nullptr;
     FidelityCell cell;
+    if (found && found->size() == tasks.size()) {
+      cell.forage = *found;
+      for (std::size_t t = 0; t < tasks.size() && on_trial_done; ++t) on_trial_done();
+    } else {
+      cell.forage = delivered_by(tasks, runner, input.argos.scenario, on_trial_done);
+      std::string seeds;
+      for (const auto& task : tasks) seeds += fmt::format("{}{}", seeds.empty() ? "" : " ", task.seed);
+      if (kept) kept->keep({key, input.argos.scenario_column, input.strategy.name, seeds, cell.forage});
+    }
     cell.cell = input.argos.cell;
     cell.strategy = input.strategy.name;
     cell.distribution = sim::distribution_name(input.distribution);
@@ -264,11 +296,77 @@ std::vector<FidelityCell> compare_with_argos(const std::vector<FidelityInput>& i
     cell.duration = input.argos.scenario.duration;
     cell.argos_seeds = input.argos.seeds;
     cell.argos = input.argos.delivered;
-    for (const auto& result : results) cell.forage.push_back(static_cast<double>(result.resources_delivered));
     compare_cell(cell, seed);
     cells.push_back(std::move(cell));
   }
   return cells;
+}
+
+namespace {
+
+constexpr const char* kTrialsHeader = "cell_key,forage_build,scenario,strategy,trial_seeds,resources_delivered";
+constexpr std::size_t kTrialsFields = 6;
+
+std::vector<double> read_delivered(const std::string& field, const std::string& where) {
+  std::vector<double> delivered;
+  std::istringstream words(field);
+  for (std::string word; words >> word;) {
+    long long count = 0;
+    const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), count);
+    if (error != std::errc() || end != word.data() + word.size() || count < 0)
+      throw InputError(fmt::format("{}: resources_delivered: expected whole numbers of resources, got '{}'", where, word));
+    delivered.push_back(static_cast<double>(count));
+  }
+  return delivered;
+}
+
+}  // namespace
+
+FidelityTrials::FidelityTrials(std::string path, std::string forage_version, std::string build)
+    : path_(std::move(path)), version_(std::move(forage_version)), build_(std::move(build)) {
+  if (!std::filesystem::exists(path_)) return;
+  const std::string text = read_whole_file(path_);
+  std::string body;
+  if (check_rows_hash(text, &body) != RowsHash::matches)
+    throw InputError(fmt::format("{}: its last line is not the hash of its rows: the file was edited or cut; remove it "
+                                 "to run every cell again", path_));
+  std::istringstream lines(body);
+  int number = 0;
+  bool header = false;
+  for (std::string line; std::getline(lines, line);) {
+    ++number;
+    if (line.empty() || line.front() == '#') continue;
+    const std::string where = fmt::format("{}:{}", path_, number);
+    if (!header) {
+      if (line != kTrialsHeader) throw InputError(fmt::format("{}: expected the header '{}'", where, kTrialsHeader));
+      header = true;
+      continue;
+    }
+    const auto fields = csv_fields(line);
+    if (fields.size() != kTrialsFields)
+      throw InputError(fmt::format("{}: expected {} fields ({}), got {}", where, kTrialsFields, kTrialsHeader, fields.size()));
+    // Another build's trials are not this build's: they are dropped.
+    if (fields[1] == build_)
+      cells_.push_back({fields[0], fields[2], fields[3], fields[4], read_delivered(fields[5], where)});
+  }
+}
+
+const std::vector<double>* FidelityTrials::find(const std::string& key) const {
+  for (const auto& cell : cells_)
+    if (cell.key == key) return ++reused_, &cell.delivered;
+  return nullptr;
+}
+
+void FidelityTrials::keep(Cell cell) {
+  cells_.push_back(std::move(cell));
+  std::string text = fmt::format(
+      "# forage fidelity: forage's trials of each cell compared so far (forage {}, build {}); the same command "
+      "again reuses them\n{}\n",
+      version_, build_, kTrialsHeader);
+  for (const auto& kept : cells_)
+    text += fmt::format("{},{},{},{},{},{}\n", kept.key, build_, kept.scenario, kept.strategy, kept.seeds,
+                        fmt::join(kept.delivered, " "));
+  write_file_atomically(path_, with_rows_hash(text));
 }
 
 std::string fidelity_csv(const std::vector<FidelityCell>& cells, const FidelityProvenance& provenance) {

@@ -76,6 +76,38 @@ struct FidelityInput {
   ArgosCell argos;
   sim::StrategyFile strategy;
   sim::Distribution distribution;
+  std::vector<std::string> strategy_hashes;  // content_hash of every strategy file read (FoundStrategy)
+};
+
+// forage's side of every cell compared so far, kept in the output directory
+// (fidelity-trials.csv) so that a comparison that was cut resumes at the cell
+// it was running when the same command is given again. A cell's trials are
+// reused only by the build that ran them, on the same strategy files,
+// scenario, distribution and seeds.
+class FidelityTrials {
+ public:
+  struct Cell {
+    std::string key;       // the cell's name and a hash of all its trials depend on
+    std::string scenario;  // the reference CSV's scenario column
+    std::string strategy;  // its name
+    std::string seeds;     // the trials' seeds, in order
+    std::vector<double> delivered;
+  };
+  // Reads what an earlier run kept at `path`, if anything; a file that was
+  // edited or damaged is refused with its path and line. `build` tells this
+  // build from others (its commit; with uncommitted changes, also a hash of
+  // the executable).
+  FidelityTrials(std::string path, std::string forage_version, std::string build);
+  // The resources delivered by a cell's trials, in task order; nullptr when not kept.
+  const std::vector<double>* find(const std::string& key) const;
+  // Keeps a cell's trials and rewrites the file (atomically).
+  void keep(Cell cell);
+  int reused() const { return reused_; }
+
+ private:
+  std::string path_, version_, build_;
+  std::vector<Cell> cells_;
+  mutable int reused_ = 0;
 };
 
 struct FidelityCell {
@@ -108,9 +140,11 @@ inline constexpr double kFidelityTolerance = 0.10;
 // runs, for each ARGoS seed S, the trial that laid that run's resources
 // (forage evaluate --seed S --trials 1) and compares pair by pair. Same
 // inputs, same results at any thread count.
+// With `kept`, a cell whose trials it holds is not run again, and each cell run is added to it.
 std::vector<FidelityCell> compare_with_argos(const std::vector<FidelityInput>& inputs, int trials,
                                              std::uint64_t seed, TrialRunner& runner,
-                                             const std::function<void()>& on_trial_done = {});
+                                             const std::function<void()>& on_trial_done = {},
+                                             FidelityTrials* kept = nullptr);
 
 // What made the comparison, written into every output.
 struct FidelityProvenance {

@@ -14,6 +14,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/build_info.hpp"
+#include "core/csv.hpp"
 #include "core/input_error.hpp"
 #include "experiments/fidelity.hpp"
 #include "evaluators/strategy_evaluation.hpp"
@@ -131,7 +132,7 @@ TEST_F(Fidelity, ComparesMeansAndToleranceAgainstForagesOwnTrials) {
   auto cell = [&](const char* name, double argos_mean) {
     evaluators::ArgosCell argos{name, "CPFA_u", "uniform", "tiny", scenario, {1, 2, 3},
                                 {argos_mean - 1, argos_mean, argos_mean + 1}};
-    return evaluators::FidelityInput{argos, strategy, sim::Distribution::uniform};
+    return evaluators::FidelityInput{argos, strategy, sim::Distribution::uniform, {}};
   };
   const auto cells =
       evaluators::compare_with_argos({cell("close", forage_mean / 1.05), cell("far", forage_mean / 1.2)}, 12, 5, runner);
@@ -185,7 +186,7 @@ TEST_F(Fidelity, OnSharedLayoutsEachArgosSeedMeetsTheTrialThatLaidItsResources) 
   evaluators::ArgosCell argos{"shared", "CPFA_u", "uniform", "tiny", scenario, seeds, {20, 25, 30, 22},
                               evaluators::ArgosLayout::forage};
   const auto cells =
-      evaluators::compare_with_argos({{argos, strategy, sim::Distribution::uniform}}, 100, 5, runner);
+      evaluators::compare_with_argos({{argos, strategy, sim::Distribution::uniform, {}}}, 100, 5, runner);
   ASSERT_EQ(cells.size(), 1u);
   EXPECT_EQ(cells[0].forage, expected) << "one forage run per ARGoS seed, whatever --forage-trials says";
   EXPECT_DOUBLE_EQ(cells[0].p, analysis::paired_t_test(cells[0].forage, cells[0].argos).p_two_tailed);
@@ -204,7 +205,7 @@ TEST_F(Fidelity, OneArgosRunHasNoSpreadAndNoTest) {
   evaluators::OpenMpTrialRunner runner(1);
   evaluators::ArgosCell argos{"one", "CPFA_u", "uniform", "tiny", tiny_scenario(), {4}, {10}};
   const auto cells =
-      evaluators::compare_with_argos({{argos, shipped("CPFA_u"), sim::Distribution::uniform}}, 4, 1, runner);
+      evaluators::compare_with_argos({{argos, shipped("CPFA_u"), sim::Distribution::uniform, {}}}, 4, 1, runner);
   EXPECT_TRUE(std::isnan(cells[0].p));
   evaluators::FidelityProvenance provenance{"0.1.0", "abc", "argos.csv", "robots: 24\n", 4, 1};
   const auto md = evaluators::fidelity_markdown(cells, provenance);
@@ -319,6 +320,58 @@ TEST_F(Fidelity, SettingsEveryScenarioSharesDoNotCrowdThePictureOut) {
   const auto outcome = forage_in("fidelity --argos long.csv --out long --forage-trials 2", directory_);
   ASSERT_EQ(outcome.status, 0) << outcome.output;
   EXPECT_GT(fs::file_size(directory_ / "long" / "fidelity.png"), 1000u);
+}
+
+// A comparison that was cut resumes: each cell's trials are kept in fidelity-trials.csv as the cell ends,
+// and the same command again runs only the cells not kept, with the same results as a run never cut.
+TEST_F(Fidelity, ACutComparisonResumesAtTheCellItWasRunning) {
+  const std::string first = std::string(kHeader) + "CPFA_u/uniform,CPFA_u,uniform,robots=6 duration=60,1,5,1\n"
+                                                   "CPFA_u/uniform,CPFA_u,uniform,robots=6 duration=60,2,6,1\n";
+  const std::string both = first + "ddsa/uniform,ddsa,uniform,robots=6 duration=60,1,7,1\n"
+                                   "ddsa/uniform,ddsa,uniform,robots=6 duration=60,2,8,1\n";
+  write("both.csv", both);
+  const auto whole = forage_in("fidelity --argos both.csv --out whole --forage-trials 3", directory_);
+  ASSERT_EQ(whole.status, 0) << whole.output;
+  // Cut after the first cell: what a run of the first cell alone leaves, without its results.
+  write("reference.csv", first);
+  ASSERT_EQ(forage_in("fidelity --argos reference.csv --out cut --forage-trials 3", directory_).status, 0);
+  for (const char* name : {"fidelity.csv", "fidelity.md", "fidelity.png"}) fs::remove(directory_ / "cut" / name);
+  write("reference.csv", both);
+  const auto resumed = forage_in("fidelity --argos reference.csv --out cut --forage-trials 3", directory_);
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("1 of 2 cells' trials reused"), std::string::npos) << resumed.output;
+  const auto table = [&](const char* run) {
+    std::string rows;
+    for (const auto& line : csv_lines(read_whole_file((directory_ / run / "fidelity.csv").string()))) rows += line + "\n";
+    return rows;
+  };
+  EXPECT_EQ(table("cut"), table("whole"));
+  // Other trials (another trial count) are not those kept: nothing is reused.
+  const auto more = forage_in("fidelity --argos reference.csv --out cut --forage-trials 4 --force", directory_);
+  ASSERT_EQ(more.status, 0) << more.output;
+  EXPECT_EQ(more.output.find("reused"), std::string::npos) << more.output;
+}
+
+TEST_F(Fidelity, KeptTrialsThatWereEditedAreRefusedAndAnotherBuildsAreNotReused) {
+  const auto path = (directory_ / "fidelity-trials.csv").string();
+  {
+    evaluators::FidelityTrials kept(path, "0.1.0", "commit-a");
+    kept.keep({"CPFA_u/uniform xxh64:0123", "robots=6", "CPFA_u", "11 12 13", {5, 6, 7}});
+  }
+  const evaluators::FidelityTrials read_back(path, "0.1.0", "commit-a");
+  const auto* found = read_back.find("CPFA_u/uniform xxh64:0123");
+  ASSERT_NE(found, nullptr);
+  EXPECT_EQ(*found, (std::vector<double>{5, 6, 7}));
+  EXPECT_EQ(evaluators::FidelityTrials(path, "0.1.0", "commit-b").find("CPFA_u/uniform xxh64:0123"), nullptr);
+  std::string text = read_whole_file(path);
+  text.replace(text.find("5 6 7"), 5, "5 9 7");
+  std::ofstream(path, std::ios::trunc) << text;
+  try {
+    evaluators::FidelityTrials damaged(path, "0.1.0", "commit-a");
+    ADD_FAILURE() << "an edited file was read";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find(path + ": its last line is not the hash"), std::string::npos) << error.what();
+  }
 }
 
 }  // namespace

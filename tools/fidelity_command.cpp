@@ -30,6 +30,7 @@ struct FidelityOptions {
 };
 
 const char* kOutputs[] = {"fidelity.csv", "fidelity.md", "fidelity.png", "fidelity-by-swarm-size.png"};
+const char* kKeptTrials = "fidelity-trials.csv";
 
 // Each cell's strategy and distribution, checked before any trial runs.
 std::vector<evaluators::FidelityInput> fidelity_inputs(const std::string& csv,
@@ -37,9 +38,9 @@ std::vector<evaluators::FidelityInput> fidelity_inputs(const std::string& csv,
   std::vector<evaluators::FidelityInput> inputs;
   for (const auto& cell : cells) {
     const auto where = fmt::format("{}: cell '{}'", csv, cell.cell);
-    auto strategy = find_strategy_option(cell.algorithm, where).file;
+    auto found = find_strategy_option(cell.algorithm, where);
     const auto distribution = sim::parse_distribution(cell.distribution, where);
-    inputs.push_back({cell, std::move(strategy), distribution});
+    inputs.push_back({cell, std::move(found.file), distribution, std::move(found.hashes)});
   }
   return inputs;
 }
@@ -55,6 +56,14 @@ void check_output_directory(const FidelityOptions& options) {
                                    options.out, name));
 }
 
+// Two builds of a tree with uncommitted changes (or outside git) share a commit string: their
+// executables tell them apart.
+std::string this_build() {
+  const std::string commit = forage_commit();
+  if (commit != "unknown" && !commit.ends_with("-dirty")) return commit;
+  return commit + " " + content_hash(read_whole_file("/proc/self/exe"));
+}
+
 int run_fidelity(const FidelityOptions& options) {
   // Everything is read and checked before any trial runs or any file is written.
   const auto cells = evaluators::group_cells(evaluators::read_argos_runs(options.argos_csv), options.argos_csv);
@@ -65,14 +74,19 @@ int run_fidelity(const FidelityOptions& options) {
                                                   sim::scenario_to_yaml(sim::default_scenario()), options.trials,
                                                   options.seed};
   const auto runner = evaluators::make_trial_runner(options.threads);
-  ProgressBar progress(fmt::format("forage on {} cells", inputs.size()),
-                       static_cast<std::int64_t>(inputs.size()) * options.trials);
-  const auto compared =
-      evaluators::compare_with_argos(inputs, options.trials, options.seed, *runner, [&] { progress.advance(); });
-  progress.finish();
-
   const fs::path directory(options.out);
   fs::create_directories(directory);
+  // Each cell's trials are kept as it ends: the same command again resumes a comparison that was cut.
+  evaluators::FidelityTrials kept((directory / kKeptTrials).string(), forage_version(), this_build());
+  ProgressBar progress(fmt::format("forage on {} cells", inputs.size()),
+                       static_cast<std::int64_t>(inputs.size()) * options.trials);
+  const auto compared = evaluators::compare_with_argos(inputs, options.trials, options.seed, *runner,
+                                                       [&] { progress.advance(); }, &kept);
+  progress.finish();
+  if (kept.reused() > 0)
+    fmt::print(stderr, "forage fidelity: {} of {} cells' trials reused from {}/{}\n", kept.reused(), inputs.size(),
+               options.out, kKeptTrials);
+
   write_file_atomically((directory / "fidelity.csv").string(), evaluators::fidelity_csv(compared, provenance));
   const auto markdown = evaluators::fidelity_markdown(compared, provenance);
   write_file_atomically((directory / "fidelity.md").string(), markdown);
