@@ -35,6 +35,17 @@ struct Bodies {
     const double dx = x[b] - x[a], dy = y[b] - y[a], distance = std::hypot(dx, dy);
     return {first, second, dx / distance, dy / distance, distance - 2 * kRadius};
   }
+  // Every pair whose rims are closer than `gap`, in pair order.
+  std::vector<BodyContact> pairs_within(double gap) const {
+    std::vector<BodyContact> contacts;
+    const int count = static_cast<int>(x.size());
+    for (int a = 0; a < count; ++a)
+      for (int b = a + 1; b < count; ++b) {
+        const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>(b);
+        if (std::hypot(x[j] - x[i], y[j] - y[i]) < 2 * kRadius + gap) contacts.push_back(contact(a, b));
+      }
+    return contacts;
+  }
   // One tick with the given contacts; the velocities become the tick's. Returns the iterations the solve ran.
   int solve(const std::vector<BodyContact>& contacts, bool vectors = ContactSolver::vectors_available(),
             bool stop_when_settled = true) {
@@ -224,14 +235,8 @@ TEST(BodyContacts, ContactsSolvedEightAtOnceGiveTheSameVelocitiesToTheBit) {
         bodies.velocity_y[static_cast<std::size_t>(body)] = speed * std::sin(heading) * unit(random);
         bodies.spin[static_cast<std::size_t>(body)] = random() % 2 == 0 ? 0.0 : (unit(random) - 0.5) * 4;
       }
-    std::vector<BodyContact> contacts;
+    const std::vector<BodyContact> contacts = bodies.pairs_within(0.02);
     const int count = static_cast<int>(bodies.x.size());
-    for (int a = 0; a < count; ++a)
-      for (int b = a + 1; b < count; ++b) {
-        const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>(b);
-        if (std::hypot(bodies.x[j] - bodies.x[i], bodies.y[j] - bodies.y[i]) < 2 * kRadius + 0.02)
-          contacts.push_back(bodies.contact(a, b));
-      }
     ASSERT_GE(contacts.size(), 16u);  // enough for the waves
     contacts_solved += static_cast<int>(contacts.size());
     Bodies in_waves = bodies, one_by_one = bodies;
@@ -293,14 +298,8 @@ TEST(BodyContacts, ChipmunkStepsSolvedEightAtOnceGiveTheSameVelocitiesToTheBit) 
       bodies.add(column * (2 * kRadius - 0.0003), row * (2 * kRadius - 0.0002), 0.0, kSpeed * std::cos(heading),
                  kSpeed * std::sin(heading));
     }
-  std::vector<BodyContact> contacts;
+  const std::vector<BodyContact> contacts = bodies.pairs_within(0.02);
   const int count = static_cast<int>(bodies.x.size());
-  for (int a = 0; a < count; ++a)
-    for (int b = a + 1; b < count; ++b) {
-      const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>(b);
-      if (std::hypot(bodies.x[j] - bodies.x[i], bodies.y[j] - bodies.y[i]) < 2 * kRadius + 0.02)
-        contacts.push_back(bodies.contact(a, b));
-    }
   ASSERT_GE(contacts.size(), 16u);
   Bodies in_waves = bodies, one_by_one = bodies;
   for (auto* solved : {&in_waves, &one_by_one}) {
