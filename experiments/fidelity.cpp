@@ -242,16 +242,18 @@ void compare_cell(FidelityCell& cell, std::uint64_t seed) {
 
 const char* test_name(const FidelityCell& cell) { return cell.layout == ArgosLayout::forage ? "paired t" : "Welch"; }
 
-}  // namespace
-
-namespace {
+// The trials' seeds, in order, space-separated.
+std::string seeds_text(const std::vector<TrialTask>& tasks) {
+  std::string seeds;
+  for (const auto& task : tasks) seeds += fmt::format("{}{}", seeds.empty() ? "" : " ", task.seed);
+  return seeds;
+}
 
 // What a cell's forage trials depend on besides the build: said in full, kept as its hash.
-std::string cell_key(const FidelityInput& input, const std::vector<TrialTask>& tasks) {
-  std::string what = fmt::format("{}\n{}\n{}\n{}\n{}\n{}\n", input.argos.cell, input.strategy.name,
-                                 fmt::join(input.strategy_hashes, " "), sim::distribution_name(input.distribution),
-                                 sim::scenario_to_yaml(input.argos.scenario), layout_name(input.argos.layout));
-  for (const auto& task : tasks) what += fmt::format("{} ", task.seed);
+std::string cell_key(const FidelityInput& input, const std::string& seeds) {
+  const std::string what = fmt::format("{}\n{}\n{}\n{}\n{}\n{}\n{}", input.argos.cell, input.strategy.name,
+                                       fmt::join(input.strategy_hashes, " "), sim::distribution_name(input.distribution),
+                                       sim::scenario_to_yaml(input.argos.scenario), layout_name(input.argos.layout), seeds);
   return input.argos.cell + " " + content_hash(what);
 }
 
@@ -275,7 +277,8 @@ std::vector<FidelityCell> compare_with_argos(const std::vector<FidelityInput>& i
     std::vector<TrialTask> tasks;
     for (const std::uint64_t trial_seed : paired ? shared_layout_seeds(input.argos.seeds) : trial_seeds(seed, trials))
       tasks.push_back({&input.strategy.strategy, input.distribution, trial_seed});
-    const std::string key = cell_key(input, tasks);
+    const std::string seeds = seeds_text(tasks);
+    const std::string key = cell_key(input, seeds);
     const std::vector<double>* found = kept ? kept->find(key) : nullptr;
     FidelityCell cell;
     if (found && found->size() == tasks.size()) {
@@ -283,8 +286,6 @@ std::vector<FidelityCell> compare_with_argos(const std::vector<FidelityInput>& i
       for (std::size_t t = 0; t < tasks.size() && on_trial_done; ++t) on_trial_done();
     } else {
       cell.forage = delivered_by(tasks, runner, input.argos.scenario, on_trial_done);
-      std::string seeds;
-      for (const auto& task : tasks) seeds += fmt::format("{}{}", seeds.empty() ? "" : " ", task.seed);
       if (kept) kept->keep({key, input.argos.scenario_column, input.strategy.name, seeds, cell.forage});
     }
     cell.cell = input.argos.cell;

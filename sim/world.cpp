@@ -467,7 +467,7 @@ void World::move_crowd() {
   }
   solve_crowd_in_sub_steps();
   // chipmunk pushes overlapping shapes apart only beyond its 10 cm slop, which foot-bots never reach.
-  if (!scenario_.chipmunk_contacts) contact_solver_.separate(contacts_, next_x_.data(), next_y_.data());
+  if (!contact_solver_.settings().chipmunk) contact_solver_.separate(contacts_, next_x_.data(), next_y_.data());
   const double seconds = 1.0 / scenario_.ticks_per_second;
   for (const int robot : crowd_) {
     const auto i = static_cast<std::size_t>(robot);
