@@ -125,6 +125,8 @@ void add_fidelity_command(CLI::App& app, Action& action) {
       "forage runs each cell on the scenario its ARGoS runs record (there is no --scenario or --set: runs of "
       "different scenarios are never pooled). A cell of runs on forage's layouts is compared pair by pair: per "
       "ARGoS seed S, the run of forage evaluate --seed S --trials 1 (--seed and --forage-trials do not apply).\n"
+      "Each cell's trials are kept in --out/fidelity-trials.csv as the cell ends: the same command again resumes a "
+      "comparison that was cut (the same build only).\n"
       "Example: forage fidelity --argos reference.csv --out fidelity --forage-trials 10");
   command->callback([options, &action] { action = [options] { return run_fidelity(*options); }; });
 }
